@@ -1,0 +1,62 @@
+// The optics of DESIGN.md, once in GLSL. The same functions are in
+// src/optics.rs; tests run these on the GPU and compare.
+
+// Distance from the water plane to `point` along the eye ray through it
+// (eye at the origin, plane y = plane_height < 0, point below the plane).
+// This is d for a mirrored point in the reflection map and s, the
+// underwater path length, in the refraction map. A point that is not below
+// the plane (clip-distance interpolation can put one a hair above) gets 0.
+float distance_beyond_plane(vec3 point, float plane_height) {
+    float below = min(point.y, plane_height);
+    return length(point) * (1.0 - plane_height / below);
+}
+
+// M: mirror a point or a direction in the plane y = plane_height.
+vec3 mirror_point(vec3 p, float plane_height) { return vec3(p.x, 2.0 * plane_height - p.y, p.z); }
+vec3 mirror_direction(vec3 v) { return vec3(v.x, -v.y, v.z); }
+
+// Projective texture coordinate of a clip-space position. A point behind the
+// eye (w <= 0, possible for a perturbed ray) is held just in front of it so
+// the coordinate stays finite; it lands far outside [0, 1].
+vec2 clip_to_uv(vec4 clip) {
+    float w = max(clip.w, 1e-6);
+    return clip.xy / w * 0.5 + 0.5;
+}
+
+// Exact unpolarised dielectric Fresnel reflectance for light arriving at
+// cos_incidence from a medium n1 into a medium n2; 1 under total internal
+// reflection. The denominators are kept off zero so grazing angles stay finite.
+float fresnel_reflectance(float cos_incidence, float n1, float n2) {
+    float cos_i = clamp(cos_incidence, 0.0, 1.0);
+    float eta = n1 / n2;
+    float sin_t2 = eta * eta * (1.0 - cos_i * cos_i);
+    float cos_t = sqrt(max(1.0 - sin_t2, 0.0));
+    float rs = (n1 * cos_i - n2 * cos_t) / max(n1 * cos_i + n2 * cos_t, 1e-20);
+    float rp = (n2 * cos_i - n1 * cos_t) / max(n2 * cos_i + n1 * cos_t, 1e-20);
+    float r = 0.5 * (rs * rs + rp * rp);
+    return sin_t2 >= 1.0 ? 1.0 : min(r, 1.0);
+}
+
+// DBS: the hit along R' is as far as the hit along R.  AP = P + d R'.
+vec3 dbs_approx_point(vec3 surface_point, vec3 reflect_dir, float mirror_distance) {
+    return surface_point + mirror_distance * reflect_dir;
+}
+
+// DBP: intersect R' with the vertical plane through RP = P + d R whose normal
+// is the horizontal part of R.  t = d (R.n) / (R'.n).  A denominator near zero
+// (R' parallel to the plane) or negative (R' turning away from it) means R'
+// never meets the plane: t is held at the sky distance. Looking straight down
+// the plane is undefined and DBP falls back to DBS.
+vec3 dbp_approx_point(vec3 surface_point, vec3 mirror_dir, vec3 reflect_dir, float mirror_distance, float sky) {
+    float horizontal = length(mirror_dir.xz);
+    vec3 n = vec3(mirror_dir.x, 0.0, mirror_dir.z) / max(horizontal, 1e-6);
+    float along_mirror = dot(mirror_dir, n);
+    float along_reflect = dot(reflect_dir, n);
+    float t = mirror_distance * along_mirror / max(along_reflect, 1e-4);
+    t = min(t, sky);
+    t = horizontal > 1e-3 ? t : mirror_distance;
+    return surface_point + t * reflect_dir;
+}
+
+// Typical (Lombard 2004): a constant shift of the projective coordinate.
+vec2 typical_uv(vec2 uv0, vec3 wave_normal, vec2 k) { return uv0 + k * wave_normal.xz; }

@@ -1,0 +1,11 @@
+// The sky: a gradient from horizon to zenith and the sun's disc, radiance
+// along a world-space direction (needs lib/frame.glsl).
+vec3 sky_radiance(vec3 dir) {
+    vec3 d = normalize(dir);
+    float up = clamp(d.y, 0.0, 1.0);
+    vec3 colour = mix(frame.sky_horizon.rgb, frame.sky_zenith.rgb, sqrt(up));
+    float sun = max(dot(d, frame.sun_direction.xyz), 0.0);
+    // A disc of about 0.6 degrees and a soft halo around it.
+    colour += frame.sun_colour.rgb * (smoothstep(0.99994, 0.99997, sun) * 20.0 + pow(sun, 400.0) * 0.6);
+    return colour;
+}

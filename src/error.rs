@@ -1,0 +1,76 @@
+//! The one error type of the library. Each variant says what failed: the
+//! Vulkan call, or the file (and where known the line) of bad input.
+
+use std::path::PathBuf;
+
+use ash::vk;
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error(
+        "no Vulkan loader found ({0}); install the Vulkan loader (Debian: apt-get install libvulkan1 mesa-vulkan-drivers, or run scripts/setup.sh)"
+    )]
+    NoLoader(String),
+    #[error("no Vulkan device found{0}; on a machine without a GPU install lavapipe (Debian: apt-get install mesa-vulkan-drivers)")]
+    NoDevice(String),
+    #[error("the Khronos validation layer was asked for but is not installed (Debian: apt-get install vulkan-validationlayers)")]
+    NoValidationLayer,
+    #[error("Vulkan device lost in {call}")]
+    DeviceLost { call: &'static str },
+    #[error("out of {kind} memory in {call}")]
+    OutOfMemory { call: &'static str, kind: &'static str },
+    #[error("{call} failed: {result}")]
+    Vulkan { call: &'static str, result: vk::Result },
+    #[error("GPU memory allocation for '{name}' failed: {source}")]
+    Allocation {
+        name: String,
+        #[source]
+        source: gpu_allocator::AllocationError,
+    },
+    #[error("{0}")]
+    Unsupported(String),
+    #[error("validation layer reported {0} error(s); the first: {1}")]
+    Validation(usize, String),
+    #[error("{}: {message}", path.display())]
+    Input { path: PathBuf, message: String },
+    #[error("{0}")]
+    InvalidParameter(String),
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{what} holds a non-finite value ({count} of them): the frame is not written")]
+    NonFinite { what: String, count: usize },
+}
+
+impl Error {
+    /// Maps a `vk::Result` from a named call, keeping device loss and memory
+    /// exhaustion distinct from other failures.
+    pub fn vulkan(call: &'static str, result: vk::Result) -> Self {
+        match result {
+            vk::Result::ERROR_DEVICE_LOST => Error::DeviceLost { call },
+            vk::Result::ERROR_OUT_OF_HOST_MEMORY => Error::OutOfMemory { call, kind: "host" },
+            vk::Result::ERROR_OUT_OF_DEVICE_MEMORY => Error::OutOfMemory { call, kind: "device" },
+            result => Error::Vulkan { call, result },
+        }
+    }
+
+    pub fn input(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
+        Error::Input { path: path.into(), message: message.into() }
+    }
+}
+
+/// `.vk("vkCall")` on a `VkResult` turns it into this crate's error.
+pub trait VkResultExt<T> {
+    fn vk(self, call: &'static str) -> Result<T>;
+}
+
+impl<T> VkResultExt<T> for std::result::Result<T, vk::Result> {
+    fn vk(self, call: &'static str) -> Result<T> {
+        self.map_err(|result| Error::vulkan(call, result))
+    }
+}

@@ -1,0 +1,390 @@
+//! The GPU context: entry, instance, optional validation, physical device,
+//! logical device with one graphics queue, allocator and a command pool.
+
+use std::ffi::{c_void, CStr, CString};
+use std::mem::ManuallyDrop;
+use std::sync::{Arc, Mutex};
+
+use ash::{ext, vk};
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+
+use crate::error::{Error, Result, VkResultExt};
+
+const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// How to create the context.
+#[derive(Clone, Debug, Default)]
+pub struct GpuOptions {
+    /// Enable the Khronos validation layer with synchronization validation;
+    /// its errors are collected and can be read with `Gpu::validation_errors`.
+    pub validate: bool,
+    /// Pick the physical device whose name contains this text (case-insensitive).
+    pub device_name: Option<String>,
+}
+
+impl GpuOptions {
+    /// Validation is on when asked for, or when `WATERLINE_VALIDATE` is set to
+    /// anything but `0`.
+    pub fn from_env(validate: bool, device_name: Option<String>) -> Self {
+        let env = std::env::var("WATERLINE_VALIDATE").map(|v| v != "0").unwrap_or(false);
+        GpuOptions { validate: validate || env, device_name }
+    }
+}
+
+/// What the validation layer said, shared with the debug messenger callback.
+#[derive(Default)]
+struct ValidationLog {
+    errors: Mutex<Vec<String>>,
+}
+
+/// Facts about the chosen device, for `waterline info` and reports.
+#[derive(Clone, Debug)]
+pub struct DeviceInfo {
+    pub name: String,
+    pub kind: String,
+    pub driver: String,
+    pub api_version: String,
+    pub timestamp_period_ns: f32,
+    pub timestamp_valid_bits: u32,
+    pub max_image_dimension_2d: u32,
+    pub max_push_constants_size: u32,
+    pub max_color_attachments: u32,
+    pub validation: bool,
+}
+
+pub struct Gpu {
+    pub entry: ash::Entry,
+    pub instance: ash::Instance,
+    pub physical_device: vk::PhysicalDevice,
+    pub device: ash::Device,
+    pub queue: vk::Queue,
+    pub queue_family: u32,
+    pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
+    pub(crate) command_pool: vk::CommandPool,
+    pub info: DeviceInfo,
+    debug_utils_instance: Option<ext::debug_utils::Instance>,
+    debug_utils_device: Option<ext::debug_utils::Device>,
+    messenger: vk::DebugUtilsMessengerEXT,
+    log: Arc<ValidationLog>,
+}
+
+unsafe extern "system" fn debug_callback(
+    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+    _types: vk::DebugUtilsMessageTypeFlagsEXT,
+    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
+    user_data: *mut c_void,
+) -> vk::Bool32 {
+    // SAFETY: the layer passes valid callback data; user_data is the
+    // `ValidationLog` that `Gpu` keeps alive until the messenger is destroyed.
+    let (message, log) = unsafe {
+        let message = if data.is_null() || (*data).p_message.is_null() {
+            String::from("(no message)")
+        } else {
+            CStr::from_ptr((*data).p_message).to_string_lossy().into_owned()
+        };
+        (message, &*(user_data as *const ValidationLog))
+    };
+    if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
+        eprintln!("validation error: {message}");
+        if let Ok(mut errors) = log.errors.lock() {
+            errors.push(message);
+        }
+    } else if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::WARNING) {
+        eprintln!("validation warning: {message}");
+    }
+    vk::FALSE
+}
+
+fn device_kind_rank(kind: vk::PhysicalDeviceType) -> u32 {
+    match kind {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    }
+}
+
+fn device_kind_name(kind: vk::PhysicalDeviceType) -> &'static str {
+    match kind {
+        vk::PhysicalDeviceType::DISCRETE_GPU => "discrete GPU",
+        vk::PhysicalDeviceType::INTEGRATED_GPU => "integrated GPU",
+        vk::PhysicalDeviceType::VIRTUAL_GPU => "virtual GPU",
+        vk::PhysicalDeviceType::CPU => "CPU",
+        _ => "other",
+    }
+}
+
+fn version_string(v: u32) -> String {
+    format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v))
+}
+
+impl Gpu {
+    pub fn new(options: &GpuOptions) -> Result<Gpu> {
+        // SAFETY: loading the system's Vulkan loader library.
+        let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::NoLoader(e.to_string()))?;
+
+        // Instance: validation layer and debug utils when asked for.
+        // SAFETY: plain enumeration calls on a loaded entry.
+        let layers = unsafe { entry.enumerate_instance_layer_properties() }
+            .vk("vkEnumerateInstanceLayerProperties")?;
+        let has_layer = layers
+            .iter()
+            .any(|l| l.layer_name_as_c_str().map(|n| n == VALIDATION_LAYER).unwrap_or(false));
+        if options.validate && !has_layer {
+            return Err(Error::NoValidationLayer);
+        }
+        // SAFETY: as above.
+        let extensions = unsafe { entry.enumerate_instance_extension_properties(None) }
+            .vk("vkEnumerateInstanceExtensionProperties")?;
+        let has_debug_utils = options.validate
+            || extensions.iter().any(|e| {
+                e.extension_name_as_c_str().map(|n| n == ext::debug_utils::NAME).unwrap_or(false)
+            });
+
+        let app_name = c"waterline";
+        let app_info = vk::ApplicationInfo::default()
+            .application_name(app_name)
+            .engine_name(app_name)
+            .api_version(vk::API_VERSION_1_2);
+        let mut layer_names = Vec::new();
+        let mut extension_names = Vec::new();
+        if options.validate {
+            layer_names.push(VALIDATION_LAYER.as_ptr());
+            extension_names.push(ext::validation_features::NAME.as_ptr());
+        }
+        if has_debug_utils {
+            extension_names.push(ext::debug_utils::NAME.as_ptr());
+        }
+        // The validation layer of Debian 12 (1.3.239) takes its options through
+        // VK_EXT_validation_features: turn synchronization validation on.
+        let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        let mut validation_features =
+            vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
+        let log = Arc::new(ValidationLog::default());
+        let severity = vk::DebugUtilsMessageSeverityFlagsEXT::ERROR | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING;
+        let message_types = vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+            | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
+            | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE;
+        let mut messenger_info = vk::DebugUtilsMessengerCreateInfoEXT::default()
+            .message_severity(severity)
+            .message_type(message_types)
+            .pfn_user_callback(Some(debug_callback))
+            .user_data(Arc::as_ptr(&log) as *mut c_void);
+        let mut instance_info = vk::InstanceCreateInfo::default()
+            .application_info(&app_info)
+            .enabled_layer_names(&layer_names)
+            .enabled_extension_names(&extension_names);
+        if options.validate {
+            // Chained so that instance creation itself is validated too.
+            instance_info = instance_info.push_next(&mut validation_features).push_next(&mut messenger_info);
+        }
+        // SAFETY: the create info and everything it points to outlive the call.
+        let instance = unsafe { entry.create_instance(&instance_info, None) }.vk("vkCreateInstance")?;
+
+        let debug_utils_instance = has_debug_utils.then(|| ext::debug_utils::Instance::new(&entry, &instance));
+        let mut messenger = vk::DebugUtilsMessengerEXT::null();
+        if options.validate {
+            if let Some(utils) = &debug_utils_instance {
+                let info = vk::DebugUtilsMessengerCreateInfoEXT::default()
+                    .message_severity(severity)
+                    .message_type(message_types)
+                    .pfn_user_callback(Some(debug_callback))
+                    .user_data(Arc::as_ptr(&log) as *mut c_void);
+                // SAFETY: `log` is kept alive by `Gpu` until the messenger is destroyed.
+                messenger = unsafe { utils.create_debug_utils_messenger(&info, None) }
+                    .vk("vkCreateDebugUtilsMessengerEXT")?;
+            }
+        }
+
+        let result = Self::with_instance(entry.clone(), instance.clone(), options, debug_utils_instance.clone(), messenger, log.clone());
+        if result.is_err() {
+            // SAFETY: nothing else was created from the instance that still lives.
+            unsafe {
+                if let Some(utils) = &debug_utils_instance {
+                    if messenger != vk::DebugUtilsMessengerEXT::null() {
+                        utils.destroy_debug_utils_messenger(messenger, None);
+                    }
+                }
+                instance.destroy_instance(None);
+            }
+        }
+        result
+    }
+
+    fn with_instance(
+        entry: ash::Entry,
+        instance: ash::Instance,
+        options: &GpuOptions,
+        debug_utils_instance: Option<ext::debug_utils::Instance>,
+        messenger: vk::DebugUtilsMessengerEXT,
+        log: Arc<ValidationLog>,
+    ) -> Result<Gpu> {
+        // SAFETY: enumeration on a live instance.
+        let devices = unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+        let mut candidates = Vec::new();
+        for &pd in &devices {
+            // SAFETY: `pd` comes from this instance.
+            let properties = unsafe { instance.get_physical_device_properties(pd) };
+            let name = properties.device_name_as_c_str().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            // SAFETY: as above.
+            let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
+            let family = families.iter().position(|f| {
+                f.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE) && f.timestamp_valid_bits > 0
+            });
+            if let Some(family) = family {
+                candidates.push((pd, properties, name, family as u32, families[family].timestamp_valid_bits));
+            }
+        }
+        if candidates.is_empty() {
+            return Err(Error::NoDevice(String::new()));
+        }
+        let names: Vec<String> = candidates.iter().map(|c| c.2.clone()).collect();
+        let chosen = match &options.device_name {
+            Some(wanted) => {
+                let wanted_lower = wanted.to_lowercase();
+                candidates.into_iter().find(|c| c.2.to_lowercase().contains(&wanted_lower)).ok_or_else(|| {
+                    Error::NoDevice(format!(" named '{wanted}' (devices present: {})", names.join(", ")))
+                })?
+            }
+            None => candidates
+                .into_iter()
+                .min_by_key(|c| device_kind_rank(c.1.device_type))
+                .ok_or_else(|| Error::NoDevice(String::new()))?,
+        };
+        let (physical_device, properties, name, queue_family, timestamp_valid_bits) = chosen;
+
+        // The passes need one optional feature: gl_ClipDistance for the water
+        // clip plane. Nothing else is enabled.
+        // SAFETY: query on a physical device of this instance.
+        let supported = unsafe { instance.get_physical_device_features(physical_device) };
+        if supported.shader_clip_distance == vk::FALSE {
+            return Err(Error::Unsupported(format!("device '{name}' lacks shaderClipDistance, which the water clip plane needs")));
+        }
+        if properties.limits.timestamp_compute_and_graphics == vk::FALSE {
+            return Err(Error::Unsupported(format!("device '{name}' cannot write timestamps on its graphics queue")));
+        }
+        let features = vk::PhysicalDeviceFeatures::default().shader_clip_distance(true);
+        let priorities = [1.0f32];
+        let queue_infos =
+            [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        let device_info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_infos).enabled_features(&features);
+        // SAFETY: valid create info; the device is destroyed in Drop.
+        let device = unsafe { instance.create_device(physical_device, &device_info, None) }.vk("vkCreateDevice")?;
+        // SAFETY: the queue was requested at device creation.
+        let queue = unsafe { device.get_device_queue(queue_family, 0) };
+
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.clone(),
+            device: device.clone(),
+            physical_device,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        })
+        .map_err(|source| Error::Allocation { name: "allocator".into(), source })?;
+
+        let pool_info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(queue_family)
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY: valid create info.
+        let command_pool = unsafe { device.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
+
+        let driver = driver_string(&instance, physical_device, &properties);
+        let info = DeviceInfo {
+            name,
+            kind: device_kind_name(properties.device_type).to_string(),
+            driver,
+            api_version: version_string(properties.api_version),
+            timestamp_period_ns: properties.limits.timestamp_period,
+            timestamp_valid_bits,
+            max_image_dimension_2d: properties.limits.max_image_dimension2_d,
+            max_push_constants_size: properties.limits.max_push_constants_size,
+            max_color_attachments: properties.limits.max_color_attachments,
+            validation: options.validate,
+        };
+        let debug_utils_device = debug_utils_instance.as_ref().map(|_| ext::debug_utils::Device::new(&instance, &device));
+        Ok(Gpu {
+            entry,
+            instance,
+            physical_device,
+            device,
+            queue,
+            queue_family,
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            command_pool,
+            info,
+            debug_utils_instance,
+            debug_utils_device,
+            messenger,
+            log,
+        })
+    }
+
+    /// Sets the Vulkan debug name of an object, so that validation messages
+    /// and captures say which image or buffer they are about.
+    pub fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        if let Some(utils) = &self.debug_utils_device {
+            let Ok(name) = CString::new(name) else { return };
+            let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
+            // SAFETY: the handle belongs to this device. Naming is advisory: a
+            // failure is not an error of the renderer.
+            let _ = unsafe { utils.set_debug_utils_object_name(&info) };
+        }
+    }
+
+    /// Validation errors reported since the context was created.
+    pub fn validation_errors(&self) -> Vec<String> {
+        self.log.errors.lock().map(|e| e.clone()).unwrap_or_default()
+    }
+
+    /// Fails if the validation layer reported any error.
+    pub fn check_validation(&self) -> Result<()> {
+        let errors = self.validation_errors();
+        match errors.first() {
+            None => Ok(()),
+            Some(first) => Err(Error::Validation(errors.len(), first.clone())),
+        }
+    }
+
+    pub fn wait_idle(&self) -> Result<()> {
+        // SAFETY: the device is alive.
+        unsafe { self.device.device_wait_idle() }.vk("vkDeviceWaitIdle")
+    }
+}
+
+fn driver_string(instance: &ash::Instance, pd: vk::PhysicalDevice, properties: &vk::PhysicalDeviceProperties) -> String {
+    let mut driver = vk::PhysicalDeviceDriverProperties::default();
+    let mut properties2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+    // SAFETY: Vulkan 1.2 instance; the chained struct lives through the call.
+    unsafe { instance.get_physical_device_properties2(pd, &mut properties2) };
+    let name = driver.driver_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let info = driver.driver_info_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    if name.is_empty() {
+        format!("driver version {:#x}", properties.driver_version)
+    } else if info.is_empty() {
+        name
+    } else {
+        format!("{name} {info}")
+    }
+}
+
+impl Drop for Gpu {
+    fn drop(&mut self) {
+        // Documented order: wait idle, then pools, allocator, device, messenger, instance.
+        // SAFETY: every object made from the device has been destroyed by its
+        // owner (passes are destroyed by value before the context drops).
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            self.device.destroy_command_pool(self.command_pool, None);
+            ManuallyDrop::drop(&mut self.allocator);
+            self.device.destroy_device(None);
+            if let Some(utils) = &self.debug_utils_instance {
+                if self.messenger != vk::DebugUtilsMessengerEXT::null() {
+                    utils.destroy_debug_utils_messenger(self.messenger, None);
+                }
+            }
+            self.instance.destroy_instance(None);
+        }
+    }
+}

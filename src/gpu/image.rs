@@ -1,0 +1,213 @@
+//! Images and their views, allocated through gpu-allocator.
+
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::MemoryLocation;
+
+use super::Gpu;
+use crate::error::{Error, Result, VkResultExt};
+
+/// Describes a 2D image; `name` becomes its Vulkan debug name.
+#[derive(Clone, Copy, Debug)]
+pub struct ImageDesc<'a> {
+    pub name: &'a str,
+    pub extent: vk::Extent2D,
+    pub format: vk::Format,
+    pub usage: vk::ImageUsageFlags,
+}
+
+pub struct Image {
+    pub image: vk::Image,
+    pub view: vk::ImageView,
+    pub format: vk::Format,
+    pub extent: vk::Extent2D,
+    pub name: String,
+    allocation: Allocation,
+}
+
+pub fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
+    match format {
+        vk::Format::D32_SFLOAT | vk::Format::D16_UNORM => vk::ImageAspectFlags::DEPTH,
+        _ => vk::ImageAspectFlags::COLOR,
+    }
+}
+
+/// Bytes per texel of the formats waterline uses.
+pub fn texel_size(format: vk::Format) -> usize {
+    match format {
+        vk::Format::R32G32B32A32_SFLOAT => 16,
+        vk::Format::R16G16B16A16_SFLOAT => 8,
+        vk::Format::R32G32_SFLOAT => 8,
+        vk::Format::R32_SFLOAT | vk::Format::D32_SFLOAT | vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB => 4,
+        vk::Format::R16G16_SFLOAT => 4,
+        _ => 0,
+    }
+}
+
+impl Image {
+    pub fn new(gpu: &Gpu, desc: &ImageDesc) -> Result<Image> {
+        if desc.extent.width == 0
+            || desc.extent.height == 0
+            || desc.extent.width > gpu.info.max_image_dimension_2d
+            || desc.extent.height > gpu.info.max_image_dimension_2d
+        {
+            return Err(Error::InvalidParameter(format!(
+                "image '{}' of {}x{} is outside the device's limit of 1..{} per side",
+                desc.name, desc.extent.width, desc.extent.height, gpu.info.max_image_dimension_2d
+            )));
+        }
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(desc.format)
+            .extent(vk::Extent3D { width: desc.extent.width, height: desc.extent.height, depth: 1 })
+            .mip_levels(1)
+            .array_layers(1)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(desc.usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        let device = &gpu.device;
+        // SAFETY: valid create info; destroyed in `destroy`.
+        let image = unsafe { device.create_image(&info, None) }.vk("vkCreateImage")?;
+        // SAFETY: `image` was just created on this device.
+        let requirements = unsafe { device.get_image_memory_requirements(image) };
+        let allocation = gpu
+            .allocator
+            .lock()
+            .map_err(|_| Error::Unsupported("allocator lock poisoned".into()))?
+            .allocate(&AllocationCreateDesc {
+                name: desc.name,
+                requirements,
+                location: MemoryLocation::GpuOnly,
+                linear: false,
+                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+            })
+            .map_err(|source| Error::Allocation { name: desc.name.into(), source });
+        let allocation = match allocation {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: unbound image, not in use.
+                unsafe { device.destroy_image(image, None) };
+                return Err(e);
+            }
+        };
+        // SAFETY: memory from the allocator satisfies `requirements`.
+        unsafe { device.bind_image_memory(image, allocation.memory(), allocation.offset()) }
+            .vk("vkBindImageMemory")?;
+        let view_info = vk::ImageViewCreateInfo::default()
+            .image(image)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(desc.format)
+            .subresource_range(full_range(desc.format));
+        // SAFETY: the image is bound to memory.
+        let view = unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
+        gpu.set_name(image, desc.name);
+        gpu.set_name(view, &format!("{} view", desc.name));
+        Ok(Image { image, view, format: desc.format, extent: desc.extent, name: desc.name.to_string(), allocation })
+    }
+
+    pub fn destroy(self, gpu: &Gpu) {
+        // SAFETY: the caller guarantees the GPU no longer uses the image.
+        unsafe {
+            gpu.device.destroy_image_view(self.view, None);
+            gpu.device.destroy_image(self.image, None);
+        }
+        if let Ok(mut allocator) = gpu.allocator.lock() {
+            let _ = allocator.free(self.allocation);
+        }
+    }
+
+    pub fn byte_size(&self) -> usize {
+        self.extent.width as usize * self.extent.height as usize * texel_size(self.format)
+    }
+}
+
+pub fn full_range(format: vk::Format) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange {
+        aspect_mask: aspect_of(format),
+        base_mip_level: 0,
+        level_count: 1,
+        base_array_layer: 0,
+        layer_count: 1,
+    }
+}
+
+/// Samplers used by the passes.
+pub fn create_sampler(gpu: &Gpu, name: &str, filter: vk::Filter, address: vk::SamplerAddressMode) -> Result<vk::Sampler> {
+    let info = vk::SamplerCreateInfo::default()
+        .mag_filter(filter)
+        .min_filter(filter)
+        .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
+        .address_mode_u(address)
+        .address_mode_v(address)
+        .address_mode_w(address)
+        .max_lod(0.0);
+    // SAFETY: valid create info.
+    let sampler = unsafe { gpu.device.create_sampler(&info, None) }.vk("vkCreateSampler")?;
+    gpu.set_name(sampler, name);
+    Ok(sampler)
+}
+
+/// A sampled RGBA8 (sRGB) texture filled from host pixels through a staging
+/// buffer, left in SHADER_READ_ONLY_OPTIMAL.
+pub fn upload_rgba8(gpu: &Gpu, name: &str, width: u32, height: u32, pixels: &[u8]) -> Result<Image> {
+    let image = Image::new(
+        gpu,
+        &ImageDesc {
+            name,
+            extent: vk::Extent2D { width, height },
+            format: vk::Format::R8G8B8A8_SRGB,
+            usage: vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
+        },
+    )?;
+    let mut staging = super::Buffer::new(
+        gpu,
+        &super::BufferDesc {
+            name: &format!("{name} staging"),
+            size: pixels.len() as u64,
+            usage: vk::BufferUsageFlags::TRANSFER_SRC,
+            location: MemoryLocation::CpuToGpu,
+        },
+    )?;
+    staging.write(0, pixels)?;
+    let result = super::commands::submit_once(gpu, |cmd| {
+        use super::commands::{image_barrier, ImageBarrier};
+        image_barrier(gpu, cmd, ImageBarrier {
+            image: image.image,
+            format: image.format,
+            old_layout: vk::ImageLayout::UNDEFINED,
+            new_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
+            src_access: vk::AccessFlags::empty(),
+            dst_stage: vk::PipelineStageFlags::TRANSFER,
+            dst_access: vk::AccessFlags::TRANSFER_WRITE,
+        });
+        let region = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 })
+            .image_extent(vk::Extent3D { width, height, depth: 1 });
+        // SAFETY: the staging buffer holds width*height RGBA8 texels.
+        unsafe {
+            gpu.device.cmd_copy_buffer_to_image(cmd, staging.buffer, image.image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[region])
+        };
+        image_barrier(gpu, cmd, ImageBarrier {
+            image: image.image,
+            format: image.format,
+            old_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            src_stage: vk::PipelineStageFlags::TRANSFER,
+            src_access: vk::AccessFlags::TRANSFER_WRITE,
+            dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
+            dst_access: vk::AccessFlags::SHADER_READ,
+        });
+        Ok(())
+    });
+    staging.destroy(gpu);
+    match result {
+        Ok(()) => Ok(image),
+        Err(e) => {
+            image.destroy(gpu);
+            Err(e)
+        }
+    }
+}

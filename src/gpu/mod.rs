@@ -1,0 +1,15 @@
+//! The Vulkan layer: one file per object kind.
+
+pub mod buffer;
+pub mod commands;
+pub mod descriptors;
+pub mod device;
+pub mod image;
+pub mod pipeline;
+pub mod readback;
+pub mod shaders;
+pub mod timestamps;
+
+pub use buffer::{Buffer, BufferDesc};
+pub use device::{DeviceInfo, Gpu, GpuOptions};
+pub use image::{Image, ImageDesc};

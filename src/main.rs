@@ -1,0 +1,187 @@
+//! The `waterline` command line.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+use waterline::gpu::{Gpu, GpuOptions};
+use waterline::output;
+use waterline::renderer::{Renderer, RendererOptions};
+use waterline::scene::Scene;
+use waterline::{Error, Method, Result};
+
+#[derive(Parser)]
+#[command(name = "waterline", version, about = "Water that reflects the objects standing in it (DBS/DBP local reflections on Vulkan)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Args)]
+struct GpuArgs {
+    /// Enable the Khronos validation layer with synchronization validation
+    /// (also on when WATERLINE_VALIDATE=1); validation errors fail the command.
+    #[arg(long)]
+    validate: bool,
+    /// Use the Vulkan device whose name contains NAME (see `waterline info`).
+    #[arg(long, value_name = "NAME")]
+    device: Option<String>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render one frame headlessly and write it as a PNG.
+    Render {
+        /// Scene file (TOML), e.g. assets/scenes/harbor.toml.
+        #[arg(long, value_name = "FILE")]
+        scene: PathBuf,
+        /// Reflection lookup: typical, dbs or dbp.
+        #[arg(long, default_value = "dbs")]
+        method: Method,
+        /// Output PNG.
+        #[arg(long, value_name = "FILE.png")]
+        out: PathBuf,
+        /// Output size, overriding the scene's (e.g. 1024x768).
+        #[arg(long, value_name = "WxH", value_parser = parse_size)]
+        size: Option<[u32; 2]>,
+        /// Time in seconds at which the waves are frozen.
+        #[arg(long, default_value_t = 0.0)]
+        time: f32,
+        /// Also write the intermediate targets as PNGs into DIR.
+        #[arg(long, value_name = "DIR")]
+        layers: Option<PathBuf>,
+        #[command(flatten)]
+        gpu: GpuArgs,
+    },
+    /// Print the Vulkan device, driver and limits waterline would use.
+    Info {
+        #[command(flatten)]
+        gpu: GpuArgs,
+    },
+}
+
+fn parse_size(s: &str) -> std::result::Result<[u32; 2], String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT"))?;
+    let parse = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("'{s}' is not WIDTHxHEIGHT"));
+    Ok([parse(w)?, parse(h)?])
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("waterline: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Render { scene, method, out, size, time, layers, gpu } => {
+            render(&scene, method, &out, size, time, layers.as_deref(), &gpu)
+        }
+        Command::Info { gpu } => info(&gpu),
+    }
+}
+
+fn open_gpu(args: &GpuArgs) -> Result<Gpu> {
+    Gpu::new(&GpuOptions::from_env(args.validate, args.device.clone()))
+}
+
+fn check_time(time: f32) -> Result<()> {
+    if !time.is_finite() {
+        return Err(Error::InvalidParameter(format!("--time {time} is not a finite number")));
+    }
+    Ok(())
+}
+
+fn render(
+    scene_path: &Path,
+    method: Method,
+    out: &Path,
+    size: Option<[u32; 2]>,
+    time: f32,
+    layers: Option<&Path>,
+    gpu_args: &GpuArgs,
+) -> Result<()> {
+    check_time(time)?;
+    if out.extension().and_then(|e| e.to_str()).map(|e| e.eq_ignore_ascii_case("png")) != Some(true) {
+        return Err(Error::InvalidParameter(format!("--out {}: the output must be a .png file", out.display())));
+    }
+    let mut scene = Scene::load(scene_path)?;
+    if let Some(size) = size {
+        scene.set_size(size)?;
+    }
+    let gpu = open_gpu(gpu_args)?;
+    let renderer = Renderer::new(&gpu, &scene, RendererOptions::default());
+    let mut renderer = match renderer {
+        Ok(r) => r,
+        Err(e) => return Err(e),
+    };
+    let result = (|| {
+        let stats = renderer.render(&gpu, method, time)?;
+        let colour = renderer.read_colour(&gpu)?;
+        colour.check_finite()?;
+        let mut layer_images = Vec::new();
+        if layers.is_some() {
+            let sky = renderer.views.sky_distance;
+            let reflection = renderer.read_reflection_map(&gpu)?;
+            let refraction = renderer.read_refraction_map(&gpu)?;
+            let normals = renderer.read_normal_map(&gpu)?;
+            let fresnel = renderer.read_fresnel_table(&gpu)?;
+            for image in [&reflection, &refraction, &normals, &fresnel] {
+                image.check_finite()?;
+            }
+            layer_images = vec![
+                ("reflection-colour.png", output::colour_image(&reflection)),
+                ("reflection-distance.png", output::distance_image(&reflection, sky)),
+                ("refraction-colour.png", output::colour_image(&refraction)),
+                ("refraction-path.png", output::distance_image(&refraction, sky)),
+                ("normal-map.png", output::normal_image(&normals)),
+                ("fresnel-table.png", output::fresnel_plot(&fresnel)),
+            ];
+        }
+        gpu.check_validation()?;
+        output::write_png(out, &output::colour_image(&colour))?;
+        if let Some(dir) = layers {
+            for (name, image) in &layer_images {
+                output::write_png(&dir.join(name), image)?;
+            }
+        }
+        eprintln!(
+            "waterline: {} ({}x{}, {method}) on {}: {:.1} ms; triangles drawn: reflection {}, refraction {}, main {}, water {}",
+            out.display(),
+            scene.camera.size[0],
+            scene.camera.size[1],
+            gpu.info.name,
+            stats.wall_ms,
+            stats.reflection_triangles,
+            stats.refraction_triangles,
+            stats.main_triangles,
+            stats.water_triangles
+        );
+        Ok(())
+    })();
+    renderer.destroy(&gpu);
+    result
+}
+
+fn info(args: &GpuArgs) -> Result<()> {
+    let gpu = open_gpu(args)?;
+    let i = &gpu.info;
+    println!("device:               {} ({})", i.name, i.kind);
+    println!("driver:               {}", i.driver);
+    println!("Vulkan API:           {}", i.api_version);
+    println!("max image size:       {}", i.max_image_dimension_2d);
+    println!("max push constants:   {} bytes", i.max_push_constants_size);
+    println!("max colour targets:   {}", i.max_color_attachments);
+    println!("timestamp period:     {} ns ({} valid bits)", i.timestamp_period_ns, i.timestamp_valid_bits);
+    println!("validation:           {}", if i.validation { "on (with synchronization validation)" } else { "off" });
+    if let Ok(threads) = std::env::var("LP_NUM_THREADS") {
+        println!("LP_NUM_THREADS:       {threads}");
+    }
+    gpu.check_validation()
+}

@@ -1,0 +1,167 @@
+//! The optics of DESIGN.md in plain Rust, with no Vulkan in it: the same
+//! functions as `shaders-glsl/lib/optics.glsl`, used by the host (Fresnel
+//! facts, the reflection projection, reference computations) and by tests
+//! that hold the GLSL to them.
+//!
+//! Positions are eye-relative (the camera at the origin) and the water plane
+//! is `y = plane_height`, below the eye.
+
+use glam::{Vec2, Vec3, Vec4};
+
+/// Air's and water's refractive indices (DESIGN.md, "Fresnel").
+pub const AIR_IOR: f32 = 1.0;
+pub const WATER_IOR: f32 = 1.333;
+
+/// Distance from the water plane to `point` along the eye ray through it:
+/// `d` for a mirrored point in the reflection map, `s` for an underwater
+/// point in the refraction map. Eye at the origin, `point.y < plane_height < 0`.
+/// A point not below the plane gets 0.
+pub fn distance_beyond_plane(point: Vec3, plane_height: f32) -> f32 {
+    let below = point.y.min(plane_height);
+    point.length() * (1.0 - plane_height / below)
+}
+
+/// M: mirrors a point in the plane `y = plane_height`.
+pub fn mirror_point(p: Vec3, plane_height: f32) -> Vec3 {
+    Vec3::new(p.x, 2.0 * plane_height - p.y, p.z)
+}
+
+/// M for directions.
+pub fn mirror_direction(v: Vec3) -> Vec3 {
+    Vec3::new(v.x, -v.y, v.z)
+}
+
+/// `reflect(E, N)` as GLSL defines it.
+pub fn reflect(incident: Vec3, normal: Vec3) -> Vec3 {
+    incident - 2.0 * normal.dot(incident) * normal
+}
+
+/// `refract(E, N, eta)` as GLSL defines it (zero under total internal reflection).
+pub fn refract(incident: Vec3, normal: Vec3, eta: f32) -> Vec3 {
+    let cos_i = normal.dot(incident);
+    let k = 1.0 - eta * eta * (1.0 - cos_i * cos_i);
+    if k < 0.0 {
+        Vec3::ZERO
+    } else {
+        eta * incident - (eta * cos_i + k.sqrt()) * normal
+    }
+}
+
+/// Projective texture coordinate of a clip-space position; a point behind
+/// the eye is held just in front of it so the result stays finite.
+pub fn clip_to_uv(clip: Vec4) -> Vec2 {
+    let w = clip.w.max(1e-6);
+    Vec2::new(clip.x, clip.y) / w * 0.5 + 0.5
+}
+
+/// Exact unpolarised dielectric Fresnel reflectance from medium `n1` into
+/// `n2` at `cos_incidence`; 1 under total internal reflection.
+pub fn fresnel_reflectance(cos_incidence: f32, n1: f32, n2: f32) -> f32 {
+    let (rs, rp, tir) = fresnel_amplitudes(cos_incidence, n1, n2);
+    if tir {
+        1.0
+    } else {
+        (0.5 * (rs * rs + rp * rp)).min(1.0)
+    }
+}
+
+/// The s- and p-polarised reflectance of the same interface.
+pub fn fresnel_polarised(cos_incidence: f32, n1: f32, n2: f32) -> (f32, f32) {
+    let (rs, rp, tir) = fresnel_amplitudes(cos_incidence, n1, n2);
+    if tir {
+        (1.0, 1.0)
+    } else {
+        (rs * rs, rp * rp)
+    }
+}
+
+fn fresnel_amplitudes(cos_incidence: f32, n1: f32, n2: f32) -> (f32, f32, bool) {
+    let cos_i = cos_incidence.clamp(0.0, 1.0);
+    let eta = n1 / n2;
+    let sin_t2 = eta * eta * (1.0 - cos_i * cos_i);
+    let cos_t = (1.0 - sin_t2).max(0.0).sqrt();
+    let rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t).max(1e-20);
+    let rp = (n2 * cos_i - n1 * cos_t) / (n2 * cos_i + n1 * cos_t).max(1e-20);
+    (rs, rp, sin_t2 >= 1.0)
+}
+
+/// The two Fresnel terms the water shader reads at `cos(alpha)`: the
+/// air-to-water reflectance at the eye angle alpha, and the water-to-air
+/// transmittance of underwater light at the matching angle theta,
+/// `sin(theta) = sin(alpha) / n`.
+pub fn fresnel_terms(cos_alpha: f32, ior: f32) -> (f32, f32) {
+    let cos_alpha = cos_alpha.clamp(0.0, 1.0);
+    let sin_alpha = (1.0 - cos_alpha * cos_alpha).max(0.0).sqrt();
+    let sin_theta = sin_alpha / ior;
+    let cos_theta = (1.0 - sin_theta * sin_theta).max(0.0).sqrt();
+    (fresnel_reflectance(cos_alpha, AIR_IOR, ior), 1.0 - fresnel_reflectance(cos_theta, ior, AIR_IOR))
+}
+
+/// DBS: `AP = P + d R'`.
+pub fn dbs_approx_point(surface_point: Vec3, reflect_dir: Vec3, mirror_distance: f32) -> Vec3 {
+    surface_point + mirror_distance * reflect_dir
+}
+
+/// DBP: `R'` meets the vertical plane through `RP` whose normal is the
+/// horizontal part of `R`; `t = d (R.n) / (R'.n)`, held at `sky` when `R'`
+/// is parallel to the plane or turns away; DBS when looking straight down.
+pub fn dbp_approx_point(surface_point: Vec3, mirror_dir: Vec3, reflect_dir: Vec3, mirror_distance: f32, sky: f32) -> Vec3 {
+    let horizontal = Vec2::new(mirror_dir.x, mirror_dir.z).length();
+    let n = Vec3::new(mirror_dir.x, 0.0, mirror_dir.z) / horizontal.max(1e-6);
+    let along_mirror = mirror_dir.dot(n);
+    let along_reflect = reflect_dir.dot(n);
+    let t = (mirror_distance * along_mirror / along_reflect.max(1e-4)).min(sky);
+    let t = if horizontal > 1e-3 { t } else { mirror_distance };
+    surface_point + t * reflect_dir
+}
+
+/// Typical: `uv = uv0 + k N'.xz`.
+pub fn typical_uv(uv0: Vec2, wave_normal: Vec3, k: Vec2) -> Vec2 {
+    uv0 + k * Vec2::new(wave_normal.x, wave_normal.z)
+}
+
+/// Angle (radians) by which a perturbed reflection ray can leave the mirror
+/// ray for a surface whose steepest slope is `max_slope`: a normal tilted by
+/// `atan(slope)` turns the reflected ray by twice that.
+pub fn max_reflection_deviation(max_slope: f32) -> f32 {
+    2.0 * max_slope.max(0.0).atan()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distance_beyond_plane_matches_geometry() {
+        // Eye 2 m above the water, a point 3 m below the water straight ahead.
+        let h = -2.0;
+        let point = Vec3::new(0.0, -5.0, -10.0);
+        // The eye ray crosses the plane at 2/5 of the way.
+        let crossing = point * (2.0 / 5.0);
+        let expected = (point - crossing).length();
+        assert!((distance_beyond_plane(point, h) - expected).abs() < 1e-5);
+        assert_eq!(distance_beyond_plane(Vec3::new(0.0, -1.0, -3.0), h), 0.0);
+    }
+
+    #[test]
+    fn reflect_and_refract_agree_with_glsl_definitions() {
+        let e = Vec3::new(0.3, -0.8, 0.2).normalize();
+        let n = Vec3::Y;
+        assert!((reflect(e, n) - mirror_direction(e)).length() < 1e-6);
+        let t = refract(e, n, 1.0 / WATER_IOR);
+        // Snell: sin(theta_t) = sin(theta_i) / n.
+        let sin_i = (1.0 - e.dot(n).powi(2)).sqrt();
+        let sin_t = (1.0 - t.dot(n).powi(2)).sqrt();
+        assert!((sin_t - sin_i / WATER_IOR).abs() < 1e-5);
+    }
+
+    #[test]
+    fn dbs_and_dbp_reduce_to_the_mirror_point_on_flat_water() {
+        let p = Vec3::new(1.0, -2.0, -8.0);
+        let r = mirror_direction(p.normalize());
+        let d = 5.0;
+        let rp = p + d * r;
+        assert!((dbs_approx_point(p, r, d) - rp).length() < 1e-4);
+        assert!((dbp_approx_point(p, r, r, d, 1000.0) - rp).length() < 1e-4);
+    }
+}

@@ -1,0 +1,90 @@
+//! Turning read-back targets into PNG files a person can look at.
+
+use std::path::Path;
+
+use crate::error::{Error, Result};
+use crate::gpu::readback::FloatImage;
+
+/// Linear to sRGB-encoded 8 bits, clamped to [0, 1] (no tone mapping: the
+/// scenes are lit to stay within range, and the sun's disc saturates).
+pub fn srgb8(linear: f32) -> u8 {
+    let c = linear.clamp(0.0, 1.0);
+    let s = if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
+    (s * 255.0 + 0.5) as u8
+}
+
+/// The rgb of a float image as an sRGB PNG image.
+pub fn colour_image(image: &FloatImage) -> image::RgbImage {
+    image::RgbImage::from_fn(image.width, image.height, |x, y| {
+        let t = image.at(x, y);
+        image::Rgb([srgb8(t[0]), srgb8(t[1]), srgb8(t[2])])
+    })
+}
+
+/// A distance channel (alpha) as grey levels on a log scale from 1 cm to
+/// `sky`; texels at or beyond `sky` (nothing hit) are shown in blue.
+pub fn distance_image(image: &FloatImage, sky: f32) -> image::RgbImage {
+    let lo = 0.01f32.ln();
+    let hi = sky.max(0.02).ln();
+    image::RgbImage::from_fn(image.width, image.height, |x, y| {
+        let d = image.at(x, y)[3];
+        if d >= sky * 0.999 {
+            image::Rgb([40, 70, 160])
+        } else {
+            let g = ((d.max(0.01).ln() - lo) / (hi - lo)).clamp(0.0, 1.0);
+            let v = (255.0 * (1.0 - g)) as u8;
+            image::Rgb([v, v, v])
+        }
+    })
+}
+
+/// A normal map as colours, `n * 0.5 + 0.5`.
+pub fn normal_image(image: &FloatImage) -> image::RgbImage {
+    image::RgbImage::from_fn(image.width, image.height, |x, y| {
+        let n = image.at(x, y);
+        let c = |v: f32| ((v * 0.5 + 0.5).clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
+        image::Rgb([c(n[0]), c(n[1]), c(n[2])])
+    })
+}
+
+/// The Fresnel table as a plot: reflectance (red) and transmittance (green)
+/// against cos(alpha) from 0 (left) to 1 (right), 0 at the bottom, 1 at the top.
+pub fn fresnel_plot(table: &FloatImage) -> image::RgbImage {
+    let (w, h) = (table.width.max(2), 200u32);
+    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
+    for x in 0..table.width {
+        let t = table.at(x, 0);
+        for (value, colour) in [(t[0], [200, 30, 30]), (t[1], [30, 150, 30])] {
+            let y = ((1.0 - value.clamp(0.0, 1.0)) * (h - 1) as f32).round() as u32;
+            for dy in 0..2 {
+                let yy = (y + dy).min(h - 1);
+                img.put_pixel(x, yy, image::Rgb(colour));
+            }
+        }
+    }
+    img
+}
+
+/// Writes a PNG through a temporary file, so that a failed write never
+/// leaves a partial image under the final name.
+pub fn write_png(path: &Path, image: &image::RgbImage) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.to_path_buf(), source })?;
+    }
+    let tmp = path.with_extension("png.partial");
+    image
+        .save_with_format(&tmp, image::ImageFormat::Png)
+        .map_err(|e| Error::input(&tmp, format!("cannot write PNG: {e}")))?;
+    std::fs::rename(&tmp, path).map_err(|source| Error::Io { path: path.to_path_buf(), source })
+}
+
+/// Two images side by side with a small gap (the paper's Figure 7 layout).
+pub fn side_by_side(left: &image::RgbImage, right: &image::RgbImage) -> image::RgbImage {
+    let gap = 8;
+    let w = left.width() + gap + right.width();
+    let h = left.height().max(right.height());
+    let mut out = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
+    image::imageops::overlay(&mut out, left, 0, 0);
+    image::imageops::overlay(&mut out, right, (left.width() + gap) as i64, 0);
+    out
+}

@@ -1,0 +1,15 @@
+//! The render passes, one file each, in the order of the paper's section 4.
+
+pub mod fresnel;
+pub mod frame;
+pub mod geometry;
+pub mod objects;
+pub mod reflection;
+pub mod refraction;
+pub mod shared;
+pub mod sky;
+pub mod targets;
+pub mod water;
+pub mod waves;
+
+pub use frame::{FrameInputs, FrameUniforms};

@@ -1,0 +1,50 @@
+//! Section 4, step 6: the rest of the scene, lit by the sun, in the main view.
+
+use ash::vk;
+
+use super::frame::{FrameInputs, ScenePass};
+use super::geometry::SceneGeometry;
+use super::shared::{self, SharedResources};
+use crate::error::Result;
+use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
+use crate::gpu::Gpu;
+
+pub struct ObjectsPass {
+    pipeline: vk::Pipeline,
+}
+
+impl ObjectsPass {
+    pub fn new(gpu: &Gpu, shared: &SharedResources, render_pass: vk::RenderPass) -> Result<ObjectsPass> {
+        let pipeline = pipeline::graphics_pipeline(
+            gpu,
+            &GraphicsPipelineDesc {
+                name: "scene objects pipeline",
+                vertex_shader: "scene_main.vert",
+                fragment_shader: "scene_lit.frag",
+                vertex_layout: VertexLayout::Mesh,
+                layout: shared.scene_layout,
+                render_pass,
+                cull_mode: vk::CullModeFlags::BACK,
+                front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+                depth_write: true,
+                depth_compare: vk::CompareOp::GREATER,
+            },
+        )?;
+        Ok(ObjectsPass { pipeline })
+    }
+
+    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, frame: &FrameInputs, shared: &SharedResources, geometry: &SceneGeometry) {
+        let draws = frame.draws(ScenePass::Main);
+        if draws.is_empty() {
+            return;
+        }
+        shared::bind(gpu, cmd, self.pipeline);
+        shared.bind_frame(gpu, cmd, shared.scene_layout);
+        geometry.draw_objects(gpu, cmd, shared.scene_layout, frame, draws);
+    }
+
+    pub fn destroy(self, gpu: &Gpu) {
+        // SAFETY: the GPU is idle.
+        unsafe { gpu.device.destroy_pipeline(self.pipeline, None) };
+    }
+}

@@ -1,0 +1,69 @@
+//! Section 4, step 3: the refraction map. What lies below the water, from
+//! the main camera, clipped by the water plane the other way; alpha holds s,
+//! the underwater path length along the eye ray. Where nothing lies below,
+//! the map is cleared to the water's colour at the sky distance, which the
+//! attenuation turns into deep water.
+
+use ash::vk;
+
+use super::frame::{FrameInputs, ScenePass};
+use super::geometry::SceneGeometry;
+use super::shared::{self, SharedResources};
+use super::targets::{RenderTarget, RenderTargetDesc};
+use crate::error::Result;
+use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
+use crate::gpu::Gpu;
+use crate::views::Views;
+
+pub struct RefractionPass {
+    pub target: RenderTarget,
+    scene_pipeline: vk::Pipeline,
+}
+
+impl RefractionPass {
+    pub fn new(gpu: &Gpu, views: &Views, shared: &SharedResources) -> Result<RefractionPass> {
+        let target = RenderTarget::new(
+            gpu,
+            &RenderTargetDesc {
+                name: "refraction map",
+                extent: views.output_size,
+                colour_format: views.distance_format,
+                colour_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            },
+        )?;
+        let scene_pipeline = pipeline::graphics_pipeline(
+            gpu,
+            &GraphicsPipelineDesc {
+                name: "refraction scene pipeline",
+                vertex_shader: "scene_refraction.vert",
+                fragment_shader: "scene_distance.frag",
+                vertex_layout: VertexLayout::Mesh,
+                layout: shared.scene_layout,
+                render_pass: target.render_pass,
+                cull_mode: vk::CullModeFlags::BACK,
+                front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+                depth_write: true,
+                depth_compare: vk::CompareOp::GREATER,
+            },
+        )?;
+        Ok(RefractionPass { target, scene_pipeline })
+    }
+
+    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, frame: &FrameInputs, shared: &SharedResources, geometry: &SceneGeometry) {
+        let c = frame.uniforms.water_colour;
+        self.target.begin(gpu, cmd, [c[0], c[1], c[2], frame.uniforms.water[1]]);
+        let draws = frame.draws(ScenePass::Refraction);
+        if !draws.is_empty() {
+            shared::bind(gpu, cmd, self.scene_pipeline);
+            shared.bind_frame(gpu, cmd, shared.scene_layout);
+            geometry.draw_objects(gpu, cmd, shared.scene_layout, frame, draws);
+        }
+        self.target.end(gpu, cmd);
+    }
+
+    pub fn destroy(self, gpu: &Gpu) {
+        // SAFETY: the GPU is idle.
+        unsafe { gpu.device.destroy_pipeline(self.scene_pipeline, None) };
+        self.target.destroy(gpu);
+    }
+}

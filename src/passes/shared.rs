@@ -1,0 +1,83 @@
+//! GPU objects the passes share: the per-frame uniform buffer with its
+//! descriptor set (set 0 of every pipeline) and the pipeline layouts.
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use super::frame::{DrawPush, FrameUniforms};
+use crate::error::Result;
+use crate::gpu::descriptors::{self, Resource};
+use crate::gpu::{pipeline, Buffer, BufferDesc, Gpu};
+
+pub struct SharedResources {
+    pub uniforms: Buffer,
+    pub frame_layout: vk::DescriptorSetLayout,
+    pub frame_set: vk::DescriptorSet,
+    /// Scene draws: set 0 frame, set 1 material, push constants `DrawPush`.
+    pub scene_layout: vk::PipelineLayout,
+    /// The sky: set 0 only.
+    pub sky_layout: vk::PipelineLayout,
+    pool: vk::DescriptorPool,
+}
+
+impl SharedResources {
+    pub fn new(gpu: &Gpu, material_layout: vk::DescriptorSetLayout) -> Result<SharedResources> {
+        let uniforms = Buffer::new(
+            gpu,
+            &BufferDesc {
+                name: "frame uniforms",
+                size: std::mem::size_of::<FrameUniforms>() as u64,
+                usage: vk::BufferUsageFlags::UNIFORM_BUFFER,
+                location: MemoryLocation::CpuToGpu,
+            },
+        )?;
+        let all_graphics = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let frame_layout = descriptors::set_layout(gpu, "frame set layout", &[(0, vk::DescriptorType::UNIFORM_BUFFER, all_graphics)])?;
+        let pool = descriptors::pool(gpu, "frame descriptor pool", 1)?;
+        let frame_set = descriptors::allocate(gpu, pool, frame_layout, "frame set")?;
+        descriptors::write(gpu, frame_set, &[(0, Resource::Uniform(uniforms.buffer))]);
+        let scene_layout = pipeline::pipeline_layout(
+            gpu,
+            "scene pipeline layout",
+            &[frame_layout, material_layout],
+            std::mem::size_of::<DrawPush>() as u32,
+            all_graphics,
+        )?;
+        let sky_layout = pipeline::pipeline_layout(gpu, "sky pipeline layout", &[frame_layout], 0, all_graphics)?;
+        Ok(SharedResources { uniforms, frame_layout, frame_set, scene_layout, sky_layout, pool })
+    }
+
+    pub fn write_uniforms(&mut self, uniforms: &FrameUniforms) -> Result<()> {
+        self.uniforms.write(0, bytemuck::bytes_of(uniforms))
+    }
+
+    pub fn bind_frame(&self, gpu: &Gpu, cmd: vk::CommandBuffer, layout: vk::PipelineLayout) {
+        // SAFETY: `layout` has the frame set layout at set 0.
+        unsafe {
+            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[self.frame_set], &[])
+        };
+    }
+
+    pub fn destroy(self, gpu: &Gpu) {
+        // SAFETY: the GPU is idle when the renderer is destroyed.
+        unsafe {
+            gpu.device.destroy_pipeline_layout(self.scene_layout, None);
+            gpu.device.destroy_pipeline_layout(self.sky_layout, None);
+            gpu.device.destroy_descriptor_pool(self.pool, None);
+            gpu.device.destroy_descriptor_set_layout(self.frame_layout, None);
+        }
+        self.uniforms.destroy(gpu);
+    }
+}
+
+/// Binds a graphics pipeline.
+pub fn bind(gpu: &Gpu, cmd: vk::CommandBuffer, pipeline: vk::Pipeline) {
+    // SAFETY: recording inside a compatible render pass.
+    unsafe { gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline) };
+}
+
+/// Draws the full-screen sky triangle.
+pub fn draw_fullscreen(gpu: &Gpu, cmd: vk::CommandBuffer) {
+    // SAFETY: a pipeline with no vertex input is bound.
+    unsafe { gpu.device.cmd_draw(cmd, 3, 1, 0, 0) };
+}

@@ -1,0 +1,133 @@
+//! A colour target and a depth target with the render pass and framebuffer
+//! that draw into them: the reflection map, the refraction map, the main view.
+
+use ash::vk;
+
+use crate::error::Result;
+use crate::gpu::pipeline::{self, RenderPassDesc};
+use crate::gpu::{Gpu, Image, ImageDesc};
+
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+pub struct RenderTarget {
+    pub colour: Image,
+    /// The depth target, unless it is borrowed from another target.
+    pub depth: Option<Image>,
+    pub render_pass: vk::RenderPass,
+    pub framebuffer: vk::Framebuffer,
+    /// The layout the colour target is left in after the pass.
+    pub colour_layout: vk::ImageLayout,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct RenderTargetDesc<'a> {
+    pub name: &'a str,
+    pub extent: vk::Extent2D,
+    pub colour_format: vk::Format,
+    /// SHADER_READ_ONLY_OPTIMAL for maps the water samples, TRANSFER_SRC_OPTIMAL
+    /// for images read back.
+    pub colour_layout: vk::ImageLayout,
+}
+
+impl RenderTarget {
+    pub fn new(gpu: &Gpu, desc: &RenderTargetDesc) -> Result<RenderTarget> {
+        let colour = Image::new(
+            gpu,
+            &ImageDesc {
+                name: &format!("{} colour", desc.name),
+                extent: desc.extent,
+                format: desc.colour_format,
+                usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC,
+            },
+        )?;
+        let depth = Image::new(
+            gpu,
+            &ImageDesc {
+                name: &format!("{} depth", desc.name),
+                extent: desc.extent,
+                format: DEPTH_FORMAT,
+                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            },
+        )?;
+        let render_pass = pipeline::render_pass(
+            gpu,
+            &RenderPassDesc {
+                name: desc.name,
+                color_format: desc.colour_format,
+                color_final_layout: desc.colour_layout,
+                depth_format: DEPTH_FORMAT,
+                load_depth: false,
+                store_depth: true,
+            },
+        )?;
+        let framebuffer =
+            pipeline::framebuffer(gpu, &format!("{} framebuffer", desc.name), render_pass, &[colour.view, depth.view], desc.extent)?;
+        Ok(RenderTarget { colour, depth: Some(depth), render_pass, framebuffer, colour_layout: desc.colour_layout })
+    }
+
+    /// A colour target drawn over the depth that `other`'s pass left (loaded,
+    /// not cleared); `other` keeps owning the depth image.
+    pub fn with_shared_depth(gpu: &Gpu, desc: &RenderTargetDesc, other: &RenderTarget) -> Result<RenderTarget> {
+        let depth_view = match &other.depth {
+            Some(d) => d.view,
+            None => return Err(crate::error::Error::Unsupported("a shared depth target must own its depth".into())),
+        };
+        let colour = Image::new(
+            gpu,
+            &ImageDesc {
+                name: &format!("{} colour", desc.name),
+                extent: desc.extent,
+                format: desc.colour_format,
+                usage: vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC,
+            },
+        )?;
+        let render_pass = pipeline::render_pass(
+            gpu,
+            &RenderPassDesc {
+                name: desc.name,
+                color_format: desc.colour_format,
+                color_final_layout: desc.colour_layout,
+                depth_format: DEPTH_FORMAT,
+                load_depth: true,
+                store_depth: true,
+            },
+        )?;
+        let framebuffer =
+            pipeline::framebuffer(gpu, &format!("{} framebuffer", desc.name), render_pass, &[colour.view, depth_view], desc.extent)?;
+        Ok(RenderTarget { colour, depth: None, render_pass, framebuffer, colour_layout: desc.colour_layout })
+    }
+
+    /// Begins the render pass, clearing colour to `clear` and depth to 0 (the
+    /// far plane with reverse Z), and sets the viewport.
+    pub fn begin(&self, gpu: &Gpu, cmd: vk::CommandBuffer, clear: [f32; 4]) {
+        let clears = [
+            vk::ClearValue { color: vk::ClearColorValue { float32: clear } },
+            vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } },
+        ];
+        let info = vk::RenderPassBeginInfo::default()
+            .render_pass(self.render_pass)
+            .framebuffer(self.framebuffer)
+            .render_area(vk::Rect2D { offset: vk::Offset2D { x: 0, y: 0 }, extent: self.colour.extent })
+            .clear_values(&clears);
+        // SAFETY: recording outside any render pass.
+        unsafe { gpu.device.cmd_begin_render_pass(cmd, &info, vk::SubpassContents::INLINE) };
+        pipeline::set_viewport(gpu, cmd, self.colour.extent);
+    }
+
+    pub fn end(&self, gpu: &Gpu, cmd: vk::CommandBuffer) {
+        // SAFETY: inside the render pass begun by `begin`.
+        unsafe { gpu.device.cmd_end_render_pass(cmd) };
+    }
+
+    pub fn destroy(self, gpu: &Gpu) {
+        // SAFETY: the GPU is idle when passes are destroyed.
+        unsafe {
+            gpu.device.destroy_framebuffer(self.framebuffer, None);
+            gpu.device.destroy_render_pass(self.render_pass, None);
+        }
+        self.colour.destroy(gpu);
+        if let Some(depth) = self.depth {
+            depth.destroy(gpu);
+        }
+    }
+}

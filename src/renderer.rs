@@ -1,0 +1,256 @@
+//! The renderer: builds what a scene requires and records each frame in the
+//! order of the paper's section 4.
+
+use ash::vk;
+
+use crate::error::Result;
+use crate::gpu::commands::CommandContext;
+use crate::gpu::readback::{read_float_image, FloatImage};
+use crate::gpu::timestamps::Timestamps;
+use crate::gpu::Gpu;
+use crate::method::Method;
+use crate::passes::fresnel::FresnelTable;
+use crate::passes::frame::{FrameInputs, ScenePass};
+use crate::passes::geometry::SceneGeometry;
+use crate::passes::objects::ObjectsPass;
+use crate::passes::reflection::ReflectionPass;
+use crate::passes::refraction::RefractionPass;
+use crate::passes::shared::SharedResources;
+use crate::passes::sky::SkyPass;
+use crate::passes::targets::{RenderTarget, RenderTargetDesc};
+use crate::passes::water::{WaterInputs, WaterPass};
+use crate::passes::waves::WavesPass;
+use crate::scene::Scene;
+use crate::views::Views;
+
+/// The GPU passes a frame times, in order.
+pub const PASS_NAMES: [&str; 5] = ["reflection", "refraction", "waves", "main", "analysis"];
+
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RendererOptions {
+    /// Also build the analysis output: per water pixel, what its lookup used.
+    pub analysis: bool,
+}
+
+/// What one frame cost and drew.
+#[derive(Clone, Debug)]
+pub struct FrameStats {
+    /// Host time from submit to fence, milliseconds.
+    pub wall_ms: f64,
+    /// GPU time of each pass of `PASS_NAMES`, milliseconds (analysis is 0
+    /// unless asked for).
+    pub pass_ms: [f64; 5],
+    /// Triangles drawn into the reflection map, the refraction map and the
+    /// main view (objects only; the water grid is `water_triangles`).
+    pub reflection_triangles: u64,
+    pub refraction_triangles: u64,
+    pub main_triangles: u64,
+    pub water_triangles: u64,
+}
+
+pub struct Renderer {
+    pub views: Views,
+    scene: Scene,
+    shared: SharedResources,
+    geometry: SceneGeometry,
+    reflection: ReflectionPass,
+    refraction: RefractionPass,
+    waves: WavesPass,
+    fresnel: FresnelTable,
+    main_view: RenderTarget,
+    water: WaterPass,
+    objects: ObjectsPass,
+    sky: SkyPass,
+    analysis_view: Option<RenderTarget>,
+    commands: CommandContext,
+    timestamps: Timestamps,
+}
+
+impl Renderer {
+    pub fn new(gpu: &Gpu, scene: &Scene, options: RendererOptions) -> Result<Renderer> {
+        let views = Views::new(scene);
+        // Objects are created in order; on an error the ones made so far are
+        // released with the context (the process ends on such errors).
+        let geometry = SceneGeometry::new(gpu, scene)?;
+        let shared = SharedResources::new(gpu, geometry.material_layout)?;
+        let reflection = ReflectionPass::new(gpu, &views, &shared)?;
+        let refraction = RefractionPass::new(gpu, &views, &shared)?;
+        let waves = WavesPass::new(gpu, &scene.water)?;
+        let fresnel = FresnelTable::new(gpu, scene.water.ior as f32)?;
+        let main_view = RenderTarget::new(
+            gpu,
+            &RenderTargetDesc {
+                name: "main view",
+                extent: views.output_size,
+                colour_format: vk::Format::R16G16B16A16_SFLOAT,
+                colour_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            },
+        )?;
+        let analysis_view = if options.analysis {
+            Some(analysis_target(gpu, &views, &main_view)?)
+        } else {
+            None
+        };
+        let water = WaterPass::new(
+            gpu,
+            &shared,
+            &WaterInputs {
+                reflection_map: &reflection.target.colour,
+                refraction_map: &refraction.target.colour,
+                normal_map: &waves.normal_map,
+                fresnel_table: &fresnel.image,
+            },
+            main_view.render_pass,
+            analysis_view.as_ref().map(|a| a.render_pass),
+        )?;
+        let objects = ObjectsPass::new(gpu, &shared, main_view.render_pass)?;
+        let sky = SkyPass::new(gpu, &shared, main_view.render_pass)?;
+        let commands = CommandContext::new(gpu, "frame commands")?;
+        let timestamps = Timestamps::new(gpu, "frame timestamps", PASS_NAMES.len() as u32 + 1)?;
+        Ok(Renderer {
+            views,
+            scene: scene.clone(),
+            shared,
+            geometry,
+            reflection,
+            refraction,
+            waves,
+            fresnel,
+            main_view,
+            water,
+            objects,
+            sky,
+            analysis_view,
+            commands,
+            timestamps,
+        })
+    }
+
+    /// Renders one frame with `method` at `time` seconds and waits for it.
+    pub fn render(&mut self, gpu: &Gpu, method: Method, time: f32) -> Result<FrameStats> {
+        let frame = FrameInputs::new(&self.scene, &self.views, time);
+        self.shared.write_uniforms(&frame.uniforms)?;
+        let cmd = self.commands.begin(gpu)?;
+        self.record_frame(gpu, cmd, &frame, method);
+        let wall_seconds = self.commands.submit_and_wait(gpu)?;
+        let stamps = self.timestamps.read_ms(gpu)?;
+        let mut pass_ms = [0.0; 5];
+        for (i, ms) in pass_ms.iter_mut().enumerate() {
+            *ms = (stamps[i + 1] - stamps[i]).max(0.0);
+        }
+        Ok(FrameStats {
+            wall_ms: wall_seconds * 1e3,
+            pass_ms,
+            reflection_triangles: self.geometry.triangles(frame.draws(ScenePass::Reflection)),
+            refraction_triangles: self.geometry.triangles(frame.draws(ScenePass::Refraction)),
+            main_triangles: self.geometry.triangles(frame.draws(ScenePass::Main)),
+            water_triangles: self.geometry.water_index_count as u64 / 3,
+        })
+    }
+
+    /// One frame, as section 4 of the paper lists it.
+    fn record_frame(&self, gpu: &Gpu, cmd: vk::CommandBuffer, frame: &FrameInputs, method: Method) {
+        let (shared, geometry) = (&self.shared, &self.geometry);
+        self.timestamps.reset(gpu, cmd);
+        self.timestamps.write(gpu, cmd, 0);
+
+        // 1. The water clip plane is in `frame.uniforms` (FrameInputs::new),
+        //    shared by the passes below.
+        // 2. The reflection map: mirrored scene above the water, wider field
+        //    of view, the distance d in alpha.
+        self.reflection.record(gpu, cmd, frame, shared, geometry);
+        self.timestamps.write(gpu, cmd, 1);
+        // 3. The refraction map: the scene below the water, s in alpha.
+        self.refraction.record(gpu, cmd, frame, shared, geometry);
+        self.timestamps.write(gpu, cmd, 2);
+        // 4. The normal map, from the height map animated at this time.
+        self.waves.record(gpu, cmd, frame.time);
+        self.timestamps.write(gpu, cmd, 3);
+
+        // 5. The water surface with the chosen lookup, then 6. the rest of the
+        //    scene and the sky around it, in the main view.
+        let sky = frame.uniforms.sky_horizon;
+        self.main_view.begin(gpu, cmd, [sky[0], sky[1], sky[2], 1.0]);
+        self.water.record(gpu, cmd, shared, geometry, method, false);
+        self.objects.record(gpu, cmd, frame, shared, geometry);
+        self.sky.record(gpu, cmd, shared);
+        self.main_view.end(gpu, cmd);
+        self.timestamps.write(gpu, cmd, 4);
+
+        // Analysis: what each water pixel's lookup used, over the main depth.
+        if let Some(analysis) = &self.analysis_view {
+            analysis.begin(gpu, cmd, [0.0; 4]);
+            self.water.record(gpu, cmd, shared, geometry, method, true);
+            analysis.end(gpu, cmd);
+        }
+        self.timestamps.write(gpu, cmd, 5);
+    }
+
+    /// The last frame's image (linear RGB in rgb).
+    pub fn read_colour(&self, gpu: &Gpu) -> Result<FloatImage> {
+        read_float_image(gpu, &self.main_view.colour, self.main_view.colour_layout)
+    }
+
+    /// The last frame's analysis image: per water pixel (uv.x, uv.y, d at
+    /// uv, d at the unperturbed uv0); zero where no water shows.
+    pub fn read_analysis(&self, gpu: &Gpu) -> Result<Option<FloatImage>> {
+        self.analysis_view.as_ref().map(|a| read_float_image(gpu, &a.colour, a.colour_layout)).transpose()
+    }
+
+    pub fn read_reflection_map(&self, gpu: &Gpu) -> Result<FloatImage> {
+        read_float_image(gpu, &self.reflection.target.colour, self.reflection.target.colour_layout)
+    }
+
+    pub fn read_refraction_map(&self, gpu: &Gpu) -> Result<FloatImage> {
+        read_float_image(gpu, &self.refraction.target.colour, self.refraction.target.colour_layout)
+    }
+
+    pub fn read_normal_map(&self, gpu: &Gpu) -> Result<FloatImage> {
+        read_float_image(gpu, &self.waves.normal_map, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+    }
+
+    pub fn read_height_map(&self, gpu: &Gpu) -> Result<FloatImage> {
+        read_float_image(gpu, &self.waves.height_map, vk::ImageLayout::GENERAL)
+    }
+
+    pub fn read_fresnel_table(&self, gpu: &Gpu) -> Result<FloatImage> {
+        read_float_image(gpu, &self.fresnel.image, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    pub fn destroy(self, gpu: &Gpu) {
+        let _ = gpu.wait_idle();
+        self.timestamps.destroy(gpu);
+        self.commands.destroy(gpu);
+        self.sky.destroy(gpu);
+        self.objects.destroy(gpu);
+        self.water.destroy(gpu);
+        if let Some(a) = self.analysis_view {
+            a.destroy(gpu);
+        }
+        self.main_view.destroy(gpu);
+        self.fresnel.destroy(gpu);
+        self.waves.destroy(gpu);
+        self.refraction.destroy(gpu);
+        self.reflection.destroy(gpu);
+        self.shared.destroy(gpu);
+        self.geometry.destroy(gpu);
+    }
+}
+
+/// The analysis image: RGBA32F, drawn over the main view's depth.
+fn analysis_target(gpu: &Gpu, views: &Views, main_view: &RenderTarget) -> Result<RenderTarget> {
+    RenderTarget::with_shared_depth(
+        gpu,
+        &RenderTargetDesc {
+            name: "analysis view",
+            extent: views.output_size,
+            colour_format: vk::Format::R32G32B32A32_SFLOAT,
+            colour_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+        },
+        main_view,
+    )
+}

@@ -1,0 +1,532 @@
+//! Scenes: a TOML file naming OBJ models (loaded with tobj) with transforms
+//! and materials, the water, the camera, the sun and the sky. Everything a
+//! file says is checked here, so that the renderer only sees sane numbers:
+//! each problem is an error naming the file (and the line, for TOML).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use glam::{DMat4, DVec2, DVec3, Vec3};
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+
+// ---------------------------------------------------------------------------
+// The file format (see assets/scenes/*.toml and the README).
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    camera: CameraFile,
+    sun: SunFile,
+    sky: SkyFile,
+    water: WaterFile,
+    #[serde(default)]
+    objects: Vec<ObjectFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraFile {
+    position: [f64; 3],
+    target: [f64; 3],
+    fov_y_degrees: f64,
+    size: [u32; 2],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SunFile {
+    direction: [f64; 3],
+    colour: [f64; 3],
+    ambient: [f64; 3],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SkyFile {
+    zenith: [f64; 3],
+    horizon: [f64; 3],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WaterFile {
+    height: f64,
+    centre: [f64; 2],
+    extent: [f64; 2],
+    grid: [u32; 2],
+    tile: f64,
+    colour: [f64; 3],
+    density: f64,
+    ior: f64,
+    typical_k: f64,
+    #[serde(default)]
+    waves: Vec<WaveFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WaveFile {
+    amplitude: f64,
+    wavelength: f64,
+    direction_degrees: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectFile {
+    name: String,
+    model: PathBuf,
+    position: [f64; 3],
+    #[serde(default)]
+    rotation_y_degrees: f64,
+    scale: [f64; 3],
+    colour: [f64; 3],
+    texture: Option<PathBuf>,
+}
+
+// ---------------------------------------------------------------------------
+// The checked scene.
+
+#[derive(Clone, Debug)]
+pub struct Camera {
+    pub position: DVec3,
+    pub target: DVec3,
+    pub fov_y: f64,
+    pub size: [u32; 2],
+}
+
+#[derive(Clone, Debug)]
+pub struct Sun {
+    /// Unit vector towards the sun.
+    pub direction: Vec3,
+    pub colour: Vec3,
+    pub ambient: Vec3,
+}
+
+#[derive(Clone, Debug)]
+pub struct Sky {
+    pub zenith: Vec3,
+    pub horizon: Vec3,
+}
+
+/// One sine of the height map, its wave vector snapped to the tile's lattice.
+#[derive(Clone, Copy, Debug)]
+pub struct Wave {
+    pub amplitude: f64,
+    /// Wave vector (radians per metre) in x and z.
+    pub wave_vector: DVec2,
+    /// Angular frequency from deep-water dispersion, `w = sqrt(g |k|)`.
+    pub angular_frequency: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct Water {
+    pub height: f64,
+    pub centre: DVec2,
+    pub extent: DVec2,
+    pub grid: [u32; 2],
+    pub tile: f64,
+    pub colour: Vec3,
+    pub density: f64,
+    pub ior: f64,
+    pub typical_k: f64,
+    pub waves: Vec<Wave>,
+}
+
+/// The most waves the height-map shader takes (its push constants).
+pub const MAX_WAVES: usize = 6;
+const GRAVITY: f64 = 9.81;
+
+impl Water {
+    /// The steepest slope the waves can reach: the sum of `A |k|`, a bound on
+    /// the height map's gradient. The reflection field of view follows from it.
+    pub fn max_slope(&self) -> f64 {
+        self.waves.iter().map(|w| w.amplitude * w.wave_vector.length()).sum()
+    }
+
+    pub fn min_corner(&self) -> DVec2 {
+        self.centre - self.extent * 0.5
+    }
+}
+
+/// Vertex of a scene mesh as the GPU reads it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct MeshVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub texcoord: [f32; 2],
+}
+
+/// A loaded OBJ model (all its shapes merged).
+#[derive(Clone, Debug)]
+pub struct Mesh {
+    pub path: PathBuf,
+    pub vertices: Vec<MeshVertex>,
+    pub indices: Vec<u32>,
+}
+
+impl Mesh {
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+}
+
+/// Axis-aligned bounds in world space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    pub min: DVec3,
+    pub max: DVec3,
+}
+
+impl Bounds {
+    pub fn empty() -> Bounds {
+        Bounds { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) }
+    }
+    pub fn include(&mut self, p: DVec3) {
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
+    }
+    pub fn union(&mut self, other: &Bounds) {
+        self.include(other.min);
+        self.include(other.max);
+    }
+    pub fn corners(&self) -> [DVec3; 8] {
+        let (a, b) = (self.min, self.max);
+        [
+            DVec3::new(a.x, a.y, a.z),
+            DVec3::new(b.x, a.y, a.z),
+            DVec3::new(a.x, b.y, a.z),
+            DVec3::new(b.x, b.y, a.z),
+            DVec3::new(a.x, a.y, b.z),
+            DVec3::new(b.x, a.y, b.z),
+            DVec3::new(a.x, b.y, b.z),
+            DVec3::new(b.x, b.y, b.z),
+        ]
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Object {
+    pub name: String,
+    pub mesh: usize,
+    /// Object to world.
+    pub transform: DMat4,
+    pub colour: Vec3,
+    pub texture: Option<image::RgbaImage>,
+    /// World-space bounds of the transformed mesh.
+    pub bounds: Bounds,
+}
+
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub path: PathBuf,
+    pub name: String,
+    pub camera: Camera,
+    pub sun: Sun,
+    pub sky: Sky,
+    pub water: Water,
+    pub meshes: Vec<Mesh>,
+    pub objects: Vec<Object>,
+}
+
+/// The largest output side the command line and scenes accept.
+pub const MAX_OUTPUT_SIDE: u32 = 16384;
+
+impl Scene {
+    /// Loads and checks a scene file and every model and texture it names.
+    pub fn load(path: &Path) -> Result<Scene> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        Scene::from_toml(path, &text)
+    }
+
+    /// Parses scene text; `path` names the file in errors and resolves the
+    /// model and texture paths, which are relative to it.
+    pub fn from_toml(path: &Path, text: &str) -> Result<Scene> {
+        let file: SceneFile = toml::from_str(text).map_err(|e| toml_error(path, text, &e))?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        let bad = |message: String| Error::input(path, message);
+
+        let camera = Camera {
+            position: finite3(path, "camera.position", file.camera.position)?,
+            target: finite3(path, "camera.target", file.camera.target)?,
+            fov_y: finite(path, "camera.fov_y_degrees", file.camera.fov_y_degrees)?.to_radians(),
+            size: file.camera.size,
+        };
+        if !(1.0..=170.0).contains(&file.camera.fov_y_degrees) {
+            return Err(bad(format!("camera.fov_y_degrees = {} is outside 1..170", file.camera.fov_y_degrees)));
+        }
+        check_size(path, "camera.size", camera.size)?;
+        if (camera.target - camera.position).length() < 1e-9 {
+            return Err(bad("camera.target is the camera position: the view has no direction".into()));
+        }
+        let forward = (camera.target - camera.position).normalize();
+        if forward.y.abs() > 0.9999 {
+            return Err(bad("camera looks straight up or down: the view's up direction is undefined".into()));
+        }
+
+        let sun_direction = finite3(path, "sun.direction", file.sun.direction)?;
+        if sun_direction.length() < 1e-9 {
+            return Err(bad("sun.direction is zero".into()));
+        }
+        let sun = Sun {
+            direction: sun_direction.normalize().as_vec3(),
+            colour: colour(path, "sun.colour", file.sun.colour)?,
+            ambient: colour(path, "sun.ambient", file.sun.ambient)?,
+        };
+        let sky = Sky {
+            zenith: colour(path, "sky.zenith", file.sky.zenith)?,
+            horizon: colour(path, "sky.horizon", file.sky.horizon)?,
+        };
+
+        let w = &file.water;
+        let water_height = finite(path, "water.height", w.height)?;
+        let extent = finite2(path, "water.extent", w.extent)?;
+        if extent.x <= 0.0 || extent.y <= 0.0 {
+            return Err(bad(format!("water.extent = {:?} must be positive", w.extent)));
+        }
+        if w.grid[0] == 0 || w.grid[1] == 0 || w.grid[0] > 2048 || w.grid[1] > 2048 {
+            return Err(bad(format!("water.grid = {:?} must be 1..2048 quads per side", w.grid)));
+        }
+        let tile = finite(path, "water.tile", w.tile)?;
+        if tile <= 0.0 {
+            return Err(bad(format!("water.tile = {tile} must be positive")));
+        }
+        let density = finite(path, "water.density", w.density)?;
+        if density < 0.0 {
+            return Err(bad(format!("water.density = {density} must not be negative")));
+        }
+        let ior = finite(path, "water.ior", w.ior)?;
+        if !(1.0..=3.0).contains(&ior) {
+            return Err(bad(format!("water.ior = {ior} is outside 1..3")));
+        }
+        if w.waves.len() > MAX_WAVES {
+            return Err(bad(format!("water.waves has {} waves; at most {MAX_WAVES} are supported", w.waves.len())));
+        }
+        let mut waves = Vec::new();
+        for (i, wave) in w.waves.iter().enumerate() {
+            let amplitude = finite(path, &format!("water.waves[{i}].amplitude"), wave.amplitude)?;
+            let wavelength = finite(path, &format!("water.waves[{i}].wavelength"), wave.wavelength)?;
+            let direction = finite(path, &format!("water.waves[{i}].direction_degrees"), wave.direction_degrees)?;
+            if amplitude < 0.0 || wavelength <= 0.0 {
+                return Err(bad(format!("water.waves[{i}]: amplitude must be >= 0 and wavelength > 0")));
+            }
+            if wavelength > tile * 64.0 || wavelength < tile / 128.0 {
+                return Err(bad(format!(
+                    "water.waves[{i}].wavelength = {wavelength} m does not fit the tile of {tile} m (tile/128 .. 64 tiles)"
+                )));
+            }
+            waves.push(snap_wave(amplitude, wavelength, direction.to_radians(), tile));
+        }
+        let water = Water {
+            height: water_height,
+            centre: finite2(path, "water.centre", w.centre)?,
+            extent,
+            grid: w.grid,
+            tile,
+            colour: colour(path, "water.colour", w.colour)?,
+            density,
+            ior,
+            typical_k: finite(path, "water.typical_k", w.typical_k)?,
+            waves,
+        };
+        if water.max_slope() > 2.0 {
+            return Err(bad(format!(
+                "the waves' steepest slope ({:.2}) is beyond 2 (63 degrees): the reflection cannot be widened that far",
+                water.max_slope()
+            )));
+        }
+        if camera.position.y <= water.height {
+            return Err(bad(format!(
+                "the camera (y = {}) is on or under the water (y = {}); waterline renders from above the water",
+                camera.position.y, water.height
+            )));
+        }
+
+        let mut meshes: Vec<Mesh> = Vec::new();
+        let mut mesh_by_path: HashMap<PathBuf, usize> = HashMap::new();
+        let mut objects = Vec::new();
+        for (i, o) in file.objects.iter().enumerate() {
+            let field = |f: &str| format!("objects[{i}] ('{}').{f}", o.name);
+            let position = finite3(path, &field("position"), o.position)?;
+            let scale = finite3(path, &field("scale"), o.scale)?;
+            if scale.abs().min_element() < 1e-9 {
+                return Err(bad(format!("{} = {:?} has a zero component", field("scale"), o.scale)));
+            }
+            let rotation = finite(path, &field("rotation_y_degrees"), o.rotation_y_degrees)?.to_radians();
+            let colour = colour(path, &field("colour"), o.colour)?;
+            let model_path = base.join(&o.model);
+            let mesh = match mesh_by_path.get(&model_path) {
+                Some(&m) => m,
+                None => {
+                    meshes.push(load_obj(&model_path)?);
+                    mesh_by_path.insert(model_path.clone(), meshes.len() - 1);
+                    meshes.len() - 1
+                }
+            };
+            let texture = match &o.texture {
+                None => None,
+                Some(t) => {
+                    let texture_path = base.join(t);
+                    let image = image::open(&texture_path)
+                        .map_err(|e| Error::input(&texture_path, format!("cannot read texture: {e}")))?;
+                    Some(image.to_rgba8())
+                }
+            };
+            let transform = DMat4::from_scale_rotation_translation(
+                scale,
+                glam::DQuat::from_rotation_y(rotation),
+                position,
+            );
+            let mut bounds = Bounds::empty();
+            for v in &meshes[mesh].vertices {
+                bounds.include(transform.transform_point3(DVec3::from(v.position.map(f64::from))));
+            }
+            objects.push(Object { name: o.name.clone(), mesh, transform, colour, texture, bounds });
+        }
+
+        let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
+        Ok(Scene { path: path.to_path_buf(), name, camera, sun, sky, water, meshes, objects })
+    }
+
+    /// Bounds of everything in the scene: objects, the water rectangle and the camera.
+    pub fn bounds(&self) -> Bounds {
+        let mut b = Bounds::empty();
+        for o in &self.objects {
+            b.union(&o.bounds);
+        }
+        let lo = self.water.min_corner();
+        let hi = lo + self.water.extent;
+        b.include(DVec3::new(lo.x, self.water.height, lo.y));
+        b.include(DVec3::new(hi.x, self.water.height, hi.y));
+        b.include(self.camera.position);
+        b
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.objects.iter().map(|o| self.meshes[o.mesh].triangle_count()).sum()
+    }
+
+    /// Sets the output size, checking it as the scene file's size is checked.
+    pub fn set_size(&mut self, size: [u32; 2]) -> Result<()> {
+        check_size(Path::new("--size"), "size", size)
+            .map_err(|_| Error::InvalidParameter(format!("output size {}x{} is outside 1..{MAX_OUTPUT_SIDE} per side", size[0], size[1])))?;
+        self.camera.size = size;
+        Ok(())
+    }
+}
+
+/// The wave vector of a sine of `wavelength` travelling at `direction`,
+/// snapped to the nearest vector that repeats over the tile (so the height
+/// map tiles without a seam). At least one lattice step, so no wave vanishes.
+fn snap_wave(amplitude: f64, wavelength: f64, direction: f64, tile: f64) -> Wave {
+    let cycles = DVec2::new(direction.cos(), direction.sin()) * (tile / wavelength);
+    let mut snapped = cycles.round();
+    if snapped == DVec2::ZERO {
+        snapped = if cycles.x.abs() >= cycles.y.abs() { DVec2::new(cycles.x.signum(), 0.0) } else { DVec2::new(0.0, cycles.y.signum()) };
+    }
+    let wave_vector = snapped * (std::f64::consts::TAU / tile);
+    Wave { amplitude, wave_vector, angular_frequency: (GRAVITY * wave_vector.length()).sqrt() }
+}
+
+fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> Error {
+    let message = e.message().trim().replace('\n', " ");
+    match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.len() - before.rfind('\n').map(|i| i + 1).unwrap_or(0) + 1;
+            Error::input(path, format!("line {line}, column {column}: {message}"))
+        }
+        None => Error::input(path, message),
+    }
+}
+
+fn check_size(path: &Path, what: &str, size: [u32; 2]) -> Result<()> {
+    if size[0] == 0 || size[1] == 0 || size[0] > MAX_OUTPUT_SIDE || size[1] > MAX_OUTPUT_SIDE {
+        return Err(Error::input(path, format!("{what} = {}x{} is outside 1..{MAX_OUTPUT_SIDE} per side", size[0], size[1])));
+    }
+    Ok(())
+}
+
+fn finite(path: &Path, what: &str, v: f64) -> Result<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(Error::input(path, format!("{what} = {v} is not a finite number")))
+    }
+}
+
+fn finite2(path: &Path, what: &str, v: [f64; 2]) -> Result<DVec2> {
+    Ok(DVec2::new(finite(path, what, v[0])?, finite(path, what, v[1])?))
+}
+
+fn finite3(path: &Path, what: &str, v: [f64; 3]) -> Result<DVec3> {
+    Ok(DVec3::new(finite(path, what, v[0])?, finite(path, what, v[1])?, finite(path, what, v[2])?))
+}
+
+fn colour(path: &Path, what: &str, v: [f64; 3]) -> Result<Vec3> {
+    let c = finite3(path, what, v)?;
+    if c.min_element() < 0.0 {
+        return Err(Error::input(path, format!("{what} = {v:?} has a negative component")));
+    }
+    Ok(c.as_vec3())
+}
+
+/// Loads an OBJ with tobj (triangulated, one index per vertex) and checks
+/// what tobj lets through: non-finite numbers, an empty model.
+pub fn load_obj(path: &Path) -> Result<Mesh> {
+    if !path.is_file() {
+        return Err(Error::input(path, "model file not found"));
+    }
+    let (models, _materials) = tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS)
+        .map_err(|e| Error::input(path, format!("malformed OBJ: {e}")))?;
+    let mut vertices = Vec::new();
+    let mut indices = Vec::new();
+    for model in &models {
+        let m = &model.mesh;
+        if let Some(bad) = m.positions.iter().chain(&m.normals).chain(&m.texcoords).find(|v| !v.is_finite()) {
+            return Err(Error::input(path, format!("malformed OBJ: model '{}' holds the non-finite number {bad}", model.name)));
+        }
+        let count = m.positions.len() / 3;
+        if m.indices.iter().any(|&i| i as usize >= count) {
+            return Err(Error::input(path, format!("malformed OBJ: model '{}' has a face index past its vertices", model.name)));
+        }
+        let base = vertices.len() as u32;
+        let has_normals = m.normals.len() == m.positions.len();
+        let has_texcoords = m.texcoords.len() / 2 == count;
+        for v in 0..count {
+            vertices.push(MeshVertex {
+                position: [m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]],
+                normal: if has_normals { [m.normals[3 * v], m.normals[3 * v + 1], m.normals[3 * v + 2]] } else { [0.0; 3] },
+                texcoord: if has_texcoords { [m.texcoords[2 * v], m.texcoords[2 * v + 1]] } else { [0.0; 2] },
+            });
+        }
+        if !has_normals {
+            smooth_normals(&mut vertices[base as usize..], &m.indices);
+        }
+        indices.extend(m.indices.iter().map(|&i| base + i));
+    }
+    if indices.is_empty() {
+        return Err(Error::input(path, "malformed OBJ: no faces"));
+    }
+    Ok(Mesh { path: path.to_path_buf(), vertices, indices })
+}
+
+/// Area-weighted vertex normals for a model that has none.
+fn smooth_normals(vertices: &mut [MeshVertex], indices: &[u32]) {
+    let mut sums = vec![Vec3::ZERO; vertices.len()];
+    for t in indices.chunks_exact(3) {
+        let p = |i: u32| Vec3::from(vertices[i as usize].position);
+        let n = (p(t[1]) - p(t[0])).cross(p(t[2]) - p(t[0]));
+        for &i in t {
+            sums[i as usize] += n;
+        }
+    }
+    for (v, n) in vertices.iter_mut().zip(sums) {
+        v.normal = n.try_normalize().unwrap_or(Vec3::Y).into();
+    }
+}
