@@ -21,9 +21,21 @@ const MODULES: &[(&str, &str, &[&str])] = &[
     ("water_typical.frag", "water.frag", &["METHOD_TYPICAL"]),
     ("water_dbs.frag", "water.frag", &["METHOD_DBS"]),
     ("water_dbp.frag", "water.frag", &["METHOD_DBP"]),
-    ("water_typical_analysis.frag", "water.frag", &["METHOD_TYPICAL", "ANALYSIS"]),
-    ("water_dbs_analysis.frag", "water.frag", &["METHOD_DBS", "ANALYSIS"]),
-    ("water_dbp_analysis.frag", "water.frag", &["METHOD_DBP", "ANALYSIS"]),
+    (
+        "water_typical_analysis.frag",
+        "water.frag",
+        &["METHOD_TYPICAL", "ANALYSIS"],
+    ),
+    (
+        "water_dbs_analysis.frag",
+        "water.frag",
+        &["METHOD_DBS", "ANALYSIS"],
+    ),
+    (
+        "water_dbp_analysis.frag",
+        "water.frag",
+        &["METHOD_DBP", "ANALYSIS"],
+    ),
     ("waves_height.comp", "waves_height.comp", &[]),
     ("waves_normal.comp", "waves_normal.comp", &[]),
     ("fresnel.comp", "fresnel.comp", &[]),
@@ -39,7 +51,8 @@ fn stage_of(source: &str) -> shaderc::ShaderKind {
 }
 
 fn main() {
-    let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
+    let root =
+        PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
     let shader_dir = root.join("shaders-glsl");
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
     println!("cargo:rerun-if-changed=shaders-glsl");
@@ -52,9 +65,13 @@ fn main() {
     let mut failures = Vec::new();
     for (name, source, defines) in MODULES {
         let path = shader_dir.join(source);
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let text =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let mut options = shaderc::CompileOptions::new().expect("shaderc options");
-        options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_0 as u32);
+        options.set_target_env(
+            shaderc::TargetEnv::Vulkan,
+            shaderc::EnvVersion::Vulkan1_0 as u32,
+        );
         options.set_source_language(shaderc::SourceLanguage::GLSL);
         options.set_optimization_level(shaderc::OptimizationLevel::Performance);
         options.set_warnings_as_errors();
@@ -66,10 +83,19 @@ fn main() {
         options.set_include_callback(move |requested, _kind, _from, _depth| {
             let path = lib.join(requested);
             std::fs::read_to_string(&path)
-                .map(|content| shaderc::ResolvedInclude { resolved_name: path.display().to_string(), content })
+                .map(|content| shaderc::ResolvedInclude {
+                    resolved_name: path.display().to_string(),
+                    content,
+                })
                 .map_err(|e| format!("{}: {e}", path.display()))
         });
-        match compiler.compile_into_spirv(&text, stage_of(source), &path.display().to_string(), "main", Some(&options)) {
+        match compiler.compile_into_spirv(
+            &text,
+            stage_of(source),
+            &path.display().to_string(),
+            "main",
+            Some(&options),
+        ) {
             Ok(artifact) => {
                 if artifact.get_num_warnings() > 0 {
                     failures.push(format!("{name}: {}", artifact.get_warning_messages()));
@@ -77,7 +103,10 @@ fn main() {
                 }
                 let file = out_dir.join(format!("{name}.spv"));
                 std::fs::write(&file, artifact.as_binary_u8()).expect("write SPIR-V");
-                table.push_str(&format!("    ({name:?}, include_bytes!({:?})),\n", file.display().to_string()));
+                table.push_str(&format!(
+                    "    ({name:?}, include_bytes!({:?})),\n",
+                    file.display().to_string()
+                ));
             }
             Err(e) => failures.push(format!("{name} (from {source} with {defines:?}):\n{e}")),
         }

@@ -94,7 +94,10 @@ pub fn fresnel_terms(cos_alpha: f32, ior: f32) -> (f32, f32) {
     let sin_alpha = (1.0 - cos_alpha * cos_alpha).max(0.0).sqrt();
     let sin_theta = sin_alpha / ior;
     let cos_theta = (1.0 - sin_theta * sin_theta).max(0.0).sqrt();
-    (fresnel_reflectance(cos_alpha, AIR_IOR, ior), 1.0 - fresnel_reflectance(cos_theta, ior, AIR_IOR))
+    (
+        fresnel_reflectance(cos_alpha, AIR_IOR, ior),
+        1.0 - fresnel_reflectance(cos_theta, ior, AIR_IOR),
+    )
 }
 
 /// DBS: `AP = P + d R'`.
@@ -105,13 +108,23 @@ pub fn dbs_approx_point(surface_point: Vec3, reflect_dir: Vec3, mirror_distance:
 /// DBP: `R'` meets the vertical plane through `RP` whose normal is the
 /// horizontal part of `R`; `t = d (R.n) / (R'.n)`, held at `sky` when `R'`
 /// is parallel to the plane or turns away; DBS when looking straight down.
-pub fn dbp_approx_point(surface_point: Vec3, mirror_dir: Vec3, reflect_dir: Vec3, mirror_distance: f32, sky: f32) -> Vec3 {
+pub fn dbp_approx_point(
+    surface_point: Vec3,
+    mirror_dir: Vec3,
+    reflect_dir: Vec3,
+    mirror_distance: f32,
+    sky: f32,
+) -> Vec3 {
     let horizontal = Vec2::new(mirror_dir.x, mirror_dir.z).length();
     let n = Vec3::new(mirror_dir.x, 0.0, mirror_dir.z) / horizontal.max(1e-6);
     let along_mirror = mirror_dir.dot(n);
     let along_reflect = reflect_dir.dot(n);
     let t = (mirror_distance * along_mirror / along_reflect.max(1e-4)).min(sky);
-    let t = if horizontal > 1e-3 { t } else { mirror_distance };
+    let t = if horizontal > 1e-3 {
+        t
+    } else {
+        mirror_distance
+    };
     surface_point + t * reflect_dir
 }
 

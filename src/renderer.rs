@@ -9,8 +9,8 @@ use crate::gpu::readback::{read_float_image, FloatImage};
 use crate::gpu::timestamps::Timestamps;
 use crate::gpu::Gpu;
 use crate::method::Method;
-use crate::passes::fresnel::FresnelTable;
 use crate::passes::frame::{FrameInputs, ScenePass};
+use crate::passes::fresnel::FresnelTable;
 use crate::passes::geometry::SceneGeometry;
 use crate::passes::objects::ObjectsPass;
 use crate::passes::reflection::ReflectionPass;
@@ -170,7 +170,8 @@ impl Renderer {
         // 5. The water surface with the chosen lookup, then 6. the rest of the
         //    scene and the sky around it, in the main view.
         let sky = frame.uniforms.sky_horizon;
-        self.main_view.begin(gpu, cmd, [sky[0], sky[1], sky[2], 1.0]);
+        self.main_view
+            .begin(gpu, cmd, [sky[0], sky[1], sky[2], 1.0]);
         self.water.record(gpu, cmd, shared, geometry, method, false);
         self.objects.record(gpu, cmd, frame, shared, geometry);
         self.sky.record(gpu, cmd, shared);
@@ -194,19 +195,34 @@ impl Renderer {
     /// The last frame's analysis image: per water pixel (uv.x, uv.y, d at
     /// uv, d at the unperturbed uv0); zero where no water shows.
     pub fn read_analysis(&self, gpu: &Gpu) -> Result<Option<FloatImage>> {
-        self.analysis_view.as_ref().map(|a| read_float_image(gpu, &a.colour, a.colour_layout)).transpose()
+        self.analysis_view
+            .as_ref()
+            .map(|a| read_float_image(gpu, &a.colour, a.colour_layout))
+            .transpose()
     }
 
     pub fn read_reflection_map(&self, gpu: &Gpu) -> Result<FloatImage> {
-        read_float_image(gpu, &self.reflection.target.colour, self.reflection.target.colour_layout)
+        read_float_image(
+            gpu,
+            &self.reflection.target.colour,
+            self.reflection.target.colour_layout,
+        )
     }
 
     pub fn read_refraction_map(&self, gpu: &Gpu) -> Result<FloatImage> {
-        read_float_image(gpu, &self.refraction.target.colour, self.refraction.target.colour_layout)
+        read_float_image(
+            gpu,
+            &self.refraction.target.colour,
+            self.refraction.target.colour_layout,
+        )
     }
 
     pub fn read_normal_map(&self, gpu: &Gpu) -> Result<FloatImage> {
-        read_float_image(gpu, &self.waves.normal_map, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+        read_float_image(
+            gpu,
+            &self.waves.normal_map,
+            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        )
     }
 
     pub fn read_height_map(&self, gpu: &Gpu) -> Result<FloatImage> {
@@ -214,7 +230,11 @@ impl Renderer {
     }
 
     pub fn read_fresnel_table(&self, gpu: &Gpu) -> Result<FloatImage> {
-        read_float_image(gpu, &self.fresnel.image, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+        read_float_image(
+            gpu,
+            &self.fresnel.image,
+            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        )
     }
 
     pub fn scene(&self) -> &Scene {

@@ -38,7 +38,10 @@ pub fn texel_size(format: vk::Format) -> usize {
         vk::Format::R32G32B32A32_SFLOAT => 16,
         vk::Format::R16G16B16A16_SFLOAT => 8,
         vk::Format::R32G32_SFLOAT => 8,
-        vk::Format::R32_SFLOAT | vk::Format::D32_SFLOAT | vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB => 4,
+        vk::Format::R32_SFLOAT
+        | vk::Format::D32_SFLOAT
+        | vk::Format::R8G8B8A8_UNORM
+        | vk::Format::R8G8B8A8_SRGB => 4,
         vk::Format::R16G16_SFLOAT => 4,
         _ => 0,
     }
@@ -59,7 +62,11 @@ impl Image {
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
-            .extent(vk::Extent3D { width: desc.extent.width, height: desc.extent.height, depth: 1 })
+            .extent(vk::Extent3D {
+                width: desc.extent.width,
+                height: desc.extent.height,
+                depth: 1,
+            })
             .mip_levels(1)
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
@@ -83,7 +90,10 @@ impl Image {
                 linear: false,
                 allocation_scheme: AllocationScheme::GpuAllocatorManaged,
             })
-            .map_err(|source| Error::Allocation { name: desc.name.into(), source });
+            .map_err(|source| Error::Allocation {
+                name: desc.name.into(),
+                source,
+            });
         let allocation = match allocation {
             Ok(a) => a,
             Err(e) => {
@@ -104,7 +114,14 @@ impl Image {
         let view = unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
         gpu.set_name(image, desc.name);
         gpu.set_name(view, &format!("{} view", desc.name));
-        Ok(Image { image, view, format: desc.format, extent: desc.extent, name: desc.name.to_string(), allocation })
+        Ok(Image {
+            image,
+            view,
+            format: desc.format,
+            extent: desc.extent,
+            name: desc.name.to_string(),
+            allocation,
+        })
     }
 
     pub fn destroy(self, gpu: &Gpu) {
@@ -134,7 +151,12 @@ pub fn full_range(format: vk::Format) -> vk::ImageSubresourceRange {
 }
 
 /// Samplers used by the passes.
-pub fn create_sampler(gpu: &Gpu, name: &str, filter: vk::Filter, address: vk::SamplerAddressMode) -> Result<vk::Sampler> {
+pub fn create_sampler(
+    gpu: &Gpu,
+    name: &str,
+    filter: vk::Filter,
+    address: vk::SamplerAddressMode,
+) -> Result<vk::Sampler> {
     let info = vk::SamplerCreateInfo::default()
         .mag_filter(filter)
         .min_filter(filter)
@@ -151,7 +173,13 @@ pub fn create_sampler(gpu: &Gpu, name: &str, filter: vk::Filter, address: vk::Sa
 
 /// A sampled RGBA8 (sRGB) texture filled from host pixels through a staging
 /// buffer, left in SHADER_READ_ONLY_OPTIMAL.
-pub fn upload_rgba8(gpu: &Gpu, name: &str, width: u32, height: u32, pixels: &[u8]) -> Result<Image> {
+pub fn upload_rgba8(
+    gpu: &Gpu,
+    name: &str,
+    width: u32,
+    height: u32,
+    pixels: &[u8],
+) -> Result<Image> {
     let image = Image::new(
         gpu,
         &ImageDesc {
@@ -173,33 +201,56 @@ pub fn upload_rgba8(gpu: &Gpu, name: &str, width: u32, height: u32, pixels: &[u8
     staging.write(0, pixels)?;
     let result = super::commands::submit_once(gpu, |cmd| {
         use super::commands::{image_barrier, ImageBarrier};
-        image_barrier(gpu, cmd, ImageBarrier {
-            image: image.image,
-            format: image.format,
-            old_layout: vk::ImageLayout::UNDEFINED,
-            new_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
-            src_access: vk::AccessFlags::empty(),
-            dst_stage: vk::PipelineStageFlags::TRANSFER,
-            dst_access: vk::AccessFlags::TRANSFER_WRITE,
-        });
+        image_barrier(
+            gpu,
+            cmd,
+            ImageBarrier {
+                image: image.image,
+                format: image.format,
+                old_layout: vk::ImageLayout::UNDEFINED,
+                new_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
+                src_access: vk::AccessFlags::empty(),
+                dst_stage: vk::PipelineStageFlags::TRANSFER,
+                dst_access: vk::AccessFlags::TRANSFER_WRITE,
+            },
+        );
         let region = vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 })
-            .image_extent(vk::Extent3D { width, height, depth: 1 });
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            })
+            .image_extent(vk::Extent3D {
+                width,
+                height,
+                depth: 1,
+            });
         // SAFETY: the staging buffer holds width*height RGBA8 texels.
         unsafe {
-            gpu.device.cmd_copy_buffer_to_image(cmd, staging.buffer, image.image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[region])
+            gpu.device.cmd_copy_buffer_to_image(
+                cmd,
+                staging.buffer,
+                image.image,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &[region],
+            )
         };
-        image_barrier(gpu, cmd, ImageBarrier {
-            image: image.image,
-            format: image.format,
-            old_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-            src_stage: vk::PipelineStageFlags::TRANSFER,
-            src_access: vk::AccessFlags::TRANSFER_WRITE,
-            dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
-            dst_access: vk::AccessFlags::SHADER_READ,
-        });
+        image_barrier(
+            gpu,
+            cmd,
+            ImageBarrier {
+                image: image.image,
+                format: image.format,
+                old_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                src_stage: vk::PipelineStageFlags::TRANSFER,
+                src_access: vk::AccessFlags::TRANSFER_WRITE,
+                dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
+                dst_access: vk::AccessFlags::SHADER_READ,
+            },
+        );
         Ok(())
     });
     staging.destroy(gpu);

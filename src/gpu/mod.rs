@@ -8,6 +8,7 @@ pub mod image;
 pub mod pipeline;
 pub mod readback;
 pub mod shaders;
+pub mod spirv;
 pub mod timestamps;
 
 pub use buffer::{Buffer, BufferDesc};

@@ -13,7 +13,10 @@ use crate::error::{Error, Result};
 pub fn read_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<Vec<u8>> {
     let size = image.byte_size();
     if size == 0 {
-        return Err(Error::Unsupported(format!("readback of '{}' in format {:?}", image.name, image.format)));
+        return Err(Error::Unsupported(format!(
+            "readback of '{}' in format {:?}",
+            image.name, image.format
+        )));
     }
     let buffer = Buffer::new(
         gpu,
@@ -27,16 +30,20 @@ pub fn read_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<V
     let result = submit_once(gpu, |cmd| {
         // Whatever wrote the image last (a render pass, a compute dispatch)
         // finished in an earlier submission; make its writes visible to the copy.
-        image_barrier(gpu, cmd, ImageBarrier {
-            image: image.image,
-            format: image.format,
-            old_layout: layout,
-            new_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-            src_access: vk::AccessFlags::MEMORY_WRITE,
-            dst_stage: vk::PipelineStageFlags::TRANSFER,
-            dst_access: vk::AccessFlags::TRANSFER_READ,
-        });
+        image_barrier(
+            gpu,
+            cmd,
+            ImageBarrier {
+                image: image.image,
+                format: image.format,
+                old_layout: layout,
+                new_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
+                src_access: vk::AccessFlags::MEMORY_WRITE,
+                dst_stage: vk::PipelineStageFlags::TRANSFER,
+                dst_access: vk::AccessFlags::TRANSFER_READ,
+            },
+        );
         let region = vk::BufferImageCopy::default()
             .image_subresource(vk::ImageSubresourceLayers {
                 aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -44,21 +51,35 @@ pub fn read_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<V
                 base_array_layer: 0,
                 layer_count: 1,
             })
-            .image_extent(vk::Extent3D { width: image.extent.width, height: image.extent.height, depth: 1 });
+            .image_extent(vk::Extent3D {
+                width: image.extent.width,
+                height: image.extent.height,
+                depth: 1,
+            });
         // SAFETY: the buffer holds the whole image.
         unsafe {
-            gpu.device.cmd_copy_image_to_buffer(cmd, image.image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, buffer.buffer, &[region])
+            gpu.device.cmd_copy_image_to_buffer(
+                cmd,
+                image.image,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                buffer.buffer,
+                &[region],
+            )
         };
-        image_barrier(gpu, cmd, ImageBarrier {
-            image: image.image,
-            format: image.format,
-            old_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            new_layout: layout,
-            src_stage: vk::PipelineStageFlags::TRANSFER,
-            src_access: vk::AccessFlags::empty(),
-            dst_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-            dst_access: vk::AccessFlags::empty(),
-        });
+        image_barrier(
+            gpu,
+            cmd,
+            ImageBarrier {
+                image: image.image,
+                format: image.format,
+                old_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                new_layout: layout,
+                src_stage: vk::PipelineStageFlags::TRANSFER,
+                src_access: vk::AccessFlags::empty(),
+                dst_stage: vk::PipelineStageFlags::ALL_COMMANDS,
+                dst_access: vk::AccessFlags::empty(),
+            },
+        );
         Ok(())
     });
     let bytes = result.and_then(|_| buffer.read().map(|b| b.to_vec()));
@@ -76,16 +97,26 @@ pub struct FloatImage {
 }
 
 impl FloatImage {
-    pub fn from_bytes(name: &str, width: u32, height: u32, format: vk::Format, bytes: &[u8]) -> Result<FloatImage> {
+    pub fn from_bytes(
+        name: &str,
+        width: u32,
+        height: u32,
+        format: vk::Format,
+        bytes: &[u8],
+    ) -> Result<FloatImage> {
         let n = width as usize * height as usize;
         let stride = texel_size(format);
         if stride == 0 || bytes.len() < n * stride {
-            return Err(Error::Unsupported(format!("cannot decode '{name}' in format {format:?}")));
+            return Err(Error::Unsupported(format!(
+                "cannot decode '{name}' in format {format:?}"
+            )));
         }
         let texels = (0..n)
             .map(|i| {
                 let t = &bytes[i * stride..(i + 1) * stride];
-                let f32_at = |k: usize| f32::from_le_bytes([t[4 * k], t[4 * k + 1], t[4 * k + 2], t[4 * k + 3]]);
+                let f32_at = |k: usize| {
+                    f32::from_le_bytes([t[4 * k], t[4 * k + 1], t[4 * k + 2], t[4 * k + 3]])
+                };
                 let f16_at = |k: usize| half::f16::from_le_bytes([t[2 * k], t[2 * k + 1]]).to_f32();
                 match format {
                     vk::Format::R32G32B32A32_SFLOAT => [f32_at(0), f32_at(1), f32_at(2), f32_at(3)],
@@ -95,7 +126,12 @@ impl FloatImage {
                 }
             })
             .collect();
-        Ok(FloatImage { name: name.to_string(), width, height, texels })
+        Ok(FloatImage {
+            name: name.to_string(),
+            width,
+            height,
+            texels,
+        })
     }
 
     pub fn at(&self, x: u32, y: u32) -> [f32; 4] {
@@ -104,14 +140,21 @@ impl FloatImage {
 
     /// How many texel components are NaN or infinite.
     pub fn non_finite_count(&self) -> usize {
-        self.texels.iter().flatten().filter(|v| !v.is_finite()).count()
+        self.texels
+            .iter()
+            .flatten()
+            .filter(|v| !v.is_finite())
+            .count()
     }
 
     /// Fails if any texel is NaN or infinite.
     pub fn check_finite(&self) -> Result<()> {
         match self.non_finite_count() {
             0 => Ok(()),
-            count => Err(Error::NonFinite { what: self.name.clone(), count }),
+            count => Err(Error::NonFinite {
+                what: self.name.clone(),
+                count,
+            }),
         }
     }
 }
@@ -119,5 +162,11 @@ impl FloatImage {
 /// Reads an image back as f32 texels.
 pub fn read_float_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<FloatImage> {
     let bytes = read_image(gpu, image, layout)?;
-    FloatImage::from_bytes(&image.name, image.extent.width, image.extent.height, image.format, &bytes)
+    FloatImage::from_bytes(
+        &image.name,
+        image.extent.width,
+        image.extent.height,
+        image.format,
+        &bytes,
+    )
 }

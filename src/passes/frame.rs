@@ -79,7 +79,8 @@ impl FrameInputs {
         // what is above it and mirrors it (M), the refraction pass keeps what
         // is below it.
         let water_height = views.water_height;
-        let centre_eye = glam::DVec2::new(water.centre.x - views.eye.x, water.centre.y - views.eye.z);
+        let centre_eye =
+            glam::DVec2::new(water.centre.x - views.eye.x, water.centre.y - views.eye.z);
         // The wave-map coordinate of the water's centre, reduced to one tile
         // in f64 so it stays precise far from the origin.
         let wave_origin = (water.centre / water.tile).fract_gl();
@@ -91,9 +92,24 @@ impl FrameInputs {
             inverse_reflection_view_proj: views.reflection_view_proj.inverse().to_cols_array_2d(),
             water: [water_height, views.sky_distance, time, 0.0],
             water_colour: v4(water.colour, water.density as f32),
-            water_grid: [centre_eye.x as f32, centre_eye.y as f32, wave_origin.x as f32, wave_origin.y as f32],
-            wave_params: [(1.0 / water.tile) as f32, water.ior as f32, (1.0 / water.ior) as f32, 0.0],
-            typical: [water.typical_k as f32 * kx, water.typical_k as f32 * kz, 0.0, 0.0],
+            water_grid: [
+                centre_eye.x as f32,
+                centre_eye.y as f32,
+                wave_origin.x as f32,
+                wave_origin.y as f32,
+            ],
+            wave_params: [
+                (1.0 / water.tile) as f32,
+                water.ior as f32,
+                (1.0 / water.ior) as f32,
+                0.0,
+            ],
+            typical: [
+                water.typical_k as f32 * kx,
+                water.typical_k as f32 * kz,
+                0.0,
+                0.0,
+            ],
             sun_direction: v4(scene.sun.direction, 0.0),
             sun_colour: v4(scene.sun.colour, 0.0),
             ambient: v4(scene.sun.ambient, 0.0),
@@ -109,7 +125,11 @@ impl FrameInputs {
                 let normal = Mat3::from_mat4(model).inverse().transpose();
                 DrawPush {
                     model: model.to_cols_array_2d(),
-                    normal_matrix: [normal.x_axis.extend(0.0).into(), normal.y_axis.extend(0.0).into(), normal.z_axis.extend(0.0).into()],
+                    normal_matrix: [
+                        normal.x_axis.extend(0.0).into(),
+                        normal.y_axis.extend(0.0).into(),
+                        normal.z_axis.extend(0.0).into(),
+                    ],
                     colour: v4(o.colour, if o.texture.is_some() { 1.0 } else { 0.0 }),
                 }
             })
@@ -135,7 +155,14 @@ impl FrameInputs {
                 main_draws.push(i);
             }
         }
-        FrameInputs { uniforms, time, pushes, reflection_draws, refraction_draws, main_draws }
+        FrameInputs {
+            uniforms,
+            time,
+            pushes,
+            reflection_draws,
+            refraction_draws,
+            main_draws,
+        }
     }
 
     pub fn draws(&self, pass: ScenePass) -> &[usize] {

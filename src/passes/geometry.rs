@@ -49,39 +49,96 @@ impl SceneGeometry {
         }
         if vertices.is_empty() {
             // A scene of water alone still binds valid buffers.
-            vertices.push(crate::scene::MeshVertex { position: [0.0; 3], normal: [0.0, 1.0, 0.0], texcoord: [0.0; 2] });
+            vertices.push(crate::scene::MeshVertex {
+                position: [0.0; 3],
+                normal: [0.0, 1.0, 0.0],
+                texcoord: [0.0; 2],
+            });
             indices.extend_from_slice(&[0, 0, 0]);
         }
-        let vertex_buffer =
-            Buffer::with_data(gpu, "scene vertices", vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(&vertices))?;
-        let index_buffer =
-            Buffer::with_data(gpu, "scene indices", vk::BufferUsageFlags::INDEX_BUFFER, bytemuck::cast_slice(&indices))?;
+        let vertex_buffer = Buffer::with_data(
+            gpu,
+            "scene vertices",
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+            bytemuck::cast_slice(&vertices),
+        )?;
+        let index_buffer = Buffer::with_data(
+            gpu,
+            "scene indices",
+            vk::BufferUsageFlags::INDEX_BUFFER,
+            bytemuck::cast_slice(&indices),
+        )?;
 
         let (grid_vertices, grid_indices) = water_grid(scene);
-        let water_vertices =
-            Buffer::with_data(gpu, "water grid vertices", vk::BufferUsageFlags::VERTEX_BUFFER, bytemuck::cast_slice(&grid_vertices))?;
-        let water_indices =
-            Buffer::with_data(gpu, "water grid indices", vk::BufferUsageFlags::INDEX_BUFFER, bytemuck::cast_slice(&grid_indices))?;
+        let water_vertices = Buffer::with_data(
+            gpu,
+            "water grid vertices",
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+            bytemuck::cast_slice(&grid_vertices),
+        )?;
+        let water_indices = Buffer::with_data(
+            gpu,
+            "water grid indices",
+            vk::BufferUsageFlags::INDEX_BUFFER,
+            bytemuck::cast_slice(&grid_indices),
+        )?;
 
-        let sampler = image::create_sampler(gpu, "material sampler", vk::Filter::LINEAR, vk::SamplerAddressMode::REPEAT)?;
+        let sampler = image::create_sampler(
+            gpu,
+            "material sampler",
+            vk::Filter::LINEAR,
+            vk::SamplerAddressMode::REPEAT,
+        )?;
         let material_layout = descriptors::set_layout(
             gpu,
             "material set layout",
-            &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)],
+            &[(
+                0,
+                vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+                vk::ShaderStageFlags::FRAGMENT,
+            )],
         )?;
-        let mut textures = vec![image::upload_rgba8(gpu, "white texel", 1, 1, &[255, 255, 255, 255])?];
-        let pool = descriptors::pool(gpu, "material descriptor pool", scene.objects.len() as u32 + 1)?;
+        let mut textures = vec![image::upload_rgba8(
+            gpu,
+            "white texel",
+            1,
+            1,
+            &[255, 255, 255, 255],
+        )?];
+        let pool = descriptors::pool(
+            gpu,
+            "material descriptor pool",
+            scene.objects.len() as u32 + 1,
+        )?;
         let mut material_sets = Vec::new();
         for object in &scene.objects {
             let view = match &object.texture {
                 Some(t) => {
-                    textures.push(image::upload_rgba8(gpu, &format!("{} texture", object.name), t.width(), t.height(), t.as_raw())?);
+                    textures.push(image::upload_rgba8(
+                        gpu,
+                        &format!("{} texture", object.name),
+                        t.width(),
+                        t.height(),
+                        t.as_raw(),
+                    )?);
                     textures[textures.len() - 1].view
                 }
                 None => textures[0].view,
             };
-            let set = descriptors::allocate(gpu, pool, material_layout, &format!("{} material", object.name))?;
-            descriptors::write(gpu, set, &[(0, Resource::Sampled(view, sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL))]);
+            let set = descriptors::allocate(
+                gpu,
+                pool,
+                material_layout,
+                &format!("{} material", object.name),
+            )?;
+            descriptors::write(
+                gpu,
+                set,
+                &[(
+                    0,
+                    Resource::Sampled(view, sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
+                )],
+            );
             material_sets.push(set);
         }
         Ok(SceneGeometry {
@@ -112,20 +169,37 @@ impl SceneGeometry {
         unsafe {
             gpu.device.destroy_sampler(self.sampler, None);
             gpu.device.destroy_descriptor_pool(self.pool, None);
-            gpu.device.destroy_descriptor_set_layout(self.material_layout, None);
+            gpu.device
+                .destroy_descriptor_set_layout(self.material_layout, None);
         }
     }
 
     /// Records the draws of `objects` (indices into the scene's objects).
-    pub fn draw_objects(&self, gpu: &Gpu, cmd: vk::CommandBuffer, layout: vk::PipelineLayout, frame: &super::FrameInputs, objects: &[usize]) {
+    pub fn draw_objects(
+        &self,
+        gpu: &Gpu,
+        cmd: vk::CommandBuffer,
+        layout: vk::PipelineLayout,
+        frame: &super::FrameInputs,
+        objects: &[usize],
+    ) {
         // SAFETY: recording into a command buffer inside a render pass whose
         // pipeline uses `layout`.
         unsafe {
-            gpu.device.cmd_bind_vertex_buffers(cmd, 0, &[self.vertices.buffer], &[0]);
-            gpu.device.cmd_bind_index_buffer(cmd, self.indices.buffer, 0, vk::IndexType::UINT32);
+            gpu.device
+                .cmd_bind_vertex_buffers(cmd, 0, &[self.vertices.buffer], &[0]);
+            gpu.device
+                .cmd_bind_index_buffer(cmd, self.indices.buffer, 0, vk::IndexType::UINT32);
             for &i in objects {
                 let range = self.mesh_ranges[self.object_meshes[i]];
-                gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 1, &[self.material_sets[i]], &[]);
+                gpu.device.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    layout,
+                    1,
+                    &[self.material_sets[i]],
+                    &[],
+                );
                 gpu.device.cmd_push_constants(
                     cmd,
                     layout,
@@ -133,22 +207,39 @@ impl SceneGeometry {
                     0,
                     bytemuck::bytes_of(&frame.pushes[i]),
                 );
-                gpu.device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.vertex_offset, 0);
+                gpu.device.cmd_draw_indexed(
+                    cmd,
+                    range.index_count,
+                    1,
+                    range.first_index,
+                    range.vertex_offset,
+                    0,
+                );
             }
         }
     }
 
     /// Triangles that `objects` draw.
     pub fn triangles(&self, objects: &[usize]) -> u64 {
-        objects.iter().map(|&i| self.mesh_ranges[self.object_meshes[i]].index_count as u64 / 3).sum()
+        objects
+            .iter()
+            .map(|&i| self.mesh_ranges[self.object_meshes[i]].index_count as u64 / 3)
+            .sum()
     }
 
     pub fn draw_water(&self, gpu: &Gpu, cmd: vk::CommandBuffer) {
         // SAFETY: recording inside a render pass with a water pipeline bound.
         unsafe {
-            gpu.device.cmd_bind_vertex_buffers(cmd, 0, &[self.water_vertices.buffer], &[0]);
-            gpu.device.cmd_bind_index_buffer(cmd, self.water_indices.buffer, 0, vk::IndexType::UINT32);
-            gpu.device.cmd_draw_indexed(cmd, self.water_index_count, 1, 0, 0, 0);
+            gpu.device
+                .cmd_bind_vertex_buffers(cmd, 0, &[self.water_vertices.buffer], &[0]);
+            gpu.device.cmd_bind_index_buffer(
+                cmd,
+                self.water_indices.buffer,
+                0,
+                vk::IndexType::UINT32,
+            );
+            gpu.device
+                .cmd_draw_indexed(cmd, self.water_index_count, 1, 0, 0, 0);
         }
     }
 }

@@ -1,7 +1,7 @@
 //! The render passes, one file each, in the order of the paper's section 4.
 
-pub mod fresnel;
 pub mod frame;
+pub mod fresnel;
 pub mod geometry;
 pub mod objects;
 pub mod reflection;

@@ -14,7 +14,11 @@ pub struct ObjectsPass {
 }
 
 impl ObjectsPass {
-    pub fn new(gpu: &Gpu, shared: &SharedResources, render_pass: vk::RenderPass) -> Result<ObjectsPass> {
+    pub fn new(
+        gpu: &Gpu,
+        shared: &SharedResources,
+        render_pass: vk::RenderPass,
+    ) -> Result<ObjectsPass> {
         let pipeline = pipeline::graphics_pipeline(
             gpu,
             &GraphicsPipelineDesc {
@@ -33,7 +37,14 @@ impl ObjectsPass {
         Ok(ObjectsPass { pipeline })
     }
 
-    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, frame: &FrameInputs, shared: &SharedResources, geometry: &SceneGeometry) {
+    pub fn record(
+        &self,
+        gpu: &Gpu,
+        cmd: vk::CommandBuffer,
+        frame: &FrameInputs,
+        shared: &SharedResources,
+        geometry: &SceneGeometry,
+    ) {
         let draws = frame.draws(ScenePass::Main);
         if draws.is_empty() {
             return;

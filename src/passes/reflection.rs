@@ -62,12 +62,24 @@ impl ReflectionPass {
                 depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
             },
         )?;
-        Ok(ReflectionPass { target, scene_pipeline, sky_pipeline })
+        Ok(ReflectionPass {
+            target,
+            scene_pipeline,
+            sky_pipeline,
+        })
     }
 
-    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, frame: &FrameInputs, shared: &SharedResources, geometry: &SceneGeometry) {
+    pub fn record(
+        &self,
+        gpu: &Gpu,
+        cmd: vk::CommandBuffer,
+        frame: &FrameInputs,
+        shared: &SharedResources,
+        geometry: &SceneGeometry,
+    ) {
         // Cleared to d_sky: the water shader reads it as "sky".
-        self.target.begin(gpu, cmd, [0.0, 0.0, 0.0, frame.uniforms.water[1]]);
+        self.target
+            .begin(gpu, cmd, [0.0, 0.0, 0.0, frame.uniforms.water[1]]);
         let draws = frame.draws(ScenePass::Reflection);
         if !draws.is_empty() {
             shared::bind(gpu, cmd, self.scene_pipeline);

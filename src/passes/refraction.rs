@@ -46,12 +46,23 @@ impl RefractionPass {
                 depth_compare: vk::CompareOp::GREATER,
             },
         )?;
-        Ok(RefractionPass { target, scene_pipeline })
+        Ok(RefractionPass {
+            target,
+            scene_pipeline,
+        })
     }
 
-    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, frame: &FrameInputs, shared: &SharedResources, geometry: &SceneGeometry) {
+    pub fn record(
+        &self,
+        gpu: &Gpu,
+        cmd: vk::CommandBuffer,
+        frame: &FrameInputs,
+        shared: &SharedResources,
+        geometry: &SceneGeometry,
+    ) {
         let c = frame.uniforms.water_colour;
-        self.target.begin(gpu, cmd, [c[0], c[1], c[2], frame.uniforms.water[1]]);
+        self.target
+            .begin(gpu, cmd, [c[0], c[1], c[2], frame.uniforms.water[1]]);
         let draws = frame.draws(ScenePass::Refraction);
         if !draws.is_empty() {
             shared::bind(gpu, cmd, self.scene_pipeline);

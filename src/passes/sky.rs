@@ -12,7 +12,11 @@ pub struct SkyPass {
 }
 
 impl SkyPass {
-    pub fn new(gpu: &Gpu, shared: &SharedResources, render_pass: vk::RenderPass) -> Result<SkyPass> {
+    pub fn new(
+        gpu: &Gpu,
+        shared: &SharedResources,
+        render_pass: vk::RenderPass,
+    ) -> Result<SkyPass> {
         let pipeline = pipeline::graphics_pipeline(
             gpu,
             &GraphicsPipelineDesc {

@@ -47,25 +47,66 @@ impl WaterPass {
         let set_layout = descriptors::set_layout(
             gpu,
             "water set layout",
-            &[(0, sampled, fragment), (1, sampled, fragment), (2, sampled, fragment), (3, sampled, fragment)],
+            &[
+                (0, sampled, fragment),
+                (1, sampled, fragment),
+                (2, sampled, fragment),
+                (3, sampled, fragment),
+            ],
         )?;
-        let layout = pipeline::pipeline_layout(gpu, "water pipeline layout", &[shared.frame_layout, set_layout], 0, fragment)?;
+        let layout = pipeline::pipeline_layout(
+            gpu,
+            "water pipeline layout",
+            &[shared.frame_layout, set_layout],
+            0,
+            fragment,
+        )?;
         let pool = descriptors::pool(gpu, "water descriptor pool", 1)?;
         let set = descriptors::allocate(gpu, pool, set_layout, "water set")?;
-        let clamp_sampler = image::create_sampler(gpu, "clamped linear sampler", vk::Filter::LINEAR, vk::SamplerAddressMode::CLAMP_TO_EDGE)?;
-        let repeat_sampler = image::create_sampler(gpu, "repeating linear sampler", vk::Filter::LINEAR, vk::SamplerAddressMode::REPEAT)?;
+        let clamp_sampler = image::create_sampler(
+            gpu,
+            "clamped linear sampler",
+            vk::Filter::LINEAR,
+            vk::SamplerAddressMode::CLAMP_TO_EDGE,
+        )?;
+        let repeat_sampler = image::create_sampler(
+            gpu,
+            "repeating linear sampler",
+            vk::Filter::LINEAR,
+            vk::SamplerAddressMode::REPEAT,
+        )?;
         let read = vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL;
         descriptors::write(
             gpu,
             set,
             &[
-                (0, Resource::Sampled(inputs.reflection_map.view, clamp_sampler, read)),
-                (1, Resource::Sampled(inputs.refraction_map.view, clamp_sampler, read)),
-                (2, Resource::Sampled(inputs.normal_map.view, repeat_sampler, read)),
-                (3, Resource::Sampled(inputs.fresnel_table.view, clamp_sampler, read)),
+                (
+                    0,
+                    Resource::Sampled(inputs.reflection_map.view, clamp_sampler, read),
+                ),
+                (
+                    1,
+                    Resource::Sampled(inputs.refraction_map.view, clamp_sampler, read),
+                ),
+                (
+                    2,
+                    Resource::Sampled(inputs.normal_map.view, repeat_sampler, read),
+                ),
+                (
+                    3,
+                    Resource::Sampled(inputs.fresnel_table.view, clamp_sampler, read),
+                ),
             ],
         );
-        let mut pass = WaterPass { layout, set_layout, pool, set, clamp_sampler, repeat_sampler, pipelines: HashMap::new() };
+        let mut pass = WaterPass {
+            layout,
+            set_layout,
+            pool,
+            set,
+            clamp_sampler,
+            repeat_sampler,
+            pipelines: HashMap::new(),
+        };
         for method in Method::ALL {
             let mut variants = vec![(false, main_pass, vk::CompareOp::GREATER)];
             if let Some(analysis) = analysis_pass {
@@ -74,7 +115,10 @@ impl WaterPass {
                 variants.push((true, analysis, vk::CompareOp::GREATER_OR_EQUAL));
             }
             for (analysis, render_pass, compare) in variants {
-                let name = format!("water {method}{} pipeline", if analysis { " analysis" } else { "" });
+                let name = format!(
+                    "water {method}{} pipeline",
+                    if analysis { " analysis" } else { "" }
+                );
                 let pipeline = pipeline::graphics_pipeline(
                     gpu,
                     &GraphicsPipelineDesc {
@@ -104,12 +148,31 @@ impl WaterPass {
         Ok(pass)
     }
 
-    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, shared: &SharedResources, geometry: &SceneGeometry, method: Method, analysis: bool) {
-        let Some(&pipeline) = self.pipelines.get(&(method, analysis)) else { return };
+    pub fn record(
+        &self,
+        gpu: &Gpu,
+        cmd: vk::CommandBuffer,
+        shared: &SharedResources,
+        geometry: &SceneGeometry,
+        method: Method,
+        analysis: bool,
+    ) {
+        let Some(&pipeline) = self.pipelines.get(&(method, analysis)) else {
+            return;
+        };
         shared::bind(gpu, cmd, pipeline);
         shared.bind_frame(gpu, cmd, self.layout);
         // SAFETY: the water layout has the water set at set 1.
-        unsafe { gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout, 1, &[self.set], &[]) };
+        unsafe {
+            gpu.device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.layout,
+                1,
+                &[self.set],
+                &[],
+            )
+        };
         geometry.draw_water(gpu, cmd);
     }
 
@@ -123,7 +186,8 @@ impl WaterPass {
             gpu.device.destroy_sampler(self.repeat_sampler, None);
             gpu.device.destroy_descriptor_pool(self.pool, None);
             gpu.device.destroy_pipeline_layout(self.layout, None);
-            gpu.device.destroy_descriptor_set_layout(self.set_layout, None);
+            gpu.device
+                .destroy_descriptor_set_layout(self.set_layout, None);
         }
     }
 }

@@ -39,7 +39,10 @@ pub struct WavesPass {
 
 impl WavesPass {
     pub fn new(gpu: &Gpu, water: &Water) -> Result<WavesPass> {
-        let extent = vk::Extent2D { width: WAVE_MAP_SIZE, height: WAVE_MAP_SIZE };
+        let extent = vk::Extent2D {
+            width: WAVE_MAP_SIZE,
+            height: WAVE_MAP_SIZE,
+        };
         let height_map = Image::new(
             gpu,
             &ImageDesc {
@@ -55,26 +58,63 @@ impl WavesPass {
                 name: "normal map",
                 extent,
                 format: vk::Format::R16G16B16A16_SFLOAT,
-                usage: vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC,
+                usage: vk::ImageUsageFlags::STORAGE
+                    | vk::ImageUsageFlags::SAMPLED
+                    | vk::ImageUsageFlags::TRANSFER_SRC,
             },
         )?;
         let stage = vk::ShaderStageFlags::COMPUTE;
         let set_layout = descriptors::set_layout(
             gpu,
             "waves set layout",
-            &[(0, vk::DescriptorType::STORAGE_IMAGE, stage), (1, vk::DescriptorType::STORAGE_IMAGE, stage)],
+            &[
+                (0, vk::DescriptorType::STORAGE_IMAGE, stage),
+                (1, vk::DescriptorType::STORAGE_IMAGE, stage),
+            ],
         )?;
         let pool = descriptors::pool(gpu, "waves descriptor pool", 1)?;
         let set = descriptors::allocate(gpu, pool, set_layout, "waves set")?;
-        descriptors::write(gpu, set, &[(0, Resource::Storage(height_map.view)), (1, Resource::Storage(normal_map.view))]);
-        let height_layout = pipeline::pipeline_layout(gpu, "height map layout", &[set_layout], std::mem::size_of::<HeightPush>() as u32, stage)?;
-        let normal_layout = pipeline::pipeline_layout(gpu, "normal map layout", &[set_layout], 16, stage)?;
-        let height_pipeline = pipeline::compute_pipeline(gpu, "height map pipeline", "waves_height.comp", height_layout)?;
-        let normal_pipeline = pipeline::compute_pipeline(gpu, "normal map pipeline", "waves_normal.comp", normal_layout)?;
+        descriptors::write(
+            gpu,
+            set,
+            &[
+                (0, Resource::Storage(height_map.view)),
+                (1, Resource::Storage(normal_map.view)),
+            ],
+        );
+        let height_layout = pipeline::pipeline_layout(
+            gpu,
+            "height map layout",
+            &[set_layout],
+            std::mem::size_of::<HeightPush>() as u32,
+            stage,
+        )?;
+        let normal_layout =
+            pipeline::pipeline_layout(gpu, "normal map layout", &[set_layout], 16, stage)?;
+        let height_pipeline = pipeline::compute_pipeline(
+            gpu,
+            "height map pipeline",
+            "waves_height.comp",
+            height_layout,
+        )?;
+        let normal_pipeline = pipeline::compute_pipeline(
+            gpu,
+            "normal map pipeline",
+            "waves_normal.comp",
+            normal_layout,
+        )?;
 
-        let mut height_push = HeightPush { waves: [[0.0; 4]; MAX_WAVES], params: [water.tile as f32, 0.0, water.waves.len() as f32, 0.0] };
+        let mut height_push = HeightPush {
+            waves: [[0.0; 4]; MAX_WAVES],
+            params: [water.tile as f32, 0.0, water.waves.len() as f32, 0.0],
+        };
         for (slot, wave) in height_push.waves.iter_mut().zip(&water.waves) {
-            *slot = [wave.wave_vector.x as f32, wave.wave_vector.y as f32, wave.amplitude as f32, wave.angular_frequency as f32];
+            *slot = [
+                wave.wave_vector.x as f32,
+                wave.wave_vector.y as f32,
+                wave.amplitude as f32,
+                wave.angular_frequency as f32,
+            ];
         }
         Ok(WavesPass {
             height_map,
@@ -96,62 +136,108 @@ impl WavesPass {
         let mut push = self.height_push;
         push.params[1] = time;
         // The height map: last frame's normal pass has read it.
-        image_barrier(gpu, cmd, ImageBarrier {
-            image: self.height_map.image,
-            format: self.height_map.format,
-            old_layout: vk::ImageLayout::UNDEFINED,
-            new_layout: vk::ImageLayout::GENERAL,
-            src_stage: vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::TRANSFER,
-            src_access: vk::AccessFlags::empty(),
-            dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-            dst_access: vk::AccessFlags::SHADER_WRITE,
-        });
+        image_barrier(
+            gpu,
+            cmd,
+            ImageBarrier {
+                image: self.height_map.image,
+                format: self.height_map.format,
+                old_layout: vk::ImageLayout::UNDEFINED,
+                new_layout: vk::ImageLayout::GENERAL,
+                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER
+                    | vk::PipelineStageFlags::TRANSFER,
+                src_access: vk::AccessFlags::empty(),
+                dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                dst_access: vk::AccessFlags::SHADER_WRITE,
+            },
+        );
         // SAFETY: recording outside a render pass; the set matches the layout.
         unsafe {
-            gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.height_pipeline);
-            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, self.height_layout, 0, &[self.set], &[]);
-            gpu.device.cmd_push_constants(cmd, self.height_layout, vk::ShaderStageFlags::COMPUTE, 0, bytemuck::bytes_of(&push));
+            gpu.device
+                .cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.height_pipeline);
+            gpu.device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.height_layout,
+                0,
+                &[self.set],
+                &[],
+            );
+            gpu.device.cmd_push_constants(
+                cmd,
+                self.height_layout,
+                vk::ShaderStageFlags::COMPUTE,
+                0,
+                bytemuck::bytes_of(&push),
+            );
             gpu.device.cmd_dispatch(cmd, groups, groups, 1);
         }
-        image_barrier(gpu, cmd, ImageBarrier {
-            image: self.height_map.image,
-            format: self.height_map.format,
-            old_layout: vk::ImageLayout::GENERAL,
-            new_layout: vk::ImageLayout::GENERAL,
-            src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-            src_access: vk::AccessFlags::SHADER_WRITE,
-            dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-            dst_access: vk::AccessFlags::SHADER_READ,
-        });
+        image_barrier(
+            gpu,
+            cmd,
+            ImageBarrier {
+                image: self.height_map.image,
+                format: self.height_map.format,
+                old_layout: vk::ImageLayout::GENERAL,
+                new_layout: vk::ImageLayout::GENERAL,
+                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                src_access: vk::AccessFlags::SHADER_WRITE,
+                dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                dst_access: vk::AccessFlags::SHADER_READ,
+            },
+        );
         // The normal map: last frame's water pass (and any readback) has read it.
-        image_barrier(gpu, cmd, ImageBarrier {
-            image: self.normal_map.image,
-            format: self.normal_map.format,
-            old_layout: vk::ImageLayout::UNDEFINED,
-            new_layout: vk::ImageLayout::GENERAL,
-            src_stage: vk::PipelineStageFlags::FRAGMENT_SHADER | vk::PipelineStageFlags::TRANSFER,
-            src_access: vk::AccessFlags::empty(),
-            dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-            dst_access: vk::AccessFlags::SHADER_WRITE,
-        });
+        image_barrier(
+            gpu,
+            cmd,
+            ImageBarrier {
+                image: self.normal_map.image,
+                format: self.normal_map.format,
+                old_layout: vk::ImageLayout::UNDEFINED,
+                new_layout: vk::ImageLayout::GENERAL,
+                src_stage: vk::PipelineStageFlags::FRAGMENT_SHADER
+                    | vk::PipelineStageFlags::TRANSFER,
+                src_access: vk::AccessFlags::empty(),
+                dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                dst_access: vk::AccessFlags::SHADER_WRITE,
+            },
+        );
         let params = [self.texel_size, 0.0f32, 0.0, 0.0];
         // SAFETY: as above.
         unsafe {
-            gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.normal_pipeline);
-            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, self.normal_layout, 0, &[self.set], &[]);
-            gpu.device.cmd_push_constants(cmd, self.normal_layout, vk::ShaderStageFlags::COMPUTE, 0, bytemuck::bytes_of(&params));
+            gpu.device
+                .cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.normal_pipeline);
+            gpu.device.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.normal_layout,
+                0,
+                &[self.set],
+                &[],
+            );
+            gpu.device.cmd_push_constants(
+                cmd,
+                self.normal_layout,
+                vk::ShaderStageFlags::COMPUTE,
+                0,
+                bytemuck::bytes_of(&params),
+            );
             gpu.device.cmd_dispatch(cmd, groups, groups, 1);
         }
-        image_barrier(gpu, cmd, ImageBarrier {
-            image: self.normal_map.image,
-            format: self.normal_map.format,
-            old_layout: vk::ImageLayout::GENERAL,
-            new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-            src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-            src_access: vk::AccessFlags::SHADER_WRITE,
-            dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
-            dst_access: vk::AccessFlags::SHADER_READ,
-        });
+        image_barrier(
+            gpu,
+            cmd,
+            ImageBarrier {
+                image: self.normal_map.image,
+                format: self.normal_map.format,
+                old_layout: vk::ImageLayout::GENERAL,
+                new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                src_access: vk::AccessFlags::SHADER_WRITE,
+                dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
+                dst_access: vk::AccessFlags::SHADER_READ,
+            },
+        );
     }
 
     pub fn destroy(self, gpu: &Gpu) {
@@ -162,7 +248,8 @@ impl WavesPass {
             gpu.device.destroy_pipeline_layout(self.height_layout, None);
             gpu.device.destroy_pipeline_layout(self.normal_layout, None);
             gpu.device.destroy_descriptor_pool(self.pool, None);
-            gpu.device.destroy_descriptor_set_layout(self.set_layout, None);
+            gpu.device
+                .destroy_descriptor_set_layout(self.set_layout, None);
         }
         self.height_map.destroy(gpu);
         self.normal_map.destroy(gpu);

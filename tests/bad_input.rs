@@ -1,0 +1,422 @@
+//! Bad input gets one clear line on stderr that names the file (and for TOML
+//! the line) and what is wrong, a non-zero exit code, no panic, and no PNG.
+//!
+//! Each test runs the built binary on one bad input: a scene or model under
+//! `tests/data/bad/` (each differs from `tests/data/bad/valid.toml` in the one
+//! place its first line names), a bad command-line value, or a machine
+//! without a Vulkan driver. Errors the binary reports itself must be its last
+//! stderr line, `waterline: error: <message>`, with exit code 1; clap's own
+//! usage errors (exit code 2) only have to be non-zero, not a panic, and name
+//! the bad value.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const VALID: &str = "tests/data/bad/valid.toml";
+
+/// One run of `waterline render ... --out <fresh dir>/<out_file>`.
+struct Run {
+    dir: PathBuf,
+    out: PathBuf,
+    output: Output,
+}
+
+impl Run {
+    fn stderr(&self) -> String {
+        String::from_utf8_lossy(&self.output.stderr).into_owned()
+    }
+
+    /// What a failed assertion prints: the exit code and the whole stderr.
+    fn context(&self) -> String {
+        format!(
+            "exit code {:?}\n--- stderr ---\n{}--- end ---",
+            self.output.status.code(),
+            self.stderr()
+        )
+    }
+}
+
+/// An empty directory of its own for each test, under the target's tmp dir.
+fn fresh_dir(test: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("bad_input")
+        .join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    dir
+}
+
+/// Runs `waterline render <args> --out <fresh dir>/<out_file>` from the
+/// crate root (so the relative paths in `args` resolve), after `setup` has
+/// had a chance to change the command's environment.
+fn render_with(test: &str, out_file: &str, args: &[&str], setup: impl FnOnce(&mut Command)) -> Run {
+    let dir = fresh_dir(test);
+    let out = dir.join(out_file);
+    let mut command = Command::new(env!("CARGO_BIN_EXE_waterline"));
+    command
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .arg("render")
+        .args(args)
+        .arg("--out")
+        .arg(&out);
+    setup(&mut command);
+    let output = command
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
+    Run { dir, out, output }
+}
+
+fn render(test: &str, args: &[&str]) -> Run {
+    render_with(test, "out.png", args, |_| {})
+}
+
+/// Renders the scene file `tests/data/bad/<file>`.
+fn render_scene(test: &str, file: &str) -> Run {
+    let scene = format!("tests/data/bad/{file}");
+    render(test, &["--scene", &scene])
+}
+
+/// No panic, and nothing written: neither the `--out` file, nor any PNG or
+/// partial PNG in the output directory.
+fn assert_no_panic_no_output(run: &Run) {
+    let context = run.context();
+    assert!(
+        !run.stderr().contains("panicked"),
+        "the binary panicked\n{context}"
+    );
+    assert_ne!(
+        run.output.status.code(),
+        Some(101),
+        "exit code 101 (a panic)\n{context}"
+    );
+    assert!(
+        run.output.status.code().is_some(),
+        "killed by a signal\n{context}"
+    );
+    assert!(
+        !run.out.exists(),
+        "{} was written\n{context}",
+        run.out.display()
+    );
+    let left: Vec<String> = std::fs::read_dir(&run.dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", run.dir.display()))
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".png") || n.ends_with(".partial"))
+        .collect();
+    assert!(
+        left.is_empty(),
+        "files left in {}: {left:?}\n{context}",
+        run.dir.display()
+    );
+}
+
+/// An error the binary reports itself: exit code 1, and the last non-empty
+/// stderr line (its only `waterline:` line) is `waterline: error: ...`
+/// holding every fragment. Returns that line.
+fn assert_error(run: &Run, fragments: &[&str]) -> String {
+    assert_no_panic_no_output(run);
+    let context = run.context();
+    assert_eq!(
+        run.output.status.code(),
+        Some(1),
+        "wrong exit code\n{context}"
+    );
+    let stderr = run.stderr();
+    let last = stderr
+        .lines()
+        .rev()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("")
+        .to_string();
+    assert!(
+        last.starts_with("waterline: error:"),
+        "the last stderr line is not `waterline: error: ...`\n{context}"
+    );
+    let own_lines = stderr
+        .lines()
+        .filter(|l| l.starts_with("waterline:"))
+        .count();
+    assert_eq!(own_lines, 1, "more than one `waterline:` line\n{context}");
+    for fragment in fragments {
+        assert!(
+            last.contains(fragment),
+            "the error line lacks {fragment:?}\n{context}"
+        );
+    }
+    last
+}
+
+/// A command-line usage error clap reports itself: non-zero (clap uses 2),
+/// no panic, nothing written, and stderr names every fragment.
+fn assert_usage_error(run: &Run, fragments: &[&str]) {
+    assert_no_panic_no_output(run);
+    let context = run.context();
+    assert!(
+        !run.output.status.success(),
+        "the command succeeded\n{context}"
+    );
+    let stderr = run.stderr();
+    for fragment in fragments {
+        assert!(
+            stderr.contains(fragment),
+            "stderr lacks {fragment:?}\n{context}"
+        );
+    }
+}
+
+// ---------------------------------------------------------------------------
+// The control: the base the bad scenes differ from renders.
+
+#[test]
+fn control_valid_scene_renders() {
+    let run = render(
+        "control_valid_scene_renders",
+        &["--scene", VALID, "--size", "64x48"],
+    );
+    assert!(
+        run.output.status.success(),
+        "valid.toml failed\n{}",
+        run.context()
+    );
+    assert!(
+        run.out.is_file(),
+        "{} not written\n{}",
+        run.out.display(),
+        run.context()
+    );
+}
+
+// ---------------------------------------------------------------------------
+// 1. The scene file.
+
+#[test]
+fn missing_scene_file() {
+    let run = render_scene("missing_scene_file", "does-not-exist.toml");
+    let line = assert_error(&run, &["tests/data/bad/does-not-exist.toml"]);
+    let lower = line.to_lowercase();
+    assert!(
+        lower.contains("no such file") || lower.contains("not found"),
+        "the error does not say the file is missing\n{}",
+        run.context()
+    );
+}
+
+// 2.-4. TOML the parser or the schema rejects: the message has the line.
+
+#[test]
+fn malformed_toml_names_the_line() {
+    let run = render_scene("malformed_toml_names_the_line", "malformed_toml.toml");
+    assert_error(&run, &["malformed_toml.toml", "line 8"]);
+}
+
+#[test]
+fn unknown_key_names_the_key_and_line() {
+    let run = render_scene("unknown_key_names_the_key_and_line", "unknown_key.toml");
+    assert_error(
+        &run,
+        &["unknown_key.toml", "line 7", "fov", "unknown field"],
+    );
+}
+
+#[test]
+fn wrong_type_names_the_line() {
+    let run = render_scene("wrong_type_names_the_line", "wrong_type.toml");
+    assert_error(&run, &["wrong_type.toml", "line 6", "invalid type"]);
+}
+
+// 5.-7. The models an object names.
+
+#[test]
+fn missing_model_names_the_obj() {
+    let run = render_scene("missing_model_names_the_obj", "missing_model.toml");
+    assert_error(&run, &["no-such-model.obj", "not found"]);
+}
+
+#[test]
+fn malformed_obj_names_the_obj() {
+    let run = render_scene("malformed_obj_names_the_obj", "malformed_obj.toml");
+    assert_error(&run, &["malformed_face.obj", "malformed"]);
+}
+
+#[test]
+fn nan_in_obj_is_non_finite() {
+    let run = render_scene("nan_in_obj_is_non_finite", "nan_obj.toml");
+    assert_error(&run, &["nan_vertex.obj", "non-finite"]);
+}
+
+#[test]
+fn inf_in_obj_is_non_finite() {
+    let run = render_scene("inf_in_obj_is_non_finite", "inf_obj.toml");
+    assert_error(&run, &["inf_vertex.obj", "non-finite"]);
+}
+
+// 8. NaN and infinities in the scene (TOML has `nan` and `inf` floats).
+
+#[test]
+fn nan_camera_position_is_not_finite() {
+    let run = render_scene("nan_camera_position_is_not_finite", "nan_camera.toml");
+    assert_error(
+        &run,
+        &["nan_camera.toml", "camera.position", "not a finite number"],
+    );
+}
+
+#[test]
+fn inf_camera_position_is_not_finite() {
+    let run = render_scene("inf_camera_position_is_not_finite", "inf_camera.toml");
+    assert_error(
+        &run,
+        &["inf_camera.toml", "camera.position", "not a finite number"],
+    );
+}
+
+#[test]
+fn inf_water_density_is_not_finite() {
+    let run = render_scene("inf_water_density_is_not_finite", "inf_density.toml");
+    assert_error(
+        &run,
+        &["inf_density.toml", "water.density", "not a finite number"],
+    );
+}
+
+// 9. The camera must be above the water.
+
+#[test]
+fn camera_on_the_water() {
+    let run = render_scene("camera_on_the_water", "camera_on_water.toml");
+    assert_error(&run, &["camera_on_water.toml", "on or under the water"]);
+}
+
+#[test]
+fn camera_under_the_water() {
+    let run = render_scene("camera_under_the_water", "camera_under_water.toml");
+    assert_error(&run, &["camera_under_water.toml", "on or under the water"]);
+}
+
+// 10. Output sizes.
+
+#[test]
+fn size_option_zero_width() {
+    let run = render(
+        "size_option_zero_width",
+        &["--scene", VALID, "--size", "0x768"],
+    );
+    assert_error(&run, &["--size", "0x768", "outside"]);
+}
+
+#[test]
+fn size_option_absurd() {
+    let run = render(
+        "size_option_absurd",
+        &["--scene", VALID, "--size", "100000x100000"],
+    );
+    assert_error(&run, &["--size", "100000x100000", "outside"]);
+}
+
+#[test]
+fn size_option_malformed() {
+    let run = render(
+        "size_option_malformed",
+        &["--scene", VALID, "--size", "abc"],
+    );
+    assert_usage_error(&run, &["--size", "abc"]);
+}
+
+#[test]
+fn size_zero_in_scene_file() {
+    let run = render_scene("size_zero_in_scene_file", "zero_size.toml");
+    assert_error(&run, &["zero_size.toml", "camera.size", "outside"]);
+}
+
+// 11. Impossible parameters.
+
+#[test]
+fn negative_water_density() {
+    let run = render_scene("negative_water_density", "negative_density.toml");
+    assert_error(
+        &run,
+        &["negative_density.toml", "water.density", "negative"],
+    );
+}
+
+#[test]
+fn ior_below_one() {
+    let run = render_scene("ior_below_one", "low_ior.toml");
+    assert_error(&run, &["low_ior.toml", "water.ior", "0.5"]);
+}
+
+#[test]
+fn zero_field_of_view() {
+    let run = render_scene("zero_field_of_view", "zero_fov.toml");
+    assert_error(&run, &["zero_fov.toml", "camera.fov_y_degrees"]);
+}
+
+#[test]
+fn time_nan() {
+    let run = render(
+        "time_nan",
+        &["--scene", VALID, "--size", "64x48", "--time", "nan"],
+    );
+    assert_error(&run, &["--time", "not a finite number"]);
+}
+
+#[test]
+fn time_inf() {
+    let run = render(
+        "time_inf",
+        &["--scene", VALID, "--size", "64x48", "--time=-inf"],
+    );
+    assert_error(&run, &["--time", "not a finite number"]);
+}
+
+#[test]
+fn unknown_method() {
+    let run = render(
+        "unknown_method",
+        &["--scene", VALID, "--size", "64x48", "--method", "foo"],
+    );
+    assert_usage_error(&run, &["--method", "foo"]);
+}
+
+// 12. No Vulkan driver at all: the loader finds no ICD.
+
+#[test]
+fn no_vulkan_device() {
+    let run = render_with(
+        "no_vulkan_device",
+        "out.png",
+        &["--scene", "assets/scenes/harbor.toml", "--size", "64x48"],
+        |command| {
+            command
+                .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+                .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+                .env_remove("WATERLINE_VALIDATE");
+        },
+    );
+    assert_error(&run, &["no Vulkan device"]);
+}
+
+// 13. The output must be a PNG.
+
+#[test]
+fn out_not_png() {
+    let run = render_with(
+        "out_not_png",
+        "out.txt",
+        &["--scene", VALID, "--size", "64x48"],
+        |_| {},
+    );
+    assert_error(&run, &["--out", "out.txt", ".png"]);
+}
+
+#[test]
+fn out_without_extension() {
+    let run = render_with(
+        "out_without_extension",
+        "out",
+        &["--scene", VALID, "--size", "64x48"],
+        |_| {},
+    );
+    assert_error(&run, &["--out", ".png"]);
+}

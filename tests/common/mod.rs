@@ -1,0 +1,141 @@
+//! Shared by the GPU tests: a validated context, scenes, and readback checks.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+use waterline::gpu::readback::FloatImage;
+use waterline::gpu::{Gpu, GpuOptions};
+use waterline::renderer::{Renderer, RendererOptions};
+use waterline::scene::Scene;
+use waterline::Method;
+
+pub fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A context with the Khronos validation layer and synchronization
+/// validation on; `finish` fails the test on any validation error.
+pub fn gpu() -> Gpu {
+    Gpu::new(&GpuOptions {
+        validate: true,
+        device_name: None,
+    })
+    .expect("a Vulkan device with the validation layer")
+}
+
+pub fn finish(gpu: &Gpu) {
+    let errors = gpu.validation_errors();
+    assert!(
+        errors.is_empty(),
+        "{} validation error(s), the first: {}",
+        errors.len(),
+        errors[0]
+    );
+}
+
+pub fn bundled(name: &str) -> Scene {
+    Scene::load(&repo().join("assets/scenes").join(format!("{name}.toml")))
+        .expect("bundled scene loads")
+}
+
+/// A scene from TOML text; model paths are relative to `tests/`.
+pub fn inline_scene(name: &str, text: &str) -> Scene {
+    Scene::from_toml(&repo().join("tests").join(format!("{name}.toml")), text)
+        .expect("test scene is valid")
+}
+
+/// The common parts of a test scene: sun, sky and camera; water and objects follow.
+pub fn scene_header(camera_position: [f64; 3], target: [f64; 3], size: [u32; 2]) -> String {
+    format!(
+        r#"
+[camera]
+position = {camera_position:?}
+target = {target:?}
+fov_y_degrees = 50.0
+size = {size:?}
+
+[sun]
+direction = [0.3, 0.8, 0.4]
+colour = [1.0, 0.95, 0.85]
+ambient = [0.25, 0.3, 0.35]
+
+[sky]
+zenith = [0.18, 0.35, 0.7]
+horizon = [0.7, 0.8, 0.9]
+"#
+    )
+}
+
+/// Water at y = 0, 200 m across, with the given `[[water.waves]]` text.
+pub fn water(waves: &str) -> String {
+    format!(
+        r#"
+[water]
+height = 0.0
+centre = [0.0, -60.0]
+extent = [200.0, 200.0]
+grid = [64, 64]
+tile = 24.0
+colour = [0.02, 0.12, 0.14]
+density = 0.35
+ior = 1.333
+typical_k = 1.2
+{waves}
+"#
+    )
+}
+
+pub const HARBOR_WAVES: &str = r#"
+[[water.waves]]
+amplitude = 0.05
+wavelength = 4.0
+direction_degrees = 20.0
+[[water.waves]]
+amplitude = 0.03
+wavelength = 2.5
+direction_degrees = 75.0
+[[water.waves]]
+amplitude = 0.02
+wavelength = 1.7
+direction_degrees = 140.0
+"#;
+
+pub fn object(
+    name: &str,
+    model: &str,
+    position: [f64; 3],
+    scale: [f64; 3],
+    colour: [f64; 3],
+) -> String {
+    format!(
+        r#"
+[[objects]]
+name = "{name}"
+model = "../assets/models/{model}.obj"
+position = {position:?}
+scale = {scale:?}
+colour = {colour:?}
+"#
+    )
+}
+
+/// Renders one frame of `scene` with `method` and returns the renderer for readback.
+pub fn render(gpu: &Gpu, scene: &Scene, method: Method, analysis: bool) -> Renderer {
+    let mut renderer =
+        Renderer::new(gpu, scene, RendererOptions { analysis }).expect("renderer builds");
+    renderer.render(gpu, method, 1.5).expect("frame renders");
+    renderer
+}
+
+/// Fails if any texel is NaN or infinite.
+pub fn assert_finite(image: &FloatImage) {
+    let n = image.non_finite_count();
+    assert_eq!(n, 0, "{} holds {n} non-finite values", image.name);
+}
+
+pub fn write_debug_png(path: &Path, image: &image::RgbImage) {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).ok();
+    }
+    image.save(path).expect("write test output PNG");
+}

@@ -1,0 +1,71 @@
+//! The paper's point: a post standing in wavy water. At its base the typical
+//! method samples sky (a gap between the post and its reflection) where DBS
+//! samples the post. Counted from the analysis readback.
+
+mod common;
+
+use waterline::gpu::readback::FloatImage;
+use waterline::Method;
+
+/// The band along the waterline: water pixels whose unperturbed lookup sees
+/// geometry within this distance (d at uv0), i.e. close to the base.
+const BAND_DISTANCE: f32 = 0.6;
+
+/// (pixels in the band, of which the lookup sampled sky).
+fn gap_count(analysis: &FloatImage, sky: f32) -> (usize, usize) {
+    let mut band = 0;
+    let mut gaps = 0;
+    for t in &analysis.texels {
+        let (looked_up, unperturbed) = (t[2], t[3]);
+        if unperturbed > 0.0 && unperturbed < BAND_DISTANCE {
+            band += 1;
+            if looked_up >= sky * 0.999 {
+                gaps += 1;
+            }
+        }
+    }
+    (band, gaps)
+}
+
+#[test]
+fn dbs_closes_the_gap_that_typical_leaves_at_the_base_of_a_post() {
+    let text = common::scene_header([0.0, 1.5, 0.0], [0.0, 0.3, -8.0], [512, 384])
+        + &common::water(common::HARBOR_WAVES)
+        + &common::object(
+            "post",
+            "post",
+            [0.0, -3.0, -8.0],
+            [0.6, 7.0, 0.6],
+            [0.55, 0.4, 0.25],
+        );
+    let scene = common::inline_scene("contact", &text);
+    let gpu = common::gpu();
+    let mut counts = Vec::new();
+    for method in [Method::Typical, Method::Dbs, Method::Dbp] {
+        let renderer = common::render(&gpu, &scene, method, true);
+        let analysis = renderer
+            .read_analysis(&gpu)
+            .expect("analysis")
+            .expect("analysis was asked for");
+        common::assert_finite(&analysis);
+        let (band, gaps) = gap_count(&analysis, renderer.views.sky_distance);
+        println!("{method}: {gaps} of {band} pixels along the post's waterline sample sky");
+        counts.push((band, gaps));
+        renderer.destroy(&gpu);
+    }
+    common::finish(&gpu);
+    let (band, typical) = counts[0];
+    let (_, dbs) = counts[1];
+    assert!(
+        band > 100,
+        "the band along the waterline has only {band} pixels"
+    );
+    assert!(
+        typical > 50,
+        "typical leaves only {typical} gap pixels: the test scene does not show the artefact"
+    );
+    assert!(
+        dbs * 10 <= typical,
+        "DBS samples sky at {dbs} pixels, typical at {typical}: not a small fraction"
+    );
+}

@@ -1,0 +1,174 @@
+//! Host structs shared with shaders have the layout the compiled SPIR-V gives
+//! their blocks: in every module that declares the block, each member sits at
+//! the offset of the host field in the same place and spans that field's
+//! size, the names agree, and the block's size is the struct's size.
+
+use waterline::gpu::shaders::SHADERS;
+use waterline::gpu::spirv::{self, BlockLayout};
+use waterline::passes::frame::{DrawPush, FrameUniforms};
+use waterline::scene::MAX_WAVES;
+
+/// One field of a host struct, from `offset_of!` and `size_of`.
+struct HostField {
+    name: &'static str,
+    offset: usize,
+    size: usize,
+}
+
+/// The size of the field that `field` projects to.
+fn field_size<S, F>(_field: fn(&S) -> &F) -> usize {
+    std::mem::size_of::<F>()
+}
+
+/// The fields of a host struct, listed in the order of the GLSL block.
+macro_rules! host_fields {
+    ($host:ty { $($field:ident),+ $(,)? }) => {
+        vec![$(HostField {
+            name: stringify!($field),
+            offset: std::mem::offset_of!($host, $field),
+            size: field_size(|s: &$host| &s.$field),
+        }),+]
+    };
+}
+
+/// Every module of `SHADERS` that declares `block`, with its layout there.
+fn declarations(block: &str) -> Vec<(&'static str, BlockLayout)> {
+    SHADERS
+        .iter()
+        .filter(|(module, bytes)| {
+            spirv::block_names(bytes)
+                .unwrap_or_else(|e| panic!("{module}: {e}"))
+                .iter()
+                .any(|name| name == block)
+        })
+        .map(|(module, bytes)| {
+            let layout = spirv::block_layout(bytes, block)
+                .unwrap_or_else(|e| panic!("{module}, block {block}: {e}"));
+            (*module, layout)
+        })
+        .collect()
+}
+
+/// Checks `block` against the host struct `host` in every module that
+/// declares it, `expected` among them, and reports all differences at once.
+fn check(host: &str, host_size: usize, fields: &[HostField], block: &str, expected: &[&str]) {
+    let found = declarations(block);
+    let mut problems = Vec::new();
+    for module in expected {
+        if !found.iter().any(|(name, _)| name == module) {
+            problems.push(format!("{module} does not declare block {block}"));
+        }
+    }
+    for (module, layout) in &found {
+        let at = format!("{module}, block {block} vs {host}");
+        if layout.members.len() != fields.len() {
+            problems.push(format!(
+                "{at}: {} members in the SPIR-V, {} fields on the host",
+                layout.members.len(),
+                fields.len()
+            ));
+        }
+        for (index, (member, field)) in layout.members.iter().zip(fields).enumerate() {
+            if member.name != field.name {
+                problems.push(format!(
+                    "{at}: member {index} is '{}' in the SPIR-V, '{}' on the host",
+                    member.name, field.name
+                ));
+            }
+            if member.offset as usize != field.offset {
+                problems.push(format!(
+                    "{at}: '{}' is at byte {} in the SPIR-V, {} on the host",
+                    field.name, member.offset, field.offset
+                ));
+            }
+            if member.size as usize != field.size {
+                problems.push(format!(
+                    "{at}: '{}' spans {} bytes in the SPIR-V, {} on the host",
+                    field.name, member.size, field.size
+                ));
+            }
+        }
+        if layout.size as usize != host_size {
+            problems.push(format!(
+                "{at}: the block is {} bytes in the SPIR-V, the struct {host_size} on the host",
+                layout.size
+            ));
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "layout mismatches:\n{}",
+        problems.join("\n")
+    );
+}
+
+#[test]
+fn frame_uniforms_match_the_frame_block() {
+    let fields = host_fields!(FrameUniforms {
+        view_proj,
+        reflection_view_proj,
+        inverse_view_proj,
+        inverse_reflection_view_proj,
+        water,
+        water_colour,
+        water_grid,
+        wave_params,
+        typical,
+        sun_direction,
+        sun_colour,
+        ambient,
+        sky_zenith,
+        sky_horizon,
+    });
+    let expected = [
+        "water_typical.frag",
+        "water_dbs.frag",
+        "water_dbp.frag",
+        "water_typical_analysis.frag",
+        "water_dbs_analysis.frag",
+        "water_dbp_analysis.frag",
+        "scene_main.vert",
+        "sky_main.frag",
+    ];
+    let size = std::mem::size_of::<FrameUniforms>();
+    check("FrameUniforms", size, &fields, "Frame", &expected);
+}
+
+#[test]
+fn draw_push_matches_the_draw_block() {
+    let fields = host_fields!(DrawPush {
+        model,
+        normal_matrix,
+        colour,
+    });
+    let expected = ["scene_main.vert", "scene_reflection.vert", "scene_lit.frag"];
+    check(
+        "DrawPush",
+        std::mem::size_of::<DrawPush>(),
+        &fields,
+        "Draw",
+        &expected,
+    );
+}
+
+/// `HeightPush` in src/passes/waves.rs is private, so its size is checked
+/// through what it is made of: `MAX_WAVES` vec4 waves and one vec4 of
+/// parameters, `repr(C)` with no padding (6 * 16 + 16 = 112 bytes).
+#[test]
+fn height_push_matches_the_waves_block() {
+    let vec4 = std::mem::size_of::<[f32; 4]>();
+    let fields = [
+        HostField {
+            name: "waves",
+            offset: 0,
+            size: MAX_WAVES * vec4,
+        },
+        HostField {
+            name: "params",
+            offset: MAX_WAVES * vec4,
+            size: vec4,
+        },
+    ];
+    let size = MAX_WAVES * vec4 + vec4;
+    check("HeightPush", size, &fields, "Waves", &["waves_height.comp"]);
+}
