@@ -15,6 +15,7 @@ const MODULES: &[(&str, &str, &[&str])] = &[
     ("scene_distance.frag", "scene.frag", &["DISTANCE_IN_ALPHA"]),
     ("scene_floor.frag", "floor.frag", &[]),
     ("sky.vert", "sky.vert", &[]),
+    ("sky_reflection.vert", "sky.vert", &["MIRRORED"]),
     ("sky_main.frag", "sky.frag", &[]),
     ("sky_reflection.frag", "sky.frag", &["MIRRORED"]),
     ("water.vert", "water.vert", &[]),

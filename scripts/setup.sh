@@ -13,6 +13,7 @@ packages=(
   glslang-dev
   spirv-tools
   pkg-config
+  fonts-dejavu-core      # text in the benchmark's PNG plots
 )
 
 missing=()

@@ -9,12 +9,14 @@
 //! - [`passes`]: one file per render pass;
 //! - [`gpu`]: the Vulkan layer, one file per object kind.
 
+pub mod bench;
 pub mod error;
 pub mod gpu;
 pub mod method;
 pub mod optics;
 pub mod output;
 pub mod passes;
+pub mod plot;
 pub mod renderer;
 pub mod scene;
 pub mod views;

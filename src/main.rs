@@ -58,6 +58,30 @@ enum Command {
         #[command(flatten)]
         gpu: GpuArgs,
     },
+    /// Measure frame timings of the lookup methods against each other and
+    /// against the floor (the same work with constant fragment shaders).
+    Bench {
+        /// Scene file (TOML), e.g. assets/scenes/harbor.toml.
+        #[arg(long, value_name = "FILE")]
+        scene: PathBuf,
+        /// Methods to measure, comma-separated (the floor is always measured).
+        #[arg(long, value_delimiter = ',', default_value = "typical,dbs,dbp")]
+        methods: Vec<Method>,
+        /// Measured frames per method.
+        #[arg(long, default_value_t = 100)]
+        frames: usize,
+        /// Warm-up frames per method, discarded (pipelines compile on first use).
+        #[arg(long, default_value_t = 10)]
+        warmup: usize,
+        /// Output size, overriding the scene's (e.g. 1024x768).
+        #[arg(long, value_name = "WxH", value_parser = parse_size)]
+        size: Option<[u32; 2]>,
+        /// Directory for bench.json, frames.csv, frames.svg/png and figure7.png.
+        #[arg(long, value_name = "DIR", default_value = "out/bench")]
+        out: PathBuf,
+        #[command(flatten)]
+        gpu: GpuArgs,
+    },
     /// Print the Vulkan device, driver and limits waterline would use.
     Info {
         #[command(flatten)]
@@ -99,6 +123,9 @@ fn run(cli: Cli) -> Result<()> {
             layers,
             gpu,
         } => render(&scene, method, &out, size, time, layers.as_deref(), &gpu),
+        Command::Bench { scene, methods, frames, warmup, size, out, gpu } => {
+            bench(&scene, methods, frames, warmup, size, &out, &gpu)
+        }
         Command::Info { gpu } => info(&gpu),
     }
 }
@@ -198,6 +225,39 @@ fn render(
         Ok(())
     })();
     renderer.destroy(&gpu);
+    result
+}
+
+fn bench(
+    scene_path: &Path,
+    mut methods: Vec<Method>,
+    frames: usize,
+    warmup: usize,
+    size: Option<[u32; 2]>,
+    out: &Path,
+    gpu_args: &GpuArgs,
+) -> Result<()> {
+    methods.dedup();
+    let mut scene = Scene::load(scene_path)?;
+    if let Some(size) = size {
+        scene.set_size(size)?;
+    }
+    let gpu = open_gpu(gpu_args)?;
+    let options = waterline::bench::BenchOptions { methods, frames, warmup };
+    let mut run = waterline::bench::run(&gpu, &scene, &options)?;
+    let result = (|| {
+        for record in &run.records {
+            if !record.stats.gpu_ms.is_finite() || !record.stats.wall_ms.is_finite() {
+                return Err(Error::NonFinite { what: "a frame time".into(), count: 1 });
+            }
+        }
+        waterline::bench::write_outputs(&gpu, &mut run, out)?;
+        gpu.check_validation()?;
+        print!("{}", run.report.table());
+        println!("\nwrote {}/{{bench.json, frames.csv, frames.svg, frames.png, figure7.png}}", out.display());
+        Ok(())
+    })();
+    run.renderer.destroy(&gpu);
     result
 }
 

@@ -54,3 +54,27 @@ impl FromStr for Method {
             .ok_or_else(|| format!("unknown method '{s}' (expected typical, dbs or dbp)"))
     }
 }
+
+/// What a frame's fragment shaders compute: the full shading with a lookup
+/// method, or the benchmark's floor (the same passes, targets and draws with
+/// constant-output fragment shaders).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Shading {
+    Lookup(Method),
+    Floor,
+}
+
+impl Shading {
+    pub fn name(self) -> &'static str {
+        match self {
+            Shading::Lookup(m) => m.name(),
+            Shading::Floor => "floor",
+        }
+    }
+}
+
+impl fmt::Display for Shading {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}

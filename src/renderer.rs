@@ -8,7 +8,7 @@ use crate::gpu::commands::CommandContext;
 use crate::gpu::readback::{read_float_image, FloatImage};
 use crate::gpu::timestamps::Timestamps;
 use crate::gpu::Gpu;
-use crate::method::Method;
+use crate::method::{Method, Shading};
 use crate::passes::frame::{FrameInputs, ScenePass};
 use crate::passes::fresnel::FresnelTable;
 use crate::passes::geometry::SceneGeometry;
@@ -24,12 +24,14 @@ use crate::scene::Scene;
 use crate::views::Views;
 
 /// The GPU passes a frame times, in order.
-pub const PASS_NAMES: [&str; 5] = ["reflection", "refraction", "waves", "main", "analysis"];
+pub const PASS_NAMES: [&str; 7] = ["reflection", "refraction", "waves", "water", "objects", "sky", "analysis"];
 
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RendererOptions {
     /// Also build the analysis output: per water pixel, what its lookup used.
     pub analysis: bool,
+    /// Also build the benchmark's floor pipelines (`Shading::Floor`).
+    pub floor: bool,
 }
 
 /// What one frame cost and drew.
@@ -38,8 +40,10 @@ pub struct FrameStats {
     /// Host time from submit to fence, milliseconds.
     pub wall_ms: f64,
     /// GPU time of each pass of `PASS_NAMES`, milliseconds (analysis is 0
-    /// unless asked for).
-    pub pass_ms: [f64; 5],
+    /// unless asked for). Their sum is `gpu_ms`.
+    pub pass_ms: [f64; 7],
+    /// GPU time from the frame's first timestamp to its last, milliseconds.
+    pub gpu_ms: f64,
     /// Triangles drawn into the reflection map, the refraction map and the
     /// main view (objects only; the water grid is `water_triangles`).
     pub reflection_triangles: u64,
@@ -73,8 +77,8 @@ impl Renderer {
         // released with the context (the process ends on such errors).
         let geometry = SceneGeometry::new(gpu, scene)?;
         let shared = SharedResources::new(gpu, geometry.material_layout)?;
-        let reflection = ReflectionPass::new(gpu, &views, &shared)?;
-        let refraction = RefractionPass::new(gpu, &views, &shared)?;
+        let reflection = ReflectionPass::new(gpu, &views, &shared, options.floor)?;
+        let refraction = RefractionPass::new(gpu, &views, &shared, options.floor)?;
         let waves = WavesPass::new(gpu, &scene.water)?;
         let fresnel = FresnelTable::new(gpu, scene.water.ior as f32)?;
         let main_view = RenderTarget::new(
@@ -102,9 +106,10 @@ impl Renderer {
             },
             main_view.render_pass,
             analysis_view.as_ref().map(|a| a.render_pass),
+            options.floor,
         )?;
-        let objects = ObjectsPass::new(gpu, &shared, main_view.render_pass)?;
-        let sky = SkyPass::new(gpu, &shared, main_view.render_pass)?;
+        let objects = ObjectsPass::new(gpu, &shared, main_view.render_pass, options.floor)?;
+        let sky = SkyPass::new(gpu, &shared, main_view.render_pass, options.floor)?;
         let commands = CommandContext::new(gpu, "frame commands")?;
         let timestamps = Timestamps::new(gpu, "frame timestamps", PASS_NAMES.len() as u32 + 1)?;
         Ok(Renderer {
@@ -128,19 +133,26 @@ impl Renderer {
 
     /// Renders one frame with `method` at `time` seconds and waits for it.
     pub fn render(&mut self, gpu: &Gpu, method: Method, time: f32) -> Result<FrameStats> {
+        self.render_shaded(gpu, Shading::Lookup(method), time)
+    }
+
+    /// Renders one frame with `shading` (a lookup method, or the benchmark's
+    /// floor when the renderer was built with it) and waits for it.
+    pub fn render_shaded(&mut self, gpu: &Gpu, shading: Shading, time: f32) -> Result<FrameStats> {
         let frame = FrameInputs::new(&self.scene, &self.views, time);
         self.shared.write_uniforms(&frame.uniforms)?;
         let cmd = self.commands.begin(gpu)?;
-        self.record_frame(gpu, cmd, &frame, method);
+        self.record_frame(gpu, cmd, &frame, shading);
         let wall_seconds = self.commands.submit_and_wait(gpu)?;
         let stamps = self.timestamps.read_ms(gpu)?;
-        let mut pass_ms = [0.0; 5];
+        let mut pass_ms = [0.0; PASS_NAMES.len()];
         for (i, ms) in pass_ms.iter_mut().enumerate() {
-            *ms = (stamps[i + 1] - stamps[i]).max(0.0);
+            *ms = stamps[i + 1] - stamps[i];
         }
         Ok(FrameStats {
             wall_ms: wall_seconds * 1e3,
             pass_ms,
+            gpu_ms: stamps[PASS_NAMES.len()] - stamps[0],
             reflection_triangles: self.geometry.triangles(frame.draws(ScenePass::Reflection)),
             refraction_triangles: self.geometry.triangles(frame.draws(ScenePass::Refraction)),
             main_triangles: self.geometry.triangles(frame.draws(ScenePass::Main)),
@@ -149,8 +161,9 @@ impl Renderer {
     }
 
     /// One frame, as section 4 of the paper lists it.
-    fn record_frame(&self, gpu: &Gpu, cmd: vk::CommandBuffer, frame: &FrameInputs, method: Method) {
+    fn record_frame(&self, gpu: &Gpu, cmd: vk::CommandBuffer, frame: &FrameInputs, shading: Shading) {
         let (shared, geometry) = (&self.shared, &self.geometry);
+        let floor = shading == Shading::Floor;
         self.timestamps.reset(gpu, cmd);
         self.timestamps.write(gpu, cmd, 0);
 
@@ -158,10 +171,10 @@ impl Renderer {
         //    shared by the passes below.
         // 2. The reflection map: mirrored scene above the water, wider field
         //    of view, the distance d in alpha.
-        self.reflection.record(gpu, cmd, frame, shared, geometry);
+        self.reflection.record(gpu, cmd, frame, shared, geometry, floor);
         self.timestamps.write(gpu, cmd, 1);
         // 3. The refraction map: the scene below the water, s in alpha.
-        self.refraction.record(gpu, cmd, frame, shared, geometry);
+        self.refraction.record(gpu, cmd, frame, shared, geometry, floor);
         self.timestamps.write(gpu, cmd, 2);
         // 4. The normal map, from the height map animated at this time.
         self.waves.record(gpu, cmd, frame.time);
@@ -172,19 +185,21 @@ impl Renderer {
         let sky = frame.uniforms.sky_horizon;
         self.main_view
             .begin(gpu, cmd, [sky[0], sky[1], sky[2], 1.0]);
-        self.water.record(gpu, cmd, shared, geometry, method, false);
-        self.objects.record(gpu, cmd, frame, shared, geometry);
-        self.sky.record(gpu, cmd, shared);
-        self.main_view.end(gpu, cmd);
+        self.water.record(gpu, cmd, shared, geometry, shading, false);
         self.timestamps.write(gpu, cmd, 4);
+        self.objects.record(gpu, cmd, frame, shared, geometry, floor);
+        self.timestamps.write(gpu, cmd, 5);
+        self.sky.record(gpu, cmd, shared, floor);
+        self.main_view.end(gpu, cmd);
+        self.timestamps.write(gpu, cmd, 6);
 
         // Analysis: what each water pixel's lookup used, over the main depth.
         if let Some(analysis) = &self.analysis_view {
             analysis.begin(gpu, cmd, [0.0; 4]);
-            self.water.record(gpu, cmd, shared, geometry, method, true);
+            self.water.record(gpu, cmd, shared, geometry, shading, true);
             analysis.end(gpu, cmd);
         }
-        self.timestamps.write(gpu, cmd, 5);
+        self.timestamps.write(gpu, cmd, 7);
     }
 
     /// The last frame's image (linear RGB in rgb).

@@ -18,7 +18,7 @@ const DEVIATION_MARGIN: f32 = 1.1;
 /// Decision: the reflection map keeps the main view's pixel density at its
 /// centre as far as this many times the output's pixel count allows; past
 /// that it spends the pixels it has over the wider field of view.
-const MAX_REFLECTION_PIXEL_RATIO: f64 = 2.0;
+const MAX_REFLECTION_PIXEL_RATIO: f64 = 1.0;
 /// Largest distance a 16-bit float holds with room to spare (65504 is the max).
 const HALF_FLOAT_DISTANCE_LIMIT: f32 = 60000.0;
 

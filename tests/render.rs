@@ -12,7 +12,7 @@ fn every_bundled_scene_renders_with_every_method() {
     let gpu = common::gpu();
     for name in ["harbor", "pillars", "grazing"] {
         let scene = common::bundled(name);
-        let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { analysis: true })
+        let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { analysis: true, floor: false })
             .expect("renderer builds");
         for method in Method::ALL {
             let stats = renderer.render(&gpu, method, 2.0).expect("frame renders");

@@ -6,6 +6,10 @@ vec3 sky_radiance(vec3 dir) {
     vec3 colour = mix(frame.sky_horizon.rgb, frame.sky_zenith.rgb, sqrt(up));
     float sun = max(dot(d, frame.sun_direction.xyz), 0.0);
     // A disc of about 0.6 degrees and a soft halo around it.
-    colour += frame.sun_colour.rgb * (smoothstep(0.99994, 0.99997, sun) * 20.0 + pow(sun, 400.0) * 0.6);
+    // sun^400 by repeated squaring (256 + 128 + 16), cheaper than pow.
+    float s16 = sun * sun; s16 *= s16; s16 *= s16; s16 *= s16;
+    float s128 = s16 * s16; s128 *= s128; s128 *= s128;
+    float halo = s128 * s128 * s128 * s16;
+    colour += frame.sun_colour.rgb * (smoothstep(0.99994, 0.99997, sun) * 20.0 + halo * 0.6);
     return colour;
 }

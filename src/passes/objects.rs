@@ -4,13 +4,13 @@ use ash::vk;
 
 use super::frame::{FrameInputs, ScenePass};
 use super::geometry::SceneGeometry;
-use super::shared::{self, SharedResources};
+use super::shared::{self, Pipelines, SharedResources};
 use crate::error::Result;
-use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
+use crate::gpu::pipeline::{GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::Gpu;
 
 pub struct ObjectsPass {
-    pipeline: vk::Pipeline,
+    pipeline: Pipelines,
 }
 
 impl ObjectsPass {
@@ -18,8 +18,9 @@ impl ObjectsPass {
         gpu: &Gpu,
         shared: &SharedResources,
         render_pass: vk::RenderPass,
+        with_floor: bool,
     ) -> Result<ObjectsPass> {
-        let pipeline = pipeline::graphics_pipeline(
+        let pipeline = Pipelines::new(
             gpu,
             &GraphicsPipelineDesc {
                 name: "scene objects pipeline",
@@ -33,6 +34,7 @@ impl ObjectsPass {
                 depth_write: true,
                 depth_compare: vk::CompareOp::GREATER,
             },
+            with_floor,
         )?;
         Ok(ObjectsPass { pipeline })
     }
@@ -44,18 +46,18 @@ impl ObjectsPass {
         frame: &FrameInputs,
         shared: &SharedResources,
         geometry: &SceneGeometry,
+        floor: bool,
     ) {
         let draws = frame.draws(ScenePass::Main);
         if draws.is_empty() {
             return;
         }
-        shared::bind(gpu, cmd, self.pipeline);
+        shared::bind(gpu, cmd, self.pipeline.get(floor));
         shared.bind_frame(gpu, cmd, shared.scene_layout);
         geometry.draw_objects(gpu, cmd, shared.scene_layout, frame, draws);
     }
 
     pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle.
-        unsafe { gpu.device.destroy_pipeline(self.pipeline, None) };
+        self.pipeline.destroy(gpu);
     }
 }

@@ -7,21 +7,21 @@ use ash::vk;
 
 use super::frame::{FrameInputs, ScenePass};
 use super::geometry::SceneGeometry;
-use super::shared::{self, SharedResources};
+use super::shared::{self, Pipelines, SharedResources};
 use super::targets::{RenderTarget, RenderTargetDesc};
 use crate::error::Result;
-use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
+use crate::gpu::pipeline::{GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::Gpu;
 use crate::views::Views;
 
 pub struct ReflectionPass {
     pub target: RenderTarget,
-    scene_pipeline: vk::Pipeline,
-    sky_pipeline: vk::Pipeline,
+    scene_pipeline: Pipelines,
+    sky_pipeline: Pipelines,
 }
 
 impl ReflectionPass {
-    pub fn new(gpu: &Gpu, views: &Views, shared: &SharedResources) -> Result<ReflectionPass> {
+    pub fn new(gpu: &Gpu, views: &Views, shared: &SharedResources, with_floor: bool) -> Result<ReflectionPass> {
         let target = RenderTarget::new(
             gpu,
             &RenderTargetDesc {
@@ -31,7 +31,7 @@ impl ReflectionPass {
                 colour_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             },
         )?;
-        let scene_pipeline = pipeline::graphics_pipeline(
+        let scene_pipeline = Pipelines::new(
             gpu,
             &GraphicsPipelineDesc {
                 name: "reflection scene pipeline",
@@ -46,12 +46,13 @@ impl ReflectionPass {
                 depth_write: true,
                 depth_compare: vk::CompareOp::GREATER,
             },
+            with_floor,
         )?;
-        let sky_pipeline = pipeline::graphics_pipeline(
+        let sky_pipeline = Pipelines::new(
             gpu,
             &GraphicsPipelineDesc {
                 name: "reflection sky pipeline",
-                vertex_shader: "sky.vert",
+                vertex_shader: "sky_reflection.vert",
                 fragment_shader: "sky_reflection.frag",
                 vertex_layout: VertexLayout::None,
                 layout: shared.sky_layout,
@@ -61,6 +62,7 @@ impl ReflectionPass {
                 depth_write: false,
                 depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
             },
+            with_floor,
         )?;
         Ok(ReflectionPass {
             target,
@@ -76,28 +78,26 @@ impl ReflectionPass {
         frame: &FrameInputs,
         shared: &SharedResources,
         geometry: &SceneGeometry,
+        floor: bool,
     ) {
         // Cleared to d_sky: the water shader reads it as "sky".
         self.target
             .begin(gpu, cmd, [0.0, 0.0, 0.0, frame.uniforms.water[1]]);
         let draws = frame.draws(ScenePass::Reflection);
         if !draws.is_empty() {
-            shared::bind(gpu, cmd, self.scene_pipeline);
+            shared::bind(gpu, cmd, self.scene_pipeline.get(floor));
             shared.bind_frame(gpu, cmd, shared.scene_layout);
             geometry.draw_objects(gpu, cmd, shared.scene_layout, frame, draws);
         }
-        shared::bind(gpu, cmd, self.sky_pipeline);
+        shared::bind(gpu, cmd, self.sky_pipeline.get(floor));
         shared.bind_frame(gpu, cmd, shared.sky_layout);
         shared::draw_fullscreen(gpu, cmd);
         self.target.end(gpu, cmd);
     }
 
     pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle.
-        unsafe {
-            gpu.device.destroy_pipeline(self.scene_pipeline, None);
-            gpu.device.destroy_pipeline(self.sky_pipeline, None);
-        }
+        self.scene_pipeline.destroy(gpu);
+        self.sky_pipeline.destroy(gpu);
         self.target.destroy(gpu);
     }
 }

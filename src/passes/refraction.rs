@@ -8,20 +8,20 @@ use ash::vk;
 
 use super::frame::{FrameInputs, ScenePass};
 use super::geometry::SceneGeometry;
-use super::shared::{self, SharedResources};
+use super::shared::{self, Pipelines, SharedResources};
 use super::targets::{RenderTarget, RenderTargetDesc};
 use crate::error::Result;
-use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
+use crate::gpu::pipeline::{GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::Gpu;
 use crate::views::Views;
 
 pub struct RefractionPass {
     pub target: RenderTarget,
-    scene_pipeline: vk::Pipeline,
+    scene_pipeline: Pipelines,
 }
 
 impl RefractionPass {
-    pub fn new(gpu: &Gpu, views: &Views, shared: &SharedResources) -> Result<RefractionPass> {
+    pub fn new(gpu: &Gpu, views: &Views, shared: &SharedResources, with_floor: bool) -> Result<RefractionPass> {
         let target = RenderTarget::new(
             gpu,
             &RenderTargetDesc {
@@ -31,7 +31,7 @@ impl RefractionPass {
                 colour_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             },
         )?;
-        let scene_pipeline = pipeline::graphics_pipeline(
+        let scene_pipeline = Pipelines::new(
             gpu,
             &GraphicsPipelineDesc {
                 name: "refraction scene pipeline",
@@ -45,6 +45,7 @@ impl RefractionPass {
                 depth_write: true,
                 depth_compare: vk::CompareOp::GREATER,
             },
+            with_floor,
         )?;
         Ok(RefractionPass {
             target,
@@ -59,13 +60,14 @@ impl RefractionPass {
         frame: &FrameInputs,
         shared: &SharedResources,
         geometry: &SceneGeometry,
+        floor: bool,
     ) {
         let c = frame.uniforms.water_colour;
         self.target
             .begin(gpu, cmd, [c[0], c[1], c[2], frame.uniforms.water[1]]);
         let draws = frame.draws(ScenePass::Refraction);
         if !draws.is_empty() {
-            shared::bind(gpu, cmd, self.scene_pipeline);
+            shared::bind(gpu, cmd, self.scene_pipeline.get(floor));
             shared.bind_frame(gpu, cmd, shared.scene_layout);
             geometry.draw_objects(gpu, cmd, shared.scene_layout, frame, draws);
         }
@@ -73,8 +75,7 @@ impl RefractionPass {
     }
 
     pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle.
-        unsafe { gpu.device.destroy_pipeline(self.scene_pipeline, None) };
+        self.scene_pipeline.destroy(gpu);
         self.target.destroy(gpu);
     }
 }

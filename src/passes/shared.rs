@@ -109,3 +109,52 @@ pub fn draw_fullscreen(gpu: &Gpu, cmd: vk::CommandBuffer) {
     // SAFETY: a pipeline with no vertex input is bound.
     unsafe { gpu.device.cmd_draw(cmd, 3, 1, 0, 0) };
 }
+
+/// A pass's pipeline and, when the benchmark asks for it, the same pipeline
+/// with the constant-output fragment shader of the floor measurement.
+pub struct Pipelines {
+    shaded: vk::Pipeline,
+    floor: Option<vk::Pipeline>,
+}
+
+impl Pipelines {
+    pub fn new(gpu: &Gpu, desc: &pipeline::GraphicsPipelineDesc, with_floor: bool) -> Result<Pipelines> {
+        let shaded = pipeline::graphics_pipeline(gpu, desc)?;
+        let floor = if with_floor {
+            let name = format!("{} (floor)", desc.name);
+            let floor_desc = pipeline::GraphicsPipelineDesc { name: &name, fragment_shader: FLOOR_FRAGMENT_SHADER, ..*desc };
+            match pipeline::graphics_pipeline(gpu, &floor_desc) {
+                Ok(p) => Some(p),
+                Err(e) => {
+                    // SAFETY: not yet used.
+                    unsafe { gpu.device.destroy_pipeline(shaded, None) };
+                    return Err(e);
+                }
+            }
+        } else {
+            None
+        };
+        Ok(Pipelines { shaded, floor })
+    }
+
+    /// The floor pipeline when `floor` is asked for and was built, else the shaded one.
+    pub fn get(&self, floor: bool) -> vk::Pipeline {
+        match (floor, self.floor) {
+            (true, Some(p)) => p,
+            _ => self.shaded,
+        }
+    }
+
+    pub fn destroy(self, gpu: &Gpu) {
+        // SAFETY: the GPU is idle.
+        unsafe {
+            gpu.device.destroy_pipeline(self.shaded, None);
+            if let Some(p) = self.floor {
+                gpu.device.destroy_pipeline(p, None);
+            }
+        }
+    }
+}
+
+/// The fragment shader of the benchmark's floor: a constant colour.
+pub const FLOOR_FRAGMENT_SHADER: &str = "scene_floor.frag";

@@ -2,13 +2,13 @@
 
 use ash::vk;
 
-use super::shared::{self, SharedResources};
+use super::shared::{self, Pipelines, SharedResources};
 use crate::error::Result;
-use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
+use crate::gpu::pipeline::{GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::Gpu;
 
 pub struct SkyPass {
-    pipeline: vk::Pipeline,
+    pipeline: Pipelines,
 }
 
 impl SkyPass {
@@ -16,8 +16,9 @@ impl SkyPass {
         gpu: &Gpu,
         shared: &SharedResources,
         render_pass: vk::RenderPass,
+        with_floor: bool,
     ) -> Result<SkyPass> {
-        let pipeline = pipeline::graphics_pipeline(
+        let pipeline = Pipelines::new(
             gpu,
             &GraphicsPipelineDesc {
                 name: "sky pipeline",
@@ -32,18 +33,18 @@ impl SkyPass {
                 // Drawn at the far plane (depth 0 with reverse Z): only where the depth is still clear.
                 depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
             },
+            with_floor,
         )?;
         Ok(SkyPass { pipeline })
     }
 
-    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, shared: &SharedResources) {
-        shared::bind(gpu, cmd, self.pipeline);
+    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, shared: &SharedResources, floor: bool) {
+        shared::bind(gpu, cmd, self.pipeline.get(floor));
         shared.bind_frame(gpu, cmd, shared.sky_layout);
         shared::draw_fullscreen(gpu, cmd);
     }
 
     pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle.
-        unsafe { gpu.device.destroy_pipeline(self.pipeline, None) };
+        self.pipeline.destroy(gpu);
     }
 }

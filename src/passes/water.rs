@@ -12,7 +12,7 @@ use crate::error::Result;
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::{image, Gpu, Image};
-use crate::method::Method;
+use crate::method::{Method, Shading};
 
 /// The images the water shader samples.
 pub struct WaterInputs<'a> {
@@ -30,6 +30,8 @@ pub struct WaterPass {
     clamp_sampler: vk::Sampler,
     repeat_sampler: vk::Sampler,
     pipelines: HashMap<(Method, bool), vk::Pipeline>,
+    /// The benchmark's floor: the water drawn with a constant colour.
+    floor: Option<vk::Pipeline>,
 }
 
 impl WaterPass {
@@ -41,6 +43,7 @@ impl WaterPass {
         inputs: &WaterInputs,
         main_pass: vk::RenderPass,
         analysis_pass: Option<vk::RenderPass>,
+        with_floor: bool,
     ) -> Result<WaterPass> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
         let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
@@ -106,6 +109,7 @@ impl WaterPass {
             clamp_sampler,
             repeat_sampler,
             pipelines: HashMap::new(),
+            floor: None,
         };
         for method in Method::ALL {
             let mut variants = vec![(false, main_pass, vk::CompareOp::GREATER)];
@@ -145,6 +149,30 @@ impl WaterPass {
                 }
             }
         }
+        if with_floor {
+            let floor = pipeline::graphics_pipeline(
+                gpu,
+                &GraphicsPipelineDesc {
+                    name: "water pipeline (floor)",
+                    vertex_shader: "water.vert",
+                    fragment_shader: shared::FLOOR_FRAGMENT_SHADER,
+                    vertex_layout: VertexLayout::WaterGrid,
+                    layout,
+                    render_pass: main_pass,
+                    cull_mode: vk::CullModeFlags::NONE,
+                    front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+                    depth_write: true,
+                    depth_compare: vk::CompareOp::GREATER,
+                },
+            );
+            match floor {
+                Ok(p) => pass.floor = Some(p),
+                Err(e) => {
+                    pass.destroy(gpu);
+                    return Err(e);
+                }
+            }
+        }
         Ok(pass)
     }
 
@@ -154,12 +182,14 @@ impl WaterPass {
         cmd: vk::CommandBuffer,
         shared: &SharedResources,
         geometry: &SceneGeometry,
-        method: Method,
+        shading: Shading,
         analysis: bool,
     ) {
-        let Some(&pipeline) = self.pipelines.get(&(method, analysis)) else {
-            return;
+        let pipeline = match shading {
+            Shading::Lookup(method) => self.pipelines.get(&(method, analysis)).copied(),
+            Shading::Floor => self.floor,
         };
+        let Some(pipeline) = pipeline else { return };
         shared::bind(gpu, cmd, pipeline);
         shared.bind_frame(gpu, cmd, self.layout);
         // SAFETY: the water layout has the water set at set 1.
@@ -179,7 +209,7 @@ impl WaterPass {
     pub fn destroy(self, gpu: &Gpu) {
         // SAFETY: the GPU is idle.
         unsafe {
-            for (_, p) in self.pipelines {
+            for p in self.pipelines.into_values().chain(self.floor) {
                 gpu.device.destroy_pipeline(p, None);
             }
             gpu.device.destroy_sampler(self.clamp_sampler, None);

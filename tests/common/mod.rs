@@ -122,7 +122,7 @@ colour = {colour:?}
 /// Renders one frame of `scene` with `method` and returns the renderer for readback.
 pub fn render(gpu: &Gpu, scene: &Scene, method: Method, analysis: bool) -> Renderer {
     let mut renderer =
-        Renderer::new(gpu, scene, RendererOptions { analysis }).expect("renderer builds");
+        Renderer::new(gpu, scene, RendererOptions { analysis, floor: false }).expect("renderer builds");
     renderer.render(gpu, method, 1.5).expect("frame renders");
     renderer
 }

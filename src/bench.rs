@@ -1,0 +1,383 @@
+//! The benchmark: frame timings of the lookup methods against each other and
+//! against the floor (the same work with constant-output fragment shaders),
+//! measured side by side in one run, as the paper's Table 1 does for DBS
+//! against typical.
+
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::gpu::Gpu;
+use crate::method::{Method, Shading};
+use crate::output;
+use crate::renderer::{FrameStats, Renderer, RendererOptions, PASS_NAMES};
+use crate::scene::Scene;
+
+/// The passes a benchmark reports (the analysis pass is not run).
+pub const BENCH_PASSES: [&str; 6] = ["reflection", "refraction", "waves", "water", "objects", "sky"];
+
+/// Frames per second of the paper's Table 1 (1024x768, 32 768 water and
+/// 22 407 geometry polygons), for reference beside today's figures.
+pub const PAPER_TABLE_1: [(&str, f64, f64); 2] = [("GeForce 6600GT", 86.0, 94.0), ("GeForce 7800GT", 215.0, 221.0)];
+
+/// The waves advance by this much between rounds, as at 60 frames a second.
+const SECONDS_PER_ROUND: f32 = 1.0 / 60.0;
+
+#[derive(Clone, Debug)]
+pub struct BenchOptions {
+    pub methods: Vec<Method>,
+    pub frames: usize,
+    pub warmup: usize,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    pub median: f64,
+    pub p5: f64,
+    pub p95: f64,
+    pub mean: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct PassSummary {
+    pub median_ms: f64,
+    pub p5_ms: f64,
+    pub p95_ms: f64,
+}
+
+/// The median of per-round ratios with a distribution-free 95 % confidence
+/// interval (order statistics of the paired ratios).
+#[derive(Clone, Debug, Serialize)]
+pub struct Ratio {
+    pub median: f64,
+    pub ci95_low: f64,
+    pub ci95_high: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct MethodReport {
+    pub fps: f64,
+    /// GPU time of the frame (first to last timestamp).
+    pub frame_ms: Summary,
+    /// Host time from submit to fence.
+    pub wall_ms: Summary,
+    pub passes: BTreeMap<String, PassSummary>,
+    /// Paired by round: this method's frame over typical's in the same round.
+    pub ratio_to_typical: Option<Ratio>,
+    /// Paired by round: this method's frame over the floor's in the same round.
+    pub ratio_to_floor: Option<Ratio>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Triangles {
+    pub reflection: u64,
+    pub refraction: u64,
+    pub objects: u64,
+    pub water: u64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct PaperFigure {
+    pub device: String,
+    pub dbs_fps: f64,
+    pub typical_fps: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchReport {
+    pub scene: String,
+    pub device: String,
+    pub device_kind: String,
+    pub driver: String,
+    pub lp_num_threads: Option<String>,
+    pub size: [u32; 2],
+    pub reflection_map_size: [u32; 2],
+    /// Measured frames per method (after the warm-up).
+    pub frames: usize,
+    pub warmup: usize,
+    pub triangles_per_frame: Triangles,
+    /// Each method's report; `floor` is one of them.
+    pub methods: BTreeMap<String, MethodReport>,
+    pub paper_table_1: Vec<PaperFigure>,
+}
+
+/// One measured frame, for frames.csv.
+#[derive(Clone, Debug)]
+pub struct FrameRecord {
+    pub round: usize,
+    pub shading: Shading,
+    pub stats: FrameStats,
+}
+
+pub struct BenchRun {
+    pub report: BenchReport,
+    pub records: Vec<FrameRecord>,
+    pub renderer: Renderer,
+}
+
+/// Runs the benchmark: the floor and every method, interleaved frame by frame
+/// (the order rotating each round), so that the machine's drift falls on all
+/// of them alike. Warm-up rounds are discarded.
+pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun> {
+    if options.frames < 2 {
+        return Err(Error::InvalidParameter(format!("--frames {}: at least 2 frames are needed", options.frames)));
+    }
+    if options.methods.is_empty() {
+        return Err(Error::InvalidParameter("--methods names no method".into()));
+    }
+    let mut renderer = Renderer::new(gpu, scene, RendererOptions { analysis: false, floor: true })?;
+    let mut shadings = vec![Shading::Floor];
+    shadings.extend(options.methods.iter().map(|&m| Shading::Lookup(m)));
+
+    let rounds = options.warmup + options.frames;
+    let progress = progress_bar((rounds * shadings.len()) as u64);
+    let mut records = Vec::with_capacity(options.frames * shadings.len());
+    let mut last_stats = None;
+    for round in 0..rounds {
+        let time = round as f32 * SECONDS_PER_ROUND;
+        for k in 0..shadings.len() {
+            let shading = shadings[(round + k) % shadings.len()];
+            let stats = renderer.render_shaded(gpu, shading, time)?;
+            if round >= options.warmup {
+                records.push(FrameRecord { round: round - options.warmup, shading, stats: stats.clone() });
+            }
+            last_stats = Some(stats);
+            progress.inc(1);
+        }
+    }
+    progress.finish_and_clear();
+    let last = last_stats.ok_or_else(|| Error::InvalidParameter("no frame was rendered".into()))?;
+
+    let mut methods = BTreeMap::new();
+    for &shading in &shadings {
+        methods.insert(shading.name().to_string(), method_report(&records, shading, options.frames));
+    }
+    let info = &gpu.info;
+    let report = BenchReport {
+        scene: scene.name.clone(),
+        device: info.name.clone(),
+        device_kind: info.kind.clone(),
+        driver: info.driver.clone(),
+        lp_num_threads: std::env::var("LP_NUM_THREADS").ok(),
+        size: scene.camera.size,
+        reflection_map_size: [renderer.views.reflection_size.width, renderer.views.reflection_size.height],
+        frames: options.frames,
+        warmup: options.warmup,
+        triangles_per_frame: Triangles {
+            reflection: last.reflection_triangles,
+            refraction: last.refraction_triangles,
+            objects: last.main_triangles,
+            water: last.water_triangles,
+        },
+        methods,
+        paper_table_1: PAPER_TABLE_1
+            .iter()
+            .map(|&(device, dbs_fps, typical_fps)| PaperFigure { device: device.into(), dbs_fps, typical_fps })
+            .collect(),
+    };
+    Ok(BenchRun { report, records, renderer })
+}
+
+fn progress_bar(len: u64) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("bench {bar:40} {pos}/{len} frames, {eta} left") {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Frames of one shading in round order.
+fn frames_of(records: &[FrameRecord], shading: Shading) -> Vec<&FrameStats> {
+    records.iter().filter(|r| r.shading == shading).map(|r| &r.stats).collect()
+}
+
+fn method_report(records: &[FrameRecord], shading: Shading, frames: usize) -> MethodReport {
+    let own = frames_of(records, shading);
+    let frame_ms: Vec<f64> = own.iter().map(|s| s.gpu_ms).collect();
+    let wall_ms: Vec<f64> = own.iter().map(|s| s.wall_ms).collect();
+    let mut passes = BTreeMap::new();
+    for name in BENCH_PASSES {
+        let i = PASS_NAMES.iter().position(|p| *p == name).unwrap_or(0);
+        let values: Vec<f64> = own.iter().map(|s| s.pass_ms[i]).collect();
+        let s = summary(&values);
+        passes.insert(name.to_string(), PassSummary { median_ms: s.median, p5_ms: s.p5, p95_ms: s.p95 });
+    }
+    let ratio_to = |other: Shading| {
+        let theirs = frames_of(records, other);
+        if theirs.len() != frames || own.len() != frames {
+            return None;
+        }
+        let ratios: Vec<f64> = own.iter().zip(&theirs).map(|(a, b)| a.gpu_ms / b.gpu_ms).collect();
+        Some(paired_ratio(&ratios))
+    };
+    let frame = summary(&frame_ms);
+    MethodReport {
+        fps: 1000.0 / frame.median,
+        frame_ms: frame,
+        wall_ms: summary(&wall_ms),
+        passes,
+        ratio_to_typical: ratio_to(Shading::Lookup(Method::Typical)),
+        ratio_to_floor: ratio_to(Shading::Floor),
+    }
+}
+
+/// The value at quantile `q` of sorted `values` (linear interpolation).
+pub fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let position = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
+    let (lo, hi) = (position.floor() as usize, position.ceil() as usize);
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (position - lo as f64)
+}
+
+pub fn summary(values: &[f64]) -> Summary {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    Summary {
+        median: quantile(&sorted, 0.5),
+        p5: quantile(&sorted, 0.05),
+        p95: quantile(&sorted, 0.95),
+        mean: sorted.iter().sum::<f64>() / sorted.len().max(1) as f64,
+    }
+}
+
+/// Median of paired ratios with the order-statistic 95 % interval: the
+/// j-th and (n-j+1)-th smallest of n values, j = n/2 - 1.96 sqrt(n)/2.
+pub fn paired_ratio(ratios: &[f64]) -> Ratio {
+    let mut sorted = ratios.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let n = sorted.len();
+    let half_width = 1.96 * (n as f64).sqrt() / 2.0;
+    let j = ((n as f64 / 2.0 - half_width).floor().max(0.0)) as usize;
+    let k = (n - 1).saturating_sub(j);
+    Ratio { median: quantile(&sorted, 0.5), ci95_low: sorted[j.min(n - 1)], ci95_high: sorted[k] }
+}
+
+impl BenchReport {
+    /// The table printed to stdout.
+    pub fn table(&self) -> String {
+        let mut s = String::new();
+        let threads = self.lp_num_threads.as_deref().unwrap_or("unset");
+        s += &format!(
+            "waterline bench: {} at {}x{} (reflection map {}x{}), {} frames per method after {} warm-up\n",
+            self.scene, self.size[0], self.size[1], self.reflection_map_size[0], self.reflection_map_size[1], self.frames, self.warmup
+        );
+        s += &format!("device: {} ({}), driver: {}, LP_NUM_THREADS: {threads}\n", self.device, self.device_kind, self.driver);
+        let t = &self.triangles_per_frame;
+        s += &format!(
+            "triangles per frame after culling: reflection {}, refraction {}, objects {}, water {}\n\n",
+            t.reflection, t.refraction, t.objects, t.water
+        );
+        s += &format!(
+            "{:<8} {:>7} {:>26} {:>28} {:>8}\n",
+            "method", "fps", "frame ms median [p5, p95]", "x typical [95% CI]", "x floor"
+        );
+        for name in self.ordered_methods() {
+            let m = &self.methods[name];
+            let typical = m
+                .ratio_to_typical
+                .as_ref()
+                .map(|r| format!("{:.3} [{:.3}, {:.3}]", r.median, r.ci95_low, r.ci95_high))
+                .unwrap_or_else(|| "-".into());
+            let floor = m.ratio_to_floor.as_ref().map(|r| format!("{:.3}", r.median)).unwrap_or_else(|| "-".into());
+            s += &format!(
+                "{:<8} {:>7.1} {:>26} {:>28} {:>8}\n",
+                name,
+                m.fps,
+                format!("{:.2} [{:.2}, {:.2}]", m.frame_ms.median, m.frame_ms.p5, m.frame_ms.p95),
+                typical,
+                floor
+            );
+        }
+        s += "\nper pass, median ms [p5, p95]:\n";
+        s += &format!("{:<8}", "method");
+        for p in BENCH_PASSES {
+            s += &format!(" {p:>20}");
+        }
+        s += "\n";
+        for name in self.ordered_methods() {
+            s += &format!("{name:<8}");
+            for p in BENCH_PASSES {
+                let v = &self.methods[name].passes[p];
+                s += &format!(" {:>20}", format!("{:.2} [{:.2}, {:.2}]", v.median_ms, v.p5_ms, v.p95_ms));
+            }
+            s += "\n";
+        }
+        s += "\nthe paper's Table 1 (1024x768, 32 768 water + 22 407 geometry polygons), for reference:\n";
+        for p in &self.paper_table_1 {
+            s += &format!(
+                "  {:<15} DBS {:>5.0} fps, typical {:>5.0} fps: DBS frame x{:.3} typical's\n",
+                p.device,
+                p.dbs_fps,
+                p.typical_fps,
+                p.typical_fps / p.dbs_fps
+            );
+        }
+        s
+    }
+
+    /// Floor first, then typical, DBS, DBP, as measured.
+    pub fn ordered_methods(&self) -> Vec<&str> {
+        const ORDER: [&str; 4] = ["floor", "typical", "dbs", "dbp"];
+        let mut names: Vec<&str> = ORDER.into_iter().filter(|n| self.methods.contains_key(*n)).collect();
+        let others: Vec<&str> = self.methods.keys().map(|k| k.as_str()).filter(|k| !ORDER.contains(k)).collect();
+        names.extend(others);
+        names
+    }
+}
+
+/// frames.csv: one line per measured frame.
+pub fn frames_csv(records: &[FrameRecord]) -> String {
+    let mut s = String::from("round,method,wall_ms,frame_ms");
+    for p in BENCH_PASSES {
+        s += &format!(",{p}_ms");
+    }
+    s += "\n";
+    for r in records {
+        s += &format!("{},{},{:.4},{:.4}", r.round, r.shading, r.stats.wall_ms, r.stats.gpu_ms);
+        for p in BENCH_PASSES {
+            let i = PASS_NAMES.iter().position(|n| *n == p).unwrap_or(0);
+            s += &format!(",{:.4}", r.stats.pass_ms[i]);
+        }
+        s += "\n";
+    }
+    s
+}
+
+/// Writes bench.json, frames.csv, the frame-time plot (SVG and PNG) and the
+/// paper's Figure 7 made anew (DBS and typical of the same frame side by side).
+pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.to_path_buf(), source })?;
+    let write = |name: &str, bytes: &[u8]| {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).map_err(|source| Error::Io { path, source })
+    };
+    let json = serde_json::to_string_pretty(&run.report)
+        .map_err(|e| Error::InvalidParameter(format!("bench.json: {e}")))?;
+    write("bench.json", json.as_bytes())?;
+    write("frames.csv", frames_csv(&run.records).as_bytes())?;
+    let svg = crate::plot::frame_time_svg(&run.report, &run.records);
+    write("frames.svg", svg.as_bytes())?;
+    output::write_png(&dir.join("frames.png"), &crate::plot::svg_to_png(&svg)?)?;
+
+    let methods: Vec<&str> = run.report.methods.keys().map(|k| k.as_str()).collect();
+    if methods.contains(&"dbs") && methods.contains(&"typical") {
+        let time = 1.0;
+        let mut images = Vec::new();
+        for method in [Method::Dbs, Method::Typical] {
+            run.renderer.render(gpu, method, time)?;
+            let colour = run.renderer.read_colour(gpu)?;
+            colour.check_finite()?;
+            images.push(output::colour_image(&colour));
+        }
+        output::write_png(&dir.join("figure7.png"), &output::side_by_side(&images[0], &images[1]))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,111 @@
+//! The benchmark's frame-time plot: one row per method, every frame as a
+//! dot, a box from the 25th to the 75th percentile, the median as a line and
+//! whiskers at the 5th and 95th. Written as SVG, rasterised to PNG by resvg.
+
+use crate::bench::{quantile, BenchReport, FrameRecord};
+use crate::error::{Error, Result};
+
+const WIDTH: f64 = 900.0;
+const LEFT: f64 = 90.0;
+const RIGHT: f64 = 30.0;
+const ROW: f64 = 56.0;
+const TOP: f64 = 50.0;
+
+fn nice_step(range: f64) -> f64 {
+    let raw = range / 6.0;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * magnitude).find(|s| *s >= raw).unwrap_or(10.0 * magnitude)
+}
+
+pub fn frame_time_svg(report: &BenchReport, records: &[FrameRecord]) -> String {
+    let names = report.ordered_methods();
+    let all: Vec<f64> = records.iter().map(|r| r.stats.gpu_ms).filter(|v| v.is_finite()).collect();
+    let lo = all.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = all.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (0.0, 1.0) };
+    let pad = (hi - lo) * 0.05;
+    let (lo, hi) = ((lo - pad).max(0.0), hi + pad);
+    let height = TOP + ROW * names.len() as f64 + 50.0;
+    let x = |ms: f64| LEFT + (ms - lo) / (hi - lo) * (WIDTH - LEFT - RIGHT);
+
+    let mut s = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{height}" viewBox="0 0 {WIDTH} {height}" font-family="DejaVu Sans, sans-serif" font-size="13">
+<rect width="100%" height="100%" fill="white"/>
+<text x="{LEFT}" y="22" font-size="15">GPU frame time per method: {} {}x{}, {} ({} frames each)</text>
+"#,
+        report.scene, report.size[0], report.size[1], xml_escape(&report.device), report.frames
+    );
+    let step = nice_step(hi - lo);
+    let mut tick = (lo / step).ceil() * step;
+    let axis_y = TOP + ROW * names.len() as f64 + 5.0;
+    while tick <= hi {
+        let tx = x(tick);
+        s += &format!(
+            r##"<line x1="{tx:.1}" y1="{TOP}" x2="{tx:.1}" y2="{axis_y}" stroke="#e4e4e4"/><text x="{tx:.1}" y="{:.1}" text-anchor="middle">{}</text>
+"##,
+            axis_y + 18.0,
+            format_tick(tick, step)
+        );
+        tick += step;
+    }
+    s += &format!(r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">milliseconds</text>
+"#, (LEFT + WIDTH - RIGHT) / 2.0, axis_y + 38.0);
+    let colours = ["#777777", "#d95f02", "#1b9e77", "#7570b3", "#e7298a"];
+    for (row, name) in names.iter().enumerate() {
+        let cy = TOP + ROW * row as f64 + ROW / 2.0;
+        let colour = colours[row % colours.len()];
+        let mut values: Vec<f64> = records.iter().filter(|r| r.shading.name() == *name).map(|r| r.stats.gpu_ms).collect();
+        s += &format!(r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{name}</text>
+"#, LEFT - 10.0, cy + 4.0);
+        for (i, v) in values.iter().enumerate() {
+            // A deterministic jitter spreads the dots over the row.
+            let jitter = ((i as f64 * 0.618_034).fract() - 0.5) * ROW * 0.55;
+            s += &format!(r#"<circle cx="{:.1}" cy="{:.1}" r="1.8" fill="{colour}" fill-opacity="0.45"/>
+"#, x(*v), cy + jitter);
+        }
+        values.sort_by(f64::total_cmp);
+        let q = |p: f64| x(quantile(&values, p));
+        let (h, top) = (ROW * 0.6, cy - ROW * 0.3);
+        s += &format!(
+            r#"<line x1="{:.1}" y1="{cy:.1}" x2="{:.1}" y2="{cy:.1}" stroke="black"/><rect x="{:.1}" y="{top:.1}" width="{:.1}" height="{h:.1}" fill="none" stroke="black"/><line x1="{:.1}" y1="{top:.1}" x2="{:.1}" y2="{:.1}" stroke="black" stroke-width="2.5"/>
+"#,
+            q(0.05),
+            q(0.95),
+            q(0.25),
+            (q(0.75) - q(0.25)).max(0.5),
+            q(0.5),
+            q(0.5),
+            top + h
+        );
+    }
+    s += "</svg>\n";
+    s
+}
+
+fn format_tick(v: f64, step: f64) -> String {
+    if step >= 1.0 {
+        format!("{v:.0}")
+    } else if step >= 0.1 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:.2}")
+    }
+}
+
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// Rasterises an SVG with resvg, using the system's fonts for its text.
+pub fn svg_to_png(svg: &str) -> Result<image::RgbImage> {
+    let mut options = resvg::usvg::Options::default();
+    options.fontdb_mut().load_system_fonts();
+    let tree = resvg::usvg::Tree::from_str(svg, &options).map_err(|e| Error::InvalidParameter(format!("plot SVG: {e}")))?;
+    let size = tree.size().to_int_size();
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height())
+        .ok_or_else(|| Error::InvalidParameter("plot has no size".into()))?;
+    resvg::render(&tree, resvg::tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    let rgba = image::RgbaImage::from_raw(size.width(), size.height(), pixmap.take())
+        .ok_or_else(|| Error::InvalidParameter("plot raster has the wrong size".into()))?;
+    Ok(image::DynamicImage::ImageRgba8(rgba).to_rgb8())
+}
