@@ -12,6 +12,10 @@ layout(set = 1, binding = 0) uniform sampler2D reflection_map;  // rgb: mirrored
 layout(set = 1, binding = 1) uniform sampler2D refraction_map;  // rgb: underwater scene, a: s
 layout(set = 1, binding = 2) uniform sampler2D normal_map;      // xyz: wave normal N', w: height
 layout(set = 1, binding = 3) uniform sampler2D fresnel_table;   // r: air-to-water R, g: water-to-air T
+// The same two maps with nearest filtering, for reading a distance: between
+// an object and the sky behind it a filtered distance would be neither.
+layout(set = 1, binding = 4) uniform sampler2D reflection_distance;
+layout(set = 1, binding = 5) uniform sampler2D refraction_path;
 
 layout(location = 0) in vec3 in_eye_vector;
 layout(location = 1) in vec2 in_wave_uv;
@@ -30,7 +34,7 @@ void main() {
 
     // The perturbed reflection lookup.
     vec2 uv0 = clip_to_uv(in_reflection_clip);
-    float mirror_distance = texture(reflection_map, uv0).a;  // d, from the alpha channel
+    float mirror_distance = texture(reflection_distance, uv0).a;  // d, from the alpha channel
 #if defined(METHOD_TYPICAL)
     vec2 reflection_uv = typical_uv(uv0, wave_normal, frame.typical.xy);
 #else
@@ -54,7 +58,7 @@ void main() {
     // at path length s, moved by how much the wave turns the refracted ray
     // (the distance-based idea applied to s; it vanishes on flat water).
     vec2 refraction_uv0 = clip_to_uv(in_view_clip);
-    float path0 = texture(refraction_map, refraction_uv0).a;
+    float path0 = texture(refraction_path, refraction_uv0).a;
     vec3 bend = refract(eye_dir, wave_normal, frame.wave_params.z) - refract(eye_dir, vec3(0.0, 1.0, 0.0), frame.wave_params.z);
     vec4 refraction = texture(refraction_map, clip_to_uv(in_view_clip + frame.view_proj * vec4(path0 * bend, 0.0)));
 

@@ -267,9 +267,18 @@ impl BenchReport {
         let threads = self.lp_num_threads.as_deref().unwrap_or("unset");
         s += &format!(
             "waterline bench: {} at {}x{} (reflection map {}x{}), {} frames per method after {} warm-up\n",
-            self.scene, self.size[0], self.size[1], self.reflection_map_size[0], self.reflection_map_size[1], self.frames, self.warmup
+            self.scene,
+            self.size[0],
+            self.size[1],
+            self.reflection_map_size[0],
+            self.reflection_map_size[1],
+            self.frames,
+            self.warmup
         );
-        s += &format!("device: {} ({}), driver: {}, LP_NUM_THREADS: {threads}\n", self.device, self.device_kind, self.driver);
+        s += &format!(
+            "device: {} ({}), driver: {}, LP_NUM_THREADS: {threads}\n",
+            self.device, self.device_kind, self.driver
+        );
         let t = &self.triangles_per_frame;
         s += &format!(
             "triangles per frame after culling: reflection {}, refraction {}, objects {}, water {}\n\n",
@@ -359,8 +368,8 @@ pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path) -> Result<()> {
         let path = dir.join(name);
         std::fs::write(&path, bytes).map_err(|source| Error::Io { path, source })
     };
-    let json = serde_json::to_string_pretty(&run.report)
-        .map_err(|e| Error::InvalidParameter(format!("bench.json: {e}")))?;
+    let json =
+        serde_json::to_string_pretty(&run.report).map_err(|e| Error::InvalidParameter(format!("bench.json: {e}")))?;
     write("bench.json", json.as_bytes())?;
     write("frames.csv", frames_csv(&run.records).as_bytes())?;
     let svg = crate::plot::frame_time_svg(&run.report, &run.records);

@@ -20,15 +20,9 @@ pub enum Error {
     #[error("Vulkan device lost in {call}")]
     DeviceLost { call: &'static str },
     #[error("out of {kind} memory in {call}")]
-    OutOfMemory {
-        call: &'static str,
-        kind: &'static str,
-    },
+    OutOfMemory { call: &'static str, kind: &'static str },
     #[error("{call} failed: {result}")]
-    Vulkan {
-        call: &'static str,
-        result: vk::Result,
-    },
+    Vulkan { call: &'static str, result: vk::Result },
     #[error("GPU memory allocation for '{name}' failed: {source}")]
     Allocation {
         name: String,
@@ -60,19 +54,13 @@ impl Error {
         match result {
             vk::Result::ERROR_DEVICE_LOST => Error::DeviceLost { call },
             vk::Result::ERROR_OUT_OF_HOST_MEMORY => Error::OutOfMemory { call, kind: "host" },
-            vk::Result::ERROR_OUT_OF_DEVICE_MEMORY => Error::OutOfMemory {
-                call,
-                kind: "device",
-            },
+            vk::Result::ERROR_OUT_OF_DEVICE_MEMORY => Error::OutOfMemory { call, kind: "device" },
             result => Error::Vulkan { call, result },
         }
     }
 
     pub fn input(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
-        Error::Input {
-            path: path.into(),
-            message: message.into(),
-        }
+        Error::Input { path: path.into(), message: message.into() }
     }
 }
 

@@ -90,14 +90,8 @@ enum Command {
 }
 
 fn parse_size(s: &str) -> std::result::Result<[u32; 2], String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT"))?;
-    let parse = |v: &str| {
-        v.trim()
-            .parse::<u32>()
-            .map_err(|_| format!("'{s}' is not WIDTHxHEIGHT"))
-    };
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT"))?;
+    let parse = |v: &str| v.trim().parse::<u32>().map_err(|_| format!("'{s}' is not WIDTHxHEIGHT"));
     Ok([parse(w)?, parse(h)?])
 }
 
@@ -114,15 +108,9 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Render {
-            scene,
-            method,
-            out,
-            size,
-            time,
-            layers,
-            gpu,
-        } => render(&scene, method, &out, size, time, layers.as_deref(), &gpu),
+        Command::Render { scene, method, out, size, time, layers, gpu } => {
+            render(&scene, method, &out, size, time, layers.as_deref(), &gpu)
+        }
         Command::Bench { scene, methods, frames, warmup, size, out, gpu } => {
             bench(&scene, methods, frames, warmup, size, &out, &gpu)
         }
@@ -136,9 +124,7 @@ fn open_gpu(args: &GpuArgs) -> Result<Gpu> {
 
 fn check_time(time: f32) -> Result<()> {
     if !time.is_finite() {
-        return Err(Error::InvalidParameter(format!(
-            "--time {time} is not a finite number"
-        )));
+        return Err(Error::InvalidParameter(format!("--time {time} is not a finite number")));
     }
     Ok(())
 }
@@ -153,16 +139,8 @@ fn render(
     gpu_args: &GpuArgs,
 ) -> Result<()> {
     check_time(time)?;
-    if out
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.eq_ignore_ascii_case("png"))
-        != Some(true)
-    {
-        return Err(Error::InvalidParameter(format!(
-            "--out {}: the output must be a .png file",
-            out.display()
-        )));
+    if out.extension().and_then(|e| e.to_str()).map(|e| e.eq_ignore_ascii_case("png")) != Some(true) {
+        return Err(Error::InvalidParameter(format!("--out {}: the output must be a .png file", out.display())));
     }
     let mut scene = Scene::load(scene_path)?;
     if let Some(size) = size {
@@ -190,15 +168,9 @@ fn render(
             }
             layer_images = vec![
                 ("reflection-colour.png", output::colour_image(&reflection)),
-                (
-                    "reflection-distance.png",
-                    output::distance_image(&reflection, sky),
-                ),
+                ("reflection-distance.png", output::distance_image(&reflection, sky)),
                 ("refraction-colour.png", output::colour_image(&refraction)),
-                (
-                    "refraction-path.png",
-                    output::distance_image(&refraction, sky),
-                ),
+                ("refraction-path.png", output::distance_image(&refraction, sky)),
                 ("normal-map.png", output::normal_image(&normals)),
                 ("fresnel-table.png", output::fresnel_plot(&fresnel)),
             ];
@@ -270,18 +242,8 @@ fn info(args: &GpuArgs) -> Result<()> {
     println!("max image size:       {}", i.max_image_dimension_2d);
     println!("max push constants:   {} bytes", i.max_push_constants_size);
     println!("max colour targets:   {}", i.max_color_attachments);
-    println!(
-        "timestamp period:     {} ns ({} valid bits)",
-        i.timestamp_period_ns, i.timestamp_valid_bits
-    );
-    println!(
-        "validation:           {}",
-        if i.validation {
-            "on (with synchronization validation)"
-        } else {
-            "off"
-        }
-    );
+    println!("timestamp period:     {} ns ({} valid bits)", i.timestamp_period_ns, i.timestamp_valid_bits);
+    println!("validation:           {}", if i.validation { "on (with synchronization validation)" } else { "off" });
     if let Ok(threads) = std::env::var("LP_NUM_THREADS") {
         println!("LP_NUM_THREADS:       {threads}");
     }

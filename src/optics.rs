@@ -94,10 +94,7 @@ pub fn fresnel_terms(cos_alpha: f32, ior: f32) -> (f32, f32) {
     let sin_alpha = (1.0 - cos_alpha * cos_alpha).max(0.0).sqrt();
     let sin_theta = sin_alpha / ior;
     let cos_theta = (1.0 - sin_theta * sin_theta).max(0.0).sqrt();
-    (
-        fresnel_reflectance(cos_alpha, AIR_IOR, ior),
-        1.0 - fresnel_reflectance(cos_theta, ior, AIR_IOR),
-    )
+    (fresnel_reflectance(cos_alpha, AIR_IOR, ior), 1.0 - fresnel_reflectance(cos_theta, ior, AIR_IOR))
 }
 
 /// DBS: `AP = P + d R'`.
@@ -120,11 +117,7 @@ pub fn dbp_approx_point(
     let along_mirror = mirror_dir.dot(n);
     let along_reflect = reflect_dir.dot(n);
     let t = (mirror_distance * along_mirror / along_reflect.max(1e-4)).min(sky);
-    let t = if horizontal > 1e-3 {
-        t
-    } else {
-        mirror_distance
-    };
+    let t = if horizontal > 1e-3 { t } else { mirror_distance };
     surface_point + t * reflect_dir
 }
 

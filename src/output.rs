@@ -9,11 +9,7 @@ use crate::gpu::readback::FloatImage;
 /// scenes are lit to stay within range, and the sun's disc saturates).
 pub fn srgb8(linear: f32) -> u8 {
     let c = linear.clamp(0.0, 1.0);
-    let s = if c <= 0.0031308 {
-        12.92 * c
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    };
+    let s = if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
     (s * 255.0 + 0.5) as u8
 }
 
@@ -73,19 +69,13 @@ pub fn fresnel_plot(table: &FloatImage) -> image::RgbImage {
 /// leaves a partial image under the final name.
 pub fn write_png(path: &Path, image: &image::RgbImage) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-            path: dir.to_path_buf(),
-            source,
-        })?;
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.to_path_buf(), source })?;
     }
     let tmp = path.with_extension("png.partial");
     image
         .save_with_format(&tmp, image::ImageFormat::Png)
         .map_err(|e| Error::input(&tmp, format!("cannot write PNG: {e}")))?;
-    std::fs::rename(&tmp, path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    std::fs::rename(&tmp, path).map_err(|source| Error::Io { path: path.to_path_buf(), source })
 }
 
 /// Two images side by side with a small gap (the paper's Figure 7 layout).

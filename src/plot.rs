@@ -33,7 +33,11 @@ pub fn frame_time_svg(report: &BenchReport, records: &[FrameRecord]) -> String {
 <rect width="100%" height="100%" fill="white"/>
 <text x="{LEFT}" y="22" font-size="15">GPU frame time per method: {} {}x{}, {} ({} frames each)</text>
 "#,
-        report.scene, report.size[0], report.size[1], xml_escape(&report.device), report.frames
+        report.scene,
+        report.size[0],
+        report.size[1],
+        xml_escape(&report.device),
+        report.frames
     );
     let step = nice_step(hi - lo);
     let mut tick = (lo / step).ceil() * step;
@@ -48,20 +52,33 @@ pub fn frame_time_svg(report: &BenchReport, records: &[FrameRecord]) -> String {
         );
         tick += step;
     }
-    s += &format!(r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">milliseconds</text>
-"#, (LEFT + WIDTH - RIGHT) / 2.0, axis_y + 38.0);
+    s += &format!(
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">milliseconds</text>
+"#,
+        (LEFT + WIDTH - RIGHT) / 2.0,
+        axis_y + 38.0
+    );
     let colours = ["#777777", "#d95f02", "#1b9e77", "#7570b3", "#e7298a"];
     for (row, name) in names.iter().enumerate() {
         let cy = TOP + ROW * row as f64 + ROW / 2.0;
         let colour = colours[row % colours.len()];
-        let mut values: Vec<f64> = records.iter().filter(|r| r.shading.name() == *name).map(|r| r.stats.gpu_ms).collect();
-        s += &format!(r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{name}</text>
-"#, LEFT - 10.0, cy + 4.0);
+        let mut values: Vec<f64> =
+            records.iter().filter(|r| r.shading.name() == *name).map(|r| r.stats.gpu_ms).collect();
+        s += &format!(
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{name}</text>
+"#,
+            LEFT - 10.0,
+            cy + 4.0
+        );
         for (i, v) in values.iter().enumerate() {
             // A deterministic jitter spreads the dots over the row.
             let jitter = ((i as f64 * 0.618_034).fract() - 0.5) * ROW * 0.55;
-            s += &format!(r#"<circle cx="{:.1}" cy="{:.1}" r="1.8" fill="{colour}" fill-opacity="0.45"/>
-"#, x(*v), cy + jitter);
+            s += &format!(
+                r#"<circle cx="{:.1}" cy="{:.1}" r="1.8" fill="{colour}" fill-opacity="0.45"/>
+"#,
+                x(*v),
+                cy + jitter
+            );
         }
         values.sort_by(f64::total_cmp);
         let q = |p: f64| x(quantile(&values, p));
@@ -100,7 +117,8 @@ fn xml_escape(s: &str) -> String {
 pub fn svg_to_png(svg: &str) -> Result<image::RgbImage> {
     let mut options = resvg::usvg::Options::default();
     options.fontdb_mut().load_system_fonts();
-    let tree = resvg::usvg::Tree::from_str(svg, &options).map_err(|e| Error::InvalidParameter(format!("plot SVG: {e}")))?;
+    let tree =
+        resvg::usvg::Tree::from_str(svg, &options).map_err(|e| Error::InvalidParameter(format!("plot SVG: {e}")))?;
     let size = tree.size().to_int_size();
     let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height())
         .ok_or_else(|| Error::InvalidParameter("plot has no size".into()))?;

@@ -90,11 +90,7 @@ impl Renderer {
                 colour_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
             },
         )?;
-        let analysis_view = if options.analysis {
-            Some(analysis_target(gpu, &views, &main_view)?)
-        } else {
-            None
-        };
+        let analysis_view = if options.analysis { Some(analysis_target(gpu, &views, &main_view)?) } else { None };
         let water = WaterPass::new(
             gpu,
             &shared,
@@ -139,7 +135,7 @@ impl Renderer {
     /// Renders one frame with `shading` (a lookup method, or the benchmark's
     /// floor when the renderer was built with it) and waits for it.
     pub fn render_shaded(&mut self, gpu: &Gpu, shading: Shading, time: f32) -> Result<FrameStats> {
-        let frame = FrameInputs::new(&self.scene, &self.views, time);
+        let frame = FrameInputs::new(&self.scene, &self.views, &self.geometry.water_chunks, time);
         self.shared.write_uniforms(&frame.uniforms)?;
         let cmd = self.commands.begin(gpu)?;
         self.record_frame(gpu, cmd, &frame, shading);
@@ -156,7 +152,7 @@ impl Renderer {
             reflection_triangles: self.geometry.triangles(frame.draws(ScenePass::Reflection)),
             refraction_triangles: self.geometry.triangles(frame.draws(ScenePass::Refraction)),
             main_triangles: self.geometry.triangles(frame.draws(ScenePass::Main)),
-            water_triangles: self.geometry.water_index_count as u64 / 3,
+            water_triangles: self.geometry.water_triangles(&frame.water_chunks),
         })
     }
 
@@ -183,9 +179,8 @@ impl Renderer {
         // 5. The water surface with the chosen lookup, then 6. the rest of the
         //    scene and the sky around it, in the main view.
         let sky = frame.uniforms.sky_horizon;
-        self.main_view
-            .begin(gpu, cmd, [sky[0], sky[1], sky[2], 1.0]);
-        self.water.record(gpu, cmd, shared, geometry, shading, false);
+        self.main_view.begin(gpu, cmd, [sky[0], sky[1], sky[2], 1.0]);
+        self.water.record(gpu, cmd, shared, geometry, &frame.water_chunks, shading, false);
         self.timestamps.write(gpu, cmd, 4);
         self.objects.record(gpu, cmd, frame, shared, geometry, floor);
         self.timestamps.write(gpu, cmd, 5);
@@ -196,7 +191,7 @@ impl Renderer {
         // Analysis: what each water pixel's lookup used, over the main depth.
         if let Some(analysis) = &self.analysis_view {
             analysis.begin(gpu, cmd, [0.0; 4]);
-            self.water.record(gpu, cmd, shared, geometry, shading, true);
+            self.water.record(gpu, cmd, shared, geometry, &frame.water_chunks, shading, true);
             analysis.end(gpu, cmd);
         }
         self.timestamps.write(gpu, cmd, 7);
@@ -210,34 +205,19 @@ impl Renderer {
     /// The last frame's analysis image: per water pixel (uv.x, uv.y, d at
     /// uv, d at the unperturbed uv0); zero where no water shows.
     pub fn read_analysis(&self, gpu: &Gpu) -> Result<Option<FloatImage>> {
-        self.analysis_view
-            .as_ref()
-            .map(|a| read_float_image(gpu, &a.colour, a.colour_layout))
-            .transpose()
+        self.analysis_view.as_ref().map(|a| read_float_image(gpu, &a.colour, a.colour_layout)).transpose()
     }
 
     pub fn read_reflection_map(&self, gpu: &Gpu) -> Result<FloatImage> {
-        read_float_image(
-            gpu,
-            &self.reflection.target.colour,
-            self.reflection.target.colour_layout,
-        )
+        read_float_image(gpu, &self.reflection.target.colour, self.reflection.target.colour_layout)
     }
 
     pub fn read_refraction_map(&self, gpu: &Gpu) -> Result<FloatImage> {
-        read_float_image(
-            gpu,
-            &self.refraction.target.colour,
-            self.refraction.target.colour_layout,
-        )
+        read_float_image(gpu, &self.refraction.target.colour, self.refraction.target.colour_layout)
     }
 
     pub fn read_normal_map(&self, gpu: &Gpu) -> Result<FloatImage> {
-        read_float_image(
-            gpu,
-            &self.waves.normal_map,
-            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-        )
+        read_float_image(gpu, &self.waves.normal_map, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
     }
 
     pub fn read_height_map(&self, gpu: &Gpu) -> Result<FloatImage> {
@@ -245,11 +225,7 @@ impl Renderer {
     }
 
     pub fn read_fresnel_table(&self, gpu: &Gpu) -> Result<FloatImage> {
-        read_float_image(
-            gpu,
-            &self.fresnel.image,
-            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-        )
+        read_float_image(gpu, &self.fresnel.image, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
     }
 
     pub fn scene(&self) -> &Scene {

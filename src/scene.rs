@@ -143,10 +143,7 @@ impl Water {
     /// The steepest slope the waves can reach: the sum of `A |k|`, a bound on
     /// the height map's gradient. The reflection field of view follows from it.
     pub fn max_slope(&self) -> f64 {
-        self.waves
-            .iter()
-            .map(|w| w.amplitude * w.wave_vector.length())
-            .sum()
+        self.waves.iter().map(|w| w.amplitude * w.wave_vector.length()).sum()
     }
 
     pub fn min_corner(&self) -> DVec2 {
@@ -186,10 +183,7 @@ pub struct Bounds {
 
 impl Bounds {
     pub fn empty() -> Bounds {
-        Bounds {
-            min: DVec3::splat(f64::INFINITY),
-            max: DVec3::splat(f64::NEG_INFINITY),
-        }
+        Bounds { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) }
     }
     pub fn include(&mut self, p: DVec3) {
         self.min = self.min.min(p);
@@ -244,10 +238,7 @@ pub const MAX_OUTPUT_SIDE: u32 = 16384;
 impl Scene {
     /// Loads and checks a scene file and every model and texture it names.
     pub fn load(path: &Path) -> Result<Scene> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
         Scene::from_toml(path, &text)
     }
 
@@ -265,22 +256,15 @@ impl Scene {
             size: file.camera.size,
         };
         if !(1.0..=170.0).contains(&file.camera.fov_y_degrees) {
-            return Err(bad(format!(
-                "camera.fov_y_degrees = {} is outside 1..170",
-                file.camera.fov_y_degrees
-            )));
+            return Err(bad(format!("camera.fov_y_degrees = {} is outside 1..170", file.camera.fov_y_degrees)));
         }
         check_size(path, "camera.size", camera.size)?;
         if (camera.target - camera.position).length() < 1e-9 {
-            return Err(bad(
-                "camera.target is the camera position: the view has no direction".into(),
-            ));
+            return Err(bad("camera.target is the camera position: the view has no direction".into()));
         }
         let forward = (camera.target - camera.position).normalize();
         if forward.y.abs() > 0.9999 {
-            return Err(bad(
-                "camera looks straight up or down: the view's up direction is undefined".into(),
-            ));
+            return Err(bad("camera looks straight up or down: the view's up direction is undefined".into()));
         }
 
         let sun_direction = finite3(path, "sun.direction", file.sun.direction)?;
@@ -301,16 +285,10 @@ impl Scene {
         let water_height = finite(path, "water.height", w.height)?;
         let extent = finite2(path, "water.extent", w.extent)?;
         if extent.x <= 0.0 || extent.y <= 0.0 {
-            return Err(bad(format!(
-                "water.extent = {:?} must be positive",
-                w.extent
-            )));
+            return Err(bad(format!("water.extent = {:?} must be positive", w.extent)));
         }
         if w.grid[0] == 0 || w.grid[1] == 0 || w.grid[0] > 2048 || w.grid[1] > 2048 {
-            return Err(bad(format!(
-                "water.grid = {:?} must be 1..2048 quads per side",
-                w.grid
-            )));
+            return Err(bad(format!("water.grid = {:?} must be 1..2048 quads per side", w.grid)));
         }
         let tile = finite(path, "water.tile", w.tile)?;
         if tile <= 0.0 {
@@ -318,49 +296,29 @@ impl Scene {
         }
         let density = finite(path, "water.density", w.density)?;
         if density < 0.0 {
-            return Err(bad(format!(
-                "water.density = {density} must not be negative"
-            )));
+            return Err(bad(format!("water.density = {density} must not be negative")));
         }
         let ior = finite(path, "water.ior", w.ior)?;
         if !(1.0..=3.0).contains(&ior) {
             return Err(bad(format!("water.ior = {ior} is outside 1..3")));
         }
         if w.waves.len() > MAX_WAVES {
-            return Err(bad(format!(
-                "water.waves has {} waves; at most {MAX_WAVES} are supported",
-                w.waves.len()
-            )));
+            return Err(bad(format!("water.waves has {} waves; at most {MAX_WAVES} are supported", w.waves.len())));
         }
         let mut waves = Vec::new();
         for (i, wave) in w.waves.iter().enumerate() {
             let amplitude = finite(path, &format!("water.waves[{i}].amplitude"), wave.amplitude)?;
-            let wavelength = finite(
-                path,
-                &format!("water.waves[{i}].wavelength"),
-                wave.wavelength,
-            )?;
-            let direction = finite(
-                path,
-                &format!("water.waves[{i}].direction_degrees"),
-                wave.direction_degrees,
-            )?;
+            let wavelength = finite(path, &format!("water.waves[{i}].wavelength"), wave.wavelength)?;
+            let direction = finite(path, &format!("water.waves[{i}].direction_degrees"), wave.direction_degrees)?;
             if amplitude < 0.0 || wavelength <= 0.0 {
-                return Err(bad(format!(
-                    "water.waves[{i}]: amplitude must be >= 0 and wavelength > 0"
-                )));
+                return Err(bad(format!("water.waves[{i}]: amplitude must be >= 0 and wavelength > 0")));
             }
             if wavelength > tile * 64.0 || wavelength < tile / 128.0 {
                 return Err(bad(format!(
                     "water.waves[{i}].wavelength = {wavelength} m does not fit the tile of {tile} m (tile/128 .. 64 tiles)"
                 )));
             }
-            waves.push(snap_wave(
-                amplitude,
-                wavelength,
-                direction.to_radians(),
-                tile,
-            ));
+            waves.push(snap_wave(amplitude, wavelength, direction.to_radians(), tile));
         }
         let water = Water {
             height: water_height,
@@ -395,14 +353,9 @@ impl Scene {
             let position = finite3(path, &field("position"), o.position)?;
             let scale = finite3(path, &field("scale"), o.scale)?;
             if scale.abs().min_element() < 1e-9 {
-                return Err(bad(format!(
-                    "{} = {:?} has a zero component",
-                    field("scale"),
-                    o.scale
-                )));
+                return Err(bad(format!("{} = {:?} has a zero component", field("scale"), o.scale)));
             }
-            let rotation =
-                finite(path, &field("rotation_y_degrees"), o.rotation_y_degrees)?.to_radians();
+            let rotation = finite(path, &field("rotation_y_degrees"), o.rotation_y_degrees)?.to_radians();
             let colour = colour(path, &field("colour"), o.colour)?;
             let model_path = base.join(&o.model);
             let mesh = match mesh_by_path.get(&model_path) {
@@ -417,45 +370,22 @@ impl Scene {
                 None => None,
                 Some(t) => {
                     let texture_path = base.join(t);
-                    let image = image::open(&texture_path).map_err(|e| {
-                        Error::input(&texture_path, format!("cannot read texture: {e}"))
-                    })?;
+                    let image = image::open(&texture_path)
+                        .map_err(|e| Error::input(&texture_path, format!("cannot read texture: {e}")))?;
                     Some(image.to_rgba8())
                 }
             };
-            let transform = DMat4::from_scale_rotation_translation(
-                scale,
-                glam::DQuat::from_rotation_y(rotation),
-                position,
-            );
+            let transform =
+                DMat4::from_scale_rotation_translation(scale, glam::DQuat::from_rotation_y(rotation), position);
             let mut bounds = Bounds::empty();
             for v in &meshes[mesh].vertices {
                 bounds.include(transform.transform_point3(DVec3::from(v.position.map(f64::from))));
             }
-            objects.push(Object {
-                name: o.name.clone(),
-                mesh,
-                transform,
-                colour,
-                texture,
-                bounds,
-            });
+            objects.push(Object { name: o.name.clone(), mesh, transform, colour, texture, bounds });
         }
 
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "scene".into());
-        Ok(Scene {
-            path: path.to_path_buf(),
-            name,
-            camera,
-            sun,
-            sky,
-            water,
-            meshes,
-            objects,
-        })
+        let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
+        Ok(Scene { path: path.to_path_buf(), name, camera, sun, sky, water, meshes, objects })
     }
 
     /// Bounds of everything in the scene: objects, the water rectangle and the camera.
@@ -473,10 +403,7 @@ impl Scene {
     }
 
     pub fn triangle_count(&self) -> usize {
-        self.objects
-            .iter()
-            .map(|o| self.meshes[o.mesh].triangle_count())
-            .sum()
+        self.objects.iter().map(|o| self.meshes[o.mesh].triangle_count()).sum()
     }
 
     /// Sets the output size, checking it as the scene file's size is checked.
@@ -506,25 +433,16 @@ fn snap_wave(amplitude: f64, wavelength: f64, direction: f64, tile: f64) -> Wave
         };
     }
     let wave_vector = snapped * (std::f64::consts::TAU / tile);
-    Wave {
-        amplitude,
-        wave_vector,
-        angular_frequency: (GRAVITY * wave_vector.length()).sqrt(),
-    }
+    Wave { amplitude, wave_vector, angular_frequency: (GRAVITY * wave_vector.length()).sqrt() }
 }
 
 /// Parses the TOML; an error names the line and column and, for a value of
 /// the wrong kind, the key (`camera.size: invalid type ...`).
 fn parse_scene_file(path: &Path, text: &str) -> Result<SceneFile> {
-    let deserializer =
-        toml::Deserializer::parse(text).map_err(|e| toml_error(path, text, &e, ""))?;
+    let deserializer = toml::Deserializer::parse(text).map_err(|e| toml_error(path, text, &e, ""))?;
     serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let key = e.path().to_string();
-        let key = if key == "." {
-            String::new()
-        } else {
-            format!("{key}: ")
-        };
+        let key = if key == "." { String::new() } else { format!("{key}: ") };
         toml_error(path, text, e.inner(), &key)
     })
 }
@@ -546,10 +464,7 @@ fn check_size(path: &Path, what: &str, size: [u32; 2]) -> Result<()> {
     if size[0] == 0 || size[1] == 0 || size[0] > MAX_OUTPUT_SIDE || size[1] > MAX_OUTPUT_SIDE {
         return Err(Error::input(
             path,
-            format!(
-                "{what} = {}x{} is outside 1..{MAX_OUTPUT_SIDE} per side",
-                size[0], size[1]
-            ),
+            format!("{what} = {}x{} is outside 1..{MAX_OUTPUT_SIDE} per side", size[0], size[1]),
         ));
     }
     Ok(())
@@ -559,35 +474,22 @@ fn finite(path: &Path, what: &str, v: f64) -> Result<f64> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(Error::input(
-            path,
-            format!("{what} = {v} is not a finite number"),
-        ))
+        Err(Error::input(path, format!("{what} = {v} is not a finite number")))
     }
 }
 
 fn finite2(path: &Path, what: &str, v: [f64; 2]) -> Result<DVec2> {
-    Ok(DVec2::new(
-        finite(path, what, v[0])?,
-        finite(path, what, v[1])?,
-    ))
+    Ok(DVec2::new(finite(path, what, v[0])?, finite(path, what, v[1])?))
 }
 
 fn finite3(path: &Path, what: &str, v: [f64; 3]) -> Result<DVec3> {
-    Ok(DVec3::new(
-        finite(path, what, v[0])?,
-        finite(path, what, v[1])?,
-        finite(path, what, v[2])?,
-    ))
+    Ok(DVec3::new(finite(path, what, v[0])?, finite(path, what, v[1])?, finite(path, what, v[2])?))
 }
 
 fn colour(path: &Path, what: &str, v: [f64; 3]) -> Result<Vec3> {
     let c = finite3(path, what, v)?;
     if c.min_element() < 0.0 {
-        return Err(Error::input(
-            path,
-            format!("{what} = {v:?} has a negative component"),
-        ));
+        return Err(Error::input(path, format!("{what} = {v:?} has a negative component")));
     }
     Ok(c.as_vec3())
 }
@@ -598,35 +500,23 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
     if !path.is_file() {
         return Err(Error::input(path, "model file not found"));
     }
-    let (models, _materials) = tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS)
-        .map_err(|e| Error::input(path, format!("malformed OBJ: {e}")))?;
+    let (models, _materials) =
+        tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| Error::input(path, format!("malformed OBJ: {e}")))?;
     let mut vertices = Vec::new();
     let mut indices = Vec::new();
     for model in &models {
         let m = &model.mesh;
-        if let Some(bad) = m
-            .positions
-            .iter()
-            .chain(&m.normals)
-            .chain(&m.texcoords)
-            .find(|v| !v.is_finite())
-        {
+        if let Some(bad) = m.positions.iter().chain(&m.normals).chain(&m.texcoords).find(|v| !v.is_finite()) {
             return Err(Error::input(
                 path,
-                format!(
-                    "malformed OBJ: model '{}' holds the non-finite number {bad}",
-                    model.name
-                ),
+                format!("malformed OBJ: model '{}' holds the non-finite number {bad}", model.name),
             ));
         }
         let count = m.positions.len() / 3;
         if m.indices.iter().any(|&i| i as usize >= count) {
             return Err(Error::input(
                 path,
-                format!(
-                    "malformed OBJ: model '{}' has a face index past its vertices",
-                    model.name
-                ),
+                format!("malformed OBJ: model '{}' has a face index past its vertices", model.name),
             ));
         }
         let base = vertices.len() as u32;
@@ -634,21 +524,13 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
         let has_texcoords = m.texcoords.len() / 2 == count;
         for v in 0..count {
             vertices.push(MeshVertex {
-                position: [
-                    m.positions[3 * v],
-                    m.positions[3 * v + 1],
-                    m.positions[3 * v + 2],
-                ],
+                position: [m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]],
                 normal: if has_normals {
                     [m.normals[3 * v], m.normals[3 * v + 1], m.normals[3 * v + 2]]
                 } else {
                     [0.0; 3]
                 },
-                texcoord: if has_texcoords {
-                    [m.texcoords[2 * v], m.texcoords[2 * v + 1]]
-                } else {
-                    [0.0; 2]
-                },
+                texcoord: if has_texcoords { [m.texcoords[2 * v], m.texcoords[2 * v + 1]] } else { [0.0; 2] },
             });
         }
         if !has_normals {
@@ -659,11 +541,7 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
     if indices.is_empty() {
         return Err(Error::input(path, "malformed OBJ: no faces"));
     }
-    Ok(Mesh {
-        path: path.to_path_buf(),
-        vertices,
-        indices,
-    })
+    Ok(Mesh { path: path.to_path_buf(), vertices, indices })
 }
 
 /// Area-weighted vertex normals for a model that has none.

@@ -59,16 +59,11 @@ impl Views {
         let near = (0.5 * height_above_water).clamp(1e-3, 0.1);
         let half_y = camera.fov_y as f32 * 0.5;
         let half_x = (aspect * half_y.tan()).atan();
-        let projection = glam::camera::rh::proj::vulkan::perspective_infinite_reverse(
-            2.0 * half_y,
-            aspect,
-            near,
-        );
+        let projection = glam::camera::rh::proj::vulkan::perspective_infinite_reverse(2.0 * half_y, aspect, near);
 
         // The perturbed rays leave the mirror rays by up to twice the waves'
         // steepest tilt: widen each half-angle by that.
-        let deviation =
-            optics::max_reflection_deviation(scene.water.max_slope() as f32) * DEVIATION_MARGIN;
+        let deviation = optics::max_reflection_deviation(scene.water.max_slope() as f32) * DEVIATION_MARGIN;
         let reflection_half_y = (half_y + deviation).min(MAX_HALF_ANGLE);
         let reflection_half_x = (half_x + deviation).min(MAX_HALF_ANGLE);
         let reflection_aspect = reflection_half_x.tan() / reflection_half_y.tan();
@@ -79,9 +74,7 @@ impl Views {
         );
         let scale_x = (reflection_half_x.tan() / half_x.tan()) as f64;
         let scale_y = (reflection_half_y.tan() / half_y.tan()) as f64;
-        let density = (MAX_REFLECTION_PIXEL_RATIO / (scale_x * scale_y))
-            .sqrt()
-            .min(1.0);
+        let density = (MAX_REFLECTION_PIXEL_RATIO / (scale_x * scale_y)).sqrt().min(1.0);
         let reflection_size = vk::Extent2D {
             width: ((width as f64 * scale_x * density).round() as u32).max(1),
             height: ((height as f64 * scale_y * density).round() as u32).max(1),
@@ -128,11 +121,7 @@ impl Views {
     /// `view_proj` (eye-relative). Conservative: a box is dropped only when
     /// all its corners are outside one plane of the frustum.
     pub fn may_see(&self, view_proj: &Mat4, bounds: &Bounds) -> bool {
-        let clips: Vec<Vec4> = bounds
-            .corners()
-            .iter()
-            .map(|&c| *view_proj * self.to_eye(c).extend(1.0))
-            .collect();
+        let clips: Vec<Vec4> = bounds.corners().iter().map(|&c| *view_proj * self.to_eye(c).extend(1.0)).collect();
         let all = |f: &dyn Fn(&Vec4) -> bool| clips.iter().all(f);
         !(all(&|c| c.x < -c.w)
             || all(&|c| c.x > c.w)
@@ -150,11 +139,7 @@ impl Views {
         }
         let above_min_y = bounds.min.y.max(water_height);
         Some(Bounds {
-            min: DVec3::new(
-                bounds.min.x,
-                2.0 * water_height - bounds.max.y,
-                bounds.min.z,
-            ),
+            min: DVec3::new(bounds.min.x, 2.0 * water_height - bounds.max.y, bounds.min.z),
             max: DVec3::new(bounds.max.x, 2.0 * water_height - above_min_y, bounds.max.z),
         })
     }

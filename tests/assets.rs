@@ -25,11 +25,7 @@ fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
 }
 
 fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
 
 fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
@@ -54,26 +50,18 @@ fn every_obj_in_assets_models_is_listed() {
 fn models_load_and_are_clean() {
     for (name, closed) in MODELS {
         let path = models_dir().join(name);
-        let text =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        assert!(
-            text.contains("cargo run --example make_models"),
-            "{name}: header comment naming the generator"
-        );
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(text.contains("cargo run --example make_models"), "{name}: header comment naming the generator");
         // Triangles only in the file itself (tobj's GPU options would
         // triangulate anything else silently).
         for line in text.lines().filter(|l| l.starts_with("f ")) {
             let corners = line.split_whitespace().count() - 1;
             assert_eq!(corners, 3, "{name}: non-triangle face `{line}`");
-            assert_eq!(
-                line.matches('/').count(),
-                6,
-                "{name}: not v/vt/vn: `{line}`"
-            );
+            assert_eq!(line.matches('/').count(), 6, "{name}: not v/vt/vn: `{line}`");
         }
 
-        let (models, _materials) = tobj::load_obj(&path, &tobj::GPU_LOAD_OPTIONS)
-            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let (models, _materials) =
+            tobj::load_obj(&path, &tobj::GPU_LOAD_OPTIONS).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(!models.is_empty(), "{name}: no meshes");
         let mut triangles = 0;
         let mut volume = 0.0f64;
@@ -83,19 +71,11 @@ fn models_load_and_are_clean() {
             assert!(n > 0, "{name}: empty mesh");
             assert_eq!(m.positions.len(), 3 * n);
             assert_eq!(m.normals.len(), 3 * n, "{name}: normals missing");
-            assert_eq!(
-                m.texcoords.len(),
-                2 * n,
-                "{name}: texture coordinates missing"
-            );
+            assert_eq!(m.texcoords.len(), 2 * n, "{name}: texture coordinates missing");
             assert!(m.face_arities.is_empty(), "{name}: non-triangle faces");
             assert_eq!(m.indices.len() % 3, 0, "{name}: index count");
             assert!(
-                m.positions
-                    .iter()
-                    .chain(&m.normals)
-                    .chain(&m.texcoords)
-                    .all(|x| x.is_finite()),
+                m.positions.iter().chain(&m.normals).chain(&m.texcoords).all(|x| x.is_finite()),
                 "{name}: NaN or infinite value"
             );
             let p = |i: u32| {
@@ -111,10 +91,7 @@ fn models_load_and_are_clean() {
                 assert!((l - 1.0).abs() < 2e-3, "{name}: normal {i} has length {l}");
             }
             for t in m.indices.chunks_exact(3) {
-                assert!(
-                    t.iter().all(|&i| (i as usize) < n),
-                    "{name}: index out of range"
-                );
+                assert!(t.iter().all(|&i| (i as usize) < n), "{name}: index out of range");
                 let [a, b, c] = [p(t[0]), p(t[1]), p(t[2])];
                 let face = cross(sub(b, a), sub(c, a));
                 assert!(dot(face, face) > 0.0, "{name}: degenerate triangle");
@@ -126,23 +103,15 @@ fn models_load_and_are_clean() {
                 triangles += 1;
             }
             if name == "seafloor.obj" {
+                assert!(m.normals.chunks_exact(3).all(|n| n[1] > 0.0), "{name}: normals up");
                 assert!(
-                    m.normals.chunks_exact(3).all(|n| n[1] > 0.0),
-                    "{name}: normals up"
-                );
-                assert!(
-                    m.positions
-                        .chunks_exact(3)
-                        .all(|p| (-1.0..=0.0).contains(&p[1])),
+                    m.positions.chunks_exact(3).all(|p| (-1.0..=0.0).contains(&p[1])),
                     "{name}: heights in [-1, 0]"
                 );
             }
         }
         if closed {
-            assert!(
-                volume > 0.0,
-                "{name}: closed model wound inwards (volume {volume})"
-            );
+            assert!(volume > 0.0, "{name}: closed model wound inwards (volume {volume})");
         }
         let expected = match name {
             "post.obj" => Some(96),

@@ -28,19 +28,13 @@ impl Run {
 
     /// What a failed assertion prints: the exit code and the whole stderr.
     fn context(&self) -> String {
-        format!(
-            "exit code {:?}\n--- stderr ---\n{}--- end ---",
-            self.output.status.code(),
-            self.stderr()
-        )
+        format!("exit code {:?}\n--- stderr ---\n{}--- end ---", self.output.status.code(), self.stderr())
     }
 }
 
 /// An empty directory of its own for each test, under the target's tmp dir.
 fn fresh_dir(test: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("bad_input")
-        .join(test);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bad_input").join(test);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
     dir
@@ -53,16 +47,9 @@ fn render_with(test: &str, out_file: &str, args: &[&str], setup: impl FnOnce(&mu
     let dir = fresh_dir(test);
     let out = dir.join(out_file);
     let mut command = Command::new(env!("CARGO_BIN_EXE_waterline"));
-    command
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .arg("render")
-        .args(args)
-        .arg("--out")
-        .arg(&out);
+    command.current_dir(env!("CARGO_MANIFEST_DIR")).arg("render").args(args).arg("--out").arg(&out);
     setup(&mut command);
-    let output = command
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
+    let output = command.output().unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
     Run { dir, out, output }
 }
 
@@ -80,35 +67,17 @@ fn render_scene(test: &str, file: &str) -> Run {
 /// partial PNG in the output directory.
 fn assert_no_panic_no_output(run: &Run) {
     let context = run.context();
-    assert!(
-        !run.stderr().contains("panicked"),
-        "the binary panicked\n{context}"
-    );
-    assert_ne!(
-        run.output.status.code(),
-        Some(101),
-        "exit code 101 (a panic)\n{context}"
-    );
-    assert!(
-        run.output.status.code().is_some(),
-        "killed by a signal\n{context}"
-    );
-    assert!(
-        !run.out.exists(),
-        "{} was written\n{context}",
-        run.out.display()
-    );
+    assert!(!run.stderr().contains("panicked"), "the binary panicked\n{context}");
+    assert_ne!(run.output.status.code(), Some(101), "exit code 101 (a panic)\n{context}");
+    assert!(run.output.status.code().is_some(), "killed by a signal\n{context}");
+    assert!(!run.out.exists(), "{} was written\n{context}", run.out.display());
     let left: Vec<String> = std::fs::read_dir(&run.dir)
         .unwrap_or_else(|e| panic!("{}: {e}", run.dir.display()))
         .filter_map(|e| e.ok())
         .map(|e| e.file_name().to_string_lossy().into_owned())
         .filter(|n| n.ends_with(".png") || n.ends_with(".partial"))
         .collect();
-    assert!(
-        left.is_empty(),
-        "files left in {}: {left:?}\n{context}",
-        run.dir.display()
-    );
+    assert!(left.is_empty(), "files left in {}: {left:?}\n{context}", run.dir.display());
 }
 
 /// An error the binary reports itself: exit code 1, and the last non-empty
@@ -117,32 +86,14 @@ fn assert_no_panic_no_output(run: &Run) {
 fn assert_error(run: &Run, fragments: &[&str]) -> String {
     assert_no_panic_no_output(run);
     let context = run.context();
-    assert_eq!(
-        run.output.status.code(),
-        Some(1),
-        "wrong exit code\n{context}"
-    );
+    assert_eq!(run.output.status.code(), Some(1), "wrong exit code\n{context}");
     let stderr = run.stderr();
-    let last = stderr
-        .lines()
-        .rev()
-        .find(|l| !l.trim().is_empty())
-        .unwrap_or("")
-        .to_string();
-    assert!(
-        last.starts_with("waterline: error:"),
-        "the last stderr line is not `waterline: error: ...`\n{context}"
-    );
-    let own_lines = stderr
-        .lines()
-        .filter(|l| l.starts_with("waterline:"))
-        .count();
+    let last = stderr.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("").to_string();
+    assert!(last.starts_with("waterline: error:"), "the last stderr line is not `waterline: error: ...`\n{context}");
+    let own_lines = stderr.lines().filter(|l| l.starts_with("waterline:")).count();
     assert_eq!(own_lines, 1, "more than one `waterline:` line\n{context}");
     for fragment in fragments {
-        assert!(
-            last.contains(fragment),
-            "the error line lacks {fragment:?}\n{context}"
-        );
+        assert!(last.contains(fragment), "the error line lacks {fragment:?}\n{context}");
     }
     last
 }
@@ -152,16 +103,10 @@ fn assert_error(run: &Run, fragments: &[&str]) -> String {
 fn assert_usage_error(run: &Run, fragments: &[&str]) {
     assert_no_panic_no_output(run);
     let context = run.context();
-    assert!(
-        !run.output.status.success(),
-        "the command succeeded\n{context}"
-    );
+    assert!(!run.output.status.success(), "the command succeeded\n{context}");
     let stderr = run.stderr();
     for fragment in fragments {
-        assert!(
-            stderr.contains(fragment),
-            "stderr lacks {fragment:?}\n{context}"
-        );
+        assert!(stderr.contains(fragment), "stderr lacks {fragment:?}\n{context}");
     }
 }
 
@@ -170,21 +115,9 @@ fn assert_usage_error(run: &Run, fragments: &[&str]) {
 
 #[test]
 fn control_valid_scene_renders() {
-    let run = render(
-        "control_valid_scene_renders",
-        &["--scene", VALID, "--size", "64x48"],
-    );
-    assert!(
-        run.output.status.success(),
-        "valid.toml failed\n{}",
-        run.context()
-    );
-    assert!(
-        run.out.is_file(),
-        "{} not written\n{}",
-        run.out.display(),
-        run.context()
-    );
+    let run = render("control_valid_scene_renders", &["--scene", VALID, "--size", "64x48"]);
+    assert!(run.output.status.success(), "valid.toml failed\n{}", run.context());
+    assert!(run.out.is_file(), "{} not written\n{}", run.out.display(), run.context());
 }
 
 // ---------------------------------------------------------------------------
@@ -213,10 +146,7 @@ fn malformed_toml_names_the_line() {
 #[test]
 fn unknown_key_names_the_key_and_line() {
     let run = render_scene("unknown_key_names_the_key_and_line", "unknown_key.toml");
-    assert_error(
-        &run,
-        &["unknown_key.toml", "line 7", "fov", "unknown field"],
-    );
+    assert_error(&run, &["unknown_key.toml", "line 7", "fov", "unknown field"]);
 }
 
 #[test]
@@ -256,28 +186,19 @@ fn inf_in_obj_is_non_finite() {
 #[test]
 fn nan_camera_position_is_not_finite() {
     let run = render_scene("nan_camera_position_is_not_finite", "nan_camera.toml");
-    assert_error(
-        &run,
-        &["nan_camera.toml", "camera.position", "not a finite number"],
-    );
+    assert_error(&run, &["nan_camera.toml", "camera.position", "not a finite number"]);
 }
 
 #[test]
 fn inf_camera_position_is_not_finite() {
     let run = render_scene("inf_camera_position_is_not_finite", "inf_camera.toml");
-    assert_error(
-        &run,
-        &["inf_camera.toml", "camera.position", "not a finite number"],
-    );
+    assert_error(&run, &["inf_camera.toml", "camera.position", "not a finite number"]);
 }
 
 #[test]
 fn inf_water_density_is_not_finite() {
     let run = render_scene("inf_water_density_is_not_finite", "inf_density.toml");
-    assert_error(
-        &run,
-        &["inf_density.toml", "water.density", "not a finite number"],
-    );
+    assert_error(&run, &["inf_density.toml", "water.density", "not a finite number"]);
 }
 
 // 9. The camera must be above the water.
@@ -298,28 +219,19 @@ fn camera_under_the_water() {
 
 #[test]
 fn size_option_zero_width() {
-    let run = render(
-        "size_option_zero_width",
-        &["--scene", VALID, "--size", "0x768"],
-    );
+    let run = render("size_option_zero_width", &["--scene", VALID, "--size", "0x768"]);
     assert_error(&run, &["--size", "0x768", "outside"]);
 }
 
 #[test]
 fn size_option_absurd() {
-    let run = render(
-        "size_option_absurd",
-        &["--scene", VALID, "--size", "100000x100000"],
-    );
+    let run = render("size_option_absurd", &["--scene", VALID, "--size", "100000x100000"]);
     assert_error(&run, &["--size", "100000x100000", "outside"]);
 }
 
 #[test]
 fn size_option_malformed() {
-    let run = render(
-        "size_option_malformed",
-        &["--scene", VALID, "--size", "abc"],
-    );
+    let run = render("size_option_malformed", &["--scene", VALID, "--size", "abc"]);
     assert_usage_error(&run, &["--size", "abc"]);
 }
 
@@ -334,10 +246,7 @@ fn size_zero_in_scene_file() {
 #[test]
 fn negative_water_density() {
     let run = render_scene("negative_water_density", "negative_density.toml");
-    assert_error(
-        &run,
-        &["negative_density.toml", "water.density", "negative"],
-    );
+    assert_error(&run, &["negative_density.toml", "water.density", "negative"]);
 }
 
 #[test]
@@ -354,28 +263,19 @@ fn zero_field_of_view() {
 
 #[test]
 fn time_nan() {
-    let run = render(
-        "time_nan",
-        &["--scene", VALID, "--size", "64x48", "--time", "nan"],
-    );
+    let run = render("time_nan", &["--scene", VALID, "--size", "64x48", "--time", "nan"]);
     assert_error(&run, &["--time", "not a finite number"]);
 }
 
 #[test]
 fn time_inf() {
-    let run = render(
-        "time_inf",
-        &["--scene", VALID, "--size", "64x48", "--time=-inf"],
-    );
+    let run = render("time_inf", &["--scene", VALID, "--size", "64x48", "--time=-inf"]);
     assert_error(&run, &["--time", "not a finite number"]);
 }
 
 #[test]
 fn unknown_method() {
-    let run = render(
-        "unknown_method",
-        &["--scene", VALID, "--size", "64x48", "--method", "foo"],
-    );
+    let run = render("unknown_method", &["--scene", VALID, "--size", "64x48", "--method", "foo"]);
     assert_usage_error(&run, &["--method", "foo"]);
 }
 
@@ -401,22 +301,12 @@ fn no_vulkan_device() {
 
 #[test]
 fn out_not_png() {
-    let run = render_with(
-        "out_not_png",
-        "out.txt",
-        &["--scene", VALID, "--size", "64x48"],
-        |_| {},
-    );
+    let run = render_with("out_not_png", "out.txt", &["--scene", VALID, "--size", "64x48"], |_| {});
     assert_error(&run, &["--out", "out.txt", ".png"]);
 }
 
 #[test]
 fn out_without_extension() {
-    let run = render_with(
-        "out_without_extension",
-        "out",
-        &["--scene", VALID, "--size", "64x48"],
-        |_| {},
-    );
+    let run = render_with("out_without_extension", "out", &["--scene", VALID, "--size", "64x48"], |_| {});
     assert_error(&run, &["--out", ".png"]);
 }

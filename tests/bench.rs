@@ -15,7 +15,19 @@ fn short_bench_writes_the_documented_report() {
     let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bench-short");
     let _ = std::fs::remove_dir_all(&out);
     let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-        .args(["bench", "--scene", "assets/scenes/harbor.toml", "--frames", "4", "--warmup", "1", "--size", "160x120", "--validate", "--out"])
+        .args([
+            "bench",
+            "--scene",
+            "assets/scenes/harbor.toml",
+            "--frames",
+            "4",
+            "--warmup",
+            "1",
+            "--size",
+            "160x120",
+            "--validate",
+            "--out",
+        ])
         .arg(&out)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
@@ -33,7 +45,8 @@ fn short_bench_writes_the_documented_report() {
     }
 
     let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("bench.json")).expect("read bench.json")).expect("bench.json parses");
+        serde_json::from_str(&std::fs::read_to_string(out.join("bench.json")).expect("read bench.json"))
+            .expect("bench.json parses");
     for key in ["device", "driver", "size", "frames", "warmup", "triangles_per_frame.water", "paper_table_1"] {
         field(&json, key);
     }

@@ -31,22 +31,13 @@ fn gap_count(analysis: &FloatImage, sky: f32) -> (usize, usize) {
 fn dbs_closes_the_gap_that_typical_leaves_at_the_base_of_a_post() {
     let text = common::scene_header([0.0, 1.5, 0.0], [0.0, 0.3, -8.0], [512, 384])
         + &common::water(common::HARBOR_WAVES)
-        + &common::object(
-            "post",
-            "post",
-            [0.0, -3.0, -8.0],
-            [0.6, 7.0, 0.6],
-            [0.55, 0.4, 0.25],
-        );
+        + &common::object("post", "post", [0.0, -3.0, -8.0], [0.6, 7.0, 0.6], [0.55, 0.4, 0.25]);
     let scene = common::inline_scene("contact", &text);
     let gpu = common::gpu();
     let mut counts = Vec::new();
     for method in [Method::Typical, Method::Dbs, Method::Dbp] {
         let renderer = common::render(&gpu, &scene, method, true);
-        let analysis = renderer
-            .read_analysis(&gpu)
-            .expect("analysis")
-            .expect("analysis was asked for");
+        let analysis = renderer.read_analysis(&gpu).expect("analysis").expect("analysis was asked for");
         common::assert_finite(&analysis);
         let (band, gaps) = gap_count(&analysis, renderer.views.sky_distance);
         println!("{method}: {gaps} of {band} pixels along the post's waterline sample sky");
@@ -56,16 +47,7 @@ fn dbs_closes_the_gap_that_typical_leaves_at_the_base_of_a_post() {
     common::finish(&gpu);
     let (band, typical) = counts[0];
     let (_, dbs) = counts[1];
-    assert!(
-        band > 100,
-        "the band along the waterline has only {band} pixels"
-    );
-    assert!(
-        typical > 50,
-        "typical leaves only {typical} gap pixels: the test scene does not show the artefact"
-    );
-    assert!(
-        dbs * 10 <= typical,
-        "DBS samples sky at {dbs} pixels, typical at {typical}: not a small fraction"
-    );
+    assert!(band > 100, "the band along the waterline has only {band} pixels");
+    assert!(typical > 50, "typical leaves only {typical} gap pixels: the test scene does not show the artefact");
+    assert!(dbs * 10 <= typical, "DBS samples sky at {dbs} pixels, typical at {typical}: not a small fraction");
 }

@@ -23,8 +23,7 @@ fn exact_reflectance(theta_i: f64, n1: f64, n2: f64) -> f64 {
 
 #[test]
 fn the_table_on_the_gpu_matches_the_exact_formula() {
-    let text =
-        common::scene_header([0.0, 2.0, 0.0], [0.0, 0.0, -8.0], [64, 48]) + &common::water("");
+    let text = common::scene_header([0.0, 2.0, 0.0], [0.0, 0.0, -8.0], [64, 48]) + &common::water("");
     let scene = common::inline_scene("fresnel", &text);
     let gpu = common::gpu();
     let renderer = common::render(&gpu, &scene, Method::Dbs, false);
@@ -42,17 +41,11 @@ fn the_table_on_the_gpu_matches_the_exact_formula() {
         let reflectance = exact_reflectance(alpha, n1, n2);
         let transmittance = 1.0 - exact_reflectance(theta, n2, n1);
         let t = table.at(i, 0);
-        worst = worst
-            .max((t[0] as f64 - reflectance).abs())
-            .max((t[1] as f64 - transmittance).abs());
+        worst = worst.max((t[0] as f64 - reflectance).abs()).max((t[1] as f64 - transmittance).abs());
         // Energy: reflectance and transmittance of the same interface at
         // matching angles sum to one (Stokes reciprocity), within the f32
         // rounding of the two angles near grazing.
-        assert!(
-            (t[0] + t[1] - 1.0).abs() < 1e-4,
-            "entry {i}: R + T = {}",
-            t[0] + t[1]
-        );
+        assert!((t[0] + t[1] - 1.0).abs() < 1e-4, "entry {i}: R + T = {}", t[0] + t[1]);
         // And the Rust optics agree with the GPU's.
         let (r, tr) = optics::fresnel_terms(cos_alpha as f32, WATER_IOR);
         assert!(
@@ -63,21 +56,10 @@ fn the_table_on_the_gpu_matches_the_exact_formula() {
         );
     }
     println!("largest difference from the exact formula: {worst:.2e}");
-    assert!(
-        worst < 1e-4,
-        "the table differs from the exact formula by {worst}"
-    );
+    assert!(worst < 1e-4, "the table differs from the exact formula by {worst}");
     let last = table.at(table.width - 1, 0);
-    assert!(
-        (last[0] - 0.0204).abs() < 1e-4,
-        "reflectance at normal incidence is {}",
-        last[0]
-    );
-    assert!(
-        (table.at(0, 0)[0] - 1.0).abs() < 1e-6,
-        "reflectance at grazing incidence is {}",
-        table.at(0, 0)[0]
-    );
+    assert!((last[0] - 0.0204).abs() < 1e-4, "reflectance at normal incidence is {}", last[0]);
+    assert!((table.at(0, 0)[0] - 1.0).abs() < 1e-6, "reflectance at grazing incidence is {}", table.at(0, 0)[0]);
 }
 
 #[test]
@@ -90,10 +72,7 @@ fn fresnel_facts() {
     let brewster = (WATER_IOR / AIR_IOR).atan();
     assert!((brewster.to_degrees() - 53.1).abs() < 0.05);
     let (rs, rp) = optics::fresnel_polarised(brewster.cos(), AIR_IOR, WATER_IOR);
-    assert!(
-        rp < 1e-10 && rs > 0.05,
-        "at Brewster's angle rs = {rs}, rp = {rp}"
-    );
+    assert!(rp < 1e-10 && rs > 0.05, "at Brewster's angle rs = {rs}, rp = {rp}");
     // Total internal reflection from water beyond asin(1 / 1.333) = 48.6 degrees.
     let critical = (AIR_IOR / WATER_IOR).asin().to_degrees();
     assert!((critical - 48.6).abs() < 0.05, "critical angle {critical}");
@@ -108,10 +87,7 @@ fn fresnel_facts() {
         let c = (i as f32 / 100.0).to_radians().cos();
         for (a, b) in [(AIR_IOR, WATER_IOR), (WATER_IOR, AIR_IOR)] {
             let r = optics::fresnel_reflectance(c, a, b);
-            assert!(
-                r.is_finite() && (0.0..=1.0).contains(&r),
-                "R({c}, {a}, {b}) = {r}"
-            );
+            assert!(r.is_finite() && (0.0..=1.0).contains(&r), "R({c}, {a}, {b}) = {r}");
         }
     }
 }

@@ -36,14 +36,10 @@ fn declarations(block: &str) -> Vec<(&'static str, BlockLayout)> {
     SHADERS
         .iter()
         .filter(|(module, bytes)| {
-            spirv::block_names(bytes)
-                .unwrap_or_else(|e| panic!("{module}: {e}"))
-                .iter()
-                .any(|name| name == block)
+            spirv::block_names(bytes).unwrap_or_else(|e| panic!("{module}: {e}")).iter().any(|name| name == block)
         })
         .map(|(module, bytes)| {
-            let layout = spirv::block_layout(bytes, block)
-                .unwrap_or_else(|e| panic!("{module}, block {block}: {e}"));
+            let layout = spirv::block_layout(bytes, block).unwrap_or_else(|e| panic!("{module}, block {block}: {e}"));
             (*module, layout)
         })
         .collect()
@@ -95,11 +91,7 @@ fn check(host: &str, host_size: usize, fields: &[HostField], block: &str, expect
             ));
         }
     }
-    assert!(
-        problems.is_empty(),
-        "layout mismatches:\n{}",
-        problems.join("\n")
-    );
+    assert!(problems.is_empty(), "layout mismatches:\n{}", problems.join("\n"));
 }
 
 #[test]
@@ -136,19 +128,9 @@ fn frame_uniforms_match_the_frame_block() {
 
 #[test]
 fn draw_push_matches_the_draw_block() {
-    let fields = host_fields!(DrawPush {
-        model,
-        normal_matrix,
-        colour,
-    });
+    let fields = host_fields!(DrawPush { model, normal_matrix, colour });
     let expected = ["scene_main.vert", "scene_reflection.vert", "scene_lit.frag"];
-    check(
-        "DrawPush",
-        std::mem::size_of::<DrawPush>(),
-        &fields,
-        "Draw",
-        &expected,
-    );
+    check("DrawPush", std::mem::size_of::<DrawPush>(), &fields, "Draw", &expected);
 }
 
 /// `HeightPush` in src/passes/waves.rs is private, so its size is checked
@@ -158,16 +140,8 @@ fn draw_push_matches_the_draw_block() {
 fn height_push_matches_the_waves_block() {
     let vec4 = std::mem::size_of::<[f32; 4]>();
     let fields = [
-        HostField {
-            name: "waves",
-            offset: 0,
-            size: MAX_WAVES * vec4,
-        },
-        HostField {
-            name: "params",
-            offset: MAX_WAVES * vec4,
-            size: vec4,
-        },
+        HostField { name: "waves", offset: 0, size: MAX_WAVES * vec4 },
+        HostField { name: "params", offset: MAX_WAVES * vec4, size: vec4 },
     ];
     let size = MAX_WAVES * vec4 + vec4;
     check("HeightPush", size, &fields, "Waves", &["waves_height.comp"]);

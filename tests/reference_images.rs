@@ -23,17 +23,12 @@ fn flip_mean(reference: &image::RgbImage, actual: &image::RgbImage) -> (f32, ima
     let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
     let mean = nv_flip::FlipPool::from_image(&error).mean();
     let heat = error.apply_color_lut(&nv_flip::magma_lut());
-    (
-        mean,
-        image::RgbImage::from_raw(w, h, heat.to_vec()).expect("FLIP heat map has the image's size"),
-    )
+    (mean, image::RgbImage::from_raw(w, h, heat.to_vec()).expect("FLIP heat map has the image's size"))
 }
 
 #[test]
 fn bundled_scenes_match_their_reference_images() {
-    let bless = std::env::var("WATERLINE_BLESS")
-        .map(|v| v == "1")
-        .unwrap_or(false);
+    let bless = std::env::var("WATERLINE_BLESS").map(|v| v == "1").unwrap_or(false);
     let reference_dir = common::repo().join("tests/reference");
     let output_dir = common::repo().join("tests/output");
     let gpu = common::gpu();
@@ -79,11 +74,7 @@ fn bundled_scenes_match_their_reference_images() {
         }
     }
     common::finish(&gpu);
-    assert!(
-        failures.is_empty(),
-        "reference images differ:\n{}",
-        failures.join("\n")
-    );
+    assert!(failures.is_empty(), "reference images differ:\n{}", failures.join("\n"));
 }
 
 #[test]
@@ -91,16 +82,9 @@ fn the_metric_tells_dbs_from_typical() {
     // Guard for the tolerance: the two methods' harbor references differ by
     // far more than it.
     let dir = common::repo().join("tests/reference");
-    let dbs = image::open(dir.join("harbor-dbs.png"))
-        .expect("harbor-dbs reference")
-        .to_rgb8();
-    let typical = image::open(dir.join("harbor-typical.png"))
-        .expect("harbor-typical reference")
-        .to_rgb8();
+    let dbs = image::open(dir.join("harbor-dbs.png")).expect("harbor-dbs reference").to_rgb8();
+    let typical = image::open(dir.join("harbor-typical.png")).expect("harbor-typical reference").to_rgb8();
     let (mean, _) = flip_mean(&dbs, &typical);
     println!("harbor: DBS against typical, mean FLIP error {mean:.4}");
-    assert!(
-        mean > 3.0 * TOLERANCE,
-        "DBS and typical differ by only {mean}"
-    );
+    assert!(mean > 3.0 * TOLERANCE, "DBS and typical differ by only {mean}");
 }

@@ -29,13 +29,7 @@ fn reflection_distance_matches_the_analytic_distance_to_a_wall() {
     // is the plane z = -9.95, seen from 2 m above flat water.
     let text = common::scene_header([0.0, 2.0, 0.0], [0.0, 0.5, -10.0], [320, 240])
         + &common::water("")
-        + &common::object(
-            "wall",
-            "wall",
-            [0.0, -1.0, -10.0],
-            [20.0, 6.0, 1.0],
-            [0.8, 0.7, 0.6],
-        );
+        + &common::object("wall", "wall", [0.0, -1.0, -10.0], [20.0, 6.0, 1.0], [0.8, 0.7, 0.6]);
     let scene = common::inline_scene("wall", &text);
     let gpu = common::gpu();
     let renderer = common::render(&gpu, &scene, Method::Dbs, false);
@@ -76,24 +70,16 @@ fn reflection_distance_matches_the_analytic_distance_to_a_wall() {
                 );
                 checked += 1;
             } else if outside || t_w <= t_p {
-                assert!(
-                    is_sky(texel, &views),
-                    "texel ({x}, {y}) should see sky: alpha {}",
-                    texel[3]
-                );
+                assert!(is_sky(texel, &views), "texel ({x}, {y}) should see sky: alpha {}", texel[3]);
                 sky_checked += 1;
             }
         }
     }
-    println!("checked d at {checked} wall texels (worst error {worst:.2} of the tolerance) and {sky_checked} sky texels");
-    assert!(
-        checked > 5000,
-        "only {checked} texels of the wall were checked"
+    println!(
+        "checked d at {checked} wall texels (worst error {worst:.2} of the tolerance) and {sky_checked} sky texels"
     );
-    assert!(
-        sky_checked > 1000,
-        "only {sky_checked} sky texels were checked"
-    );
+    assert!(checked > 5000, "only {checked} texels of the wall were checked");
+    assert!(sky_checked > 1000, "only {sky_checked} sky texels were checked");
 }
 
 /// Texels of `a` that hold geometry where `b`, dilated by one texel, holds none.
@@ -136,13 +122,7 @@ fn the_clip_plane_keeps_each_map_to_its_side_of_the_water() {
     let scene_with = |y: f64, height: f64| {
         let text = common::scene_header([0.0, 2.0, 0.0], [0.0, 0.0, -8.0], [320, 240])
             + &common::water("")
-            + &common::object(
-                "post",
-                "post",
-                [0.0, y, -8.0],
-                [1.0, height, 1.0],
-                [0.8, 0.2, 0.2],
-            );
+            + &common::object("post", "post", [0.0, y, -8.0], [1.0, height, 1.0], [0.8, 0.2, 0.2]);
         common::inline_scene("post", &text)
     };
     let gpu = common::gpu();
@@ -162,14 +142,8 @@ fn the_clip_plane_keeps_each_map_to_its_side_of_the_water() {
     common::finish(&gpu);
 
     let geometry = |m: &FloatImage| m.texels.iter().filter(|t| !is_sky(**t, &views)).count();
-    assert!(
-        geometry(&upper_reflection) > 500,
-        "the post's upper half barely shows in the reflection map"
-    );
-    assert!(
-        geometry(&lower_refraction) > 500,
-        "the post's lower half barely shows in the refraction map"
-    );
+    assert!(geometry(&upper_reflection) > 500, "the post's upper half barely shows in the reflection map");
+    assert!(geometry(&lower_refraction) > 500, "the post's lower half barely shows in the refraction map");
     let below_in_reflection = geometry_not_in(&whole_reflection, &upper_reflection, &views);
     let above_in_refraction = geometry_not_in(&whole_refraction, &lower_refraction, &views);
     println!(
@@ -177,12 +151,6 @@ fn the_clip_plane_keeps_each_map_to_its_side_of_the_water() {
         geometry(&whole_reflection),
         geometry(&whole_refraction)
     );
-    assert_eq!(
-        below_in_reflection, 0,
-        "geometry below the water appears in the reflection map"
-    );
-    assert_eq!(
-        above_in_refraction, 0,
-        "geometry above the water appears in the refraction map"
-    );
+    assert_eq!(below_in_reflection, 0, "geometry below the water appears in the reflection map");
+    assert_eq!(above_in_refraction, 0, "geometry above the water appears in the refraction map");
 }

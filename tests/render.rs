@@ -12,40 +12,24 @@ fn every_bundled_scene_renders_with_every_method() {
     let gpu = common::gpu();
     for name in ["harbor", "pillars", "grazing"] {
         let scene = common::bundled(name);
-        let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { analysis: true, floor: false })
-            .expect("renderer builds");
+        let mut renderer =
+            Renderer::new(&gpu, &scene, RendererOptions { analysis: true, floor: false }).expect("renderer builds");
         for method in Method::ALL {
             let stats = renderer.render(&gpu, method, 2.0).expect("frame renders");
             let colour = renderer.read_colour(&gpu).expect("colour reads back");
             common::assert_finite(&colour);
             // Not blank: the picture has many distinct grey levels and both
             // bright sky and darker water or objects.
-            let luminance: Vec<f32> = colour
-                .texels
-                .iter()
-                .map(|t| 0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2])
-                .collect();
+            let luminance: Vec<f32> =
+                colour.texels.iter().map(|t| 0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2]).collect();
             let mean = luminance.iter().sum::<f32>() / luminance.len() as f32;
-            let variance =
-                luminance.iter().map(|l| (l - mean).powi(2)).sum::<f32>() / luminance.len() as f32;
-            assert!(
-                mean > 0.05 && mean < 0.95,
-                "{name}/{method}: mean luminance {mean}"
-            );
-            assert!(
-                variance > 1e-3,
-                "{name}/{method}: the image is nearly uniform (variance {variance})"
-            );
-            let analysis = renderer
-                .read_analysis(&gpu)
-                .expect("analysis reads back")
-                .expect("analysis was asked for");
+            let variance = luminance.iter().map(|l| (l - mean).powi(2)).sum::<f32>() / luminance.len() as f32;
+            assert!(mean > 0.05 && mean < 0.95, "{name}/{method}: mean luminance {mean}");
+            assert!(variance > 1e-3, "{name}/{method}: the image is nearly uniform (variance {variance})");
+            let analysis = renderer.read_analysis(&gpu).expect("analysis reads back").expect("analysis was asked for");
             common::assert_finite(&analysis);
             let water_pixels = analysis.texels.iter().filter(|t| t[3] > 0.0).count();
-            assert!(
-                water_pixels > colour.texels.len() / 10,
-                "{name}/{method}: only {water_pixels} water pixels"
-            );
+            assert!(water_pixels > colour.texels.len() / 10, "{name}/{method}: only {water_pixels} water pixels");
             for image in [
                 renderer.read_reflection_map(&gpu).expect("reflection map"),
                 renderer.read_refraction_map(&gpu).expect("refraction map"),
@@ -55,13 +39,14 @@ fn every_bundled_scene_renders_with_every_method() {
             ] {
                 common::assert_finite(&image);
             }
-            assert!(
-                stats.main_triangles > 0 && stats.water_triangles > 0,
-                "{name}/{method}: nothing drawn"
-            );
+            assert!(stats.main_triangles > 0 && stats.water_triangles > 0, "{name}/{method}: nothing drawn");
             println!(
                 "{name}/{method}: {:.1} ms wall; triangles reflection {}, refraction {}, main {}, water {}",
-                stats.wall_ms, stats.reflection_triangles, stats.refraction_triangles, stats.main_triangles, stats.water_triangles
+                stats.wall_ms,
+                stats.reflection_triangles,
+                stats.refraction_triangles,
+                stats.main_triangles,
+                stats.water_triangles
             );
         }
         renderer.destroy(&gpu);

@@ -44,10 +44,7 @@ impl Buffer {
                 linear: true,
                 allocation_scheme: AllocationScheme::GpuAllocatorManaged,
             })
-            .map_err(|source| Error::Allocation {
-                name: desc.name.into(),
-                source,
-            });
+            .map_err(|source| Error::Allocation { name: desc.name.into(), source });
         let allocation = match allocation {
             Ok(a) => a,
             Err(e) => {
@@ -57,27 +54,14 @@ impl Buffer {
             }
         };
         // SAFETY: memory from the allocator satisfies `requirements`.
-        unsafe {
-            gpu.device
-                .bind_buffer_memory(buffer, allocation.memory(), allocation.offset())
-        }
-        .vk("vkBindBufferMemory")?;
+        unsafe { gpu.device.bind_buffer_memory(buffer, allocation.memory(), allocation.offset()) }
+            .vk("vkBindBufferMemory")?;
         gpu.set_name(buffer, desc.name);
-        Ok(Buffer {
-            buffer,
-            size: desc.size,
-            name: desc.name.to_string(),
-            allocation,
-        })
+        Ok(Buffer { buffer, size: desc.size, name: desc.name.to_string(), allocation })
     }
 
     /// A device-local buffer holding `bytes`, uploaded through a staging buffer.
-    pub fn with_data(
-        gpu: &Gpu,
-        name: &str,
-        usage: vk::BufferUsageFlags,
-        bytes: &[u8],
-    ) -> Result<Buffer> {
+    pub fn with_data(gpu: &Gpu, name: &str, usage: vk::BufferUsageFlags, bytes: &[u8]) -> Result<Buffer> {
         let buffer = Buffer::new(
             gpu,
             &BufferDesc {
@@ -98,16 +82,9 @@ impl Buffer {
         )?;
         staging.write(0, bytes)?;
         let result = super::commands::submit_once(gpu, |cmd| {
-            let region = vk::BufferCopy {
-                src_offset: 0,
-                dst_offset: 0,
-                size: bytes.len() as u64,
-            };
+            let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: bytes.len() as u64 };
             // SAFETY: both buffers are large enough and in use only by this command.
-            unsafe {
-                gpu.device
-                    .cmd_copy_buffer(cmd, staging.buffer, buffer.buffer, &[region])
-            };
+            unsafe { gpu.device.cmd_copy_buffer(cmd, staging.buffer, buffer.buffer, &[region]) };
             Ok(())
         });
         staging.destroy(gpu);
@@ -124,9 +101,7 @@ impl Buffer {
             .ok_or_else(|| Error::Unsupported(format!("buffer '{name}' is not host-visible")))?;
         let end = offset + bytes.len();
         if end > slice.len() {
-            return Err(Error::InvalidParameter(format!(
-                "write of {end} bytes past the end of buffer '{name}'"
-            )));
+            return Err(Error::InvalidParameter(format!("write of {end} bytes past the end of buffer '{name}'")));
         }
         slice[offset..end].copy_from_slice(bytes);
         Ok(())
@@ -134,9 +109,10 @@ impl Buffer {
 
     /// The contents of a host-visible buffer.
     pub fn read(&self) -> Result<&[u8]> {
-        let slice = self.allocation.mapped_slice().ok_or_else(|| {
-            Error::Unsupported(format!("buffer '{}' is not host-visible", self.name))
-        })?;
+        let slice = self
+            .allocation
+            .mapped_slice()
+            .ok_or_else(|| Error::Unsupported(format!("buffer '{}' is not host-visible", self.name)))?;
         Ok(&slice[..self.size as usize])
     }
 

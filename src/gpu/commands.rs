@@ -19,30 +19,22 @@ impl CommandContext {
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
         // SAFETY: the pool belongs to this device.
-        let cmd = unsafe { gpu.device.allocate_command_buffers(&info) }
-            .vk("vkAllocateCommandBuffers")?[0];
+        let cmd = unsafe { gpu.device.allocate_command_buffers(&info) }.vk("vkAllocateCommandBuffers")?[0];
         // SAFETY: valid create info.
-        let fence = unsafe {
-            gpu.device
-                .create_fence(&vk::FenceCreateInfo::default(), None)
-        }
-        .vk("vkCreateFence")?;
+        let fence = unsafe { gpu.device.create_fence(&vk::FenceCreateInfo::default(), None) }.vk("vkCreateFence")?;
         gpu.set_name(cmd, name);
         gpu.set_name(fence, &format!("{name} fence"));
         Ok(CommandContext { cmd, fence })
     }
 
     pub fn begin(&self, gpu: &Gpu) -> Result<vk::CommandBuffer> {
-        let info = vk::CommandBufferBeginInfo::default()
-            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        let info = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
         // SAFETY: the previous submission finished (`submit_and_wait` waits).
         unsafe {
             gpu.device
                 .reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty())
                 .vk("vkResetCommandBuffer")?;
-            gpu.device
-                .begin_command_buffer(self.cmd, &info)
-                .vk("vkBeginCommandBuffer")?;
+            gpu.device.begin_command_buffer(self.cmd, &info).vk("vkBeginCommandBuffer")?;
         }
         Ok(self.cmd)
     }
@@ -52,18 +44,12 @@ impl CommandContext {
     pub fn submit_and_wait(&self, gpu: &Gpu) -> Result<f64> {
         // SAFETY: the command buffer is in the recording state; the fence is unsignalled.
         unsafe {
-            gpu.device
-                .end_command_buffer(self.cmd)
-                .vk("vkEndCommandBuffer")?;
+            gpu.device.end_command_buffer(self.cmd).vk("vkEndCommandBuffer")?;
             let cmds = [self.cmd];
             let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
             let start = std::time::Instant::now();
-            gpu.device
-                .queue_submit(gpu.queue, &submit, self.fence)
-                .vk("vkQueueSubmit")?;
-            gpu.device
-                .wait_for_fences(&[self.fence], true, u64::MAX)
-                .vk("vkWaitForFences")?;
+            gpu.device.queue_submit(gpu.queue, &submit, self.fence).vk("vkQueueSubmit")?;
+            gpu.device.wait_for_fences(&[self.fence], true, u64::MAX).vk("vkWaitForFences")?;
             let elapsed = start.elapsed().as_secs_f64();
             gpu.device.reset_fences(&[self.fence]).vk("vkResetFences")?;
             Ok(elapsed)
@@ -74,8 +60,7 @@ impl CommandContext {
         // SAFETY: not in use (every submission is waited for).
         unsafe {
             gpu.device.destroy_fence(self.fence, None);
-            gpu.device
-                .free_command_buffers(gpu.command_pool, &[self.cmd]);
+            gpu.device.free_command_buffers(gpu.command_pool, &[self.cmd]);
         }
     }
 }
@@ -83,10 +68,7 @@ impl CommandContext {
 /// Records with `record` into a fresh command buffer, submits it and waits.
 pub fn submit_once(gpu: &Gpu, record: impl FnOnce(vk::CommandBuffer) -> Result<()>) -> Result<()> {
     let context = CommandContext::new(gpu, "one-shot commands")?;
-    let result = context
-        .begin(gpu)
-        .and_then(|cmd| record(cmd))
-        .and_then(|_| context.submit_and_wait(gpu).map(|_| ()));
+    let result = context.begin(gpu).and_then(|cmd| record(cmd)).and_then(|_| context.submit_and_wait(gpu).map(|_| ()));
     if result.is_err() {
         let _ = gpu.wait_idle();
     }

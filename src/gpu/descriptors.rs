@@ -21,8 +21,7 @@ pub fn set_layout(gpu: &Gpu, name: &str, bindings: &[Binding]) -> Result<vk::Des
         .collect();
     let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
     // SAFETY: valid create info.
-    let layout = unsafe { gpu.device.create_descriptor_set_layout(&info, None) }
-        .vk("vkCreateDescriptorSetLayout")?;
+    let layout = unsafe { gpu.device.create_descriptor_set_layout(&info, None) }.vk("vkCreateDescriptorSetLayout")?;
     gpu.set_name(layout, name);
     Ok(layout)
 }
@@ -30,25 +29,13 @@ pub fn set_layout(gpu: &Gpu, name: &str, bindings: &[Binding]) -> Result<vk::Des
 pub fn pool(gpu: &Gpu, name: &str, max_sets: u32) -> Result<vk::DescriptorPool> {
     let n = max_sets.max(1) * 4;
     let sizes = [
-        vk::DescriptorPoolSize {
-            ty: vk::DescriptorType::UNIFORM_BUFFER,
-            descriptor_count: n,
-        },
-        vk::DescriptorPoolSize {
-            ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-            descriptor_count: n,
-        },
-        vk::DescriptorPoolSize {
-            ty: vk::DescriptorType::STORAGE_IMAGE,
-            descriptor_count: n,
-        },
+        vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: n },
+        vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: n },
+        vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: n },
     ];
-    let info = vk::DescriptorPoolCreateInfo::default()
-        .max_sets(max_sets.max(1))
-        .pool_sizes(&sizes);
+    let info = vk::DescriptorPoolCreateInfo::default().max_sets(max_sets.max(1)).pool_sizes(&sizes);
     // SAFETY: valid create info.
-    let pool =
-        unsafe { gpu.device.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool")?;
+    let pool = unsafe { gpu.device.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool")?;
     gpu.set_name(pool, name);
     Ok(pool)
 }
@@ -60,12 +47,9 @@ pub fn allocate(
     name: &str,
 ) -> Result<vk::DescriptorSet> {
     let layouts = [layout];
-    let info = vk::DescriptorSetAllocateInfo::default()
-        .descriptor_pool(pool)
-        .set_layouts(&layouts);
+    let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);
     // SAFETY: the pool has room (sized by the caller).
-    let set =
-        unsafe { gpu.device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")?[0];
+    let set = unsafe { gpu.device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")?[0];
     gpu.set_name(set, name);
     Ok(set)
 }
@@ -81,22 +65,18 @@ pub fn write(gpu: &Gpu, set: vk::DescriptorSet, resources: &[(u32, Resource)]) {
     let buffer_infos: Vec<_> = resources
         .iter()
         .map(|(_, r)| match r {
-            Resource::Uniform(buffer) => [vk::DescriptorBufferInfo {
-                buffer: *buffer,
-                offset: 0,
-                range: vk::WHOLE_SIZE,
-            }],
+            Resource::Uniform(buffer) => {
+                [vk::DescriptorBufferInfo { buffer: *buffer, offset: 0, range: vk::WHOLE_SIZE }]
+            }
             _ => [vk::DescriptorBufferInfo::default()],
         })
         .collect();
     let image_infos: Vec<_> = resources
         .iter()
         .map(|(_, r)| match r {
-            Resource::Sampled(view, sampler, layout) => [vk::DescriptorImageInfo {
-                sampler: *sampler,
-                image_view: *view,
-                image_layout: *layout,
-            }],
+            Resource::Sampled(view, sampler, layout) => {
+                [vk::DescriptorImageInfo { sampler: *sampler, image_view: *view, image_layout: *layout }]
+            }
             Resource::Storage(view) => [vk::DescriptorImageInfo {
                 sampler: vk::Sampler::null(),
                 image_view: *view,
@@ -109,19 +89,17 @@ pub fn write(gpu: &Gpu, set: vk::DescriptorSet, resources: &[(u32, Resource)]) {
         .iter()
         .enumerate()
         .map(|(i, (binding, r))| {
-            let w = vk::WriteDescriptorSet::default()
-                .dst_set(set)
-                .dst_binding(*binding);
+            let w = vk::WriteDescriptorSet::default().dst_set(set).dst_binding(*binding);
             match r {
-                Resource::Uniform(_) => w
-                    .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                    .buffer_info(&buffer_infos[i]),
-                Resource::Sampled(..) => w
-                    .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                    .image_info(&image_infos[i]),
-                Resource::Storage(_) => w
-                    .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
-                    .image_info(&image_infos[i]),
+                Resource::Uniform(_) => {
+                    w.descriptor_type(vk::DescriptorType::UNIFORM_BUFFER).buffer_info(&buffer_infos[i])
+                }
+                Resource::Sampled(..) => {
+                    w.descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER).image_info(&image_infos[i])
+                }
+                Resource::Storage(_) => {
+                    w.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&image_infos[i])
+                }
             }
         })
         .collect();

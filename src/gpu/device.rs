@@ -26,13 +26,8 @@ impl GpuOptions {
     /// Validation is on when asked for, or when `WATERLINE_VALIDATE` is set to
     /// anything but `0`.
     pub fn from_env(validate: bool, device_name: Option<String>) -> Self {
-        let env = std::env::var("WATERLINE_VALIDATE")
-            .map(|v| v != "0")
-            .unwrap_or(false);
-        GpuOptions {
-            validate: validate || env,
-            device_name,
-        }
+        let env = std::env::var("WATERLINE_VALIDATE").map(|v| v != "0").unwrap_or(false);
+        GpuOptions { validate: validate || env, device_name }
     }
 }
 
@@ -85,9 +80,7 @@ unsafe extern "system" fn debug_callback(
         let message = if data.is_null() || (*data).p_message.is_null() {
             String::from("(no message)")
         } else {
-            CStr::from_ptr((*data).p_message)
-                .to_string_lossy()
-                .into_owned()
+            CStr::from_ptr((*data).p_message).to_string_lossy().into_owned()
         };
         (message, &*(user_data as *const ValidationLog))
     };
@@ -123,12 +116,7 @@ fn device_kind_name(kind: vk::PhysicalDeviceType) -> &'static str {
 }
 
 fn version_string(v: u32) -> String {
-    format!(
-        "{}.{}.{}",
-        vk::api_version_major(v),
-        vk::api_version_minor(v),
-        vk::api_version_patch(v)
-    )
+    format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v))
 }
 
 impl Gpu {
@@ -138,13 +126,8 @@ impl Gpu {
 
         // Instance: validation layer and debug utils when asked for.
         // SAFETY: plain enumeration calls on a loaded entry.
-        let layers = unsafe { entry.enumerate_instance_layer_properties() }
-            .vk("vkEnumerateInstanceLayerProperties")?;
-        let has_layer = layers.iter().any(|l| {
-            l.layer_name_as_c_str()
-                .map(|n| n == VALIDATION_LAYER)
-                .unwrap_or(false)
-        });
+        let layers = unsafe { entry.enumerate_instance_layer_properties() }.vk("vkEnumerateInstanceLayerProperties")?;
+        let has_layer = layers.iter().any(|l| l.layer_name_as_c_str().map(|n| n == VALIDATION_LAYER).unwrap_or(false));
         if options.validate && !has_layer {
             return Err(Error::NoValidationLayer);
         }
@@ -152,11 +135,9 @@ impl Gpu {
         let extensions = unsafe { entry.enumerate_instance_extension_properties(None) }
             .vk("vkEnumerateInstanceExtensionProperties")?;
         let has_debug_utils = options.validate
-            || extensions.iter().any(|e| {
-                e.extension_name_as_c_str()
-                    .map(|n| n == ext::debug_utils::NAME)
-                    .unwrap_or(false)
-            });
+            || extensions
+                .iter()
+                .any(|e| e.extension_name_as_c_str().map(|n| n == ext::debug_utils::NAME).unwrap_or(false));
 
         let app_name = c"waterline";
         let app_info = vk::ApplicationInfo::default()
@@ -178,13 +159,11 @@ impl Gpu {
         let mut validation_features =
             vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
         let log = Arc::new(ValidationLog::default());
-        let severity = vk::DebugUtilsMessageSeverityFlagsEXT::ERROR
-            | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING;
+        let severity = vk::DebugUtilsMessageSeverityFlagsEXT::ERROR | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING;
         // Performance hints (such as a vertex output a fragment shader does
         // not read) are not correctness problems; general and validation
         // messages are.
-        let message_types = vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
-            | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION;
+        let message_types = vk::DebugUtilsMessageTypeFlagsEXT::GENERAL | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION;
         let mut messenger_info = vk::DebugUtilsMessengerCreateInfoEXT::default()
             .message_severity(severity)
             .message_type(message_types)
@@ -196,22 +175,16 @@ impl Gpu {
             .enabled_extension_names(&extension_names);
         if options.validate {
             // Chained so that instance creation itself is validated too.
-            instance_info = instance_info
-                .push_next(&mut validation_features)
-                .push_next(&mut messenger_info);
+            instance_info = instance_info.push_next(&mut validation_features).push_next(&mut messenger_info);
         }
         // SAFETY: the create info and everything it points to outlive the call.
-        let instance =
-            unsafe { entry.create_instance(&instance_info, None) }.map_err(|e| match e {
-                // The loader says this when it finds no driver at all.
-                vk::Result::ERROR_INCOMPATIBLE_DRIVER => {
-                    Error::NoDevice(" (the Vulkan loader found no driver)".into())
-                }
-                e => Error::vulkan("vkCreateInstance", e),
-            })?;
+        let instance = unsafe { entry.create_instance(&instance_info, None) }.map_err(|e| match e {
+            // The loader says this when it finds no driver at all.
+            vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::NoDevice(" (the Vulkan loader found no driver)".into()),
+            e => Error::vulkan("vkCreateInstance", e),
+        })?;
 
-        let debug_utils_instance =
-            has_debug_utils.then(|| ext::debug_utils::Instance::new(&entry, &instance));
+        let debug_utils_instance = has_debug_utils.then(|| ext::debug_utils::Instance::new(&entry, &instance));
         let mut messenger = vk::DebugUtilsMessengerEXT::null();
         if options.validate {
             if let Some(utils) = &debug_utils_instance {
@@ -221,8 +194,8 @@ impl Gpu {
                     .pfn_user_callback(Some(debug_callback))
                     .user_data(Arc::as_ptr(&log) as *mut c_void);
                 // SAFETY: `log` is kept alive by `Gpu` until the messenger is destroyed.
-                messenger = unsafe { utils.create_debug_utils_messenger(&info, None) }
-                    .vk("vkCreateDebugUtilsMessengerEXT")?;
+                messenger =
+                    unsafe { utils.create_debug_utils_messenger(&info, None) }.vk("vkCreateDebugUtilsMessengerEXT")?;
             }
         }
 
@@ -257,31 +230,19 @@ impl Gpu {
         log: Arc<ValidationLog>,
     ) -> Result<Gpu> {
         // SAFETY: enumeration on a live instance.
-        let devices =
-            unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+        let devices = unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
         let mut candidates = Vec::new();
         for &pd in &devices {
             // SAFETY: `pd` comes from this instance.
             let properties = unsafe { instance.get_physical_device_properties(pd) };
-            let name = properties
-                .device_name_as_c_str()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
+            let name = properties.device_name_as_c_str().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
             // SAFETY: as above.
             let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
             let family = families.iter().position(|f| {
-                f.queue_flags
-                    .contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE)
-                    && f.timestamp_valid_bits > 0
+                f.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE) && f.timestamp_valid_bits > 0
             });
             if let Some(family) = family {
-                candidates.push((
-                    pd,
-                    properties,
-                    name,
-                    family as u32,
-                    families[family].timestamp_valid_bits,
-                ));
+                candidates.push((pd, properties, name, family as u32, families[family].timestamp_valid_bits));
             }
         }
         if candidates.is_empty() {
@@ -291,15 +252,9 @@ impl Gpu {
         let chosen = match &options.device_name {
             Some(wanted) => {
                 let wanted_lower = wanted.to_lowercase();
-                candidates
-                    .into_iter()
-                    .find(|c| c.2.to_lowercase().contains(&wanted_lower))
-                    .ok_or_else(|| {
-                        Error::NoDevice(format!(
-                            " named '{wanted}' (devices present: {})",
-                            names.join(", ")
-                        ))
-                    })?
+                candidates.into_iter().find(|c| c.2.to_lowercase().contains(&wanted_lower)).ok_or_else(|| {
+                    Error::NoDevice(format!(" named '{wanted}' (devices present: {})", names.join(", ")))
+                })?
             }
             None => candidates
                 .into_iter()
@@ -318,21 +273,15 @@ impl Gpu {
             )));
         }
         if properties.limits.timestamp_compute_and_graphics == vk::FALSE {
-            return Err(Error::Unsupported(format!(
-                "device '{name}' cannot write timestamps on its graphics queue"
-            )));
+            return Err(Error::Unsupported(format!("device '{name}' cannot write timestamps on its graphics queue")));
         }
         let features = vk::PhysicalDeviceFeatures::default().shader_clip_distance(true);
         let priorities = [1.0f32];
-        let queue_infos = [vk::DeviceQueueCreateInfo::default()
-            .queue_family_index(queue_family)
-            .queue_priorities(&priorities)];
-        let device_info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queue_infos)
-            .enabled_features(&features);
+        let queue_infos =
+            [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        let device_info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_infos).enabled_features(&features);
         // SAFETY: valid create info; the device is destroyed in Drop.
-        let device = unsafe { instance.create_device(physical_device, &device_info, None) }
-            .vk("vkCreateDevice")?;
+        let device = unsafe { instance.create_device(physical_device, &device_info, None) }.vk("vkCreateDevice")?;
         // SAFETY: the queue was requested at device creation.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
 
@@ -344,17 +293,13 @@ impl Gpu {
             buffer_device_address: false,
             allocation_sizes: Default::default(),
         })
-        .map_err(|source| Error::Allocation {
-            name: "allocator".into(),
-            source,
-        })?;
+        .map_err(|source| Error::Allocation { name: "allocator".into(), source })?;
 
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(queue_family)
             .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
         // SAFETY: valid create info.
-        let command_pool =
-            unsafe { device.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
+        let command_pool = unsafe { device.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
 
         let driver = driver_string(&instance, physical_device, &properties);
         let info = DeviceInfo {
@@ -369,9 +314,8 @@ impl Gpu {
             max_color_attachments: properties.limits.max_color_attachments,
             validation: options.validate,
         };
-        let debug_utils_device = debug_utils_instance
-            .as_ref()
-            .map(|_| ext::debug_utils::Device::new(&instance, &device));
+        let debug_utils_device =
+            debug_utils_instance.as_ref().map(|_| ext::debug_utils::Device::new(&instance, &device));
         Ok(Gpu {
             entry,
             instance,
@@ -394,9 +338,7 @@ impl Gpu {
     pub fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
         if let Some(utils) = &self.debug_utils_device {
             let Ok(name) = CString::new(name) else { return };
-            let info = vk::DebugUtilsObjectNameInfoEXT::default()
-                .object_handle(handle)
-                .object_name(&name);
+            let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
             // SAFETY: the handle belongs to this device. Naming is advisory: a
             // failure is not an error of the renderer.
             let _ = unsafe { utils.set_debug_utils_object_name(&info) };
@@ -405,11 +347,7 @@ impl Gpu {
 
     /// Validation errors reported since the context was created.
     pub fn validation_errors(&self) -> Vec<String> {
-        self.log
-            .errors
-            .lock()
-            .map(|e| e.clone())
-            .unwrap_or_default()
+        self.log.errors.lock().map(|e| e.clone()).unwrap_or_default()
     }
 
     /// Fails if the validation layer reported any error.
@@ -436,14 +374,8 @@ fn driver_string(
     let mut properties2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
     // SAFETY: Vulkan 1.2 instance; the chained struct lives through the call.
     unsafe { instance.get_physical_device_properties2(pd, &mut properties2) };
-    let name = driver
-        .driver_name_as_c_str()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let info = driver
-        .driver_info_as_c_str()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = driver.driver_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let info = driver.driver_info_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     if name.is_empty() {
         format!("driver version {:#x}", properties.driver_version)
     } else if info.is_empty() {

@@ -38,10 +38,7 @@ pub fn texel_size(format: vk::Format) -> usize {
         vk::Format::R32G32B32A32_SFLOAT => 16,
         vk::Format::R16G16B16A16_SFLOAT => 8,
         vk::Format::R32G32_SFLOAT => 8,
-        vk::Format::R32_SFLOAT
-        | vk::Format::D32_SFLOAT
-        | vk::Format::R8G8B8A8_UNORM
-        | vk::Format::R8G8B8A8_SRGB => 4,
+        vk::Format::R32_SFLOAT | vk::Format::D32_SFLOAT | vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB => 4,
         vk::Format::R16G16_SFLOAT => 4,
         _ => 0,
     }
@@ -62,11 +59,7 @@ impl Image {
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
-            .extent(vk::Extent3D {
-                width: desc.extent.width,
-                height: desc.extent.height,
-                depth: 1,
-            })
+            .extent(vk::Extent3D { width: desc.extent.width, height: desc.extent.height, depth: 1 })
             .mip_levels(1)
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
@@ -90,10 +83,7 @@ impl Image {
                 linear: false,
                 allocation_scheme: AllocationScheme::GpuAllocatorManaged,
             })
-            .map_err(|source| Error::Allocation {
-                name: desc.name.into(),
-                source,
-            });
+            .map_err(|source| Error::Allocation { name: desc.name.into(), source });
         let allocation = match allocation {
             Ok(a) => a,
             Err(e) => {
@@ -103,8 +93,7 @@ impl Image {
             }
         };
         // SAFETY: memory from the allocator satisfies `requirements`.
-        unsafe { device.bind_image_memory(image, allocation.memory(), allocation.offset()) }
-            .vk("vkBindImageMemory")?;
+        unsafe { device.bind_image_memory(image, allocation.memory(), allocation.offset()) }.vk("vkBindImageMemory")?;
         let view_info = vk::ImageViewCreateInfo::default()
             .image(image)
             .view_type(vk::ImageViewType::TYPE_2D)
@@ -114,14 +103,7 @@ impl Image {
         let view = unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
         gpu.set_name(image, desc.name);
         gpu.set_name(view, &format!("{} view", desc.name));
-        Ok(Image {
-            image,
-            view,
-            format: desc.format,
-            extent: desc.extent,
-            name: desc.name.to_string(),
-            allocation,
-        })
+        Ok(Image { image, view, format: desc.format, extent: desc.extent, name: desc.name.to_string(), allocation })
     }
 
     pub fn destroy(self, gpu: &Gpu) {
@@ -173,13 +155,7 @@ pub fn create_sampler(
 
 /// A sampled RGBA8 (sRGB) texture filled from host pixels through a staging
 /// buffer, left in SHADER_READ_ONLY_OPTIMAL.
-pub fn upload_rgba8(
-    gpu: &Gpu,
-    name: &str,
-    width: u32,
-    height: u32,
-    pixels: &[u8],
-) -> Result<Image> {
+pub fn upload_rgba8(gpu: &Gpu, name: &str, width: u32, height: u32, pixels: &[u8]) -> Result<Image> {
     let image = Image::new(
         gpu,
         &ImageDesc {
@@ -222,11 +198,7 @@ pub fn upload_rgba8(
                 base_array_layer: 0,
                 layer_count: 1,
             })
-            .image_extent(vk::Extent3D {
-                width,
-                height,
-                depth: 1,
-            });
+            .image_extent(vk::Extent3D { width, height, depth: 1 });
         // SAFETY: the staging buffer holds width*height RGBA8 texels.
         unsafe {
             gpu.device.cmd_copy_buffer_to_image(

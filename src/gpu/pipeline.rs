@@ -11,15 +11,13 @@ const ENTRY: &CStr = c"main";
 
 /// A shader module from the SPIR-V that build.rs compiled.
 pub fn shader_module(gpu: &Gpu, name: &str) -> Result<vk::ShaderModule> {
-    let bytes = super::shaders::spirv(name).ok_or_else(|| {
-        Error::Unsupported(format!("no compiled shader named '{name}' (build.rs list)"))
-    })?;
+    let bytes = super::shaders::spirv(name)
+        .ok_or_else(|| Error::Unsupported(format!("no compiled shader named '{name}' (build.rs list)")))?;
     let words = ash::util::read_spv(&mut std::io::Cursor::new(bytes))
         .map_err(|e| Error::Unsupported(format!("shader '{name}' is not SPIR-V: {e}")))?;
     let info = vk::ShaderModuleCreateInfo::default().code(&words);
     // SAFETY: valid SPIR-V words produced by shaderc.
-    let module =
-        unsafe { gpu.device.create_shader_module(&info, None) }.vk("vkCreateShaderModule")?;
+    let module = unsafe { gpu.device.create_shader_module(&info, None) }.vk("vkCreateShaderModule")?;
     gpu.set_name(module, name);
     Ok(module)
 }
@@ -53,16 +51,8 @@ pub fn render_pass(gpu: &Gpu, desc: &RenderPassDesc) -> Result<vk::RenderPass> {
         vk::AttachmentDescription::default()
             .format(desc.depth_format)
             .samples(vk::SampleCountFlags::TYPE_1)
-            .load_op(if desc.load_depth {
-                vk::AttachmentLoadOp::LOAD
-            } else {
-                vk::AttachmentLoadOp::CLEAR
-            })
-            .store_op(if desc.store_depth {
-                vk::AttachmentStoreOp::STORE
-            } else {
-                vk::AttachmentStoreOp::DONT_CARE
-            })
+            .load_op(if desc.load_depth { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::CLEAR })
+            .store_op(if desc.store_depth { vk::AttachmentStoreOp::STORE } else { vk::AttachmentStoreOp::DONT_CARE })
             .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
             .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
             .initial_layout(if desc.load_depth {
@@ -72,20 +62,14 @@ pub fn render_pass(gpu: &Gpu, desc: &RenderPassDesc) -> Result<vk::RenderPass> {
             })
             .final_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL),
     ];
-    let color_ref = [vk::AttachmentReference {
-        attachment: 0,
-        layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-    }];
-    let depth_ref = vk::AttachmentReference {
-        attachment: 1,
-        layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-    };
+    let color_ref = [vk::AttachmentReference { attachment: 0, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
+    let depth_ref =
+        vk::AttachmentReference { attachment: 1, layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
     let subpass = [vk::SubpassDescription::default()
         .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
         .color_attachments(&color_ref)
         .depth_stencil_attachment(&depth_ref)];
-    let fragment_tests =
-        vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS;
+    let fragment_tests = vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS;
     let dependencies = [
         // Earlier reads of these targets (last frame's water pass, a readback
         // copy) and earlier depth use finish before this pass writes them.
@@ -98,10 +82,7 @@ pub fn render_pass(gpu: &Gpu, desc: &RenderPassDesc) -> Result<vk::RenderPass> {
                     | vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT
                     | fragment_tests,
             )
-            .src_access_mask(
-                vk::AccessFlags::COLOR_ATTACHMENT_WRITE
-                    | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE,
-            )
+            .src_access_mask(vk::AccessFlags::COLOR_ATTACHMENT_WRITE | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE)
             .dst_stage_mask(vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT | fragment_tests)
             .dst_access_mask(
                 vk::AccessFlags::COLOR_ATTACHMENT_WRITE
@@ -115,15 +96,8 @@ pub fn render_pass(gpu: &Gpu, desc: &RenderPassDesc) -> Result<vk::RenderPass> {
             .src_subpass(0)
             .dst_subpass(vk::SUBPASS_EXTERNAL)
             .src_stage_mask(vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT | fragment_tests)
-            .src_access_mask(
-                vk::AccessFlags::COLOR_ATTACHMENT_WRITE
-                    | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE,
-            )
-            .dst_stage_mask(
-                vk::PipelineStageFlags::FRAGMENT_SHADER
-                    | vk::PipelineStageFlags::TRANSFER
-                    | fragment_tests,
-            )
+            .src_access_mask(vk::AccessFlags::COLOR_ATTACHMENT_WRITE | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE)
+            .dst_stage_mask(vk::PipelineStageFlags::FRAGMENT_SHADER | vk::PipelineStageFlags::TRANSFER | fragment_tests)
             .dst_access_mask(
                 vk::AccessFlags::SHADER_READ
                     | vk::AccessFlags::TRANSFER_READ
@@ -131,10 +105,8 @@ pub fn render_pass(gpu: &Gpu, desc: &RenderPassDesc) -> Result<vk::RenderPass> {
                     | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE,
             ),
     ];
-    let info = vk::RenderPassCreateInfo::default()
-        .attachments(&attachments)
-        .subpasses(&subpass)
-        .dependencies(&dependencies);
+    let info =
+        vk::RenderPassCreateInfo::default().attachments(&attachments).subpasses(&subpass).dependencies(&dependencies);
     // SAFETY: valid create info.
     let pass = unsafe { gpu.device.create_render_pass(&info, None) }.vk("vkCreateRenderPass")?;
     gpu.set_name(pass, desc.name);
@@ -167,18 +139,13 @@ pub fn pipeline_layout(
     push_constant_bytes: u32,
     push_stages: vk::ShaderStageFlags,
 ) -> Result<vk::PipelineLayout> {
-    let ranges = [vk::PushConstantRange {
-        stage_flags: push_stages,
-        offset: 0,
-        size: push_constant_bytes,
-    }];
+    let ranges = [vk::PushConstantRange { stage_flags: push_stages, offset: 0, size: push_constant_bytes }];
     let mut info = vk::PipelineLayoutCreateInfo::default().set_layouts(set_layouts);
     if push_constant_bytes > 0 {
         info = info.push_constant_ranges(&ranges);
     }
     // SAFETY: valid create info.
-    let layout =
-        unsafe { gpu.device.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
+    let layout = unsafe { gpu.device.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
     gpu.set_name(layout, name);
     Ok(layout)
 }
@@ -219,23 +186,13 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<vk::P
         }
     };
     let stages = [
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::VERTEX)
-            .module(vertex)
-            .name(ENTRY),
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::FRAGMENT)
-            .module(fragment)
-            .name(ENTRY),
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vertex).name(ENTRY),
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fragment).name(ENTRY),
     ];
     let (bindings, attributes): (Vec<_>, Vec<_>) = match desc.vertex_layout {
         VertexLayout::None => (vec![], vec![]),
         VertexLayout::WaterGrid => (
-            vec![vk::VertexInputBindingDescription {
-                binding: 0,
-                stride: 8,
-                input_rate: vk::VertexInputRate::VERTEX,
-            }],
+            vec![vk::VertexInputBindingDescription { binding: 0, stride: 8, input_rate: vk::VertexInputRate::VERTEX }],
             vec![vk::VertexInputAttributeDescription {
                 location: 0,
                 binding: 0,
@@ -244,11 +201,7 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<vk::P
             }],
         ),
         VertexLayout::Mesh => (
-            vec![vk::VertexInputBindingDescription {
-                binding: 0,
-                stride: 32,
-                input_rate: vk::VertexInputRate::VERTEX,
-            }],
+            vec![vk::VertexInputBindingDescription { binding: 0, stride: 32, input_rate: vk::VertexInputRate::VERTEX }],
             vec![
                 vk::VertexInputAttributeDescription {
                     location: 0,
@@ -274,24 +227,22 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<vk::P
     let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
         .vertex_binding_descriptions(&bindings)
         .vertex_attribute_descriptions(&attributes);
-    let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
-        .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
-    let viewport = vk::PipelineViewportStateCreateInfo::default()
-        .viewport_count(1)
-        .scissor_count(1);
+    let input_assembly =
+        vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
     let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
         .polygon_mode(vk::PolygonMode::FILL)
         .cull_mode(desc.cull_mode)
         .front_face(desc.front_face)
         .line_width(1.0);
-    let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-        .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let multisample =
+        vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
         .depth_test_enable(true)
         .depth_write_enable(desc.depth_write)
         .depth_compare_op(desc.depth_compare);
-    let blend_attachments = [vk::PipelineColorBlendAttachmentState::default()
-        .color_write_mask(vk::ColorComponentFlags::RGBA)];
+    let blend_attachments =
+        [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
@@ -309,10 +260,7 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<vk::P
         .render_pass(desc.render_pass)
         .subpass(0);
     // SAFETY: every referenced object is alive for the call.
-    let result = unsafe {
-        gpu.device
-            .create_graphics_pipelines(vk::PipelineCache::null(), &[info], None)
-    };
+    let result = unsafe { gpu.device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) };
     // SAFETY: modules may be destroyed once the pipeline is created.
     unsafe {
         gpu.device.destroy_shader_module(vertex, None);
@@ -323,25 +271,13 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<vk::P
     Ok(pipeline)
 }
 
-pub fn compute_pipeline(
-    gpu: &Gpu,
-    name: &str,
-    shader: &str,
-    layout: vk::PipelineLayout,
-) -> Result<vk::Pipeline> {
+pub fn compute_pipeline(gpu: &Gpu, name: &str, shader: &str, layout: vk::PipelineLayout) -> Result<vk::Pipeline> {
     let module = shader_module(gpu, shader)?;
-    let stage = vk::PipelineShaderStageCreateInfo::default()
-        .stage(vk::ShaderStageFlags::COMPUTE)
-        .module(module)
-        .name(ENTRY);
-    let info = vk::ComputePipelineCreateInfo::default()
-        .stage(stage)
-        .layout(layout);
+    let stage =
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::COMPUTE).module(module).name(ENTRY);
+    let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout);
     // SAFETY: the module and layout are alive for the call.
-    let result = unsafe {
-        gpu.device
-            .create_compute_pipelines(vk::PipelineCache::null(), &[info], None)
-    };
+    let result = unsafe { gpu.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) };
     // SAFETY: as above.
     unsafe { gpu.device.destroy_shader_module(module, None) };
     let pipeline = result.map_err(|(_, e)| Error::vulkan("vkCreateComputePipelines", e))?[0];
@@ -359,10 +295,7 @@ pub fn set_viewport(gpu: &Gpu, cmd: vk::CommandBuffer, extent: vk::Extent2D) {
         min_depth: 0.0,
         max_depth: 1.0,
     };
-    let scissor = vk::Rect2D {
-        offset: vk::Offset2D { x: 0, y: 0 },
-        extent,
-    };
+    let scissor = vk::Rect2D { offset: vk::Offset2D { x: 0, y: 0 }, extent };
     // SAFETY: recording into a command buffer of this device.
     unsafe {
         gpu.device.cmd_set_viewport(cmd, 0, &[viewport]);

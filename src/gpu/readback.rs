@@ -13,10 +13,7 @@ use crate::error::{Error, Result};
 pub fn read_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<Vec<u8>> {
     let size = image.byte_size();
     if size == 0 {
-        return Err(Error::Unsupported(format!(
-            "readback of '{}' in format {:?}",
-            image.name, image.format
-        )));
+        return Err(Error::Unsupported(format!("readback of '{}' in format {:?}", image.name, image.format)));
     }
     let buffer = Buffer::new(
         gpu,
@@ -51,11 +48,7 @@ pub fn read_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<V
                 base_array_layer: 0,
                 layer_count: 1,
             })
-            .image_extent(vk::Extent3D {
-                width: image.extent.width,
-                height: image.extent.height,
-                depth: 1,
-            });
+            .image_extent(vk::Extent3D { width: image.extent.width, height: image.extent.height, depth: 1 });
         // SAFETY: the buffer holds the whole image.
         unsafe {
             gpu.device.cmd_copy_image_to_buffer(
@@ -97,26 +90,16 @@ pub struct FloatImage {
 }
 
 impl FloatImage {
-    pub fn from_bytes(
-        name: &str,
-        width: u32,
-        height: u32,
-        format: vk::Format,
-        bytes: &[u8],
-    ) -> Result<FloatImage> {
+    pub fn from_bytes(name: &str, width: u32, height: u32, format: vk::Format, bytes: &[u8]) -> Result<FloatImage> {
         let n = width as usize * height as usize;
         let stride = texel_size(format);
         if stride == 0 || bytes.len() < n * stride {
-            return Err(Error::Unsupported(format!(
-                "cannot decode '{name}' in format {format:?}"
-            )));
+            return Err(Error::Unsupported(format!("cannot decode '{name}' in format {format:?}")));
         }
         let texels = (0..n)
             .map(|i| {
                 let t = &bytes[i * stride..(i + 1) * stride];
-                let f32_at = |k: usize| {
-                    f32::from_le_bytes([t[4 * k], t[4 * k + 1], t[4 * k + 2], t[4 * k + 3]])
-                };
+                let f32_at = |k: usize| f32::from_le_bytes([t[4 * k], t[4 * k + 1], t[4 * k + 2], t[4 * k + 3]]);
                 let f16_at = |k: usize| half::f16::from_le_bytes([t[2 * k], t[2 * k + 1]]).to_f32();
                 match format {
                     vk::Format::R32G32B32A32_SFLOAT => [f32_at(0), f32_at(1), f32_at(2), f32_at(3)],
@@ -126,12 +109,7 @@ impl FloatImage {
                 }
             })
             .collect();
-        Ok(FloatImage {
-            name: name.to_string(),
-            width,
-            height,
-            texels,
-        })
+        Ok(FloatImage { name: name.to_string(), width, height, texels })
     }
 
     pub fn at(&self, x: u32, y: u32) -> [f32; 4] {
@@ -140,21 +118,14 @@ impl FloatImage {
 
     /// How many texel components are NaN or infinite.
     pub fn non_finite_count(&self) -> usize {
-        self.texels
-            .iter()
-            .flatten()
-            .filter(|v| !v.is_finite())
-            .count()
+        self.texels.iter().flatten().filter(|v| !v.is_finite()).count()
     }
 
     /// Fails if any texel is NaN or infinite.
     pub fn check_finite(&self) -> Result<()> {
         match self.non_finite_count() {
             0 => Ok(()),
-            count => Err(Error::NonFinite {
-                what: self.name.clone(),
-                count,
-            }),
+            count => Err(Error::NonFinite { what: self.name.clone(), count }),
         }
     }
 }
@@ -162,11 +133,5 @@ impl FloatImage {
 /// Reads an image back as f32 texels.
 pub fn read_float_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<FloatImage> {
     let bytes = read_image(gpu, image, layout)?;
-    FloatImage::from_bytes(
-        &image.name,
-        image.extent.width,
-        image.extent.height,
-        image.format,
-        &bytes,
-    )
+    FloatImage::from_bytes(&image.name, image.extent.width, image.extent.height, image.format, &bytes)
 }

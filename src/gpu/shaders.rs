@@ -4,8 +4,5 @@ include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 
 /// The SPIR-V bytes of the module `name` (for example `water_dbs.frag`).
 pub fn spirv(name: &str) -> Option<&'static [u8]> {
-    SHADERS
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, bytes)| *bytes)
+    SHADERS.iter().find(|(n, _)| *n == name).map(|(_, bytes)| *bytes)
 }

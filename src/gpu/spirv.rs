@@ -71,30 +71,17 @@ pub struct BlockLayout {
 /// storage or push-constant block) in the module `spirv_bytes`.
 pub fn block_layout(spirv_bytes: &[u8], block_name: &str) -> Result<BlockLayout> {
     let module = Module::parse(spirv_bytes).map_err(unsupported)?;
-    let mut candidates = module
-        .structs
-        .iter()
-        .filter(|id| module.names.get(id).is_some_and(|n| n == block_name));
+    let mut candidates = module.structs.iter().filter(|id| module.names.get(id).is_some_and(|n| n == block_name));
     let id = match (candidates.next(), candidates.next()) {
         (Some(id), None) => *id,
         (None, _) => {
             let blocks = module.block_names().join(", ");
-            return Err(unsupported(format!(
-                "no struct type named '{block_name}' (the module's blocks: {blocks})"
-            )));
+            return Err(unsupported(format!("no struct type named '{block_name}' (the module's blocks: {blocks})")));
         }
-        (Some(_), Some(_)) => {
-            return Err(unsupported(format!(
-                "more than one struct type is named '{block_name}'"
-            )))
-        }
+        (Some(_), Some(_)) => return Err(unsupported(format!("more than one struct type is named '{block_name}'"))),
     };
     let (members, size) = module.struct_layout(id, 0).map_err(unsupported)?;
-    Ok(BlockLayout {
-        name: block_name.to_owned(),
-        members,
-        size,
-    })
+    Ok(BlockLayout { name: block_name.to_owned(), members, size })
 }
 
 /// The names of the blocks laid out in memory (uniform, storage and
@@ -104,9 +91,7 @@ pub fn block_layout(spirv_bytes: &[u8], block_name: &str) -> Result<BlockLayout>
 /// A block the shader never uses is usually not declared at all: the
 /// optimiser removes it.
 pub fn block_names(spirv_bytes: &[u8]) -> Result<Vec<String>> {
-    Ok(Module::parse(spirv_bytes)
-        .map_err(unsupported)?
-        .block_names())
+    Ok(Module::parse(spirv_bytes).map_err(unsupported)?.block_names())
 }
 
 /// What the parser reports: a message, which the public functions turn
@@ -188,9 +173,7 @@ impl Module {
             let word_count = (words[at] >> 16) as usize;
             let opcode = words[at] & 0xffff;
             if word_count == 0 {
-                return Err(format!(
-                    "instruction at word {at} (opcode {opcode}) has a word count of 0"
-                ));
+                return Err(format!("instruction at word {at} (opcode {opcode}) has a word count of 0"));
             }
             let Some(instruction) = words.get(at..at + word_count) else {
                 return Err(format!(
@@ -198,14 +181,7 @@ impl Module {
                     words.len() - at
                 ));
             };
-            module.read(
-                opcode,
-                &Operands {
-                    words: &instruction[1..],
-                    at,
-                    opcode,
-                },
-            )?;
+            module.read(opcode, &Operands { words: &instruction[1..], at, opcode })?;
             at += word_count;
         }
         Ok(module)
@@ -217,68 +193,41 @@ impl Module {
                 self.names.insert(operands.get(0)?, operands.string(1)?);
             }
             op::MEMBER_NAME => {
-                self.member_names
-                    .insert((operands.get(0)?, operands.get(1)?), operands.string(2)?);
+                self.member_names.insert((operands.get(0)?, operands.get(1)?), operands.string(2)?);
             }
             op::DECORATE => {
                 let target = operands.get(0)?;
-                let found = Decoration {
-                    kind: operands.get(1)?,
-                    value: operands.words.get(2).copied(),
-                };
+                let found = Decoration { kind: operands.get(1)?, value: operands.words.get(2).copied() };
                 self.decorations.entry(target).or_default().push(found);
             }
             op::MEMBER_DECORATE => {
                 let target = (operands.get(0)?, operands.get(1)?);
-                let found = Decoration {
-                    kind: operands.get(2)?,
-                    value: operands.words.get(3).copied(),
-                };
-                self.member_decorations
-                    .entry(target)
-                    .or_default()
-                    .push(found);
+                let found = Decoration { kind: operands.get(2)?, value: operands.words.get(3).copied() };
+                self.member_decorations.entry(target).or_default().push(found);
             }
             op::TYPE_INT | op::TYPE_FLOAT => {
                 let width = operands.get(1)?;
                 if width == 0 || !width.is_multiple_of(8) {
                     return Err(format!("type %{} is {width} bits wide", operands.get(0)?));
                 }
-                let scalar = Type::Scalar {
-                    bytes: width / 8,
-                    integer: opcode == op::TYPE_INT,
-                };
+                let scalar = Type::Scalar { bytes: width / 8, integer: opcode == op::TYPE_INT };
                 self.types.insert(operands.get(0)?, scalar);
             }
             op::TYPE_VECTOR => {
-                let vector = Type::Vector {
-                    component: operands.get(1)?,
-                    count: operands.get(2)?,
-                };
+                let vector = Type::Vector { component: operands.get(1)?, count: operands.get(2)? };
                 self.types.insert(operands.get(0)?, vector);
             }
             op::TYPE_MATRIX => {
-                let matrix = Type::Matrix {
-                    column: operands.get(1)?,
-                    columns: operands.get(2)?,
-                };
+                let matrix = Type::Matrix { column: operands.get(1)?, columns: operands.get(2)? };
                 self.types.insert(operands.get(0)?, matrix);
             }
             op::TYPE_ARRAY => {
-                let array = Type::Array {
-                    element: operands.get(1)?,
-                    length: operands.get(2)?,
-                };
+                let array = Type::Array { element: operands.get(1)?, length: operands.get(2)? };
                 self.types.insert(operands.get(0)?, array);
             }
             op::TYPE_STRUCT => {
                 let id = operands.get(0)?;
-                self.types.insert(
-                    id,
-                    Type::Struct {
-                        members: operands.words[1..].to_vec(),
-                    },
-                );
+                self.types.insert(id, Type::Struct { members: operands.words[1..].to_vec() });
                 self.structs.push(id);
             }
             op::TYPE_VOID..=op::TYPE_PIPE => {
@@ -301,8 +250,7 @@ impl Module {
         self.structs
             .iter()
             .filter(|id| {
-                self.has_decoration(**id, decoration::BLOCK)
-                    || self.has_decoration(**id, decoration::BUFFER_BLOCK)
+                self.has_decoration(**id, decoration::BLOCK) || self.has_decoration(**id, decoration::BUFFER_BLOCK)
             })
             .filter(|id| self.has_offsets(**id))
             .filter_map(|id| self.names.get(id).cloned())
@@ -322,24 +270,17 @@ impl Module {
     }
 
     fn has_decoration(&self, id: u32, kind: u32) -> bool {
-        self.decorations
-            .get(&id)
-            .is_some_and(|all| all.iter().any(|d| d.kind == kind))
+        self.decorations.get(&id).is_some_and(|all| all.iter().any(|d| d.kind == kind))
     }
 
     /// The literal of decoration `kind` on `id`; `None` when `id` lacks it.
     fn decoration_value(&self, id: u32, kind: u32) -> Parsed<Option<u32>> {
-        value_of(self.decorations.get(&id), kind)
-            .map_err(|()| format!("decoration {kind} on %{id} has no value"))
+        value_of(self.decorations.get(&id), kind).map_err(|()| format!("decoration {kind} on %{id} has no value"))
     }
 
     fn member_decoration_value(&self, member: (u32, u32), kind: u32) -> Parsed<Option<u32>> {
-        value_of(self.member_decorations.get(&member), kind).map_err(|()| {
-            format!(
-                "decoration {kind} on member {} of %{} has no value",
-                member.1, member.0
-            )
-        })
+        value_of(self.member_decorations.get(&member), kind)
+            .map_err(|()| format!("decoration {kind} on member {} of %{} has no value", member.1, member.0))
     }
 
     fn describe(&self, id: u32) -> String {
@@ -351,10 +292,7 @@ impl Module {
 
     /// The members of struct `id` and its size, `max(offset + size)`.
     fn struct_layout(&self, id: u32, depth: u32) -> Parsed<(Vec<BlockMember>, u32)> {
-        let Some(Type::Struct {
-            members: member_types,
-        }) = self.types.get(&id)
-        else {
+        let Some(Type::Struct { members: member_types }) = self.types.get(&id) else {
             return Err(format!("{} is not a struct type", self.describe(id)));
         };
         let mut members = Vec::with_capacity(member_types.len());
@@ -363,10 +301,7 @@ impl Module {
             let key = (id, index);
             let name = self.member_names.get(&key).cloned().unwrap_or_default();
             let Some(offset) = self.member_decoration_value(key, decoration::OFFSET)? else {
-                return Err(format!(
-                    "member {index} ('{name}') of {} has no Offset decoration",
-                    self.describe(id)
-                ));
+                return Err(format!("member {index} ('{name}') of {} has no Offset decoration", self.describe(id)));
             };
             let matrix = MatrixLayout {
                 stride: self.member_decoration_value(key, decoration::MATRIX_STRIDE)?,
@@ -377,18 +312,13 @@ impl Module {
             };
             // Only the outermost struct names the member, so that a struct
             // that contains itself gives one line, not one per level.
-            let size = self
-                .type_size(member_type, matrix, depth)
-                .map_err(|e| match depth {
-                    0 => format!("member {index} ('{name}') of {}: {e}", self.describe(id)),
-                    _ => e,
-                })?;
-            let member_end = offset.checked_add(size).ok_or_else(|| {
-                format!(
-                    "member {index} ('{name}') of {} ends past 4 GiB",
-                    self.describe(id)
-                )
+            let size = self.type_size(member_type, matrix, depth).map_err(|e| match depth {
+                0 => format!("member {index} ('{name}') of {}: {e}", self.describe(id)),
+                _ => e,
             })?;
+            let member_end = offset
+                .checked_add(size)
+                .ok_or_else(|| format!("member {index} ('{name}') of {} ends past 4 GiB", self.describe(id)))?;
             end = end.max(member_end);
             members.push(BlockMember { name, offset, size });
         }
@@ -400,30 +330,21 @@ impl Module {
     /// matrix elements.
     fn type_size(&self, id: u32, matrix: MatrixLayout, depth: u32) -> Parsed<u32> {
         if depth > MAX_NESTING {
-            return Err(format!(
-                "type {} nests more than {MAX_NESTING} levels deep",
-                self.describe(id)
-            ));
+            return Err(format!("type {} nests more than {MAX_NESTING} levels deep", self.describe(id)));
         }
         let overflow = || format!("type {} is larger than 4 GiB", self.describe(id));
         match self.types.get(&id) {
             Some(Type::Scalar { bytes, .. }) => Ok(*bytes),
             Some(Type::Vector { component, count }) => match self.types.get(component) {
                 Some(Type::Scalar { bytes, .. }) => bytes.checked_mul(*count).ok_or_else(overflow),
-                _ => Err(format!(
-                    "vector type %{id} has a component type %{component} that is not a scalar"
-                )),
+                _ => Err(format!("vector type %{id} has a component type %{component} that is not a scalar")),
             },
             Some(Type::Matrix { column, columns }) => {
                 let Some(Type::Vector { count: rows, .. }) = self.types.get(column) else {
-                    return Err(format!(
-                        "matrix type %{id} has a column type %{column} that is not a vector"
-                    ));
+                    return Err(format!("matrix type %{id} has a column type %{column} that is not a vector"));
                 };
                 let Some(stride) = matrix.stride else {
-                    return Err(format!(
-                        "matrix type %{id} is used without a MatrixStride decoration"
-                    ));
+                    return Err(format!("matrix type %{id} is used without a MatrixStride decoration"));
                 };
                 // A row-major matrix stores one stride per row.
                 let strides = if matrix.row_major { *rows } else { *columns };
@@ -441,15 +362,12 @@ impl Module {
                         "array type %{id} has an ArrayStride of {stride}, less than its element's size {element_size}"
                     ));
                 }
-                self.array_length(*length)?
-                    .checked_mul(stride)
-                    .ok_or_else(overflow)
+                self.array_length(*length)?.checked_mul(stride).ok_or_else(overflow)
             }
             Some(Type::Struct { .. }) => Ok(self.struct_layout(id, depth + 1)?.1),
-            Some(Type::Other { opcode }) => Err(format!(
-                "type {} (opcode {opcode}) is not supported",
-                self.describe(id)
-            )),
+            Some(Type::Other { opcode }) => {
+                Err(format!("type {} (opcode {opcode}) is not supported", self.describe(id)))
+            }
             None => Err(format!("%{id} is not a type declared before its use")),
         }
     }
@@ -460,15 +378,9 @@ impl Module {
             return Err(format!("array length %{id} is not an OpConstant"));
         };
         if constant.specialization {
-            return Err(format!(
-                "array length {} is a specialization constant",
-                self.describe(id)
-            ));
+            return Err(format!("array length {} is a specialization constant", self.describe(id)));
         }
-        if !matches!(
-            self.types.get(&constant.type_id),
-            Some(Type::Scalar { integer: true, .. })
-        ) {
+        if !matches!(self.types.get(&constant.type_id), Some(Type::Scalar { integer: true, .. })) {
             return Err(format!("array length %{id} is not an integer constant"));
         }
         // Wider literals take several words, low-order word first.
@@ -483,14 +395,9 @@ impl Module {
 
 /// `Ok(None)` when no decoration of `kind` is there, `Err(())` when one is
 /// there without its literal.
-fn value_of(
-    decorations: Option<&Vec<Decoration>>,
-    kind: u32,
-) -> std::result::Result<Option<u32>, ()> {
+fn value_of(decorations: Option<&Vec<Decoration>>, kind: u32) -> std::result::Result<Option<u32>, ()> {
     match decorations.and_then(|all| all.iter().find(|d| d.kind == kind)) {
-        Some(Decoration {
-            value: Some(value), ..
-        }) => Ok(Some(*value)),
+        Some(Decoration { value: Some(value), .. }) => Ok(Some(*value)),
         Some(Decoration { value: None, .. }) => Err(()),
         None => Ok(None),
     }
@@ -506,12 +413,10 @@ struct Operands<'a> {
 
 impl Operands<'_> {
     fn get(&self, index: usize) -> Parsed<u32> {
-        self.words.get(index).copied().ok_or_else(|| {
-            format!(
-                "instruction at word {} (opcode {}) has no operand {index}",
-                self.at, self.opcode
-            )
-        })
+        self.words
+            .get(index)
+            .copied()
+            .ok_or_else(|| format!("instruction at word {} (opcode {}) has no operand {index}", self.at, self.opcode))
     }
 
     /// A literal string from operand `index` on: UTF-8, NUL-terminated,
@@ -520,16 +425,10 @@ impl Operands<'_> {
         let rest = self.words.get(index..).unwrap_or_default();
         let bytes: Vec<u8> = rest.iter().flat_map(|w| w.to_le_bytes()).collect();
         let Some(end) = bytes.iter().position(|b| *b == 0) else {
-            return Err(format!(
-                "instruction at word {} (opcode {}) has an unterminated string",
-                self.at, self.opcode
-            ));
+            return Err(format!("instruction at word {} (opcode {}) has an unterminated string", self.at, self.opcode));
         };
         String::from_utf8(bytes[..end].to_vec()).map_err(|_| {
-            format!(
-                "instruction at word {} (opcode {}) has a string that is not UTF-8",
-                self.at, self.opcode
-            )
+            format!("instruction at word {} (opcode {}) has a string that is not UTF-8", self.at, self.opcode)
         })
     }
 }
@@ -537,16 +436,10 @@ impl Operands<'_> {
 /// The module's words, in either byte order (the magic number tells which).
 fn words(bytes: &[u8]) -> Parsed<Vec<u32>> {
     if !bytes.len().is_multiple_of(4) {
-        return Err(format!(
-            "a module of {} bytes is not a whole number of words",
-            bytes.len()
-        ));
+        return Err(format!("a module of {} bytes is not a whole number of words", bytes.len()));
     }
     if bytes.len() < HEADER_WORDS * 4 {
-        return Err(format!(
-            "a module of {} bytes is shorter than the {HEADER_WORDS}-word header",
-            bytes.len()
-        ));
+        return Err(format!("a module of {} bytes is shorter than the {HEADER_WORDS}-word header", bytes.len()));
     }
     let magic = [bytes[0], bytes[1], bytes[2], bytes[3]];
     let read: fn([u8; 4]) -> u32 = if u32::from_le_bytes(magic) == MAGIC {
@@ -554,15 +447,9 @@ fn words(bytes: &[u8]) -> Parsed<Vec<u32>> {
     } else if u32::from_be_bytes(magic) == MAGIC {
         u32::from_be_bytes
     } else {
-        return Err(format!(
-            "magic number {:#010x} is not SPIR-V's",
-            u32::from_le_bytes(magic)
-        ));
+        return Err(format!("magic number {:#010x} is not SPIR-V's", u32::from_le_bytes(magic)));
     };
-    Ok(bytes
-        .chunks_exact(4)
-        .map(|w| read([w[0], w[1], w[2], w[3]]))
-        .collect())
+    Ok(bytes.chunks_exact(4).map(|w| read([w[0], w[1], w[2], w[3]])).collect())
 }
 
 #[cfg(test)]
@@ -575,11 +462,7 @@ mod tests {
     }
 
     fn member(name: &str, offset: u32, size: u32) -> BlockMember {
-        BlockMember {
-            name: name.to_owned(),
-            offset,
-            size,
-        }
+        BlockMember { name: name.to_owned(), offset, size }
     }
 
     #[test]
@@ -604,13 +487,7 @@ mod tests {
         // std140: four mat4 of 64 bytes, then ten vec4 of 16.
         let expected: Vec<BlockMember> = (0u32..)
             .zip(names)
-            .map(|(i, name)| {
-                if i < 4 {
-                    member(name, 64 * i, 64)
-                } else {
-                    member(name, 256 + 16 * (i - 4), 16)
-                }
-            })
+            .map(|(i, name)| if i < 4 { member(name, 64 * i, 64) } else { member(name, 256 + 16 * (i - 4), 16) })
             .collect();
         assert_eq!(layout.name, "Frame");
         assert_eq!(layout.members, expected);
@@ -620,11 +497,7 @@ mod tests {
     #[test]
     fn sizes_a_mat3_push_constant_by_its_matrix_stride() {
         let layout = block_layout(compiled("scene_main.vert"), "Draw").unwrap();
-        let expected = vec![
-            member("model", 0, 64),
-            member("normal_matrix", 64, 48),
-            member("colour", 112, 16),
-        ];
+        let expected = vec![member("model", 0, 64), member("normal_matrix", 64, 48), member("colour", 112, 16)];
         assert_eq!(layout.members, expected);
         assert_eq!(layout.size, 128);
     }
@@ -632,10 +505,7 @@ mod tests {
     #[test]
     fn sizes_an_array_by_its_array_stride() {
         let layout = block_layout(compiled("waves_height.comp"), "Waves").unwrap();
-        assert_eq!(
-            layout.members,
-            vec![member("waves", 0, 96), member("params", 96, 16)]
-        );
+        assert_eq!(layout.members, vec![member("waves", 0, 96), member("params", 96, 16)]);
         assert_eq!(layout.size, 112);
     }
 
@@ -651,8 +521,7 @@ mod tests {
     fn every_compiled_module_parses() {
         for (name, bytes) in shaders::SHADERS {
             for block in block_names(bytes).unwrap_or_else(|e| panic!("{name}: {e}")) {
-                block_layout(bytes, &block)
-                    .unwrap_or_else(|e| panic!("{name}, block {block}: {e}"));
+                block_layout(bytes, &block).unwrap_or_else(|e| panic!("{name}, block {block}: {e}"));
             }
         }
     }
@@ -660,14 +529,8 @@ mod tests {
     #[test]
     fn reads_a_big_endian_module() {
         let little = compiled("scene_main.vert");
-        let big: Vec<u8> = little
-            .chunks_exact(4)
-            .flat_map(|w| [w[3], w[2], w[1], w[0]])
-            .collect();
-        assert_eq!(
-            block_layout(&big, "Draw").unwrap(),
-            block_layout(little, "Draw").unwrap()
-        );
+        let big: Vec<u8> = little.chunks_exact(4).flat_map(|w| [w[3], w[2], w[1], w[0]]).collect();
+        assert_eq!(block_layout(&big, "Draw").unwrap(), block_layout(little, "Draw").unwrap());
     }
 
     /// A hand-assembled module, for what the shaders do not use.
@@ -677,14 +540,11 @@ mod tests {
 
     impl Assembler {
         fn new() -> Assembler {
-            Assembler {
-                words: vec![MAGIC, 0x0001_0000, 0, 100, 0],
-            }
+            Assembler { words: vec![MAGIC, 0x0001_0000, 0, 100, 0] }
         }
 
         fn instruction(&mut self, opcode: u32, operands: &[u32]) -> &mut Assembler {
-            self.words
-                .push(((operands.len() as u32 + 1) << 16) | opcode);
+            self.words.push(((operands.len() as u32 + 1) << 16) | opcode);
             self.words.extend_from_slice(operands);
             self
         }
@@ -693,11 +553,7 @@ mod tests {
             let mut bytes = name.as_bytes().to_vec();
             bytes.resize((bytes.len() / 4 + 1) * 4, 0);
             let mut operands = ids.to_vec();
-            operands.extend(
-                bytes
-                    .chunks_exact(4)
-                    .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]])),
-            );
+            operands.extend(bytes.chunks_exact(4).map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]])));
             self.instruction(opcode, &operands)
         }
 
@@ -709,8 +565,7 @@ mod tests {
     /// `struct Light { vec3 position; float range; }` and
     /// `Lights { layout(row_major) mat2x3 m; Light lights[2]; }`.
     fn nested_module() -> Assembler {
-        let (float, vec3, vec2, mat2x3, uint, two, light, lights_array, lights) =
-            (1, 2, 3, 4, 5, 6, 7, 8, 9);
+        let (float, vec3, vec2, mat2x3, uint, two, light, lights_array, lights) = (1, 2, 3, 4, 5, 6, 7, 8, 9);
         let mut module = Assembler::new();
         module
             .name(op::NAME, &[lights], "Lights")
@@ -722,10 +577,7 @@ mod tests {
             .instruction(op::DECORATE, &[lights_array, decoration::ARRAY_STRIDE, 16])
             .instruction(op::MEMBER_DECORATE, &[lights, 0, decoration::ROW_MAJOR])
             .instruction(op::MEMBER_DECORATE, &[lights, 0, decoration::OFFSET, 0])
-            .instruction(
-                op::MEMBER_DECORATE,
-                &[lights, 0, decoration::MATRIX_STRIDE, 16],
-            )
+            .instruction(op::MEMBER_DECORATE, &[lights, 0, decoration::MATRIX_STRIDE, 16])
             .instruction(op::MEMBER_DECORATE, &[lights, 1, decoration::OFFSET, 48])
             .instruction(op::DECORATE, &[lights, decoration::BLOCK])
             .instruction(op::TYPE_FLOAT, &[float, 32])
@@ -748,10 +600,7 @@ mod tests {
         assert_eq!(light.size, 16);
         let lights = block_layout(&bytes, "Lights").unwrap();
         // Row-major mat2x3: three rows of one 16-byte stride each.
-        assert_eq!(
-            lights.members,
-            vec![member("m", 0, 48), member("lights", 48, 32)]
-        );
+        assert_eq!(lights.members, vec![member("m", 0, 48), member("lights", 48, 32)]);
         assert_eq!(lights.size, 80);
         assert_eq!(block_names(&bytes).unwrap(), ["Lights"]);
     }
@@ -764,25 +613,16 @@ mod tests {
     fn rejects_what_is_not_spirv() {
         let good = nested_module().bytes();
         assert!(is_unsupported(block_layout(&[], "Lights")));
-        assert!(is_unsupported(block_layout(
-            &good[..good.len() - 2],
-            "Lights"
-        )));
+        assert!(is_unsupported(block_layout(&good[..good.len() - 2], "Lights")));
         assert!(is_unsupported(block_layout(&good[4..], "Lights")));
         // The last instruction cut short, and one with a word count of 0.
-        assert!(is_unsupported(block_layout(
-            &good[..good.len() - 4],
-            "Lights"
-        )));
+        assert!(is_unsupported(block_layout(&good[..good.len() - 4], "Lights")));
         let mut zero = nested_module();
         zero.words.push(0);
         assert!(is_unsupported(block_layout(&zero.bytes(), "Lights")));
         let mut unterminated = nested_module();
         unterminated.instruction(op::NAME, &[1, u32::from_le_bytes(*b"abcd")]);
-        assert!(is_unsupported(block_layout(
-            &unterminated.bytes(),
-            "Lights"
-        )));
+        assert!(is_unsupported(block_layout(&unterminated.bytes(), "Lights")));
     }
 
     #[test]

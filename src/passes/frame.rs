@@ -3,7 +3,8 @@
 
 use glam::Mat3;
 
-use crate::scene::Scene;
+use super::geometry::WaterChunk;
+use crate::scene::{Bounds, Scene, Water};
 use crate::views::Views;
 
 /// The per-frame uniform block, `Frame` in `shaders-glsl/lib/frame.glsl`
@@ -63,8 +64,12 @@ pub struct FrameInputs {
     /// Objects to draw in the refraction map: something below the water,
     /// inside the main frustum.
     pub refraction_draws: Vec<usize>,
-    /// Objects to draw in the main view.
+    /// Objects to draw in the main view: inside its frustum, and not wholly
+    /// under the water's surface (which hides them there; they show through
+    /// the refraction map).
     pub main_draws: Vec<usize>,
+    /// Water chunks inside the main frustum.
+    pub water_chunks: Vec<usize>,
 }
 
 fn v4(v: glam::Vec3, w: f32) -> [f32; 4] {
@@ -72,15 +77,14 @@ fn v4(v: glam::Vec3, w: f32) -> [f32; 4] {
 }
 
 impl FrameInputs {
-    pub fn new(scene: &Scene, views: &Views, time: f32) -> FrameInputs {
+    pub fn new(scene: &Scene, views: &Views, water_chunks: &[WaterChunk], time: f32) -> FrameInputs {
         let water = &scene.water;
         // Section 4, step 1: the water clip plane. The passes share it as the
         // plane y = h, eye-relative: water.x below; the reflection pass keeps
         // what is above it and mirrors it (M), the refraction pass keeps what
         // is below it.
         let water_height = views.water_height;
-        let centre_eye =
-            glam::DVec2::new(water.centre.x - views.eye.x, water.centre.y - views.eye.z);
+        let centre_eye = glam::DVec2::new(water.centre.x - views.eye.x, water.centre.y - views.eye.z);
         // The wave-map coordinate of the water's centre, reduced to one tile
         // in f64 so it stays precise far from the origin.
         let wave_origin = (water.centre / water.tile).fract_gl();
@@ -92,24 +96,9 @@ impl FrameInputs {
             inverse_reflection_view_proj: views.reflection_view_proj.inverse().to_cols_array_2d(),
             water: [water_height, views.sky_distance, time, 0.0],
             water_colour: v4(water.colour, water.density as f32),
-            water_grid: [
-                centre_eye.x as f32,
-                centre_eye.y as f32,
-                wave_origin.x as f32,
-                wave_origin.y as f32,
-            ],
-            wave_params: [
-                (1.0 / water.tile) as f32,
-                water.ior as f32,
-                (1.0 / water.ior) as f32,
-                0.0,
-            ],
-            typical: [
-                water.typical_k as f32 * kx,
-                water.typical_k as f32 * kz,
-                0.0,
-                0.0,
-            ],
+            water_grid: [centre_eye.x as f32, centre_eye.y as f32, wave_origin.x as f32, wave_origin.y as f32],
+            wave_params: [(1.0 / water.tile) as f32, water.ior as f32, (1.0 / water.ior) as f32, 0.0],
+            typical: [water.typical_k as f32 * kx, water.typical_k as f32 * kz, 0.0, 0.0],
             sun_direction: v4(scene.sun.direction, 0.0),
             sun_colour: v4(scene.sun.colour, 0.0),
             ambient: v4(scene.sun.ambient, 0.0),
@@ -151,18 +140,13 @@ impl FrameInputs {
             if o.bounds.min.y < h && seen {
                 refraction_draws.push(i);
             }
-            if seen {
+            if seen && !hidden_under_water(&o.bounds, water) {
                 main_draws.push(i);
             }
         }
-        FrameInputs {
-            uniforms,
-            time,
-            pushes,
-            reflection_draws,
-            refraction_draws,
-            main_draws,
-        }
+        let water_chunks =
+            (0..water_chunks.len()).filter(|&c| views.may_see(&views.view_proj, &water_chunks[c].bounds)).collect();
+        FrameInputs { uniforms, time, pushes, reflection_draws, refraction_draws, main_draws, water_chunks }
     }
 
     pub fn draws(&self, pass: ScenePass) -> &[usize] {
@@ -172,4 +156,16 @@ impl FrameInputs {
             ScenePass::Main => &self.main_draws,
         }
     }
+}
+
+/// Whether `bounds` lies wholly under the water's surface, within its
+/// rectangle: the opaque surface hides it from the main view.
+fn hidden_under_water(bounds: &Bounds, water: &Water) -> bool {
+    let lo = water.min_corner();
+    let hi = lo + water.extent;
+    bounds.max.y < water.height
+        && bounds.min.x >= lo.x
+        && bounds.max.x <= hi.x
+        && bounds.min.z >= lo.y
+        && bounds.max.z <= hi.y
 }

@@ -22,30 +22,20 @@ impl FresnelTable {
             gpu,
             &ImageDesc {
                 name: "fresnel table",
-                extent: vk::Extent2D {
-                    width: FRESNEL_TABLE_SIZE,
-                    height: 1,
-                },
+                extent: vk::Extent2D { width: FRESNEL_TABLE_SIZE, height: 1 },
                 format: vk::Format::R32G32B32A32_SFLOAT,
-                usage: vk::ImageUsageFlags::STORAGE
-                    | vk::ImageUsageFlags::SAMPLED
-                    | vk::ImageUsageFlags::TRANSFER_SRC,
+                usage: vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC,
             },
         )?;
         let stage = vk::ShaderStageFlags::COMPUTE;
-        let set_layout = descriptors::set_layout(
-            gpu,
-            "fresnel set layout",
-            &[(0, vk::DescriptorType::STORAGE_IMAGE, stage)],
-        )?;
+        let set_layout =
+            descriptors::set_layout(gpu, "fresnel set layout", &[(0, vk::DescriptorType::STORAGE_IMAGE, stage)])?;
         let pool = descriptors::pool(gpu, "fresnel descriptor pool", 1)?;
         let built = (|| {
             let set = descriptors::allocate(gpu, pool, set_layout, "fresnel set")?;
             descriptors::write(gpu, set, &[(0, Resource::Storage(image.view))]);
-            let layout =
-                pipeline::pipeline_layout(gpu, "fresnel layout", &[set_layout], 16, stage)?;
-            let pipeline =
-                pipeline::compute_pipeline(gpu, "fresnel pipeline", "fresnel.comp", layout);
+            let layout = pipeline::pipeline_layout(gpu, "fresnel layout", &[set_layout], 16, stage)?;
+            let pipeline = pipeline::compute_pipeline(gpu, "fresnel pipeline", "fresnel.comp", layout);
             let result = pipeline.and_then(|pipeline| {
                 let r = submit_once(gpu, |cmd| {
                     image_barrier(
@@ -65,8 +55,7 @@ impl FresnelTable {
                     let params = [ior, 0.0f32, 0.0, 0.0];
                     // SAFETY: recording outside a render pass; the set matches the layout.
                     unsafe {
-                        gpu.device
-                            .cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
+                        gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
                         gpu.device.cmd_bind_descriptor_sets(
                             cmd,
                             vk::PipelineBindPoint::COMPUTE,
@@ -75,15 +64,8 @@ impl FresnelTable {
                             &[set],
                             &[],
                         );
-                        gpu.device.cmd_push_constants(
-                            cmd,
-                            layout,
-                            stage,
-                            0,
-                            bytemuck::bytes_of(&params),
-                        );
-                        gpu.device
-                            .cmd_dispatch(cmd, FRESNEL_TABLE_SIZE.div_ceil(64), 1, 1);
+                        gpu.device.cmd_push_constants(cmd, layout, stage, 0, bytemuck::bytes_of(&params));
+                        gpu.device.cmd_dispatch(cmd, FRESNEL_TABLE_SIZE.div_ceil(64), 1, 1);
                     }
                     image_barrier(
                         gpu,

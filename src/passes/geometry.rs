@@ -27,7 +27,8 @@ pub struct SceneGeometry {
     pub material_layout: vk::DescriptorSetLayout,
     pub water_vertices: Buffer,
     pub water_indices: Buffer,
-    pub water_index_count: u32,
+    /// Pieces of the water grid, culled against the view each frame.
+    pub water_chunks: Vec<WaterChunk>,
     textures: Vec<Image>,
     sampler: vk::Sampler,
     pool: vk::DescriptorPool,
@@ -49,11 +50,7 @@ impl SceneGeometry {
         }
         if vertices.is_empty() {
             // A scene of water alone still binds valid buffers.
-            vertices.push(crate::scene::MeshVertex {
-                position: [0.0; 3],
-                normal: [0.0, 1.0, 0.0],
-                texcoord: [0.0; 2],
-            });
+            vertices.push(crate::scene::MeshVertex { position: [0.0; 3], normal: [0.0, 1.0, 0.0], texcoord: [0.0; 2] });
             indices.extend_from_slice(&[0, 0, 0]);
         }
         let vertex_buffer = Buffer::with_data(
@@ -69,7 +66,7 @@ impl SceneGeometry {
             bytemuck::cast_slice(&indices),
         )?;
 
-        let (grid_vertices, grid_indices) = water_grid(scene);
+        let (grid_vertices, grid_indices, water_chunks) = water_grid(scene);
         let water_vertices = Buffer::with_data(
             gpu,
             "water grid vertices",
@@ -83,33 +80,15 @@ impl SceneGeometry {
             bytemuck::cast_slice(&grid_indices),
         )?;
 
-        let sampler = image::create_sampler(
-            gpu,
-            "material sampler",
-            vk::Filter::LINEAR,
-            vk::SamplerAddressMode::REPEAT,
-        )?;
+        let sampler =
+            image::create_sampler(gpu, "material sampler", vk::Filter::LINEAR, vk::SamplerAddressMode::REPEAT)?;
         let material_layout = descriptors::set_layout(
             gpu,
             "material set layout",
-            &[(
-                0,
-                vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-                vk::ShaderStageFlags::FRAGMENT,
-            )],
+            &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)],
         )?;
-        let mut textures = vec![image::upload_rgba8(
-            gpu,
-            "white texel",
-            1,
-            1,
-            &[255, 255, 255, 255],
-        )?];
-        let pool = descriptors::pool(
-            gpu,
-            "material descriptor pool",
-            scene.objects.len() as u32 + 1,
-        )?;
+        let mut textures = vec![image::upload_rgba8(gpu, "white texel", 1, 1, &[255, 255, 255, 255])?];
+        let pool = descriptors::pool(gpu, "material descriptor pool", scene.objects.len() as u32 + 1)?;
         let mut material_sets = Vec::new();
         for object in &scene.objects {
             let view = match &object.texture {
@@ -125,19 +104,11 @@ impl SceneGeometry {
                 }
                 None => textures[0].view,
             };
-            let set = descriptors::allocate(
-                gpu,
-                pool,
-                material_layout,
-                &format!("{} material", object.name),
-            )?;
+            let set = descriptors::allocate(gpu, pool, material_layout, &format!("{} material", object.name))?;
             descriptors::write(
                 gpu,
                 set,
-                &[(
-                    0,
-                    Resource::Sampled(view, sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL),
-                )],
+                &[(0, Resource::Sampled(view, sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL))],
             );
             material_sets.push(set);
         }
@@ -150,7 +121,7 @@ impl SceneGeometry {
             material_layout,
             water_vertices,
             water_indices,
-            water_index_count: grid_indices.len() as u32,
+            water_chunks,
             textures,
             sampler,
             pool,
@@ -169,8 +140,7 @@ impl SceneGeometry {
         unsafe {
             gpu.device.destroy_sampler(self.sampler, None);
             gpu.device.destroy_descriptor_pool(self.pool, None);
-            gpu.device
-                .destroy_descriptor_set_layout(self.material_layout, None);
+            gpu.device.destroy_descriptor_set_layout(self.material_layout, None);
         }
     }
 
@@ -186,10 +156,8 @@ impl SceneGeometry {
         // SAFETY: recording into a command buffer inside a render pass whose
         // pipeline uses `layout`.
         unsafe {
-            gpu.device
-                .cmd_bind_vertex_buffers(cmd, 0, &[self.vertices.buffer], &[0]);
-            gpu.device
-                .cmd_bind_index_buffer(cmd, self.indices.buffer, 0, vk::IndexType::UINT32);
+            gpu.device.cmd_bind_vertex_buffers(cmd, 0, &[self.vertices.buffer], &[0]);
+            gpu.device.cmd_bind_index_buffer(cmd, self.indices.buffer, 0, vk::IndexType::UINT32);
             for &i in objects {
                 let range = self.mesh_ranges[self.object_meshes[i]];
                 gpu.device.cmd_bind_descriptor_sets(
@@ -207,66 +175,100 @@ impl SceneGeometry {
                     0,
                     bytemuck::bytes_of(&frame.pushes[i]),
                 );
-                gpu.device.cmd_draw_indexed(
-                    cmd,
-                    range.index_count,
-                    1,
-                    range.first_index,
-                    range.vertex_offset,
-                    0,
-                );
+                gpu.device.cmd_draw_indexed(cmd, range.index_count, 1, range.first_index, range.vertex_offset, 0);
             }
         }
     }
 
     /// Triangles that `objects` draw.
     pub fn triangles(&self, objects: &[usize]) -> u64 {
-        objects
-            .iter()
-            .map(|&i| self.mesh_ranges[self.object_meshes[i]].index_count as u64 / 3)
-            .sum()
+        objects.iter().map(|&i| self.mesh_ranges[self.object_meshes[i]].index_count as u64 / 3).sum()
     }
 
-    pub fn draw_water(&self, gpu: &Gpu, cmd: vk::CommandBuffer) {
+    /// Records the draws of the water chunks `chunks` (ascending), merging
+    /// neighbouring ranges into one draw.
+    pub fn draw_water(&self, gpu: &Gpu, cmd: vk::CommandBuffer, chunks: &[usize]) {
         // SAFETY: recording inside a render pass with a water pipeline bound.
         unsafe {
-            gpu.device
-                .cmd_bind_vertex_buffers(cmd, 0, &[self.water_vertices.buffer], &[0]);
-            gpu.device.cmd_bind_index_buffer(
-                cmd,
-                self.water_indices.buffer,
-                0,
-                vk::IndexType::UINT32,
-            );
-            gpu.device
-                .cmd_draw_indexed(cmd, self.water_index_count, 1, 0, 0, 0);
+            gpu.device.cmd_bind_vertex_buffers(cmd, 0, &[self.water_vertices.buffer], &[0]);
+            gpu.device.cmd_bind_index_buffer(cmd, self.water_indices.buffer, 0, vk::IndexType::UINT32);
+            let mut pending: Option<(u32, u32)> = None;
+            for &c in chunks {
+                let chunk = &self.water_chunks[c];
+                pending = match pending {
+                    Some((first, count)) if first + count == chunk.first_index => {
+                        Some((first, count + chunk.index_count))
+                    }
+                    Some((first, count)) => {
+                        gpu.device.cmd_draw_indexed(cmd, count, 1, first, 0, 0);
+                        Some((chunk.first_index, chunk.index_count))
+                    }
+                    None => Some((chunk.first_index, chunk.index_count)),
+                };
+            }
+            if let Some((first, count)) = pending {
+                gpu.device.cmd_draw_indexed(cmd, count, 1, first, 0, 0);
+            }
         }
+    }
+
+    /// Triangles that the water chunks `chunks` draw.
+    pub fn water_triangles(&self, chunks: &[usize]) -> u64 {
+        chunks.iter().map(|&c| self.water_chunks[c].index_count as u64 / 3).sum()
     }
 }
 
+/// Quads per side of a water chunk, the unit of the water's view culling.
+const WATER_CHUNK_QUADS: u32 = 16;
+
+/// A piece of the water grid: its index range and world-space bounds.
+#[derive(Clone, Copy, Debug)]
+pub struct WaterChunk {
+    pub first_index: u32,
+    pub index_count: u32,
+    pub bounds: crate::scene::Bounds,
+}
+
 /// The water grid: (grid+1)^2 vertices at x, z relative to the water's
-/// centre, two counter-clockwise triangles (seen from above) per quad.
-fn water_grid(scene: &Scene) -> (Vec<[f32; 2]>, Vec<u32>) {
-    let [nx, nz] = scene.water.grid;
-    let extent = scene.water.extent;
+/// centre, two counter-clockwise triangles (seen from above) per quad, the
+/// indices ordered chunk by chunk so that each chunk is one draw range.
+fn water_grid(scene: &Scene) -> (Vec<[f32; 2]>, Vec<u32>, Vec<WaterChunk>) {
+    let water = &scene.water;
+    let [nx, nz] = water.grid;
+    let extent = water.extent;
+    let position = |i: u32, j: u32| {
+        glam::DVec2::new((i as f64 / nx as f64 - 0.5) * extent.x, (j as f64 / nz as f64 - 0.5) * extent.y)
+    };
     let mut vertices = Vec::with_capacity(((nx + 1) * (nz + 1)) as usize);
     for j in 0..=nz {
         for i in 0..=nx {
-            let x = (i as f64 / nx as f64 - 0.5) * extent.x;
-            let z = (j as f64 / nz as f64 - 0.5) * extent.y;
-            vertices.push([x as f32, z as f32]);
+            let p = position(i, j);
+            vertices.push([p.x as f32, p.y as f32]);
         }
     }
     let mut indices = Vec::with_capacity((nx * nz * 6) as usize);
+    let mut chunks = Vec::new();
     let row = nx + 1;
-    for j in 0..nz {
-        for i in 0..nx {
-            let a = j * row + i;
-            let (b, c, d) = (a + 1, a + row, a + row + 1);
-            // Seen from above (+y) with x right and z towards the viewer,
-            // a -> c -> b is counter-clockwise.
-            indices.extend_from_slice(&[a, c, b, b, c, d]);
+    for j0 in (0..nz).step_by(WATER_CHUNK_QUADS as usize) {
+        for i0 in (0..nx).step_by(WATER_CHUNK_QUADS as usize) {
+            let (i1, j1) = ((i0 + WATER_CHUNK_QUADS).min(nx), (j0 + WATER_CHUNK_QUADS).min(nz));
+            let first_index = indices.len() as u32;
+            for j in j0..j1 {
+                for i in i0..i1 {
+                    let a = j * row + i;
+                    let (b, c, d) = (a + 1, a + row, a + row + 1);
+                    // Seen from above (+y) with x right and z towards the
+                    // viewer, a -> c -> b is counter-clockwise.
+                    indices.extend_from_slice(&[a, c, b, b, c, d]);
+                }
+            }
+            let (lo, hi) = (water.centre + position(i0, j0), water.centre + position(i1, j1));
+            let bounds = crate::scene::Bounds {
+                min: glam::DVec3::new(lo.x, water.height, lo.y),
+                max: glam::DVec3::new(hi.x, water.height, hi.y),
+            };
+            chunks.push(WaterChunk { first_index, index_count: indices.len() as u32 - first_index, bounds });
         }
     }
-    (vertices, indices)
+    (vertices, indices, chunks)
 }

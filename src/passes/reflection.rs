@@ -64,11 +64,7 @@ impl ReflectionPass {
             },
             with_floor,
         )?;
-        Ok(ReflectionPass {
-            target,
-            scene_pipeline,
-            sky_pipeline,
-        })
+        Ok(ReflectionPass { target, scene_pipeline, sky_pipeline })
     }
 
     pub fn record(
@@ -81,8 +77,7 @@ impl ReflectionPass {
         floor: bool,
     ) {
         // Cleared to d_sky: the water shader reads it as "sky".
-        self.target
-            .begin(gpu, cmd, [0.0, 0.0, 0.0, frame.uniforms.water[1]]);
+        self.target.begin(gpu, cmd, [0.0, 0.0, 0.0, frame.uniforms.water[1]]);
         let draws = frame.draws(ScenePass::Reflection);
         if !draws.is_empty() {
             shared::bind(gpu, cmd, self.scene_pipeline.get(floor));

@@ -47,10 +47,7 @@ impl RefractionPass {
             },
             with_floor,
         )?;
-        Ok(RefractionPass {
-            target,
-            scene_pipeline,
-        })
+        Ok(RefractionPass { target, scene_pipeline })
     }
 
     pub fn record(
@@ -63,8 +60,7 @@ impl RefractionPass {
         floor: bool,
     ) {
         let c = frame.uniforms.water_colour;
-        self.target
-            .begin(gpu, cmd, [c[0], c[1], c[2], frame.uniforms.water[1]]);
+        self.target.begin(gpu, cmd, [c[0], c[1], c[2], frame.uniforms.water[1]]);
         let draws = frame.draws(ScenePass::Refraction);
         if !draws.is_empty() {
             shared::bind(gpu, cmd, self.scene_pipeline.get(floor));

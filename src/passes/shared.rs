@@ -32,11 +32,8 @@ impl SharedResources {
             },
         )?;
         let all_graphics = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        let frame_layout = descriptors::set_layout(
-            gpu,
-            "frame set layout",
-            &[(0, vk::DescriptorType::UNIFORM_BUFFER, all_graphics)],
-        )?;
+        let frame_layout =
+            descriptors::set_layout(gpu, "frame set layout", &[(0, vk::DescriptorType::UNIFORM_BUFFER, all_graphics)])?;
         let pool = descriptors::pool(gpu, "frame descriptor pool", 1)?;
         let frame_set = descriptors::allocate(gpu, pool, frame_layout, "frame set")?;
         descriptors::write(gpu, frame_set, &[(0, Resource::Uniform(uniforms.buffer))]);
@@ -47,21 +44,8 @@ impl SharedResources {
             std::mem::size_of::<DrawPush>() as u32,
             all_graphics,
         )?;
-        let sky_layout = pipeline::pipeline_layout(
-            gpu,
-            "sky pipeline layout",
-            &[frame_layout],
-            0,
-            all_graphics,
-        )?;
-        Ok(SharedResources {
-            uniforms,
-            frame_layout,
-            frame_set,
-            scene_layout,
-            sky_layout,
-            pool,
-        })
+        let sky_layout = pipeline::pipeline_layout(gpu, "sky pipeline layout", &[frame_layout], 0, all_graphics)?;
+        Ok(SharedResources { uniforms, frame_layout, frame_set, scene_layout, sky_layout, pool })
     }
 
     pub fn write_uniforms(&mut self, uniforms: &FrameUniforms) -> Result<()> {
@@ -71,14 +55,7 @@ impl SharedResources {
     pub fn bind_frame(&self, gpu: &Gpu, cmd: vk::CommandBuffer, layout: vk::PipelineLayout) {
         // SAFETY: `layout` has the frame set layout at set 0.
         unsafe {
-            gpu.device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                layout,
-                0,
-                &[self.frame_set],
-                &[],
-            )
+            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[self.frame_set], &[])
         };
     }
 
@@ -88,8 +65,7 @@ impl SharedResources {
             gpu.device.destroy_pipeline_layout(self.scene_layout, None);
             gpu.device.destroy_pipeline_layout(self.sky_layout, None);
             gpu.device.destroy_descriptor_pool(self.pool, None);
-            gpu.device
-                .destroy_descriptor_set_layout(self.frame_layout, None);
+            gpu.device.destroy_descriptor_set_layout(self.frame_layout, None);
         }
         self.uniforms.destroy(gpu);
     }
@@ -98,10 +74,7 @@ impl SharedResources {
 /// Binds a graphics pipeline.
 pub fn bind(gpu: &Gpu, cmd: vk::CommandBuffer, pipeline: vk::Pipeline) {
     // SAFETY: recording inside a compatible render pass.
-    unsafe {
-        gpu.device
-            .cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline)
-    };
+    unsafe { gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline) };
 }
 
 /// Draws the full-screen sky triangle.
@@ -122,7 +95,8 @@ impl Pipelines {
         let shaded = pipeline::graphics_pipeline(gpu, desc)?;
         let floor = if with_floor {
             let name = format!("{} (floor)", desc.name);
-            let floor_desc = pipeline::GraphicsPipelineDesc { name: &name, fragment_shader: FLOOR_FRAGMENT_SHADER, ..*desc };
+            let floor_desc =
+                pipeline::GraphicsPipelineDesc { name: &name, fragment_shader: FLOOR_FRAGMENT_SHADER, ..*desc };
             match pipeline::graphics_pipeline(gpu, &floor_desc) {
                 Ok(p) => Some(p),
                 Err(e) => {

@@ -12,12 +12,7 @@ pub struct SkyPass {
 }
 
 impl SkyPass {
-    pub fn new(
-        gpu: &Gpu,
-        shared: &SharedResources,
-        render_pass: vk::RenderPass,
-        with_floor: bool,
-    ) -> Result<SkyPass> {
+    pub fn new(gpu: &Gpu, shared: &SharedResources, render_pass: vk::RenderPass, with_floor: bool) -> Result<SkyPass> {
         let pipeline = Pipelines::new(
             gpu,
             &GraphicsPipelineDesc {

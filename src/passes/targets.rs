@@ -69,29 +69,15 @@ impl RenderTarget {
             &[colour.view, depth.view],
             desc.extent,
         )?;
-        Ok(RenderTarget {
-            colour,
-            depth: Some(depth),
-            render_pass,
-            framebuffer,
-            colour_layout: desc.colour_layout,
-        })
+        Ok(RenderTarget { colour, depth: Some(depth), render_pass, framebuffer, colour_layout: desc.colour_layout })
     }
 
     /// A colour target drawn over the depth that `other`'s pass left (loaded,
     /// not cleared); `other` keeps owning the depth image.
-    pub fn with_shared_depth(
-        gpu: &Gpu,
-        desc: &RenderTargetDesc,
-        other: &RenderTarget,
-    ) -> Result<RenderTarget> {
+    pub fn with_shared_depth(gpu: &Gpu, desc: &RenderTargetDesc, other: &RenderTarget) -> Result<RenderTarget> {
         let depth_view = match &other.depth {
             Some(d) => d.view,
-            None => {
-                return Err(crate::error::Error::Unsupported(
-                    "a shared depth target must own its depth".into(),
-                ))
-            }
+            None => return Err(crate::error::Error::Unsupported("a shared depth target must own its depth".into())),
         };
         let colour = Image::new(
             gpu,
@@ -122,42 +108,23 @@ impl RenderTarget {
             &[colour.view, depth_view],
             desc.extent,
         )?;
-        Ok(RenderTarget {
-            colour,
-            depth: None,
-            render_pass,
-            framebuffer,
-            colour_layout: desc.colour_layout,
-        })
+        Ok(RenderTarget { colour, depth: None, render_pass, framebuffer, colour_layout: desc.colour_layout })
     }
 
     /// Begins the render pass, clearing colour to `clear` and depth to 0 (the
     /// far plane with reverse Z), and sets the viewport.
     pub fn begin(&self, gpu: &Gpu, cmd: vk::CommandBuffer, clear: [f32; 4]) {
         let clears = [
-            vk::ClearValue {
-                color: vk::ClearColorValue { float32: clear },
-            },
-            vk::ClearValue {
-                depth_stencil: vk::ClearDepthStencilValue {
-                    depth: 0.0,
-                    stencil: 0,
-                },
-            },
+            vk::ClearValue { color: vk::ClearColorValue { float32: clear } },
+            vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } },
         ];
         let info = vk::RenderPassBeginInfo::default()
             .render_pass(self.render_pass)
             .framebuffer(self.framebuffer)
-            .render_area(vk::Rect2D {
-                offset: vk::Offset2D { x: 0, y: 0 },
-                extent: self.colour.extent,
-            })
+            .render_area(vk::Rect2D { offset: vk::Offset2D { x: 0, y: 0 }, extent: self.colour.extent })
             .clear_values(&clears);
         // SAFETY: recording outside any render pass.
-        unsafe {
-            gpu.device
-                .cmd_begin_render_pass(cmd, &info, vk::SubpassContents::INLINE)
-        };
+        unsafe { gpu.device.cmd_begin_render_pass(cmd, &info, vk::SubpassContents::INLINE) };
         pipeline::set_viewport(gpu, cmd, self.colour.extent);
     }
 

@@ -29,6 +29,7 @@ pub struct WaterPass {
     set: vk::DescriptorSet,
     clamp_sampler: vk::Sampler,
     repeat_sampler: vk::Sampler,
+    nearest_sampler: vk::Sampler,
     pipelines: HashMap<(Method, bool), vk::Pipeline>,
     /// The benchmark's floor: the water drawn with a constant colour.
     floor: Option<vk::Pipeline>,
@@ -55,15 +56,12 @@ impl WaterPass {
                 (1, sampled, fragment),
                 (2, sampled, fragment),
                 (3, sampled, fragment),
+                (4, sampled, fragment),
+                (5, sampled, fragment),
             ],
         )?;
-        let layout = pipeline::pipeline_layout(
-            gpu,
-            "water pipeline layout",
-            &[shared.frame_layout, set_layout],
-            0,
-            fragment,
-        )?;
+        let layout =
+            pipeline::pipeline_layout(gpu, "water pipeline layout", &[shared.frame_layout, set_layout], 0, fragment)?;
         let pool = descriptors::pool(gpu, "water descriptor pool", 1)?;
         let set = descriptors::allocate(gpu, pool, set_layout, "water set")?;
         let clamp_sampler = image::create_sampler(
@@ -72,33 +70,25 @@ impl WaterPass {
             vk::Filter::LINEAR,
             vk::SamplerAddressMode::CLAMP_TO_EDGE,
         )?;
-        let repeat_sampler = image::create_sampler(
+        let repeat_sampler =
+            image::create_sampler(gpu, "repeating linear sampler", vk::Filter::LINEAR, vk::SamplerAddressMode::REPEAT)?;
+        let nearest_sampler = image::create_sampler(
             gpu,
-            "repeating linear sampler",
-            vk::Filter::LINEAR,
-            vk::SamplerAddressMode::REPEAT,
+            "clamped nearest sampler",
+            vk::Filter::NEAREST,
+            vk::SamplerAddressMode::CLAMP_TO_EDGE,
         )?;
         let read = vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL;
         descriptors::write(
             gpu,
             set,
             &[
-                (
-                    0,
-                    Resource::Sampled(inputs.reflection_map.view, clamp_sampler, read),
-                ),
-                (
-                    1,
-                    Resource::Sampled(inputs.refraction_map.view, clamp_sampler, read),
-                ),
-                (
-                    2,
-                    Resource::Sampled(inputs.normal_map.view, repeat_sampler, read),
-                ),
-                (
-                    3,
-                    Resource::Sampled(inputs.fresnel_table.view, clamp_sampler, read),
-                ),
+                (0, Resource::Sampled(inputs.reflection_map.view, clamp_sampler, read)),
+                (1, Resource::Sampled(inputs.refraction_map.view, clamp_sampler, read)),
+                (2, Resource::Sampled(inputs.normal_map.view, repeat_sampler, read)),
+                (3, Resource::Sampled(inputs.fresnel_table.view, clamp_sampler, read)),
+                (4, Resource::Sampled(inputs.reflection_map.view, nearest_sampler, read)),
+                (5, Resource::Sampled(inputs.refraction_map.view, nearest_sampler, read)),
             ],
         );
         let mut pass = WaterPass {
@@ -108,6 +98,7 @@ impl WaterPass {
             set,
             clamp_sampler,
             repeat_sampler,
+            nearest_sampler,
             pipelines: HashMap::new(),
             floor: None,
         };
@@ -119,10 +110,7 @@ impl WaterPass {
                 variants.push((true, analysis, vk::CompareOp::GREATER_OR_EQUAL));
             }
             for (analysis, render_pass, compare) in variants {
-                let name = format!(
-                    "water {method}{} pipeline",
-                    if analysis { " analysis" } else { "" }
-                );
+                let name = format!("water {method}{} pipeline", if analysis { " analysis" } else { "" });
                 let pipeline = pipeline::graphics_pipeline(
                     gpu,
                     &GraphicsPipelineDesc {
@@ -182,6 +170,7 @@ impl WaterPass {
         cmd: vk::CommandBuffer,
         shared: &SharedResources,
         geometry: &SceneGeometry,
+        chunks: &[usize],
         shading: Shading,
         analysis: bool,
     ) {
@@ -194,16 +183,9 @@ impl WaterPass {
         shared.bind_frame(gpu, cmd, self.layout);
         // SAFETY: the water layout has the water set at set 1.
         unsafe {
-            gpu.device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout,
-                1,
-                &[self.set],
-                &[],
-            )
+            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout, 1, &[self.set], &[])
         };
-        geometry.draw_water(gpu, cmd);
+        geometry.draw_water(gpu, cmd, chunks);
     }
 
     pub fn destroy(self, gpu: &Gpu) {
@@ -214,10 +196,10 @@ impl WaterPass {
             }
             gpu.device.destroy_sampler(self.clamp_sampler, None);
             gpu.device.destroy_sampler(self.repeat_sampler, None);
+            gpu.device.destroy_sampler(self.nearest_sampler, None);
             gpu.device.destroy_descriptor_pool(self.pool, None);
             gpu.device.destroy_pipeline_layout(self.layout, None);
-            gpu.device
-                .destroy_descriptor_set_layout(self.set_layout, None);
+            gpu.device.destroy_descriptor_set_layout(self.set_layout, None);
         }
     }
 }

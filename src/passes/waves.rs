@@ -39,10 +39,7 @@ pub struct WavesPass {
 
 impl WavesPass {
     pub fn new(gpu: &Gpu, water: &Water) -> Result<WavesPass> {
-        let extent = vk::Extent2D {
-            width: WAVE_MAP_SIZE,
-            height: WAVE_MAP_SIZE,
-        };
+        let extent = vk::Extent2D { width: WAVE_MAP_SIZE, height: WAVE_MAP_SIZE };
         let height_map = Image::new(
             gpu,
             &ImageDesc {
@@ -58,29 +55,21 @@ impl WavesPass {
                 name: "normal map",
                 extent,
                 format: vk::Format::R16G16B16A16_SFLOAT,
-                usage: vk::ImageUsageFlags::STORAGE
-                    | vk::ImageUsageFlags::SAMPLED
-                    | vk::ImageUsageFlags::TRANSFER_SRC,
+                usage: vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC,
             },
         )?;
         let stage = vk::ShaderStageFlags::COMPUTE;
         let set_layout = descriptors::set_layout(
             gpu,
             "waves set layout",
-            &[
-                (0, vk::DescriptorType::STORAGE_IMAGE, stage),
-                (1, vk::DescriptorType::STORAGE_IMAGE, stage),
-            ],
+            &[(0, vk::DescriptorType::STORAGE_IMAGE, stage), (1, vk::DescriptorType::STORAGE_IMAGE, stage)],
         )?;
         let pool = descriptors::pool(gpu, "waves descriptor pool", 1)?;
         let set = descriptors::allocate(gpu, pool, set_layout, "waves set")?;
         descriptors::write(
             gpu,
             set,
-            &[
-                (0, Resource::Storage(height_map.view)),
-                (1, Resource::Storage(normal_map.view)),
-            ],
+            &[(0, Resource::Storage(height_map.view)), (1, Resource::Storage(normal_map.view))],
         );
         let height_layout = pipeline::pipeline_layout(
             gpu,
@@ -89,20 +78,11 @@ impl WavesPass {
             std::mem::size_of::<HeightPush>() as u32,
             stage,
         )?;
-        let normal_layout =
-            pipeline::pipeline_layout(gpu, "normal map layout", &[set_layout], 16, stage)?;
-        let height_pipeline = pipeline::compute_pipeline(
-            gpu,
-            "height map pipeline",
-            "waves_height.comp",
-            height_layout,
-        )?;
-        let normal_pipeline = pipeline::compute_pipeline(
-            gpu,
-            "normal map pipeline",
-            "waves_normal.comp",
-            normal_layout,
-        )?;
+        let normal_layout = pipeline::pipeline_layout(gpu, "normal map layout", &[set_layout], 16, stage)?;
+        let height_pipeline =
+            pipeline::compute_pipeline(gpu, "height map pipeline", "waves_height.comp", height_layout)?;
+        let normal_pipeline =
+            pipeline::compute_pipeline(gpu, "normal map pipeline", "waves_normal.comp", normal_layout)?;
 
         let mut height_push = HeightPush {
             waves: [[0.0; 4]; MAX_WAVES],
@@ -144,8 +124,7 @@ impl WavesPass {
                 format: self.height_map.format,
                 old_layout: vk::ImageLayout::UNDEFINED,
                 new_layout: vk::ImageLayout::GENERAL,
-                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER
-                    | vk::PipelineStageFlags::TRANSFER,
+                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::TRANSFER,
                 src_access: vk::AccessFlags::empty(),
                 dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
                 dst_access: vk::AccessFlags::SHADER_WRITE,
@@ -153,8 +132,7 @@ impl WavesPass {
         );
         // SAFETY: recording outside a render pass; the set matches the layout.
         unsafe {
-            gpu.device
-                .cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.height_pipeline);
+            gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.height_pipeline);
             gpu.device.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::COMPUTE,
@@ -195,8 +173,7 @@ impl WavesPass {
                 format: self.normal_map.format,
                 old_layout: vk::ImageLayout::UNDEFINED,
                 new_layout: vk::ImageLayout::GENERAL,
-                src_stage: vk::PipelineStageFlags::FRAGMENT_SHADER
-                    | vk::PipelineStageFlags::TRANSFER,
+                src_stage: vk::PipelineStageFlags::FRAGMENT_SHADER | vk::PipelineStageFlags::TRANSFER,
                 src_access: vk::AccessFlags::empty(),
                 dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
                 dst_access: vk::AccessFlags::SHADER_WRITE,
@@ -205,8 +182,7 @@ impl WavesPass {
         let params = [self.texel_size, 0.0f32, 0.0, 0.0];
         // SAFETY: as above.
         unsafe {
-            gpu.device
-                .cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.normal_pipeline);
+            gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.normal_pipeline);
             gpu.device.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::COMPUTE,
@@ -248,8 +224,7 @@ impl WavesPass {
             gpu.device.destroy_pipeline_layout(self.height_layout, None);
             gpu.device.destroy_pipeline_layout(self.normal_layout, None);
             gpu.device.destroy_descriptor_pool(self.pool, None);
-            gpu.device
-                .destroy_descriptor_set_layout(self.set_layout, None);
+            gpu.device.destroy_descriptor_set_layout(self.set_layout, None);
         }
         self.height_map.destroy(gpu);
         self.normal_map.destroy(gpu);

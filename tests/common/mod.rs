@@ -16,32 +16,21 @@ pub fn repo() -> PathBuf {
 /// A context with the Khronos validation layer and synchronization
 /// validation on; `finish` fails the test on any validation error.
 pub fn gpu() -> Gpu {
-    Gpu::new(&GpuOptions {
-        validate: true,
-        device_name: None,
-    })
-    .expect("a Vulkan device with the validation layer")
+    Gpu::new(&GpuOptions { validate: true, device_name: None }).expect("a Vulkan device with the validation layer")
 }
 
 pub fn finish(gpu: &Gpu) {
     let errors = gpu.validation_errors();
-    assert!(
-        errors.is_empty(),
-        "{} validation error(s), the first: {}",
-        errors.len(),
-        errors[0]
-    );
+    assert!(errors.is_empty(), "{} validation error(s), the first: {}", errors.len(), errors[0]);
 }
 
 pub fn bundled(name: &str) -> Scene {
-    Scene::load(&repo().join("assets/scenes").join(format!("{name}.toml")))
-        .expect("bundled scene loads")
+    Scene::load(&repo().join("assets/scenes").join(format!("{name}.toml"))).expect("bundled scene loads")
 }
 
 /// A scene from TOML text; model paths are relative to `tests/`.
 pub fn inline_scene(name: &str, text: &str) -> Scene {
-    Scene::from_toml(&repo().join("tests").join(format!("{name}.toml")), text)
-        .expect("test scene is valid")
+    Scene::from_toml(&repo().join("tests").join(format!("{name}.toml")), text).expect("test scene is valid")
 }
 
 /// The common parts of a test scene: sun, sky and camera; water and objects follow.
@@ -100,13 +89,7 @@ wavelength = 1.7
 direction_degrees = 140.0
 "#;
 
-pub fn object(
-    name: &str,
-    model: &str,
-    position: [f64; 3],
-    scale: [f64; 3],
-    colour: [f64; 3],
-) -> String {
+pub fn object(name: &str, model: &str, position: [f64; 3], scale: [f64; 3], colour: [f64; 3]) -> String {
     format!(
         r#"
 [[objects]]
@@ -121,8 +104,7 @@ colour = {colour:?}
 
 /// Renders one frame of `scene` with `method` and returns the renderer for readback.
 pub fn render(gpu: &Gpu, scene: &Scene, method: Method, analysis: bool) -> Renderer {
-    let mut renderer =
-        Renderer::new(gpu, scene, RendererOptions { analysis, floor: false }).expect("renderer builds");
+    let mut renderer = Renderer::new(gpu, scene, RendererOptions { analysis, floor: false }).expect("renderer builds");
     renderer.render(gpu, method, 1.5).expect("frame renders");
     renderer
 }
