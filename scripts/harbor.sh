@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Sets up what is missing, then renders the bundled harbor scene with DBS and
-# with the typical method into out/, with the intermediate targets of the DBS
-# frame in out/layers/ and the two side by side in out/harbor-figure7.png.
+# Sets up what is missing, then on the bundled harbor scene:
+#  - renders one frame with DBS and one with the typical method into out/
+#    (the DBS frame's intermediate targets into out/layers/);
+#  - runs the benchmark (frame timings of floor, typical, DBS, DBP) into
+#    out/bench/: bench.json, frames.csv, frames.svg/png, figure7.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -9,3 +11,4 @@ cargo build --release
 bin=target/release/waterline
 $bin render --scene assets/scenes/harbor.toml --method dbs --out out/harbor-dbs.png --layers out/layers
 $bin render --scene assets/scenes/harbor.toml --method typical --out out/harbor-typical.png
+$bin bench --scene assets/scenes/harbor.toml --out out/bench
