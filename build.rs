@@ -5,8 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-/// `(module name, source file, macro definitions)`. The names are what the
-/// renderer asks for (`Method::fragment_shader` and the passes).
+/// `(module name, source file, macro definitions as NAME or NAME=VALUE)`.
+/// The names are what the renderer asks for (`Method::fragment_shader` and
+/// the passes).
 const MODULES: &[(&str, &str, &[&str])] = &[
     ("scene_main.vert", "scene.vert", &["PASS_MAIN"]),
     ("scene_reflection.vert", "scene.vert", &["PASS_REFLECTION"]),
@@ -22,12 +23,37 @@ const MODULES: &[(&str, &str, &[&str])] = &[
     ("water_typical.frag", "water.frag", &["METHOD_TYPICAL"]),
     ("water_dbs.frag", "water.frag", &["METHOD_DBS"]),
     ("water_dbp.frag", "water.frag", &["METHOD_DBP"]),
+    ("water_direction.frag", "water.frag", &["METHOD_DIRECTION"]),
+    ("water_global.frag", "water.frag", &["METHOD_GLOBAL"]),
+    ("water_dbs_iter1.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=1"]),
+    ("water_dbs_iter2.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=2"]),
+    ("water_dbs_iter3.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=3"]),
+    ("water_dbs_iter4.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=4"]),
+    ("water_secant.frag", "water.frag", &["METHOD_SECANT", "LINEAR_STEPS=8", "SECANT_STEPS=2"]),
+    (
+        "water_adaptive.frag",
+        "water.frag",
+        &["METHOD_ADAPTIVE", "LINEAR_STEPS=8", "SECANT_STEPS=2", "ADAPTIVE_THRESHOLD=0.05"],
+    ),
     ("water_typical_analysis.frag", "water.frag", &["METHOD_TYPICAL", "ANALYSIS"]),
     ("water_dbs_analysis.frag", "water.frag", &["METHOD_DBS", "ANALYSIS"]),
     ("water_dbp_analysis.frag", "water.frag", &["METHOD_DBP", "ANALYSIS"]),
+    ("water_direction_analysis.frag", "water.frag", &["METHOD_DIRECTION", "ANALYSIS"]),
+    ("water_global_analysis.frag", "water.frag", &["METHOD_GLOBAL", "ANALYSIS"]),
+    ("water_dbs_iter1_analysis.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=1", "ANALYSIS"]),
+    ("water_dbs_iter2_analysis.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=2", "ANALYSIS"]),
+    ("water_dbs_iter3_analysis.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=3", "ANALYSIS"]),
+    ("water_dbs_iter4_analysis.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=4", "ANALYSIS"]),
+    ("water_secant_analysis.frag", "water.frag", &["METHOD_SECANT", "LINEAR_STEPS=8", "SECANT_STEPS=2", "ANALYSIS"]),
+    (
+        "water_adaptive_analysis.frag",
+        "water.frag",
+        &["METHOD_ADAPTIVE", "LINEAR_STEPS=8", "SECANT_STEPS=2", "ADAPTIVE_THRESHOLD=0.05", "ANALYSIS"],
+    ),
     ("waves_height.comp", "waves_height.comp", &[]),
     ("waves_normal.comp", "waves_normal.comp", &[]),
     ("fresnel.comp", "fresnel.comp", &[]),
+    ("optics_test.comp", "optics_test.comp", &[]),
 ];
 
 fn stage_of(source: &str) -> shaderc::ShaderKind {
@@ -63,7 +89,8 @@ fn main() {
         options.set_warnings_as_errors();
         options.set_generate_debug_info();
         for define in *defines {
-            options.add_macro_definition(define, Some("1"));
+            let (name, value) = define.split_once('=').unwrap_or((define, "1"));
+            options.add_macro_definition(name, Some(value));
         }
         let lib = shader_dir.clone();
         options.set_include_callback(move |requested, _kind, _from, _depth| {

@@ -1,8 +1,12 @@
 #version 450
 // The water surface, per pixel (paper section 4, "render the water surface").
-// One of METHOD_TYPICAL, METHOD_DBS, METHOD_DBP picks where the reflection is
-// looked up. These variants stay within what shader model 2 allowed: no loops,
-// no branches, six texture reads at most two dependent levels deep.
+// One METHOD_* macro picks where the reflection is looked up. The paper's
+// three (METHOD_TYPICAL, METHOD_DBS, METHOD_DBP) stay within what shader
+// model 2 allowed: no loops, no branches, six texture reads at most two
+// dependent levels deep. The refined lookups (METHOD_DBS_ITERATIVE with
+// ITERATIONS, METHOD_SECANT with SECANT_STEPS, METHOD_ADAPTIVE) loop and need
+// shader model 3; METHOD_DIRECTION and METHOD_GLOBAL are the lookups of
+// public engines (distance at infinity; one distance for the scene).
 // ANALYSIS: instead of a colour, write what the lookup used
 // (uv.x, uv.y, the distance found at uv, d at the unperturbed coordinate).
 #include "lib/frame.glsl"
@@ -25,6 +29,20 @@ layout(location = 0) out vec4 out_colour;
 
 const float FRESNEL_TABLE_SIZE = 256.0;
 
+// uv(AP) = Pr V M AP = Pr V P + Pr V M (AP - P): the clip position of P comes
+// interpolated from the vertex shader; only a direction is projected per pixel.
+vec2 reflection_uv_at(vec3 offset) {
+    return clip_to_uv(in_reflection_clip + frame.reflection_view_proj * vec4(mirror_direction(offset), 0.0));
+}
+
+#if defined(METHOD_SECANT) || defined(METHOD_ADAPTIVE)
+// g(t): the map's distance at uv minus the ray point's own distance beyond the plane.
+float secant_residual(vec3 surface_point, vec3 reflect_dir, float t, vec2 uv) {
+    vec3 ray_point = surface_point + t * reflect_dir;
+    return texture(reflection_distance, uv).a - distance_beyond_plane(mirror_point(ray_point, water_height()), water_height());
+}
+#endif
+
 void main() {
     vec3 surface_point = in_eye_vector;
     vec3 eye_dir = normalize(in_eye_vector);
@@ -37,17 +55,69 @@ void main() {
     float mirror_distance = texture(reflection_distance, uv0).a;  // d, from the alpha channel
 #if defined(METHOD_TYPICAL)
     vec2 reflection_uv = typical_uv(uv0, wave_normal, frame.typical.xy);
-#else
-#if defined(METHOD_DBS)
-    vec3 approx_point = dbs_approx_point(surface_point, reflect_dir, mirror_distance);
+#elif defined(METHOD_DIRECTION)
+    // The distance taken as infinite: only the direction of R' matters.
+    vec2 reflection_uv = clip_to_uv(frame.reflection_view_proj * vec4(mirror_direction(reflect_dir), 0.0));
+#elif defined(METHOD_DBS)
+    vec2 reflection_uv = reflection_uv_at(dbs_approx_point(surface_point, reflect_dir, mirror_distance) - surface_point);
+#elif defined(METHOD_GLOBAL)
+    // One distance for the whole scene (frame.water.w).
+    vec2 reflection_uv = reflection_uv_at(reflect_dir * frame.water.w);
 #elif defined(METHOD_DBP)
     vec3 approx_point = dbp_approx_point(surface_point, mirror_dir, reflect_dir, mirror_distance, sky_distance());
+    vec2 reflection_uv = reflection_uv_at(approx_point - surface_point);
+#elif defined(METHOD_DBS_ITERATIVE)
+    // d_{i+1} = alpha(uv_i): re-read the distance where the last guess landed.
+    float t = mirror_distance;
+    vec2 reflection_uv = reflection_uv_at(t * reflect_dir);
+    for (int i = 0; i < ITERATIONS; ++i) {
+        t = texture(reflection_distance, reflection_uv).a;
+        reflection_uv = reflection_uv_at(t * reflect_dir);
+    }
+#elif defined(METHOD_SECANT) || defined(METHOD_ADAPTIVE)
+    // Root of g(t) = d_map(uv(P + t R')) - d(P + t R'): the distance the map
+    // holds where the ray point shows, minus the ray point's own distance
+    // beyond the plane; zero where R' meets the surface the map shows,
+    // positive before it. As GPU Gems 3 chapter 17 searches distance maps: a
+    // linear search over t (geometric steps from 5 cm to d_sky) for the first
+    // sign change, then secant steps inside that bracket.
+    vec2 reflection_uv = reflection_uv_at(mirror_distance * reflect_dir);
+#if defined(METHOD_ADAPTIVE)
+    // The paper's error estimate: refine only where the distance found at
+    // the DBS point differs from the distance DBS assumed.
+    float dbs_residual = secant_residual(surface_point, reflect_dir, mirror_distance, reflection_uv);
+    if (abs(dbs_residual) > ADAPTIVE_THRESHOLD * max(mirror_distance, 0.05))
 #endif
-    // uv(AP) = Pr V M AP = Pr V P + |AP - P| Pr V M R': the clip position of P
-    // comes interpolated from the vertex shader; only a direction is
-    // projected per pixel.
-    vec3 offset = mirror_direction(approx_point - surface_point);
-    vec2 reflection_uv = clip_to_uv(in_reflection_clip + frame.reflection_view_proj * vec4(offset, 0.0));
+    {
+        float t0 = 0.0;
+        float g0 = mirror_distance;
+        float t1 = sky_distance();
+        float g1 = -1.0;
+        bool found = false;
+        float ratio = pow(sky_distance() / 0.05, 1.0 / float(LINEAR_STEPS));
+        float t = 0.05;
+        for (int i = 0; i < LINEAR_STEPS; ++i) {
+            float g = secant_residual(surface_point, reflect_dir, t, reflection_uv_at(t * reflect_dir));
+            bool crossing = !found && g < 0.0;
+            t1 = crossing ? t : t1;
+            g1 = crossing ? g : g1;
+            found = found || crossing;
+            t0 = found ? t0 : t;
+            g0 = found ? g0 : g;
+            t *= ratio;
+        }
+        for (int i = 0; i < SECANT_STEPS; ++i) {
+            float tm = secant_step(t0, g0, t1, g1, sky_distance());
+            float gm = secant_residual(surface_point, reflect_dir, tm, reflection_uv_at(tm * reflect_dir));
+            // Keep the bracket: replace the end whose residual has gm's sign.
+            bool before = gm > 0.0;
+            t0 = before ? tm : t0;
+            g0 = before ? gm : g0;
+            t1 = before ? t1 : tm;
+            g1 = before ? g1 : gm;
+        }
+        reflection_uv = reflection_uv_at((found ? secant_step(t0, g0, t1, g1, sky_distance()) : sky_distance()) * reflect_dir);
+    }
 #endif
     vec4 reflection = texture(reflection_map, reflection_uv);
 

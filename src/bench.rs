@@ -128,7 +128,8 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
     if options.methods.is_empty() {
         return Err(Error::InvalidParameter("--methods names no method".into()));
     }
-    let mut renderer = Renderer::new(gpu, scene, RendererOptions { analysis: false, floor: true })?;
+    let mut renderer =
+        Renderer::new(gpu, scene, RendererOptions { analysis: false, floor: true, f32_distances: false })?;
     let mut shadings = vec![Shading::Floor];
     shadings.extend(options.methods.iter().map(|&m| Shading::Lookup(m)));
 

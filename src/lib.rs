@@ -17,8 +17,11 @@ pub mod optics;
 pub mod output;
 pub mod passes;
 pub mod plot;
+pub mod raytrace;
 pub mod renderer;
 pub mod scene;
+pub mod sm2;
+pub mod tradeoff;
 pub mod views;
 
 pub use error::{Error, Result};

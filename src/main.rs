@@ -82,6 +82,30 @@ enum Command {
         #[command(flatten)]
         gpu: GpuArgs,
     },
+    /// Measure every lookup method's cost against its error, per pixel,
+    /// against a CPU ray tracer of the scene's triangles.
+    Tradeoff {
+        /// Scene file (TOML), e.g. assets/scenes/harbor.toml.
+        #[arg(long, value_name = "FILE")]
+        scene: PathBuf,
+        /// Directory for tradeoff.json, pareto.svg/png and the heat maps.
+        #[arg(long, value_name = "DIR", default_value = "out/tradeoff")]
+        out: PathBuf,
+        /// Frames per method for the water-pass timing.
+        #[arg(long, default_value_t = 30)]
+        frames: usize,
+        /// Warm-up frames per method, discarded.
+        #[arg(long, default_value_t = 3)]
+        warmup: usize,
+        /// Output size, overriding the scene's (e.g. 1024x768).
+        #[arg(long, value_name = "WxH", value_parser = parse_size)]
+        size: Option<[u32; 2]>,
+        /// Time in seconds of the analysed frame.
+        #[arg(long, default_value_t = 1.0)]
+        time: f32,
+        #[command(flatten)]
+        gpu: GpuArgs,
+    },
     /// Print the Vulkan device, driver and limits waterline would use.
     Info {
         #[command(flatten)]
@@ -113,6 +137,9 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Bench { scene, methods, frames, warmup, size, out, gpu } => {
             bench(&scene, methods, frames, warmup, size, &out, &gpu)
+        }
+        Command::Tradeoff { scene, out, frames, warmup, size, time, gpu } => {
+            tradeoff(&scene, &out, frames, warmup, size, time, &gpu)
         }
         Command::Info { gpu } => info(&gpu),
     }
@@ -231,6 +258,35 @@ fn bench(
     })();
     run.renderer.destroy(&gpu);
     result
+}
+
+fn tradeoff(
+    scene_path: &Path,
+    out: &Path,
+    frames: usize,
+    warmup: usize,
+    size: Option<[u32; 2]>,
+    time: f32,
+    gpu_args: &GpuArgs,
+) -> Result<()> {
+    check_time(time)?;
+    let mut scene = Scene::load(scene_path)?;
+    if let Some(size) = size {
+        scene.set_size(size)?;
+    }
+    let gpu = open_gpu(gpu_args)?;
+    let options = waterline::tradeoff::TradeoffOptions { frames, warmup, time };
+    let report = waterline::tradeoff::run(&gpu, &scene, &options, out)?;
+    waterline::tradeoff::write_report(&report, out)?;
+    gpu.check_validation()?;
+    print!("{}", report.table());
+    println!("\nthe water variants against the ps_2_0 budget (32 texture, 64 arithmetic instructions, 4 dependent levels, no flow control):");
+    print!("{}", waterline::sm2::report()?);
+    println!(
+        "\nwrote {}/{{tradeoff.json, pareto.svg, pareto.png, heat-<method>.png, truth-reflection.png}}",
+        out.display()
+    );
+    Ok(())
 }
 
 fn info(args: &GpuArgs) -> Result<()> {

@@ -5,7 +5,7 @@ use std::str::FromStr;
 
 /// Where the water shader looks up the reflection (DESIGN.md, "Where the
 /// reflection is looked up").
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Method {
     /// `uv0 + k N'.xz` with a constant k (Lombard 2004).
     Typical,
@@ -13,28 +13,81 @@ pub enum Method {
     Dbs,
     /// Distance-based plane: `R'` meets the vertical plane through `RP`.
     Dbp,
+    /// The distance taken as infinite: only `R'`'s direction (as Crest does).
+    Direction,
+    /// One distance for the whole scene (as Unreal's planar reflections'
+    /// normal-distortion strength amounts to); the renderer's
+    /// `global_distance`.
+    Global,
+    /// DBS re-reading the distance where the last guess landed, 1 to 4 times
+    /// (the paper's iterative version).
+    DbsIterative(u8),
+    /// A secant search on the reflection map's distances, 3 steps (as
+    /// GPU Gems 3 chapter 17 does on distance maps).
+    Secant,
+    /// DBS, refined by the secant search only where the distance at the DBS
+    /// point differs from the one DBS assumed by more than 5 %.
+    Adaptive,
 }
 
 impl Method {
+    /// The paper's three, which ran on shader model 2 hardware.
     pub const ALL: [Method; 3] = [Method::Typical, Method::Dbs, Method::Dbp];
+
+    /// Every method waterline has.
+    pub const EVERY: [Method; 11] = [
+        Method::Typical,
+        Method::Dbs,
+        Method::Dbp,
+        Method::Direction,
+        Method::Global,
+        Method::DbsIterative(1),
+        Method::DbsIterative(2),
+        Method::DbsIterative(3),
+        Method::DbsIterative(4),
+        Method::Secant,
+        Method::Adaptive,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             Method::Typical => "typical",
             Method::Dbs => "dbs",
             Method::Dbp => "dbp",
+            Method::Direction => "direction",
+            Method::Global => "global",
+            Method::DbsIterative(1) => "dbs-iter1",
+            Method::DbsIterative(2) => "dbs-iter2",
+            Method::DbsIterative(3) => "dbs-iter3",
+            Method::DbsIterative(_) => "dbs-iter4",
+            Method::Secant => "secant",
+            Method::Adaptive => "adaptive",
         }
     }
 
     /// The compiled water fragment shader of this method (build.rs names).
     pub fn fragment_shader(self, analysis: bool) -> &'static str {
-        match (self, analysis) {
-            (Method::Typical, false) => "water_typical.frag",
-            (Method::Dbs, false) => "water_dbs.frag",
-            (Method::Dbp, false) => "water_dbp.frag",
-            (Method::Typical, true) => "water_typical_analysis.frag",
-            (Method::Dbs, true) => "water_dbs_analysis.frag",
-            (Method::Dbp, true) => "water_dbp_analysis.frag",
+        macro_rules! pick {
+            ($name:literal) => {
+                if analysis {
+                    concat!("water_", $name, "_analysis.frag")
+                } else {
+                    concat!("water_", $name, ".frag")
+                }
+            };
+        }
+        match self {
+            Method::Typical => pick!("typical"),
+            Method::Dbs => pick!("dbs"),
+            Method::Dbp => pick!("dbp"),
+            Method::Direction => pick!("direction"),
+            Method::Global => pick!("global"),
+            Method::DbsIterative(1) => pick!("dbs_iter1"),
+            Method::DbsIterative(2) => pick!("dbs_iter2"),
+            Method::DbsIterative(3) => pick!("dbs_iter3"),
+            Method::DbsIterative(_) => pick!("dbs_iter4"),
+            Method::Secant => pick!("secant"),
+            Method::Adaptive => pick!("adaptive"),
         }
     }
 }
@@ -48,10 +101,10 @@ impl fmt::Display for Method {
 impl FromStr for Method {
     type Err = String;
     fn from_str(s: &str) -> Result<Method, String> {
-        Method::ALL
-            .into_iter()
-            .find(|m| m.name().eq_ignore_ascii_case(s))
-            .ok_or_else(|| format!("unknown method '{s}' (expected typical, dbs or dbp)"))
+        Method::EVERY.into_iter().find(|m| m.name().eq_ignore_ascii_case(s)).ok_or_else(|| {
+            let names: Vec<&str> = Method::EVERY.iter().map(|m| m.name()).collect();
+            format!("unknown method '{s}' (expected one of {})", names.join(", "))
+        })
     }
 }
 

@@ -47,12 +47,19 @@ pub fn refract(incident: Vec3, normal: Vec3, eta: f32) -> Vec3 {
     }
 }
 
-/// Projective texture coordinate of a clip-space position; a point behind
-/// the eye is held just in front of it so the result stays finite.
+/// Projective texture coordinate of a clip-space position. A point behind
+/// the eye (w <= 0, possible for a perturbed ray) shows nowhere in the map:
+/// its coordinate is put far outside it, finite.
 pub fn clip_to_uv(clip: Vec4) -> Vec2 {
-    let w = clip.w.max(1e-6);
-    Vec2::new(clip.x, clip.y) / w * 0.5 + 0.5
+    if clip.w > 1e-6 {
+        Vec2::new(clip.x, clip.y) / clip.w * 0.5 + 0.5
+    } else {
+        Vec2::splat(BEHIND_THE_EYE_UV)
+    }
 }
+
+/// Where `clip_to_uv` puts a point behind the eye (the same in GLSL).
+pub const BEHIND_THE_EYE_UV: f32 = -1.0e6;
 
 /// Exact unpolarised dielectric Fresnel reflectance from medium `n1` into
 /// `n2` at `cos_incidence`; 1 under total internal reflection.
@@ -88,13 +95,14 @@ fn fresnel_amplitudes(cos_incidence: f32, n1: f32, n2: f32) -> (f32, f32, bool) 
 /// The two Fresnel terms the water shader reads at `cos(alpha)`: the
 /// air-to-water reflectance at the eye angle alpha, and the water-to-air
 /// transmittance of underwater light at the matching angle theta,
-/// `sin(theta) = sin(alpha) / n`.
+/// `sin(theta) = sin(alpha) / n`. By Stokes reciprocity the water side
+/// reflects at theta exactly what the air side reflects at alpha, so the
+/// transmittance is computed from the air side: near grazing, theta lies
+/// within f32 rounding of the critical angle, where the water-side formula
+/// loses its digits (and may even report total internal reflection).
 pub fn fresnel_terms(cos_alpha: f32, ior: f32) -> (f32, f32) {
-    let cos_alpha = cos_alpha.clamp(0.0, 1.0);
-    let sin_alpha = (1.0 - cos_alpha * cos_alpha).max(0.0).sqrt();
-    let sin_theta = sin_alpha / ior;
-    let cos_theta = (1.0 - sin_theta * sin_theta).max(0.0).sqrt();
-    (fresnel_reflectance(cos_alpha, AIR_IOR, ior), 1.0 - fresnel_reflectance(cos_theta, ior, AIR_IOR))
+    let reflectance = fresnel_reflectance(cos_alpha.clamp(0.0, 1.0), AIR_IOR, ior);
+    (reflectance, 1.0 - reflectance)
 }
 
 /// DBS: `AP = P + d R'`.
@@ -103,8 +111,10 @@ pub fn dbs_approx_point(surface_point: Vec3, reflect_dir: Vec3, mirror_distance:
 }
 
 /// DBP: `R'` meets the vertical plane through `RP` whose normal is the
-/// horizontal part of `R`; `t = d (R.n) / (R'.n)`, held at `sky` when `R'`
-/// is parallel to the plane or turns away; DBS when looking straight down.
+/// horizontal part of `R`; `t = d (R.n) / (R'.n)`. The denominator is held
+/// at 1e-4 or more (`R'` parallel to the plane or turning away from it), so
+/// t grows large but stays continuous and finite, and t is held at `sky`;
+/// looking straight down the plane is undefined and DBP falls back to DBS.
 pub fn dbp_approx_point(
     surface_point: Vec3,
     mirror_dir: Vec3,

@@ -127,3 +127,109 @@ pub fn svg_to_png(svg: &str) -> Result<image::RgbImage> {
         .ok_or_else(|| Error::InvalidParameter("plot raster has the wrong size".into()))?;
     Ok(image::DynamicImage::ImageRgba8(rgba).to_rgb8())
 }
+
+/// The trade-off's Pareto plot: water-pass time (x) against mean lookup
+/// error in reflection-map pixels (y, log scale), one labelled point per
+/// method, the Pareto front joined by a line.
+pub fn pareto_svg(report: &crate::tradeoff::TradeoffReport) -> String {
+    let names = report.ordered();
+    let points: Vec<(&str, f64, f64, bool)> = names
+        .iter()
+        .map(|n| {
+            let m = &report.methods[*n];
+            (*n, m.water_ms, m.lookup_error_px.mean.max(1e-3), m.shader_model == "ps_2_0")
+        })
+        .filter(|p| p.1.is_finite() && p.2.is_finite())
+        .collect();
+    let (w, h) = (WIDTH, 520.0);
+    let (left, right, top, bottom) = (80.0, 160.0, 50.0, 60.0);
+    let xs: Vec<f64> = points.iter().map(|p| p.1).collect();
+    let ys: Vec<f64> = points.iter().map(|p| p.2.log10()).collect();
+    let fold = |v: &[f64], f: fn(f64, f64) -> f64, init: f64| v.iter().cloned().fold(init, f);
+    let (x_lo, x_hi) = (fold(&xs, f64::min, f64::INFINITY), fold(&xs, f64::max, f64::NEG_INFINITY));
+    let (y_lo, y_hi) = (fold(&ys, f64::min, f64::INFINITY).floor(), fold(&ys, f64::max, f64::NEG_INFINITY).ceil());
+    let (x_lo, x_hi) =
+        if x_hi > x_lo { (x_lo - 0.05 * (x_hi - x_lo), x_hi + 0.05 * (x_hi - x_lo)) } else { (x_lo - 1.0, x_hi + 1.0) };
+    let (y_lo, y_hi) = if y_hi > y_lo { (y_lo, y_hi) } else { (y_lo - 1.0, y_hi + 1.0) };
+    let px = |x: f64| left + (x - x_lo) / (x_hi - x_lo) * (w - left - right);
+    let py = |y: f64| top + (y_hi - y.log10()) / (y_hi - y_lo) * (h - top - bottom);
+    let mut s = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, sans-serif" font-size="12">
+<rect width="100%" height="100%" fill="white"/>
+<text x="{left}" y="24" font-size="15">Cost against accuracy: {} {}x{}, {}</text>
+"#,
+        report.scene,
+        report.size[0],
+        report.size[1],
+        xml_escape(&report.device)
+    );
+    let step = nice_step(x_hi - x_lo);
+    let mut tick = (x_lo / step).ceil() * step;
+    while tick <= x_hi {
+        s += &format!(
+            r##"<line x1="{0:.1}" y1="{top}" x2="{0:.1}" y2="{1:.1}" stroke="#e4e4e4"/><text x="{0:.1}" y="{2:.1}" text-anchor="middle">{3}</text>
+"##,
+            px(tick),
+            h - bottom,
+            h - bottom + 18.0,
+            format_tick(tick, step)
+        );
+        tick += step;
+    }
+    let mut decade = y_lo;
+    while decade <= y_hi {
+        let y = py(10f64.powf(decade));
+        s += &format!(
+            r##"<line x1="{left}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#e4e4e4"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>
+"##,
+            w - right,
+            left - 8.0,
+            y + 4.0,
+            10f64.powf(decade)
+        );
+        decade += 1.0;
+    }
+    s += &format!(
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">water pass, median ms</text><text x="18" y="{:.1}" transform="rotate(-90 18 {:.1})" text-anchor="middle">mean lookup error, reflection-map pixels</text>
+"#,
+        (left + w - right) / 2.0,
+        h - 18.0,
+        (top + h - bottom) / 2.0,
+        (top + h - bottom) / 2.0
+    );
+    // The Pareto front: no other method is both cheaper and more accurate.
+    let mut front: Vec<&(&str, f64, f64, bool)> =
+        points.iter().filter(|p| !points.iter().any(|q| q.1 <= p.1 && q.2 < p.2 || q.1 < p.1 && q.2 <= p.2)).collect();
+    front.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let path: Vec<String> = front.iter().map(|p| format!("{:.1},{:.1}", px(p.1), py(p.2))).collect();
+    if path.len() > 1 {
+        s += &format!(
+            r##"<polyline points="{}" fill="none" stroke="#1b9e77" stroke-width="1.5" stroke-dasharray="5 3"/>
+"##,
+            path.join(" ")
+        );
+    }
+    for (name, x, y, sm2) in &points {
+        let colour = if *sm2 { "#d95f02" } else { "#7570b3" };
+        s += &format!(
+            r#"<circle cx="{:.1}" cy="{:.1}" r="4" fill="{colour}"/><text x="{:.1}" y="{:.1}">{name}</text>
+"#,
+            px(*x),
+            py(*y),
+            px(*x) + 7.0,
+            py(*y) + 4.0
+        );
+    }
+    s += &format!(
+        r##"<circle cx="{0:.1}" cy="{1:.1}" r="4" fill="#d95f02"/><text x="{2:.1}" y="{3:.1}">ps_2_0</text><circle cx="{0:.1}" cy="{4:.1}" r="4" fill="#7570b3"/><text x="{2:.1}" y="{5:.1}">needs SM3</text>
+"##,
+        w - right + 20.0,
+        top + 10.0,
+        w - right + 30.0,
+        top + 14.0,
+        top + 30.0,
+        top + 34.0
+    );
+    s += "</svg>\n";
+    s
+}

@@ -26,12 +26,19 @@ use crate::views::Views;
 /// The GPU passes a frame times, in order.
 pub const PASS_NAMES: [&str; 7] = ["reflection", "refraction", "waves", "water", "objects", "sky", "analysis"];
 
+/// `Method::Global`'s distance unless set: engines that use one distance
+/// choose it by eye; `waterline tradeoff` sets it to the scene's median d.
+pub const DEFAULT_GLOBAL_DISTANCE: f32 = 10.0;
+
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RendererOptions {
     /// Also build the analysis output: per water pixel, what its lookup used.
     pub analysis: bool,
     /// Also build the benchmark's floor pipelines (`Shading::Floor`).
     pub floor: bool,
+    /// Store d and s as 32-bit floats whatever the scene's size (by default
+    /// 16-bit unless d_sky needs more).
+    pub f32_distances: bool,
 }
 
 /// What one frame cost and drew.
@@ -54,6 +61,8 @@ pub struct FrameStats {
 
 pub struct Renderer {
     pub views: Views,
+    /// The one distance `Method::Global` assumes for every reflection.
+    pub global_distance: f32,
     scene: Scene,
     shared: SharedResources,
     geometry: SceneGeometry,
@@ -72,7 +81,10 @@ pub struct Renderer {
 
 impl Renderer {
     pub fn new(gpu: &Gpu, scene: &Scene, options: RendererOptions) -> Result<Renderer> {
-        let views = Views::new(scene);
+        let mut views = Views::new(scene);
+        if options.f32_distances {
+            views.distance_format = vk::Format::R32G32B32A32_SFLOAT;
+        }
         // Objects are created in order; on an error the ones made so far are
         // released with the context (the process ends on such errors).
         let geometry = SceneGeometry::new(gpu, scene)?;
@@ -110,6 +122,7 @@ impl Renderer {
         let timestamps = Timestamps::new(gpu, "frame timestamps", PASS_NAMES.len() as u32 + 1)?;
         Ok(Renderer {
             views,
+            global_distance: DEFAULT_GLOBAL_DISTANCE,
             scene: scene.clone(),
             shared,
             geometry,
@@ -135,7 +148,7 @@ impl Renderer {
     /// Renders one frame with `shading` (a lookup method, or the benchmark's
     /// floor when the renderer was built with it) and waits for it.
     pub fn render_shaded(&mut self, gpu: &Gpu, shading: Shading, time: f32) -> Result<FrameStats> {
-        let frame = FrameInputs::new(&self.scene, &self.views, &self.geometry.water_chunks, time);
+        let frame = FrameInputs::new(&self.scene, &self.views, &self.geometry.water_chunks, time, self.global_distance);
         self.shared.write_uniforms(&frame.uniforms)?;
         let cmd = self.commands.begin(gpu)?;
         self.record_frame(gpu, cmd, &frame, shading);
@@ -230,6 +243,11 @@ impl Renderer {
 
     pub fn scene(&self) -> &Scene {
         &self.scene
+    }
+
+    /// Sets the typical method's constant for the frames that follow.
+    pub fn set_typical_k(&mut self, k: f64) {
+        self.scene.water.typical_k = k;
     }
 
     pub fn destroy(self, gpu: &Gpu) {

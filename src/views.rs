@@ -55,8 +55,9 @@ impl Views {
 
         let height_above_water = (eye.y - scene.water.height) as f32;
         // Near plane: nothing the camera sees of the water, or of the
-        // mirrored scene below it, is closer than the camera's height.
-        let near = (0.5 * height_above_water).clamp(1e-3, 0.1);
+        // mirrored scene below it, is closer than the camera's height. With
+        // reverse Z in f32, a near plane of a micrometre costs no precision.
+        let near = (0.5 * height_above_water).clamp(1e-6, 0.1);
         let half_y = camera.fov_y as f32 * 0.5;
         let half_x = (aspect * half_y.tan()).atan();
         let projection = glam::camera::rh::proj::vulkan::perspective_infinite_reverse(2.0 * half_y, aspect, near);

@@ -23,24 +23,39 @@ fn is_sky(texel: [f32; 4], views: &Views) -> bool {
     texel[3] >= views.sky_distance * 0.999
 }
 
-#[test]
-fn reflection_distance_matches_the_analytic_distance_to_a_wall() {
-    // A wall 20 m wide and 6 m tall (1 m of it under water) whose front face
-    // is the plane z = -9.95, seen from 2 m above flat water.
+/// A wall 20 m wide and 6 m tall (1 m of it under water) whose front face
+/// is the plane z = -9.95, seen from 2 m above flat water.
+fn wall_scene() -> waterline::scene::Scene {
     let text = common::scene_header([0.0, 2.0, 0.0], [0.0, 0.5, -10.0], [320, 240])
         + &common::water("")
         + &common::object("wall", "wall", [0.0, -1.0, -10.0], [20.0, 6.0, 1.0], [0.8, 0.7, 0.6]);
-    let scene = common::inline_scene("wall", &text);
+    common::inline_scene("wall", &text)
+}
+
+#[test]
+fn reflection_distance_matches_the_analytic_distance_to_a_wall() {
+    let scene = wall_scene();
     let gpu = common::gpu();
     let renderer = common::render(&gpu, &scene, Method::Dbs, false);
     let views = renderer.views.clone();
     let map = renderer.read_reflection_map(&gpu).expect("reflection map");
     renderer.destroy(&gpu);
     common::finish(&gpu);
+    let (checked, sky_checked, worst) = check_wall_distances(&map, &views, 1.0, 2.0f32.powi(-10));
+    println!(
+        "checked d at {checked} wall texels (worst error {worst:.2} of the tolerance) and {sky_checked} sky texels"
+    );
+    assert!(checked > 5000, "only {checked} texels of the wall were checked");
+    assert!(sky_checked > 1000, "only {sky_checked} sky texels were checked");
+}
 
+/// Compares the map's d with the analytic distance to the wall of
+/// `wall_scene` scaled by `scale`, within `relative` of d (plus a millimetre
+/// at scale 1); returns (wall texels, sky texels, worst error over tolerance).
+fn check_wall_distances(map: &FloatImage, views: &Views, scale: f32, relative: f32) -> (usize, usize, f32) {
     let (w, h) = (map.width, map.height);
     let h_rel = views.water_height;
-    let wall_z = -9.95f32;
+    let wall_z = -9.95f32 * scale;
     let (mut checked, mut sky_checked, mut worst) = (0, 0, 0.0f32);
     for y in 0..h {
         for x in 0..w {
@@ -55,12 +70,12 @@ fn reflection_distance_matches_the_analytic_distance_to_a_wall() {
             let hit = dir * t_w;
             // Keep clear of the wall's edges and of the waterline, where a
             // texel covers two surfaces.
-            let inside = hit.x.abs() < 9.0 && hit.y < h_rel - 0.2 && hit.y > h_rel - 4.5;
-            let outside = hit.x.abs() > 11.0 || hit.y < h_rel - 5.5;
+            let inside = hit.x.abs() < 9.0 * scale && hit.y < h_rel - 0.2 * scale && hit.y > h_rel - 4.5 * scale;
+            let outside = hit.x.abs() > 11.0 * scale || hit.y < h_rel - 5.5 * scale;
             if t_w > t_p && inside {
                 let expected = t_w - t_p;
-                // 16-bit float: 11 significant bits, plus interpolation.
-                let tolerance = expected * 2.0f32.powi(-10) + 1e-3;
+                // The format's significant bits, plus interpolation.
+                let tolerance = expected * relative + 1e-3 * scale;
                 let error = (texel[3] - expected).abs();
                 worst = worst.max(error / tolerance);
                 assert!(
@@ -75,11 +90,62 @@ fn reflection_distance_matches_the_analytic_distance_to_a_wall() {
             }
         }
     }
-    println!(
-        "checked d at {checked} wall texels (worst error {worst:.2} of the tolerance) and {sky_checked} sky texels"
-    );
-    assert!(checked > 5000, "only {checked} texels of the wall were checked");
-    assert!(sky_checked > 1000, "only {sky_checked} sky texels were checked");
+    (checked, sky_checked, worst)
+}
+
+/// The largest relative error of d against the analytic distance over the
+/// wall's texels, for `wall_scene` scaled by `scale`.
+fn wall_relative_error(map: &FloatImage, views: &Views, scale: f32) -> f64 {
+    let h_rel = views.water_height;
+    let mut worst = 0.0f64;
+    for y in 0..map.height {
+        for x in 0..map.width {
+            let dir = texel_direction(views.reflection_view_proj, x, y, map.width, map.height);
+            if dir.y >= -1e-3 || dir.z >= -1e-3 {
+                continue;
+            }
+            let dir = dir.as_dvec3();
+            let (t_p, t_w) = (h_rel as f64 / dir.y, -9.95 * scale as f64 / dir.z);
+            let hit = dir * t_w;
+            let s = scale as f64;
+            let inside = hit.x.abs() < 9.0 * s && hit.y < h_rel as f64 - 0.2 * s && hit.y > h_rel as f64 - 4.5 * s;
+            if t_w > t_p && inside {
+                let expected = t_w - t_p;
+                worst = worst.max((map.at(x, y)[3] as f64 - expected).abs() / expected);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn sixteen_and_thirty_two_bit_distances_across_scene_scales() {
+    // The same wall scene from 6 cm to 600 m tall: d's relative error in a
+    // 16-bit and a 32-bit float reflection map.
+    let gpu = common::gpu();
+    let base = wall_scene();
+    println!("scale   16-bit max relative error   32-bit max relative error");
+    for scale in [0.01f64, 1.0, 100.0] {
+        let scene = common::transformed(&base, scale, glam::DVec3::ZERO);
+        let mut errors = Vec::new();
+        for f32_distances in [false, true] {
+            let options = waterline::renderer::RendererOptions { analysis: false, floor: false, f32_distances };
+            let mut renderer = waterline::renderer::Renderer::new(&gpu, &scene, options).expect("renderer");
+            renderer.render(&gpu, Method::Dbs, 0.0).expect("frame");
+            let views = renderer.views.clone();
+            let map = renderer.read_reflection_map(&gpu).expect("map");
+            renderer.destroy(&gpu);
+            errors.push(wall_relative_error(&map, &views, scale as f32));
+        }
+        println!("{scale:>6}   {:>25.2e}   {:>25.2e}", errors[0], errors[1]);
+        // 16-bit floats keep 11 significant bits: storing d rounds it by up
+        // to 2^-11 of itself; the rasteriser's interpolation adds about as
+        // much. Two ulps, 2^-9, is the bound.
+        assert!(errors[0] < 2.0f64.powi(-9), "16-bit error {} at scale {scale}", errors[0]);
+        assert!(errors[1] < 1e-4, "32-bit error {} at scale {scale}", errors[1]);
+        assert!(errors[1] <= errors[0], "32-bit floats were less precise than 16-bit ones at scale {scale}");
+    }
+    common::finish(&gpu);
 }
 
 /// Texels of `a` that hold geometry where `b`, dilated by one texel, holds none.

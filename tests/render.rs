@@ -13,7 +13,8 @@ fn every_bundled_scene_renders_with_every_method() {
     for name in ["harbor", "pillars", "grazing"] {
         let scene = common::bundled(name);
         let mut renderer =
-            Renderer::new(&gpu, &scene, RendererOptions { analysis: true, floor: false }).expect("renderer builds");
+            Renderer::new(&gpu, &scene, RendererOptions { analysis: true, floor: false, f32_distances: false })
+                .expect("renderer builds");
         for method in Method::ALL {
             let stats = renderer.render(&gpu, method, 2.0).expect("frame renders");
             let colour = renderer.read_colour(&gpu).expect("colour reads back");

@@ -7,7 +7,7 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     mat4 reflection_view_proj;         // Pr * V, the widened reflection projection
     mat4 inverse_view_proj;
     mat4 inverse_reflection_view_proj;
-    vec4 water;          // x: water height h - C.y, y: d_sky, z: time (s), w: unused
+    vec4 water;          // x: water height h - C.y, y: d_sky, z: time (s), w: global distance (METHOD_GLOBAL)
     vec4 water_colour;   // rgb: deep-water colour, a: density (attenuation per metre)
     vec4 water_grid;     // xy: water centre (x, z) relative to the eye, zw: its wave-map coordinate
     vec4 wave_params;    // x: 1 / tile size, y: ior, z: 1 / ior, w: unused

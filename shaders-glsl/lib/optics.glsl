@@ -16,11 +16,11 @@ vec3 mirror_point(vec3 p, float plane_height) { return vec3(p.x, 2.0 * plane_hei
 vec3 mirror_direction(vec3 v) { return vec3(v.x, -v.y, v.z); }
 
 // Projective texture coordinate of a clip-space position. A point behind the
-// eye (w <= 0, possible for a perturbed ray) is held just in front of it so
-// the coordinate stays finite; it lands far outside [0, 1].
+// eye (w <= 0, possible for a perturbed ray) shows nowhere in the map: its
+// coordinate is put far outside it, finite (a select, not a branch).
 vec2 clip_to_uv(vec4 clip) {
-    float w = max(clip.w, 1e-6);
-    return clip.xy / w * 0.5 + 0.5;
+    vec2 uv = clip.xy / max(clip.w, 1e-6) * 0.5 + 0.5;
+    return clip.w > 1e-6 ? uv : vec2(-1.0e6);
 }
 
 // Exact unpolarised dielectric Fresnel reflectance for light arriving at
@@ -43,10 +43,11 @@ vec3 dbs_approx_point(vec3 surface_point, vec3 reflect_dir, float mirror_distanc
 }
 
 // DBP: intersect R' with the vertical plane through RP = P + d R whose normal
-// is the horizontal part of R.  t = d (R.n) / (R'.n).  A denominator near zero
-// (R' parallel to the plane) or negative (R' turning away from it) means R'
-// never meets the plane: t is held at the sky distance. Looking straight down
-// the plane is undefined and DBP falls back to DBS.
+// is the horizontal part of R.  t = d (R.n) / (R'.n).  The denominator is held
+// at 1e-4 or more (R' parallel to the plane, or turning away from it), so t
+// grows large but stays continuous and finite, and t is held at the sky
+// distance. Looking straight down the plane is undefined and DBP falls back
+// to DBS.
 vec3 dbp_approx_point(vec3 surface_point, vec3 mirror_dir, vec3 reflect_dir, float mirror_distance, float sky) {
     float horizontal = length(mirror_dir.xz);
     vec3 n = vec3(mirror_dir.x, 0.0, mirror_dir.z) / max(horizontal, 1e-6);
@@ -60,3 +61,11 @@ vec3 dbp_approx_point(vec3 surface_point, vec3 mirror_dir, vec3 reflect_dir, flo
 
 // Typical (Lombard 2004): a constant shift of the projective coordinate.
 vec2 typical_uv(vec2 uv0, vec3 wave_normal, vec2 k) { return uv0 + k * wave_normal.xz; }
+
+// One secant step towards the root of g between (t0, g0) and (t1, g1), held
+// within [0, sky]; where the two residuals are equal the step stays put.
+float secant_step(float t0, float g0, float t1, float g1, float sky) {
+    float slope = g1 - g0;
+    float t = abs(slope) > 1e-6 ? t1 - g1 * (t1 - t0) / slope : t1;
+    return clamp(t, 0.0, sky);
+}

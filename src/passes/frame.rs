@@ -16,7 +16,8 @@ pub struct FrameUniforms {
     pub reflection_view_proj: [[f32; 4]; 4],
     pub inverse_view_proj: [[f32; 4]; 4],
     pub inverse_reflection_view_proj: [[f32; 4]; 4],
-    /// x: water height relative to the eye, y: d_sky, z: time, w: unused.
+    /// x: water height relative to the eye, y: d_sky, z: time, w: the global
+    /// distance of `Method::Global`.
     pub water: [f32; 4],
     /// rgb: deep-water colour, a: density.
     pub water_colour: [f32; 4],
@@ -77,7 +78,13 @@ fn v4(v: glam::Vec3, w: f32) -> [f32; 4] {
 }
 
 impl FrameInputs {
-    pub fn new(scene: &Scene, views: &Views, water_chunks: &[WaterChunk], time: f32) -> FrameInputs {
+    pub fn new(
+        scene: &Scene,
+        views: &Views,
+        water_chunks: &[WaterChunk],
+        time: f32,
+        global_distance: f32,
+    ) -> FrameInputs {
         let water = &scene.water;
         // Section 4, step 1: the water clip plane. The passes share it as the
         // plane y = h, eye-relative: water.x below; the reflection pass keeps
@@ -94,7 +101,7 @@ impl FrameInputs {
             reflection_view_proj: views.reflection_view_proj.to_cols_array_2d(),
             inverse_view_proj: views.view_proj.inverse().to_cols_array_2d(),
             inverse_reflection_view_proj: views.reflection_view_proj.inverse().to_cols_array_2d(),
-            water: [water_height, views.sky_distance, time, 0.0],
+            water: [water_height, views.sky_distance, time, global_distance],
             water_colour: v4(water.colour, water.density as f32),
             water_grid: [centre_eye.x as f32, centre_eye.y as f32, wave_origin.x as f32, wave_origin.y as f32],
             wave_params: [(1.0 / water.tile) as f32, water.ior as f32, (1.0 / water.ior) as f32, 0.0],

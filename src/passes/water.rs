@@ -102,7 +102,7 @@ impl WaterPass {
             pipelines: HashMap::new(),
             floor: None,
         };
-        for method in Method::ALL {
+        for method in Method::EVERY {
             let mut variants = vec![(false, main_pass, vk::CompareOp::GREATER)];
             if let Some(analysis) = analysis_pass {
                 // The analysis image is drawn over the main pass's depth: the

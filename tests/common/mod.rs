@@ -104,9 +104,39 @@ colour = {colour:?}
 
 /// Renders one frame of `scene` with `method` and returns the renderer for readback.
 pub fn render(gpu: &Gpu, scene: &Scene, method: Method, analysis: bool) -> Renderer {
-    let mut renderer = Renderer::new(gpu, scene, RendererOptions { analysis, floor: false }).expect("renderer builds");
+    let mut renderer = Renderer::new(gpu, scene, RendererOptions { analysis, floor: false, f32_distances: false })
+        .expect("renderer builds");
     renderer.render(gpu, method, 1.5).expect("frame renders");
     renderer
+}
+
+/// A copy of `scene` scaled by `scale` about the origin, then moved by
+/// `offset`: camera, water (waves, tile and attenuation with it) and objects.
+/// The waves are fixed in world space: an offset that is not a whole number
+/// of tiles moves them against the objects.
+pub fn transformed(scene: &Scene, scale: f64, offset: glam::DVec3) -> Scene {
+    let mut s = scene.clone();
+    let map = |p: glam::DVec3| p * scale + offset;
+    s.camera.position = map(s.camera.position);
+    s.camera.target = map(s.camera.target);
+    s.water.height = s.water.height * scale + offset.y;
+    s.water.centre = s.water.centre * scale + glam::DVec2::new(offset.x, offset.z);
+    s.water.extent *= scale;
+    s.water.tile *= scale;
+    s.water.density /= scale;
+    for wave in &mut s.water.waves {
+        wave.amplitude *= scale;
+        wave.wave_vector /= scale;
+        // The angular frequency is kept, so that a frame at the same time
+        // shows the same waves.
+    }
+    let transform = glam::DMat4::from_translation(offset) * glam::DMat4::from_scale(glam::DVec3::splat(scale));
+    for o in &mut s.objects {
+        o.transform = transform * o.transform;
+        o.bounds.min = map(o.bounds.min);
+        o.bounds.max = map(o.bounds.max);
+    }
+    s
 }
 
 /// Fails if any texel is NaN or infinite.

@@ -1,0 +1,63 @@
+#version 450
+// Runs the functions of lib/optics.glsl, and the GLSL reflect and refract
+// that src/optics.rs copies, on a list of input records: one output record
+// per input record, so that tests/optics_gpu.rs can hold the GLSL to the Rust.
+#include "lib/optics.glsl"
+layout(local_size_x = 64) in;
+
+// Every member is a vec4, so std430 and the test's #[repr(C)] structs agree
+// without padding: 9 and 8 vec4s.
+struct OpticsInput {
+    vec4 surface;      // xyz: P on the water plane, w: plane height h
+    vec4 eye;          // xyz: E, w: d
+    vec4 wave_normal;  // xyz: N', w: the sky distance
+    vec4 mirror;       // xyz: R, w: eta for refract
+    vec4 perturbed;    // xyz: R'
+    vec4 beyond;       // xyz: a point for distance_beyond_plane and mirror_point
+    vec4 clip;         // a clip-space position for clip_to_uv
+    vec4 typical;      // xy: uv0, zw: k
+    vec4 fresnel;      // x: cos of the incidence angle, y: n1, z: n2
+};
+
+struct OpticsOutput {
+    vec4 scalars;         // x: distance_beyond_plane, y: R from n1 into n2, z: R from n2 into n1,
+                          // w: the water-to-air transmittance at the matching angle, as fresnel.comp does it
+    vec4 dbs;             // xyz: dbs_approx_point
+    vec4 dbp;             // xyz: dbp_approx_point
+    vec4 uv;              // xy: typical_uv, zw: clip_to_uv
+    vec4 mirrored_point;  // xyz: mirror_point(beyond, h)
+    vec4 mirrored_dir;    // xyz: mirror_direction(E)
+    vec4 reflected;       // xyz: reflect(E, N')
+    vec4 refracted;       // xyz: refract(E, N', eta)
+};
+
+layout(std430, set = 0, binding = 0) readonly buffer Inputs { OpticsInput inputs[]; };
+layout(std430, set = 0, binding = 1) writeonly buffer Outputs { OpticsOutput outputs[]; };
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= uint(inputs.length())) return;
+    OpticsInput r = inputs[i];
+    float h = r.surface.w;
+    float d = r.eye.w;
+    float sky = r.wave_normal.w;
+    float eta = r.mirror.w;
+
+    // The two Fresnel terms of the lookup table (fresnel.comp), at cos(alpha).
+    float cos_alpha = r.fresnel.x;
+    float n1 = r.fresnel.y;
+    float n2 = r.fresnel.z;
+    float clamped = clamp(cos_alpha, 0.0, 1.0);
+
+    OpticsOutput o;
+    o.scalars = vec4(distance_beyond_plane(r.beyond.xyz, h), fresnel_reflectance(cos_alpha, n1, n2),
+                     fresnel_reflectance(cos_alpha, n2, n1), 1.0 - fresnel_reflectance(clamped, 1.0, n2));
+    o.dbs = vec4(dbs_approx_point(r.surface.xyz, r.perturbed.xyz, d), 0.0);
+    o.dbp = vec4(dbp_approx_point(r.surface.xyz, r.mirror.xyz, r.perturbed.xyz, d, sky), 0.0);
+    o.uv = vec4(typical_uv(r.typical.xy, r.wave_normal.xyz, r.typical.zw), clip_to_uv(r.clip));
+    o.mirrored_point = vec4(mirror_point(r.beyond.xyz, h), 0.0);
+    o.mirrored_dir = vec4(mirror_direction(r.eye.xyz), 0.0);
+    o.reflected = vec4(reflect(r.eye.xyz, r.wave_normal.xyz), 0.0);
+    o.refracted = vec4(refract(r.eye.xyz, r.wave_normal.xyz, eta), 0.0);
+    outputs[i] = o;
+}

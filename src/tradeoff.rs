@@ -1,0 +1,540 @@
+//! The speed/accuracy trade: every lookup method's water-pass cost (the
+//! benchmark's machinery) against its error, measured per pixel against a
+//! CPU ray tracer that follows each perturbed ray to the scene's exact
+//! triangles.
+//!
+//! The truth for a water pixel: `P` where its eye ray meets the water, `N'`
+//! from the normal map read back from the GPU (filtered as the GPU filters
+//! it), `R' = reflect(E, N')`, and the first triangle hit along `R'` (or the
+//! sky). Where that hit shows in the reflection map, the right lookup is
+//! `uv(X*)`; every method's chosen coordinate is read back from the water
+//! pass's analysis output and compared with it.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use glam::{Mat4, Vec2, Vec3, Vec4};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::bench::{self, BenchOptions};
+use crate::error::{Error, Result};
+use crate::gpu::readback::FloatImage;
+use crate::gpu::Gpu;
+use crate::method::Method;
+use crate::optics;
+use crate::output;
+use crate::passes::FrameInputs;
+use crate::raytrace::{Hit, SceneTracer};
+use crate::renderer::{Renderer, RendererOptions};
+use crate::scene::Scene;
+use crate::views::Views;
+
+/// Pixels whose true reflected hit is closer than this to the water point
+/// form the band along the waterlines (metres along R').
+pub const BAND_DISTANCE: f64 = 1.0;
+/// Multiples of the scene's typical constant in the sweep.
+const TYPICAL_SWEEP: [f64; 4] = [0.25, 0.5, 1.0, 2.0];
+/// Heat maps saturate at this lookup error (reflection-map pixels).
+const HEAT_MAP_MAX_PX: f32 = 16.0;
+
+#[derive(Clone, Debug)]
+pub struct TradeoffOptions {
+    /// Frames per method for the water-pass timing.
+    pub frames: usize,
+    pub warmup: usize,
+    /// Time (s) of the analysed frame.
+    pub time: f32,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ErrorSummary {
+    pub mean: f64,
+    pub p95: f64,
+    pub max: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct MethodFigures {
+    /// Median GPU time of the water pass, ms.
+    pub water_ms: f64,
+    /// Distance from the chosen coordinate to where the true hit shows in
+    /// the reflection map, in reflection-map pixels, over the pixels whose
+    /// true hit shows in it.
+    pub lookup_error_px: ErrorSummary,
+    /// In the band along the waterlines: the share of pixels whose lookup
+    /// samples sky while the truth is geometry, or samples another object.
+    pub gap_rate: f64,
+    pub band_sky_rate: f64,
+    pub band_wrong_object_rate: f64,
+    /// Mean FLIP error of the reflected colour against the traced reflection,
+    /// over the water pixels.
+    pub flip_mean: f64,
+    /// Share of lookups outside the reflection map.
+    pub outside_map_rate: f64,
+    /// "ps_2_0", or "needs shader model 3" (measured from the SPIR-V, `sm2`).
+    pub shader_model: String,
+    /// The typical constant used (typical sweep only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub typical_k: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct TradeoffReport {
+    pub scene: String,
+    pub device: String,
+    pub driver: String,
+    pub size: [u32; 2],
+    pub reflection_map_size: [u32; 2],
+    pub water_pixels: usize,
+    /// Water pixels whose true hit is geometry that shows in the reflection map.
+    pub measured_pixels: usize,
+    pub band_pixels: usize,
+    /// Perturbed rays that point below the horizon (excluded: they re-enter
+    /// the water).
+    pub below_horizon_pixels: usize,
+    /// The distance `global` assumes: the median d over the water pixels.
+    pub global_distance: f64,
+    pub timing_frames: usize,
+    pub methods: BTreeMap<String, MethodFigures>,
+}
+
+/// The truth for one water pixel.
+#[derive(Clone, Copy, Debug)]
+struct Truth {
+    /// Where the true hit (or, for the sky, the direction R') shows in the
+    /// reflection map, if it shows there.
+    uv: Option<Vec2>,
+    hit: Option<Hit>,
+    /// The reflected colour a perfect lookup would give.
+    colour: Vec3,
+}
+
+/// Host copies of the GPU's view of a frame.
+struct Frame<'a> {
+    views: &'a Views,
+    reflection: &'a FloatImage,
+    normals: &'a FloatImage,
+    inverse_reflection_view_proj: Mat4,
+    wave_origin: Vec2,
+    water_centre_eye: Vec2,
+    inverse_tile: f32,
+}
+
+/// Bilinear read of a float image at uv, repeating or clamping at the edges,
+/// as the GPU's linear sampler reads it.
+fn bilinear(image: &FloatImage, uv: Vec2, repeat: bool) -> Vec4 {
+    let (w, h) = (image.width as i64, image.height as i64);
+    let x = uv.x as f64 * w as f64 - 0.5;
+    let y = uv.y as f64 * h as f64 - 0.5;
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = ((x - x0) as f32, (y - y0) as f32);
+    let texel = |i: i64, j: i64| {
+        let (i, j) = if repeat { (i.rem_euclid(w), j.rem_euclid(h)) } else { (i.clamp(0, w - 1), j.clamp(0, h - 1)) };
+        Vec4::from(image.at(i as u32, j as u32))
+    };
+    let (i, j) = (x0 as i64, y0 as i64);
+    let top = texel(i, j).lerp(texel(i + 1, j), fx);
+    let bottom = texel(i, j + 1).lerp(texel(i + 1, j + 1), fx);
+    top.lerp(bottom, fy)
+}
+
+/// Nearest read at uv, clamped, as the distance sampler reads it.
+fn nearest(image: &FloatImage, uv: Vec2) -> Vec4 {
+    let i = ((uv.x * image.width as f32).floor() as i64).clamp(0, image.width as i64 - 1);
+    let j = ((uv.y * image.height as f32).floor() as i64).clamp(0, image.height as i64 - 1);
+    Vec4::from(image.at(i as u32, j as u32))
+}
+
+fn inside(uv: Vec2) -> bool {
+    (0.0..=1.0).contains(&uv.x) && (0.0..=1.0).contains(&uv.y)
+}
+
+impl Frame<'_> {
+    /// Where an eye-relative point above the water shows in the reflection map.
+    fn reflection_uv(&self, point: Vec3) -> Vec2 {
+        let mirrored = optics::mirror_point(point, self.views.water_height);
+        optics::clip_to_uv(self.views.reflection_view_proj * mirrored.extend(1.0))
+    }
+
+    /// The object the reflection map shows at uv: the map's eye ray through
+    /// uv crosses the plane and goes on into the mirrored scene, which in the
+    /// real scene is the mirror ray from that crossing. None for the sky, or
+    /// above the map's horizon.
+    fn shown_object(&self, tracer: &SceneTracer, uv: Vec2) -> Option<usize> {
+        let ndc = uv * 2.0 - 1.0;
+        let near = self.inverse_reflection_view_proj * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
+        let dir = (near.truncate() / near.w).as_dvec3().normalize();
+        if dir.y >= -1e-9 {
+            return None;
+        }
+        let crossing = dir * (self.views.water_height as f64 / dir.y);
+        let up = glam::DVec3::new(dir.x, -dir.y, dir.z);
+        tracer.trace(crossing + up * 1e-6, up, self.views.sky_distance as f64).map(|hit| hit.object)
+    }
+
+    /// The truth at main-view pixel (x, y); None where the perturbed ray
+    /// points below the horizon.
+    fn truth(&self, scene: &Scene, tracer: &SceneTracer, x: u32, y: u32) -> Option<Truth> {
+        let size = self.views.output_size;
+        let ndc = Vec2::new((x as f32 + 0.5) / size.width as f32, (y as f32 + 0.5) / size.height as f32) * 2.0 - 1.0;
+        let near = self.views.view_proj.inverse() * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
+        let dir = (near.truncate() / near.w).as_dvec3().normalize();
+        if dir.y >= 0.0 {
+            return None;
+        }
+        let h = self.views.water_height as f64;
+        let surface_point = dir * (h / dir.y);
+        let wave_uv = self.wave_origin
+            + (Vec2::new(surface_point.x as f32, surface_point.z as f32) - self.water_centre_eye) * self.inverse_tile;
+        let wave_normal = bilinear(self.normals, wave_uv, true).truncate().as_dvec3().normalize();
+        let reflect_dir = dir - 2.0 * wave_normal.dot(dir) * wave_normal;
+        if reflect_dir.y <= 0.0 {
+            return None;
+        }
+        let sky = self.views.sky_distance as f64;
+        let hit = tracer.trace(surface_point + reflect_dir * 1e-6, reflect_dir, sky);
+        let truth = match hit {
+            Some(hit) => {
+                let uv = self.reflection_uv(hit.point.as_vec3());
+                let expected = optics::distance_beyond_plane(
+                    optics::mirror_point(hit.point.as_vec3(), self.views.water_height),
+                    self.views.water_height,
+                );
+                let shown = inside(uv) && {
+                    let d = nearest(self.reflection, uv).w;
+                    (d - expected).abs() <= 0.02 * expected + 0.05
+                };
+                let colour = if shown { bilinear(self.reflection, uv, false).truncate() } else { shade(scene, &hit) };
+                Truth { uv: shown.then_some(uv), hit: Some(hit), colour }
+            }
+            None => {
+                let m = optics::mirror_direction(reflect_dir.as_vec3());
+                let uv = optics::clip_to_uv(self.views.reflection_view_proj * m.extend(0.0));
+                let colour = if inside(uv) { bilinear(self.reflection, uv, false).truncate() } else { Vec3::ZERO };
+                Truth { uv: inside(uv).then_some(uv), hit: None, colour }
+            }
+        };
+        Some(truth)
+    }
+}
+
+/// The scene shader's lighting at a traced hit (face normal, no texture).
+fn shade(scene: &Scene, hit: &Hit) -> Vec3 {
+    let object = &scene.objects[hit.object];
+    let sun = hit.normal.as_vec3().dot(scene.sun.direction).abs();
+    object.colour * (scene.sun.ambient + scene.sun.colour * sun)
+}
+
+/// Per-method results of the analysis frame.
+struct MethodErrors {
+    errors_px: Vec<f64>,
+    heat: image::RgbImage,
+    colour: Vec<[u8; 3]>,
+    band: usize,
+    band_sky: usize,
+    band_wrong: usize,
+    outside: usize,
+    valid: usize,
+}
+
+/// Runs the trade-off measurement of every method on `scene`.
+pub fn run(gpu: &Gpu, scene: &Scene, options: &TradeoffOptions, out: &Path) -> Result<TradeoffReport> {
+    // Cost: the benchmark's water pass, every method interleaved.
+    let timing = bench::run(
+        gpu,
+        scene,
+        &BenchOptions { methods: Method::EVERY.to_vec(), frames: options.frames, warmup: options.warmup },
+    )?;
+    timing.renderer.destroy(gpu);
+    let water_ms =
+        |name: &str| timing.report.methods.get(name).map(|m| m.passes["water"].median_ms).unwrap_or(f64::NAN);
+
+    let mut renderer =
+        Renderer::new(gpu, scene, RendererOptions { analysis: true, floor: false, f32_distances: false })?;
+    let result = measure(gpu, scene, &mut renderer, options, out, &water_ms);
+    renderer.destroy(gpu);
+    let mut report = result?;
+    report.device = gpu.info.name.clone();
+    report.driver = gpu.info.driver.clone();
+    report.timing_frames = options.frames;
+    Ok(report)
+}
+
+fn measure(
+    gpu: &Gpu,
+    scene: &Scene,
+    renderer: &mut Renderer,
+    options: &TradeoffOptions,
+    out: &Path,
+    water_ms: &dyn Fn(&str) -> f64,
+) -> Result<TradeoffReport> {
+    // The maps do not depend on the method: read them once.
+    renderer.render(gpu, Method::Dbs, options.time)?;
+    let reflection = renderer.read_reflection_map(gpu)?;
+    let normals = renderer.read_normal_map(gpu)?;
+    let dbs_analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
+    reflection.check_finite()?;
+    normals.check_finite()?;
+    let views = renderer.views.clone();
+    let frame_inputs = FrameInputs::new(scene, &views, &[], options.time, renderer.global_distance);
+    let u = frame_inputs.uniforms;
+    let frame = Frame {
+        views: &views,
+        reflection: &reflection,
+        normals: &normals,
+        inverse_reflection_view_proj: views.reflection_view_proj.inverse(),
+        wave_origin: Vec2::new(u.water_grid[2], u.water_grid[3]),
+        water_centre_eye: Vec2::new(u.water_grid[0], u.water_grid[1]),
+        inverse_tile: u.wave_params[0],
+    };
+    let sky = views.sky_distance;
+    let (width, height) = (views.output_size.width, views.output_size.height);
+    let is_water = |t: [f32; 4]| t.iter().any(|c| *c != 0.0);
+
+    // `global`: the scene's median d over the water pixels that see geometry.
+    let mut finite_d: Vec<f32> =
+        dbs_analysis.texels.iter().filter(|t| is_water(**t) && t[3] < sky * 0.999).map(|t| t[3]).collect();
+    finite_d.sort_by(f32::total_cmp);
+    let global_distance = finite_d.get(finite_d.len() / 2).copied().unwrap_or(crate::renderer::DEFAULT_GLOBAL_DISTANCE);
+    renderer.global_distance = global_distance;
+
+    // The truth, traced once per water pixel across the cores.
+    let tracer = SceneTracer::new(scene, views.eye)?;
+    let pixels: Vec<(u32, u32)> = (0..height)
+        .flat_map(|y| (0..width).map(move |x| (x, y)))
+        .filter(|&(x, y)| is_water(dbs_analysis.at(x, y)))
+        .collect();
+    let truths: Vec<Option<Truth>> = pixels.par_iter().map(|&(x, y)| frame.truth(scene, &tracer, x, y)).collect();
+    let below_horizon = truths.iter().filter(|t| t.is_none()).count();
+    let measured = truths.iter().filter(|t| matches!(t, Some(Truth { uv: Some(_), hit: Some(_), .. }))).count();
+    let band =
+        truths.iter().filter(|t| matches!(t, Some(Truth { hit: Some(h), .. }) if h.distance < BAND_DISTANCE)).count();
+
+    // The truth's reflected colours, as an image.
+    let mut truth_colour = vec![[0u8; 3]; (width * height) as usize];
+    for (&(x, y), truth) in pixels.iter().zip(&truths) {
+        if let Some(t) = truth {
+            truth_colour[(y * width + x) as usize] = t.colour.to_array().map(output::srgb8);
+        }
+    }
+    let truth_image = image::RgbImage::from_raw(width, height, truth_colour.concat()).expect("sized buffer");
+    std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.to_path_buf(), source })?;
+
+    let typical_k = scene.water.typical_k;
+    let mut entries: Vec<(String, Method, Option<f64>)> = Vec::new();
+    for multiple in TYPICAL_SWEEP {
+        let k = typical_k * multiple;
+        let name = if multiple == 1.0 { "typical".to_string() } else { format!("typical-k{k:.2}") };
+        entries.push((name, Method::Typical, Some(k)));
+    }
+    for method in Method::EVERY.into_iter().filter(|m| *m != Method::Typical) {
+        entries.push((method.name().to_string(), method, None));
+    }
+
+    // Each variant's shader model, measured from its SPIR-V.
+    let budgets = crate::sm2::water_variants()?;
+    let shader_model = |method: Method| {
+        budgets
+            .iter()
+            .find(|b| b.module == method.fragment_shader(false))
+            .map(|b| b.verdict().to_string())
+            .unwrap_or_else(|| "unknown".into())
+    };
+
+    let mut methods = BTreeMap::new();
+    for (name, method, k) in entries {
+        renderer.set_typical_k(k.unwrap_or(typical_k));
+        renderer.render(gpu, method, options.time)?;
+        let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
+        analysis.check_finite()?;
+        let errors = method_errors(&frame, &tracer, &analysis, &pixels, &truths);
+        let method_image = image::RgbImage::from_raw(width, height, errors.colour.concat()).expect("sized buffer");
+        let flip_mean = flip_over(&truth_image, &method_image, &pixels);
+        output::write_png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
+        let mut sorted = errors.errors_px.clone();
+        sorted.sort_by(f64::total_cmp);
+        let summary = ErrorSummary {
+            mean: sorted.iter().sum::<f64>() / sorted.len().max(1) as f64,
+            p95: bench::quantile(&sorted, 0.95),
+            max: sorted.last().copied().unwrap_or(f64::NAN),
+        };
+        let rate = |n: usize, of: usize| if of == 0 { f64::NAN } else { n as f64 / of as f64 };
+        methods.insert(
+            name.clone(),
+            MethodFigures {
+                water_ms: water_ms(method.name()),
+                lookup_error_px: summary,
+                gap_rate: rate(errors.band_sky + errors.band_wrong, errors.band),
+                band_sky_rate: rate(errors.band_sky, errors.band),
+                band_wrong_object_rate: rate(errors.band_wrong, errors.band),
+                flip_mean,
+                outside_map_rate: rate(errors.outside, errors.valid),
+                shader_model: shader_model(method),
+                typical_k: k,
+            },
+        );
+    }
+    renderer.set_typical_k(typical_k);
+    output::write_png(&out.join("truth-reflection.png"), &truth_image)?;
+
+    let report = TradeoffReport {
+        scene: scene.name.clone(),
+        device: String::new(),
+        driver: String::new(),
+        size: [width, height],
+        reflection_map_size: [views.reflection_size.width, views.reflection_size.height],
+        water_pixels: pixels.len(),
+        measured_pixels: measured,
+        band_pixels: band,
+        below_horizon_pixels: below_horizon,
+        global_distance: global_distance as f64,
+        timing_frames: 0,
+        methods,
+    };
+    Ok(report)
+}
+
+fn method_errors(
+    frame: &Frame,
+    tracer: &SceneTracer,
+    analysis: &FloatImage,
+    pixels: &[(u32, u32)],
+    truths: &[Option<Truth>],
+) -> MethodErrors {
+    let views = frame.views;
+    let (width, height) = (views.output_size.width, views.output_size.height);
+    let map = Vec2::new(views.reflection_size.width as f32, views.reflection_size.height as f32);
+    let lut = nv_flip::magma_lut().to_vec();
+    let mut heat = image::RgbImage::new(width, height);
+    let mut colour = vec![[0u8; 3]; (width * height) as usize];
+    let mut errors = MethodErrors {
+        errors_px: Vec::new(),
+        heat: image::RgbImage::new(1, 1),
+        colour: Vec::new(),
+        band: 0,
+        band_sky: 0,
+        band_wrong: 0,
+        outside: 0,
+        valid: 0,
+    };
+    for (&(x, y), truth) in pixels.iter().zip(truths) {
+        let Some(truth) = truth else {
+            heat.put_pixel(x, y, image::Rgb([40, 40, 60]));
+            continue;
+        };
+        let t = analysis.at(x, y);
+        let (uv, looked_up) = (Vec2::new(t[0], t[1]), t[2]);
+        errors.valid += 1;
+        if !inside(uv) {
+            errors.outside += 1;
+        }
+        let c = bilinear(frame.reflection, uv, false).truncate();
+        colour[(y * width + x) as usize] = c.to_array().map(output::srgb8);
+        match (truth.uv, truth.hit) {
+            (Some(true_uv), Some(_)) => {
+                let e = ((uv - true_uv) * map).length() as f64;
+                errors.errors_px.push(e);
+                let level = ((e as f32 / HEAT_MAP_MAX_PX).clamp(0.0, 1.0) * 255.0) as usize;
+                heat.put_pixel(x, y, image::Rgb([lut[3 * level], lut[3 * level + 1], lut[3 * level + 2]]));
+            }
+            _ => heat.put_pixel(x, y, image::Rgb([90, 90, 90])),
+        }
+        if let Some(hit) = truth.hit.filter(|h| h.distance < BAND_DISTANCE) {
+            errors.band += 1;
+            if looked_up >= views.sky_distance * 0.999 {
+                errors.band_sky += 1;
+            } else if frame.shown_object(tracer, uv).is_some_and(|object| object != hit.object) {
+                // (A lookup the map shows as geometry where the tracer finds
+                // none sits on a silhouette, within a texel: not counted.)
+                errors.band_wrong += 1;
+            }
+        }
+    }
+    errors.heat = heat;
+    errors.colour = colour;
+    errors
+}
+
+/// Mean FLIP error between two images over the listed pixels.
+fn flip_over(reference: &image::RgbImage, test: &image::RgbImage, pixels: &[(u32, u32)]) -> f64 {
+    let (w, h) = reference.dimensions();
+    let error = nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(w, h, reference.as_raw()),
+        nv_flip::FlipImageRgb8::with_data(w, h, test.as_raw()),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    )
+    .to_vec();
+    let sum: f64 = pixels.iter().map(|&(x, y)| error[(y * w + x) as usize] as f64).sum();
+    sum / pixels.len().max(1) as f64
+}
+
+impl TradeoffReport {
+    /// Methods in the order of the table: the typical sweep, then the rest.
+    pub fn ordered(&self) -> Vec<&str> {
+        let mut names: Vec<&str> =
+            self.methods.keys().map(|k| k.as_str()).filter(|k| k.starts_with("typical")).collect();
+        names.sort_by(|a, b| {
+            let k = |n: &str| self.methods[n].typical_k.unwrap_or(0.0);
+            k(a).total_cmp(&k(b))
+        });
+        for m in Method::EVERY {
+            if m != Method::Typical && self.methods.contains_key(m.name()) {
+                names.push(m.name());
+            }
+        }
+        names
+    }
+
+    pub fn table(&self) -> String {
+        let mut s = format!(
+            "waterline tradeoff: {} at {}x{} (reflection map {}x{}) on {}\n",
+            self.scene,
+            self.size[0],
+            self.size[1],
+            self.reflection_map_size[0],
+            self.reflection_map_size[1],
+            self.device
+        );
+        s += &format!(
+            "{} water pixels; {} with a true hit shown in the reflection map; {} in the band (true hit within {BAND_DISTANCE} m); {} perturbed rays below the horizon\n",
+            self.water_pixels, self.measured_pixels, self.band_pixels, self.below_horizon_pixels
+        );
+        s += &format!("global distance: {:.2} m (the median d)\n\n", self.global_distance);
+        s += &format!(
+            "{:<16} {:>9} {:>8} {:>22} {:>8} {:>7} {:>8} {:>8}  {}\n",
+            "method", "water ms", "x dbs", "lookup px mean/p95/max", "gap", "FLIP", "outside", "k", "shader"
+        );
+        let dbs_ms = self.methods.get("dbs").map(|m| m.water_ms).unwrap_or(f64::NAN);
+        for name in self.ordered() {
+            let m = &self.methods[name];
+            let e = &m.lookup_error_px;
+            s += &format!(
+                "{:<16} {:>9.2} {:>8.3} {:>22} {:>7.1}% {:>7.4} {:>7.2}% {:>8}  {}\n",
+                name,
+                m.water_ms,
+                m.water_ms / dbs_ms,
+                format!("{:.2} / {:.1} / {:.0}", e.mean, e.p95, e.max),
+                100.0 * m.gap_rate,
+                m.flip_mean,
+                100.0 * m.outside_map_rate,
+                m.typical_k.map(|k| format!("{k:.2}")).unwrap_or_else(|| "-".into()),
+                m.shader_model
+            );
+        }
+        s
+    }
+}
+
+/// Writes tradeoff.json and the Pareto plot (SVG and PNG) of water-pass cost
+/// against mean lookup error.
+pub fn write_report(report: &TradeoffReport, out: &Path) -> Result<()> {
+    let json =
+        serde_json::to_string_pretty(report).map_err(|e| Error::InvalidParameter(format!("tradeoff.json: {e}")))?;
+    let path = out.join("tradeoff.json");
+    std::fs::write(&path, json).map_err(|source| Error::Io { path, source })?;
+    let svg = crate::plot::pareto_svg(report);
+    let path = out.join("pareto.svg");
+    std::fs::write(&path, &svg).map_err(|source| Error::Io { path, source })?;
+    output::write_png(&out.join("pareto.png"), &crate::plot::svg_to_png(&svg)?)
+}

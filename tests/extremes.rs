@@ -1,0 +1,103 @@
+//! Renders at the extremes of DESIGN.md stay finite and valid: a camera 1 cm
+//! above the water, the scene 100 km from the origin, scenes from 0.1 m to
+//! 10 km across, steep waves. Moving the scene far away or scaling it must
+//! not change the picture (everything is computed eye-relative).
+
+mod common;
+
+use glam::DVec3;
+use waterline::output::colour_image;
+use waterline::renderer::{Renderer, RendererOptions};
+use waterline::scene::Scene;
+use waterline::Method;
+
+const SIZE: [u32; 2] = [256, 192];
+
+/// Renders `scene` with the paper's methods and a refined one, checks every
+/// read-back target for NaN and infinity, and returns the DBS image.
+fn render_checked(gpu: &waterline::gpu::Gpu, scene: &Scene, label: &str) -> image::RgbImage {
+    let options = RendererOptions { analysis: true, floor: false, f32_distances: false };
+    let mut renderer = Renderer::new(gpu, scene, options).expect("renderer builds");
+    let mut dbs_image = None;
+    for method in [Method::Typical, Method::Dbp, Method::Secant, Method::Dbs] {
+        renderer.render(gpu, method, 3.0).expect("frame renders");
+        let colour = renderer.read_colour(gpu).expect("colour");
+        let analysis = renderer.read_analysis(gpu).expect("analysis").expect("asked for");
+        for image in [&colour, &analysis] {
+            assert_eq!(image.non_finite_count(), 0, "{label}/{method}: {} holds NaN or infinity", image.name);
+        }
+        dbs_image = Some(colour_image(&colour));
+    }
+    for image in [
+        renderer.read_reflection_map(gpu).expect("reflection"),
+        renderer.read_refraction_map(gpu).expect("refraction"),
+        renderer.read_normal_map(gpu).expect("normals"),
+    ] {
+        assert_eq!(image.non_finite_count(), 0, "{label}: {} holds NaN or infinity", image.name);
+    }
+    renderer.destroy(gpu);
+    dbs_image.expect("rendered")
+}
+
+fn mean_abs_difference(a: &image::RgbImage, b: &image::RgbImage) -> f64 {
+    let sum: u64 = a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| (*x as i64 - *y as i64).unsigned_abs()).sum();
+    sum as f64 / a.as_raw().len() as f64
+}
+
+fn harbor() -> Scene {
+    let mut scene = common::bundled("harbor");
+    scene.set_size(SIZE).expect("size");
+    scene
+}
+
+#[test]
+fn a_camera_one_centimetre_above_the_water() {
+    let gpu = common::gpu();
+    let mut scene = harbor();
+    scene.camera.position.y = scene.water.height + 0.01;
+    scene.camera.target.y = scene.water.height + 0.01;
+    render_checked(&gpu, &scene, "1 cm");
+    common::finish(&gpu);
+}
+
+#[test]
+fn the_scene_moved_100_km_from_the_origin_looks_the_same() {
+    let gpu = common::gpu();
+    let base = render_checked(&gpu, &harbor(), "origin");
+    // A whole number of wave tiles, so that the waves stay where they were
+    // against the objects.
+    let tile = harbor().water.tile;
+    let offset = DVec3::new((100_000.0 / tile).round() * tile, 0.0, -(100_000.0 / tile).round() * tile);
+    let far = render_checked(&gpu, &common::transformed(&harbor(), 1.0, offset), "100 km");
+    common::finish(&gpu);
+    let difference = mean_abs_difference(&base, &far);
+    println!("100 km from the origin: mean difference {difference:.3} of 255");
+    assert!(difference < 0.05, "moving the scene 100 km changed the picture by {difference:.3} of 255 on average");
+}
+
+#[test]
+fn scenes_from_ten_centimetres_to_ten_kilometres_across() {
+    let gpu = common::gpu();
+    let base = render_checked(&gpu, &harbor(), "harbor");
+    // harbor's water is 400 m across: 0.00025 makes it 10 cm, 25 makes it 10 km.
+    for scale in [0.00025, 25.0] {
+        let image = render_checked(&gpu, &common::transformed(&harbor(), scale, DVec3::ZERO), &format!("x{scale}"));
+        let difference = mean_abs_difference(&base, &image);
+        println!("harbor scaled by {scale}: mean difference {difference:.3} of 255");
+        assert!(difference < 1.0, "scaling the scene by {scale} changed the picture by {difference:.3} of 255");
+    }
+    common::finish(&gpu);
+}
+
+#[test]
+fn steep_waves() {
+    let gpu = common::gpu();
+    let mut scene = harbor();
+    // Make the waves as steep as the scene format allows (slope 2, 63 degrees).
+    let slope = scene.water.max_slope();
+    for wave in &mut scene.water.waves {
+        wave.amplitude *= 1.95 / slope;
+    }
+    render_checked(&gpu, &scene, "steep");
+    common::finish(&gpu);
+}

@@ -1,0 +1,655 @@
+//! The GLSL optics (`shaders-glsl/lib/optics.glsl`, run by
+//! `shaders-glsl/optics_test.comp`) against the Rust optics (`src/optics.rs`)
+//! on a few thousand inputs: a deterministic mix of water pixels from a
+//! micrometre above the water to a kilometre, from straight down to grazing,
+//! up to 1e5 m from the eye, with waves tilted up to 63 degrees, `d` from 0
+//! to the sky, plus the extremes of DESIGN.md listed one by one, and every
+//! Fresnel angle from 0 to 90 degrees on both sides.
+//!
+//! Tolerance, for each output component (`tolerance`):
+//!   `|gpu - rust| <= 1e-5 |rust| + 16 eps * scale`,
+//! with `eps` the f32 epsilon and `scale` the sum of the magnitudes of the
+//! terms the result is computed from. Vulkan lets a GPU round a division to
+//! 2.5 ulp, `inversesqrt` to 2 ulp (`sqrt`, `length`, `normalize` inherit
+//! it) and fuse `a * b + c` into one rounding; every function here is a chain
+//! of at most a dozen such operations, so a few ulp of the result (the
+//! relative 1e-5, about 80 ulp) suffice where nothing cancels, and a few ulp
+//! of the largest term (the `scale` part) where a sum cancels: `P + d R'` at
+//! `|P| = 1e5` m is only known to 1e-2 m in f32 on either side. Where a
+//! function is ill-conditioned by nature, the bound follows its condition:
+//! DBP's `t = d (R.n) / (R'.n)` divides by a dot product known to a few ulp,
+//! so `t` carries a relative error of a few ulp over `R'.n`; `sqrt(k)` in
+//! `refract` and the Fresnel terms near the critical angle turn an error of
+//! `delta` in `k` into one of `sqrt(delta)`. For these the GPU value is also
+//! accepted when it lies within the tolerance of the Rust value at an input a
+//! few ulp away (`FRESNEL_NEIGHBOURS`), which is what a rounding difference
+//! upstream amounts to. Any NaN or infinity fails, from either side.
+
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec2, Vec3, Vec4};
+use gpu_allocator::MemoryLocation;
+use waterline::gpu::commands::submit_once;
+use waterline::gpu::descriptors::{allocate, set_layout};
+use waterline::gpu::pipeline::{compute_pipeline, pipeline_layout};
+use waterline::gpu::spirv;
+use waterline::gpu::{Buffer, BufferDesc, Gpu, GpuOptions};
+use waterline::optics::{self, AIR_IOR, WATER_IOR};
+
+const SHADER: &str = "optics_test.comp";
+const LOCAL_SIZE: u32 = 64;
+
+const EPS: f32 = f32::EPSILON;
+/// Relative part of the tolerance (about 80 ulp).
+const REL: f32 = 1e-5;
+/// Ulps of the largest term summed (the absolute part of the tolerance).
+const SCALE_ULPS: f32 = 16.0;
+/// How far (in ulps of each input) a rounding difference upstream may move
+/// an ill-conditioned Fresnel evaluation.
+const FRESNEL_NEIGHBOURS: i32 = 4;
+
+/// `shaders-glsl/optics_test.comp`'s `OpticsInput`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+struct OpticsInput {
+    /// xyz: P on the water plane, w: plane height h.
+    surface: [f32; 4],
+    /// xyz: E, w: d.
+    eye: [f32; 4],
+    /// xyz: N', w: the sky distance.
+    wave_normal: [f32; 4],
+    /// xyz: R, w: eta for refract.
+    mirror: [f32; 4],
+    /// xyz: R'.
+    perturbed: [f32; 4],
+    /// xyz: a point for distance_beyond_plane and mirror_point.
+    beyond: [f32; 4],
+    clip: [f32; 4],
+    /// xy: uv0, zw: k.
+    typical: [f32; 4],
+    /// x: cos of the incidence angle, y: n1, z: n2.
+    fresnel: [f32; 4],
+}
+
+/// `shaders-glsl/optics_test.comp`'s `OpticsOutput`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+struct OpticsOutput {
+    /// x: distance_beyond_plane, y: R n1 -> n2, z: R n2 -> n1, w: the
+    /// water-to-air transmittance at the matching angle.
+    scalars: [f32; 4],
+    dbs: [f32; 4],
+    dbp: [f32; 4],
+    /// xy: typical_uv, zw: clip_to_uv.
+    uv: [f32; 4],
+    mirrored_point: [f32; 4],
+    mirrored_dir: [f32; 4],
+    reflected: [f32; 4],
+    refracted: [f32; 4],
+}
+
+fn v4(v: Vec3, w: f32) -> [f32; 4] {
+    [v.x, v.y, v.z, w]
+}
+
+fn xyz(v: [f32; 4]) -> Vec3 {
+    Vec3::new(v[0], v[1], v[2])
+}
+
+/// splitmix64: the deterministic choices of the input mix.
+struct Choices(u64);
+
+impl Choices {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    fn unit(&mut self) -> f32 {
+        (self.next() >> 40) as f32 / (1u64 << 24) as f32
+    }
+    fn pick<T: Copy>(&mut self, values: &[T]) -> T {
+        values[(self.next() % values.len() as u64) as usize]
+    }
+    /// Log-uniform in [lo, hi].
+    fn log(&mut self, lo: f32, hi: f32) -> f32 {
+        (lo.ln() + self.unit() * (hi.ln() - lo.ln())).exp()
+    }
+}
+
+/// One water pixel as the water shader sees it.
+struct Pixel {
+    h: f32,
+    surface_point: Vec3,
+    wave_normal: Vec3,
+    mirror_distance: f32,
+    sky: f32,
+    /// R' when it is not `reflect(E, N')` (the DBP denominator cases).
+    reflect_dir: Option<Vec3>,
+}
+
+fn wave_normal(tilt_degrees: f32, azimuth: f32) -> Vec3 {
+    let t = tilt_degrees.to_radians();
+    Vec3::new(t.sin() * azimuth.cos(), t.cos(), t.sin() * azimuth.sin())
+}
+
+/// The reflection camera of a scene: looking along `forward` from the eye,
+/// a 50 degree field of view widened for the waves, reflection map 4:3, as
+/// src/views.rs builds it (reversed infinite depth).
+fn reflection_view_proj(forward: Vec3) -> Mat4 {
+    let up = if forward.cross(Vec3::Y).length() > 1e-3 { Vec3::Y } else { Vec3::Z };
+    use glam::camera::rh::{proj::vulkan::perspective_infinite_reverse, view::look_to_mat4};
+    perspective_infinite_reverse(70f32.to_radians(), 4.0 / 3.0, 0.05) * look_to_mat4(Vec3::ZERO, forward, up)
+}
+
+fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Choices) -> OpticsInput {
+    let p = pixel.surface_point;
+    let eye_dir = p.normalize();
+    let mirror_dir = optics::mirror_direction(eye_dir);
+    let reflect_dir = pixel.reflect_dir.unwrap_or_else(|| optics::reflect(eye_dir, pixel.wave_normal));
+    let d = pixel.mirror_distance;
+
+    // The point for distance_beyond_plane: usually the mirrored hit `P + d E`
+    // (the reflection map's alpha), sometimes a point a hair below, on, or
+    // above the plane.
+    let beyond = match choices.next() % 8 {
+        0 => Vec3::new(p.x, pixel.h * (1.0 + 1e-6), p.z),
+        1 => Vec3::new(p.x, pixel.h, p.z),
+        2 => Vec3::new(p.x, pixel.h + choices.log(1e-6, 10.0), p.z),
+        _ => p + d * eye_dir,
+    };
+
+    // The clip position: the reflection lookup of the DBS point from a camera
+    // looking somewhere ahead (sometimes behind it), or an arbitrary one
+    // with w around and below 0.
+    let clip = if choices.next().is_multiple_of(3) {
+        let w = choices.pick(&[-1e3, -1.0, -1e-6, -1e-7, -0.0, 0.0, 1e-7, 1e-6, 1e-3, 0.5, 1.0, 1e5]);
+        let x = choices.pick(&[0.0, 1e-7, -1e-3, 0.7, -3.0, 1e3, -1e5]);
+        let y = choices.pick(&[0.0, -1e-7, 1e-3, -0.4, 2.0, -1e3, 1e5]);
+        Vec4::new(x, y, 0.5, w)
+    } else {
+        let forward = wave_normal(choices.pick(&[90.0, 80.0, 60.0, 10.0, 0.0]), choices.unit() * 6.3);
+        let forward = Vec3::new(forward.x, -forward.y, forward.z);
+        let ap = optics::dbs_approx_point(p, reflect_dir, d);
+        reflection_view_proj(forward) * optics::mirror_point(ap, pixel.h).extend(1.0)
+    };
+    let uv0 = optics::clip_to_uv(clip);
+    let k = choices.pick(&[Vec2::ZERO, Vec2::splat(1.2), Vec2::new(0.05, 0.1), Vec2::splat(10.0)]);
+    let eta = choices.pick(&[AIR_IOR / WATER_IOR, WATER_IOR / AIR_IOR, 1.0]);
+
+    // Every Fresnel angle, from 0 to 90 degrees across the records, and the
+    // cosines just outside [0, 1] that a dot product of unit vectors gives.
+    let cos_incidence = match index % 97 {
+        0 => 0.0,
+        1 => 1.0,
+        2 => 1.0 + EPS,
+        3 => -1e-7,
+        4 => 1e-7,
+        5 => (1.0 / WATER_IOR).asin().cos(),
+        _ => (90.0 * index as f32 / (count - 1) as f32).to_radians().cos(),
+    };
+    let n2 = if index % 5 == 4 { choices.pick(&[1.1, 1.5, 2.4]) } else { WATER_IOR };
+
+    OpticsInput {
+        surface: v4(p, pixel.h),
+        eye: v4(eye_dir, d),
+        wave_normal: v4(pixel.wave_normal, pixel.sky),
+        mirror: v4(mirror_dir, eta),
+        perturbed: v4(reflect_dir, 0.0),
+        beyond: v4(beyond, 0.0),
+        clip: clip.to_array(),
+        typical: [uv0.x, uv0.y, k.x, k.y],
+        fresnel: [cos_incidence, AIR_IOR, n2, 0.0],
+    }
+}
+
+/// The mix of water pixels, then the extremes one by one.
+fn pixels(choices: &mut Choices) -> Vec<Pixel> {
+    let mut pixels = Vec::new();
+    for _ in 0..3500 {
+        let h = -choices.pick(&[1e-6, 1e-3, 0.05, 1.0, 2.0, 10.0, 1e3]);
+        let r = match choices.next() % 6 {
+            0 => choices.pick(&[0.0, 1e-5, 1e5]),
+            _ => choices.log(1e-4, 1e5),
+        };
+        let azimuth = choices.unit() * 6.3;
+        let any_tilt = choices.unit() * 63.0;
+        let tilt = choices.pick(&[0.0, 5.0, 20.0, 45.0, 63.0, any_tilt]);
+        let sky = choices.pick(&[1e5, 1e3, 50.0]);
+        let d = match choices.next() % 5 {
+            0 => choices.pick(&[0.0, 1e-6, 1e-3, sky]),
+            _ => choices.log(1e-6, sky),
+        };
+        pixels.push(Pixel {
+            h,
+            surface_point: Vec3::new(r * azimuth.cos(), h, r * azimuth.sin()),
+            wave_normal: wave_normal(tilt, choices.unit() * 6.3),
+            mirror_distance: d,
+            sky,
+            reflect_dir: None,
+        });
+    }
+    // Grazing views: E.y from -1e-3 down to -1e-11, steep waves on them.
+    for (i, r) in [1e3f32, 1e4, 1e5].into_iter().enumerate() {
+        for h in [-1e-6f32, -1e-3, -1.0] {
+            for tilt in [0.0, 30.0, 63.0] {
+                for azimuth in [0.0, 1.5, 3.1] {
+                    pixels.push(Pixel {
+                        h,
+                        surface_point: Vec3::new(r, h, -0.5 * i as f32),
+                        wave_normal: wave_normal(tilt, azimuth),
+                        mirror_distance: 3.0,
+                        sky: 1e5,
+                        reflect_dir: None,
+                    });
+                }
+            }
+        }
+    }
+    // DBP's denominator: R' with R'.n from 1e-3 down through the 1e-4 guard
+    // to 0 and negative (turning away), for d from a contact line to the sky.
+    for (x, z) in [(8.0f32, -3.0f32), (-1e5, 2.0), (0.01, 40.0)] {
+        let p = Vec3::new(x, -2.0, z);
+        let n = Vec3::new(p.x, 0.0, p.z).normalize();
+        let side = Vec3::Y.cross(n);
+        for along in [1e-3f32, 2e-4, 1.0001e-4, 1e-4, 0.9999e-4, 1e-5, 0.0, -1e-5, -0.3, -1.0] {
+            for d in [0.0f32, 1e-6, 0.5, 10.0, 1e5] {
+                let rest = (1.0 - along * along).max(0.0).sqrt();
+                let reflect_dir = along * n + rest * (0.6 * Vec3::Y + 0.8 * side);
+                pixels.push(Pixel {
+                    h: -2.0,
+                    surface_point: p,
+                    wave_normal: Vec3::Y,
+                    mirror_distance: d,
+                    sky: 1e5,
+                    reflect_dir: Some(reflect_dir),
+                });
+            }
+        }
+    }
+    // Looking straight down and around DBP's fallback to DBS (|R.xz| = 1e-3).
+    for r in [0.0f32, 1e-7, 1e-4, 5e-4, 2e-3, 1e-2] {
+        for tilt in [0.0, 20.0, 63.0] {
+            pixels.push(Pixel {
+                h: -1.0,
+                surface_point: Vec3::new(r, -1.0, 0.0),
+                wave_normal: wave_normal(tilt, 0.7),
+                mirror_distance: 4.0,
+                sky: 1e5,
+                reflect_dir: None,
+            });
+        }
+    }
+    pixels
+}
+
+/// `|a - b|`, with any NaN or infinity on either side as infinity.
+fn difference(gpu: f32, rust: f32) -> f32 {
+    if gpu.is_finite() && rust.is_finite() {
+        (gpu - rust).abs()
+    } else {
+        f32::INFINITY
+    }
+}
+
+fn tolerance(rust: f32, scale: f32) -> f32 {
+    REL * rust.abs() + SCALE_ULPS * EPS * scale
+}
+
+/// `x` moved up by `ulps` units in the last place (down for negative `ulps`).
+fn nudge(x: f32, ulps: i32) -> f32 {
+    if x == 0.0 {
+        return ulps as f32 * f32::MIN_POSITIVE;
+    }
+    // The bits of a float count its magnitude: up for positive x, down for negative.
+    f32::from_bits((x.to_bits() as i64 + ulps as i64 * x.signum() as i64) as u32)
+}
+
+/// Whether `gpu` is within the tolerance of `f` at some input within
+/// `FRESNEL_NEIGHBOURS` ulps of (`a`, `b`).
+fn near_a_neighbour(gpu: f32, a: f32, b: f32, f: impl Fn(f32, f32) -> f32) -> bool {
+    let n = FRESNEL_NEIGHBOURS;
+    (-n..=n).any(|i| (-n..=n).any(|j| difference(gpu, f(nudge(a, i), nudge(b, j))) <= tolerance(1.0, 1.0)))
+}
+
+/// The largest difference a function showed, and where.
+#[derive(Default)]
+struct Worst {
+    difference: f32,
+    relative: f32,
+    /// The largest `difference / tolerance` (over 1 is a failure).
+    ratio: f32,
+    record: usize,
+    /// Components accepted only as the value at a neighbouring input (or,
+    /// for DBP and refract, by their condition), and their largest difference.
+    by_neighbour: usize,
+    neighbour_difference: f32,
+}
+
+struct Comparison {
+    names: Vec<&'static str>,
+    worst: Vec<Worst>,
+    failures: Vec<String>,
+}
+
+impl Comparison {
+    fn new() -> Self {
+        Comparison { names: Vec::new(), worst: Vec::new(), failures: Vec::new() }
+    }
+
+    fn slot(&mut self, name: &'static str) -> usize {
+        match self.names.iter().position(|n| *n == name) {
+            Some(i) => i,
+            None => {
+                self.names.push(name);
+                self.worst.push(Worst::default());
+                self.names.len() - 1
+            }
+        }
+    }
+
+    /// Compares the components of one output; `accept` may still accept a
+    /// component that misses the tolerance (ill-conditioned cases).
+    fn check(
+        &mut self,
+        record: usize,
+        name: &'static str,
+        gpu: &[f32],
+        rust: &[f32],
+        scale: f32,
+        accept: impl Fn(usize) -> bool,
+    ) {
+        let slot = self.slot(name);
+        for (i, (&g, &r)) in gpu.iter().zip(rust).enumerate() {
+            let diff = difference(g, r);
+            let bound = tolerance(r, scale);
+            let worst = &mut self.worst[slot];
+            if diff > bound && diff.is_finite() && accept(i) {
+                worst.by_neighbour += 1;
+                worst.neighbour_difference = worst.neighbour_difference.max(diff);
+                continue;
+            }
+            let ratio = if bound > 0.0 {
+                diff / bound
+            } else if diff > 0.0 {
+                f32::INFINITY
+            } else {
+                0.0
+            };
+            if ratio > worst.ratio {
+                worst.ratio = ratio;
+                worst.record = record;
+            }
+            worst.difference = worst.difference.max(diff);
+            if r != 0.0 && diff.is_finite() {
+                worst.relative = worst.relative.max(diff / r.abs());
+            }
+            if diff > bound {
+                self.failures.push(format!(
+                    "record {record}, {name}[{i}]: GPU {g:e}, Rust {r:e}, difference {diff:e} > tolerance {bound:e}"
+                ));
+            }
+        }
+    }
+}
+
+/// The Rust optics for one record, compared with the GPU's output.
+fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, comparison: &mut Comparison) {
+    let h = input.surface[3];
+    let p = xyz(input.surface);
+    let eye_dir = xyz(input.eye);
+    let d = input.eye[3];
+    let wave_normal = xyz(input.wave_normal);
+    let sky = input.wave_normal[3];
+    let mirror_dir = xyz(input.mirror);
+    let eta = input.mirror[3];
+    let reflect_dir = xyz(input.perturbed);
+    let beyond = xyz(input.beyond);
+    let clip = Vec4::from_array(input.clip);
+    let uv0 = Vec2::new(input.typical[0], input.typical[1]);
+    let k = Vec2::new(input.typical[2], input.typical[3]);
+    let [cos_i, n1, n2, _] = input.fresnel;
+    assert_eq!(n1, AIR_IOR, "fresnel_terms is from air");
+
+    let distance = optics::distance_beyond_plane(beyond, h);
+    comparison.check(index, "distance_beyond_plane", &[gpu.scalars[0]], &[distance], beyond.length(), |_| false);
+
+    // Fresnel: values in [0, 1]; near the critical angle (and, for the
+    // transmittance, near grazing, where theta nears it) a rounding
+    // difference in the cosine moves the result by its square root.
+    let into = optics::fresnel_reflectance(cos_i, n1, n2);
+    let out_of = optics::fresnel_reflectance(cos_i, n2, n1);
+    let transmittance = optics::fresnel_terms(cos_i, n2).1;
+    comparison.check(index, "fresnel_reflectance n1 -> n2", &[gpu.scalars[1]], &[into], 1.0, |_| {
+        near_a_neighbour(gpu.scalars[1], cos_i, n2, |c, n| optics::fresnel_reflectance(c, n1, n))
+    });
+    comparison.check(index, "fresnel_reflectance n2 -> n1", &[gpu.scalars[2]], &[out_of], 1.0, |_| {
+        near_a_neighbour(gpu.scalars[2], cos_i, n2, |c, n| optics::fresnel_reflectance(c, n, n1))
+    });
+    comparison.check(index, "fresnel_terms transmittance", &[gpu.scalars[3]], &[transmittance], 1.0, |_| {
+        near_a_neighbour(gpu.scalars[3], cos_i, n2, |c, n| optics::fresnel_terms(c, n).1)
+    });
+
+    let dbs = optics::dbs_approx_point(p, reflect_dir, d);
+    let dbs_scale = p.length() + d * reflect_dir.length();
+    comparison.check(index, "dbs_approx_point", &xyz(gpu.dbs).to_array(), &dbs.to_array(), dbs_scale, |_| false);
+
+    // DBP: t's relative error is a few ulp over the guarded denominator; and
+    // at the fallback threshold |R.xz| = 1e-3 either branch is right.
+    let dbp = optics::dbp_approx_point(p, mirror_dir, reflect_dir, d, sky);
+    let horizontal = Vec2::new(mirror_dir.x, mirror_dir.z).length();
+    let n = Vec3::new(mirror_dir.x, 0.0, mirror_dir.z) / horizontal.max(1e-6);
+    let denominator = reflect_dir.dot(n).max(1e-4);
+    let t = (dbp - p).length();
+    let dbp_scale = p.length() + t * (1.0 + 1.0 / denominator);
+    let at_threshold = (horizontal - 1e-3).abs() <= 1e-3 * SCALE_ULPS * EPS;
+    let gpu_dbp = xyz(gpu.dbp);
+    comparison.check(index, "dbp_approx_point", &gpu_dbp.to_array(), &dbp.to_array(), dbp_scale, |i| {
+        at_threshold && difference(gpu_dbp[i], dbs[i]) <= tolerance(dbs[i], dbs_scale)
+    });
+
+    let typical = optics::typical_uv(uv0, wave_normal, k);
+    let typical_scale = uv0.length() + k.length() * wave_normal.length();
+    comparison.check(index, "typical_uv", &[gpu.uv[0], gpu.uv[1]], &typical.to_array(), typical_scale, |_| false);
+
+    let uv = optics::clip_to_uv(clip);
+    let uv_scale = 0.5 * Vec2::new(clip.x, clip.y).length() / clip.w.max(1e-6) + 0.5;
+    comparison.check(index, "clip_to_uv", &[gpu.uv[2], gpu.uv[3]], &uv.to_array(), uv_scale, |_| false);
+
+    let mirrored = optics::mirror_point(beyond, h);
+    let mirror_scale = 2.0 * h.abs() + beyond.length();
+    let gpu_mirrored = xyz(gpu.mirrored_point).to_array();
+    comparison.check(index, "mirror_point", &gpu_mirrored, &mirrored.to_array(), mirror_scale, |_| false);
+    let gpu_mirror_dir = xyz(gpu.mirrored_dir).to_array();
+    let mirror_dir_rust = optics::mirror_direction(eye_dir).to_array();
+    comparison.check(index, "mirror_direction", &gpu_mirror_dir, &mirror_dir_rust, 0.0, |_| false);
+
+    let reflected = optics::reflect(eye_dir, wave_normal);
+    let cos = wave_normal.dot(eye_dir);
+    let reflect_scale = eye_dir.length() + 2.0 * cos.abs() * wave_normal.length();
+    let gpu_reflected = xyz(gpu.reflected).to_array();
+    comparison.check(index, "reflect", &gpu_reflected, &reflected.to_array(), reflect_scale, |_| false);
+
+    // refract: k = 1 - eta^2 (1 - cos^2) is known to a few ulp; sqrt(k)
+    // magnifies that near total internal reflection, where also either side
+    // of the k < 0 branch is right.
+    let refracted = optics::refract(eye_dir, wave_normal, eta);
+    let k_refract = 1.0 - eta * eta * (1.0 - cos * cos);
+    let k_error = SCALE_ULPS * EPS * (1.0 + eta * eta);
+    let sqrt_error = if k_refract.abs() <= k_error { k_error.sqrt() } else { k_error / (2.0 * k_refract.abs().sqrt()) };
+    let refract_scale = eta * eye_dir.length() + (eta * cos.abs() + k_refract.max(0.0).sqrt()) * wave_normal.length();
+    let gpu_refracted = xyz(gpu.refracted);
+    comparison.check(index, "refract", &gpu_refracted.to_array(), &refracted.to_array(), refract_scale, |i| {
+        let near_tir = k_refract.abs() <= k_error && (gpu_refracted == Vec3::ZERO || refracted == Vec3::ZERO);
+        near_tir || difference(gpu_refracted[i], refracted[i]) <= tolerance(refracted[i], refract_scale) + sqrt_error
+    });
+}
+
+/// The host structs have the layout the compiled shader gives them.
+#[test]
+fn records_match_the_shader_layout() {
+    let bytes = waterline::gpu::shaders::spirv(SHADER).expect("optics_test.comp in build.rs");
+    for (name, size, members) in [
+        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 9),
+        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 8),
+    ] {
+        let layout = spirv::block_layout(bytes, name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(layout.size as usize, size, "{name}: size in the SPIR-V vs the host struct");
+        assert_eq!(layout.members.len(), members, "{name}: members");
+        for (i, member) in layout.members.iter().enumerate() {
+            assert_eq!((member.offset, member.size), (16 * i as u32, 16), "{name}.{}", member.name);
+        }
+    }
+}
+
+#[test]
+fn glsl_optics_match_the_rust_optics() {
+    let mut choices = Choices(0x0057_4154_4552);
+    let pixels = pixels(&mut choices);
+    let count = pixels.len();
+    let inputs: Vec<OpticsInput> =
+        pixels.iter().enumerate().map(|(i, pixel)| record(pixel, i, count, &mut choices)).collect();
+    for input in &inputs {
+        assert!(bytemuck::cast_slice::<_, f32>(std::slice::from_ref(input)).iter().all(|x| x.is_finite()));
+    }
+
+    let gpu =
+        Gpu::new(&GpuOptions { validate: true, device_name: None }).expect("a Vulkan device with the validation layer");
+    println!("device: {} ({})", gpu.info.name, gpu.info.driver);
+    let outputs = run(&gpu, &inputs);
+    let errors = gpu.validation_errors();
+    assert!(errors.is_empty(), "{} validation error(s), the first: {}", errors.len(), errors[0]);
+    drop(gpu);
+
+    let mut comparison = Comparison::new();
+    for (index, (input, output)) in inputs.iter().zip(&outputs).enumerate() {
+        compare(index, input, output, &mut comparison);
+    }
+    println!("{count} records; tolerance 1e-5 |rust| + 16 eps * scale");
+    println!(
+        "{:<30} {:>10} {:>10} {:>8} {:>7} {:>9} {:>10}",
+        "function", "max |diff|", "max rel", "max/tol", "record", "by cond.", "their diff"
+    );
+    for (name, worst) in comparison.names.iter().zip(&comparison.worst) {
+        println!(
+            "{name:<30} {:>10.3e} {:>10.3e} {:>8.3} {:>7} {:>9} {:>10.3e}",
+            worst.difference, worst.relative, worst.ratio, worst.record, worst.by_neighbour, worst.neighbour_difference
+        );
+    }
+    let failures = &comparison.failures;
+    for failure in failures.iter().take(20) {
+        println!("{failure}");
+    }
+    assert!(
+        failures.is_empty(),
+        "{} component(s) differ beyond the tolerance; the first: {}",
+        failures.len(),
+        failures[0]
+    );
+}
+
+/// Runs `optics_test.comp` over `inputs` and reads the outputs back.
+fn run(gpu: &Gpu, inputs: &[OpticsInput]) -> Vec<OpticsOutput> {
+    let storage = vk::DescriptorType::STORAGE_BUFFER;
+    let compute = vk::ShaderStageFlags::COMPUTE;
+    let set_layout =
+        set_layout(gpu, "optics test", &[(0, storage, compute), (1, storage, compute)]).expect("set layout");
+    let layout = pipeline_layout(gpu, "optics test", &[set_layout], 0, compute).expect("pipeline layout");
+    let pipeline = compute_pipeline(gpu, "optics test", SHADER, layout).expect("compute pipeline");
+
+    // descriptors::pool has no storage-buffer sizes: a pool for the one set.
+    let sizes = [vk::DescriptorPoolSize { ty: storage, descriptor_count: 2 }];
+    let pool_info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
+    // SAFETY: valid create info; destroyed below.
+    let pool = unsafe { gpu.device.create_descriptor_pool(&pool_info, None) }.expect("descriptor pool");
+    let set = allocate(gpu, pool, set_layout, "optics test").expect("descriptor set");
+
+    let input_bytes: &[u8] = bytemuck::cast_slice(inputs);
+    let output_size = (inputs.len() * std::mem::size_of::<OpticsOutput>()) as u64;
+    let mut input_buffer = Buffer::new(
+        gpu,
+        &BufferDesc {
+            name: "optics inputs",
+            size: input_bytes.len() as u64,
+            usage: vk::BufferUsageFlags::STORAGE_BUFFER,
+            location: MemoryLocation::CpuToGpu,
+        },
+    )
+    .expect("input buffer");
+    input_buffer.write(0, input_bytes).expect("write inputs");
+    let output_buffer = Buffer::new(
+        gpu,
+        &BufferDesc {
+            name: "optics outputs",
+            size: output_size,
+            usage: vk::BufferUsageFlags::STORAGE_BUFFER,
+            location: MemoryLocation::GpuToCpu,
+        },
+    )
+    .expect("output buffer");
+
+    // descriptors::write has no storage buffers either: the two writes here.
+    let infos = [
+        [vk::DescriptorBufferInfo { buffer: input_buffer.buffer, offset: 0, range: vk::WHOLE_SIZE }],
+        [vk::DescriptorBufferInfo { buffer: output_buffer.buffer, offset: 0, range: vk::WHOLE_SIZE }],
+    ];
+    let writes: Vec<_> = infos
+        .iter()
+        .enumerate()
+        .map(|(binding, info)| {
+            vk::WriteDescriptorSet::default()
+                .dst_set(set)
+                .dst_binding(binding as u32)
+                .descriptor_type(storage)
+                .buffer_info(info)
+        })
+        .collect();
+    // SAFETY: the set and buffers belong to this device and are not in use.
+    unsafe { gpu.device.update_descriptor_sets(&writes, &[]) };
+
+    let groups = (inputs.len() as u32).div_ceil(LOCAL_SIZE);
+    submit_once(gpu, |cmd| {
+        // SAFETY: recording into a fresh command buffer of this device; the
+        // host wrote the inputs before the submission, which makes them visible.
+        unsafe {
+            gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
+            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout, 0, &[set], &[]);
+            gpu.device.cmd_dispatch(cmd, groups, 1, 1);
+            // The shader's writes, made available to the host's reads after the fence.
+            let barrier = vk::BufferMemoryBarrier::default()
+                .src_access_mask(vk::AccessFlags::SHADER_WRITE)
+                .dst_access_mask(vk::AccessFlags::HOST_READ)
+                .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                .buffer(output_buffer.buffer)
+                .offset(0)
+                .size(vk::WHOLE_SIZE);
+            gpu.device.cmd_pipeline_barrier(
+                cmd,
+                vk::PipelineStageFlags::COMPUTE_SHADER,
+                vk::PipelineStageFlags::HOST,
+                vk::DependencyFlags::empty(),
+                &[],
+                &[barrier],
+                &[],
+            );
+        }
+        Ok(())
+    })
+    .expect("dispatch");
+    let outputs: Vec<OpticsOutput> = bytemuck::pod_collect_to_vec(output_buffer.read().expect("read outputs"));
+
+    input_buffer.destroy(gpu);
+    output_buffer.destroy(gpu);
+    // SAFETY: submit_once waited for the GPU; nothing uses these any more.
+    unsafe {
+        gpu.device.destroy_pipeline(pipeline, None);
+        gpu.device.destroy_pipeline_layout(layout, None);
+        gpu.device.destroy_descriptor_pool(pool, None);
+        gpu.device.destroy_descriptor_set_layout(set_layout, None);
+    }
+    outputs
+}

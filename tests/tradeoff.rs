@@ -1,0 +1,95 @@
+//! `waterline tradeoff` on a small scene: every method's figures are in
+//! tradeoff.json and sensible, the plot and heat maps are written, and the
+//! paper's claim holds in numbers: DBS leaves far fewer gaps along the
+//! waterline than typical.
+
+use std::process::Command;
+
+#[test]
+fn tradeoff_reports_every_method() {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-post");
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .args([
+            "tradeoff",
+            "--scene",
+            "tests/data/tradeoff-post.toml",
+            "--frames",
+            "2",
+            "--warmup",
+            "1",
+            "--validate",
+            "--out",
+        ])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run waterline tradeoff");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "tradeoff failed:\n{stderr}");
+    println!("{stdout}");
+    for file in
+        ["tradeoff.json", "pareto.svg", "pareto.png", "heat-dbs.png", "heat-typical.png", "truth-reflection.png"]
+    {
+        assert!(out.join(file).is_file(), "tradeoff did not write {file}");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("tradeoff.json")).expect("read")).expect("parses");
+    let methods = json["methods"].as_object().expect("methods");
+    for name in [
+        "typical",
+        "dbs",
+        "dbp",
+        "direction",
+        "global",
+        "dbs-iter1",
+        "dbs-iter2",
+        "dbs-iter3",
+        "dbs-iter4",
+        "secant",
+        "adaptive",
+    ] {
+        let m = methods.get(name).unwrap_or_else(|| panic!("no figures for {name}"));
+        let number = |path: &[&str]| {
+            let v = path.iter().fold(m, |v, k| &v[*k]);
+            v.as_f64().unwrap_or_else(|| panic!("{name}.{} is not a number: {v}", path.join(".")))
+        };
+        assert!(number(&["water_ms"]) > 0.0, "{name}: water_ms");
+        for stat in ["mean", "p95", "max"] {
+            let v = number(&["lookup_error_px", stat]);
+            assert!(v.is_finite() && v >= 0.0, "{name}: lookup_error_px.{stat} = {v}");
+        }
+        for rate in ["gap_rate", "outside_map_rate"] {
+            let v = number(&[rate]);
+            assert!((0.0..=1.0).contains(&v), "{name}: {rate} = {v}");
+        }
+        let flip = number(&["flip_mean"]);
+        assert!((0.0..=1.0).contains(&flip), "{name}: flip_mean = {flip}");
+        assert!(heat_map_has_water(&out.join(format!("heat-{name}.png"))), "{name}: the heat map is empty");
+    }
+    assert!(
+        json["band_pixels"].as_u64().unwrap_or(0) > 100,
+        "too few pixels along the waterline: {}",
+        json["band_pixels"]
+    );
+    let gap = |name: &str| methods[name]["gap_rate"].as_f64().unwrap_or(f64::NAN);
+    assert!(
+        gap("dbs") < 0.5 * gap("typical"),
+        "DBS gap rate {} is not well below typical's {}",
+        gap("dbs"),
+        gap("typical")
+    );
+    let error = |name: &str| methods[name]["lookup_error_px"]["mean"].as_f64().unwrap_or(f64::NAN);
+    assert!(
+        error("dbs") < error("typical"),
+        "DBS ({}) is not more accurate than typical ({})",
+        error("dbs"),
+        error("typical")
+    );
+}
+
+fn heat_map_has_water(path: &std::path::Path) -> bool {
+    let image = image::open(path).expect("heat map opens").to_rgb8();
+    image.pixels().filter(|p| p.0 != [0, 0, 0]).count() > 1000
+}
