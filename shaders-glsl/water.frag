@@ -4,7 +4,8 @@
 // three (METHOD_TYPICAL, METHOD_DBS, METHOD_DBP) stay within what shader
 // model 2 allowed: no loops, no branches, six texture reads at most two
 // dependent levels deep. The refined lookups (METHOD_DBS_ITERATIVE with
-// ITERATIONS, METHOD_SECANT with SECANT_STEPS, METHOD_ADAPTIVE) loop and need
+// ITERATIONS, METHOD_SECANT with LINEAR_STEPS and REFINE_STEPS,
+// METHOD_ADAPTIVE with those and ADAPTIVE_THRESHOLD) loop and need
 // shader model 3; METHOD_DIRECTION and METHOD_GLOBAL are the lookups of
 // public engines (distance at infinity; one distance for the scene).
 // ANALYSIS: instead of a colour, write what the lookup used
@@ -79,23 +80,34 @@ void main() {
     // holds where the ray point shows, minus the ray point's own distance
     // beyond the plane; zero where R' meets the surface the map shows,
     // positive before it. As GPU Gems 3 chapter 17 searches distance maps: a
-    // linear search over t (geometric steps from 5 cm to d_sky) for the first
-    // sign change, then secant steps inside that bracket.
+    // linear search along the ray for the first sign change, then a
+    // refinement inside that bracket.
     vec2 reflection_uv = reflection_uv_at(mirror_distance * reflect_dir);
 #if defined(METHOD_ADAPTIVE)
-    // The paper's error estimate: refine only where the distance found at
-    // the DBS point differs from the distance DBS assumed.
+    // Refine only where DBS is in doubt: the paper's error estimate (the
+    // distance found at the DBS point differs from the one DBS assumed), or
+    // a probe at the scene's median distance (frame.water.w) that finds
+    // geometry nearer than DBS assumed, as where R sees the sky but R' meets
+    // a nearby object: there the DBS point lands in the sky and its own
+    // estimate cannot tell.
     float dbs_residual = secant_residual(surface_point, reflect_dir, mirror_distance, reflection_uv);
-    if (abs(dbs_residual) > ADAPTIVE_THRESHOLD * max(mirror_distance, 0.05))
+    float probe = frame.water.w;
+    float probe_residual = secant_residual(surface_point, reflect_dir, probe, reflection_uv_at(probe * reflect_dir));
+    bool doubtful = abs(dbs_residual) > ADAPTIVE_THRESHOLD * max(mirror_distance, 0.05)
+        || (probe < mirror_distance && probe_residual < 0.0);
+    if (doubtful)
 #endif
     {
+        // The linear search: LINEAR_STEPS geometric steps from d_sky / 10^4
+        // to d_sky, keeping the last point before the first sign change (t0)
+        // and the first point after it (t1).
         float t0 = 0.0;
         float g0 = mirror_distance;
         float t1 = sky_distance();
         float g1 = -1.0;
         bool found = false;
-        float ratio = pow(sky_distance() / 0.05, 1.0 / float(LINEAR_STEPS));
-        float t = 0.05;
+        float ratio = pow(1.0e4, 1.0 / float(LINEAR_STEPS));
+        float t = sky_distance() * 1.0e-4;
         for (int i = 0; i < LINEAR_STEPS; ++i) {
             float g = secant_residual(surface_point, reflect_dir, t, reflection_uv_at(t * reflect_dir));
             bool crossing = !found && g < 0.0;
@@ -106,17 +118,22 @@ void main() {
             g0 = found ? g0 : g;
             t *= ratio;
         }
-        for (int i = 0; i < SECANT_STEPS; ++i) {
-            float tm = secant_step(t0, g0, t1, g1, sky_distance());
+        // Refinement: halve the bracket (in log t, as the steps are
+        // geometric; g jumps where the map goes from sky to an object, where
+        // a secant step would barely move), then one secant step inside it.
+        for (int i = 0; i < REFINE_STEPS; ++i) {
+            float tm = t0 > 0.0 ? sqrt(t0 * t1) : 0.5 * t1;
             float gm = secant_residual(surface_point, reflect_dir, tm, reflection_uv_at(tm * reflect_dir));
-            // Keep the bracket: replace the end whose residual has gm's sign.
             bool before = gm > 0.0;
             t0 = before ? tm : t0;
             g0 = before ? gm : g0;
             t1 = before ? t1 : tm;
             g1 = before ? g1 : gm;
         }
-        reflection_uv = reflection_uv_at((found ? secant_step(t0, g0, t1, g1, sky_distance()) : sky_distance()) * reflect_dir);
+        // Without a crossing (the ray passes a thin surface between two
+        // steps, or misses everything), DBS's estimate stands.
+        float t_hit = found ? secant_step(t0, g0, t1, g1, sky_distance()) : mirror_distance;
+        reflection_uv = reflection_uv_at(t_hit * reflect_dir);
     }
 #endif
     vec4 reflection = texture(reflection_map, reflection_uv);

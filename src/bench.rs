@@ -31,6 +31,9 @@ pub struct BenchOptions {
     pub methods: Vec<Method>,
     pub frames: usize,
     pub warmup: usize,
+    /// The distance of `Method::Global` (and the adaptive method's probe);
+    /// the renderer's default when None.
+    pub global_distance: Option<f32>,
 }
 
 #[derive(Clone, Debug, Serialize)]

@@ -242,7 +242,7 @@ fn bench(
         scene.set_size(size)?;
     }
     let gpu = open_gpu(gpu_args)?;
-    let options = waterline::bench::BenchOptions { methods, frames, warmup };
+    let options = waterline::bench::BenchOptions { methods, frames, warmup, global_distance: None };
     let mut run = waterline::bench::run(&gpu, &scene, &options)?;
     let result = (|| {
         for record in &run.records {

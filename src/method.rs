@@ -22,11 +22,14 @@ pub enum Method {
     /// DBS re-reading the distance where the last guess landed, 1 to 4 times
     /// (the paper's iterative version).
     DbsIterative(u8),
-    /// A secant search on the reflection map's distances, 3 steps (as
-    /// GPU Gems 3 chapter 17 does on distance maps).
+    /// A search on the reflection map's distances along `R'`, as GPU Gems 3
+    /// chapter 17 searches distance maps: 12 geometric linear steps for the
+    /// first crossing, 3 bisections and a secant step inside it.
     Secant,
-    /// DBS, refined by the secant search only where the distance at the DBS
-    /// point differs from the one DBS assumed by more than 5 %.
+    /// DBS, refined by that search (8 linear steps) only where DBS is in doubt: the distance
+    /// found at the DBS point differs from the one DBS assumed by more than
+    /// 5 % (the paper's error estimate), or a probe along `R'` at the scene's
+    /// median distance (`global_distance`) is already behind a surface.
     Adaptive,
 }
 

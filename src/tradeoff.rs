@@ -33,6 +33,9 @@ use crate::views::Views;
 /// Pixels whose true reflected hit is closer than this to the water point
 /// form the band along the waterlines (metres along R').
 pub const BAND_DISTANCE: f64 = 1.0;
+/// The paper's contact line: water pixels whose unperturbed lookup sees
+/// geometry closer than this to the water (d at uv0, metres).
+pub const CONTACT_DISTANCE: f32 = 0.6;
 /// Multiples of the scene's typical constant in the sweep.
 const TYPICAL_SWEEP: [f64; 4] = [0.25, 0.5, 1.0, 2.0];
 /// Heat maps saturate at this lookup error (reflection-map pixels).
@@ -67,6 +70,10 @@ pub struct MethodFigures {
     pub gap_rate: f64,
     pub band_sky_rate: f64,
     pub band_wrong_object_rate: f64,
+    /// The paper's gap at the base of objects: of the water pixels whose
+    /// unperturbed lookup sees geometry within `CONTACT_DISTANCE` of the
+    /// water, the share whose lookup samples sky.
+    pub contact_gap_rate: f64,
     /// Mean FLIP error of the reflected colour against the traced reflection,
     /// over the water pixels.
     pub flip_mean: f64,
@@ -234,31 +241,53 @@ struct MethodErrors {
     band: usize,
     band_sky: usize,
     band_wrong: usize,
+    contact: usize,
+    contact_sky: usize,
     outside: usize,
     valid: usize,
 }
 
 /// Runs the trade-off measurement of every method on `scene`.
 pub fn run(gpu: &Gpu, scene: &Scene, options: &TradeoffOptions, out: &Path) -> Result<TradeoffReport> {
-    // Cost: the benchmark's water pass, every method interleaved.
-    let timing = bench::run(
-        gpu,
-        scene,
-        &BenchOptions { methods: Method::EVERY.to_vec(), frames: options.frames, warmup: options.warmup },
-    )?;
-    timing.renderer.destroy(gpu);
-    let water_ms =
-        |name: &str| timing.report.methods.get(name).map(|m| m.passes["water"].median_ms).unwrap_or(f64::NAN);
-
     let mut renderer =
         Renderer::new(gpu, scene, RendererOptions { analysis: true, floor: false, f32_distances: false })?;
-    let result = measure(gpu, scene, &mut renderer, options, out, &water_ms);
+    let result = (|| {
+        // `global` and the adaptive probe use the scene's median d.
+        let global_distance = median_distance(gpu, &mut renderer, options.time)?;
+        renderer.global_distance = global_distance;
+        // Cost: the benchmark's water pass, every method interleaved.
+        let timing = bench::run(
+            gpu,
+            scene,
+            &BenchOptions {
+                methods: Method::EVERY.to_vec(),
+                frames: options.frames,
+                warmup: options.warmup,
+                global_distance: Some(global_distance),
+            },
+        )?;
+        timing.renderer.destroy(gpu);
+        let water_ms =
+            |name: &str| timing.report.methods.get(name).map(|m| m.passes["water"].median_ms).unwrap_or(f64::NAN);
+        measure(gpu, scene, &mut renderer, options, out, &water_ms)
+    })();
     renderer.destroy(gpu);
     let mut report = result?;
     report.device = gpu.info.name.clone();
     report.driver = gpu.info.driver.clone();
     report.timing_frames = options.frames;
     Ok(report)
+}
+
+/// The median d at uv0 over the water pixels whose mirror ray meets geometry.
+fn median_distance(gpu: &Gpu, renderer: &mut Renderer, time: f32) -> Result<f32> {
+    renderer.render(gpu, Method::Dbs, time)?;
+    let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
+    let sky = renderer.views.sky_distance;
+    let mut finite: Vec<f32> =
+        analysis.texels.iter().filter(|t| t.iter().any(|c| *c != 0.0) && t[3] < sky * 0.999).map(|t| t[3]).collect();
+    finite.sort_by(f32::total_cmp);
+    Ok(finite.get(finite.len() / 2).copied().unwrap_or(crate::renderer::DEFAULT_GLOBAL_DISTANCE))
 }
 
 fn measure(
@@ -288,16 +317,10 @@ fn measure(
         water_centre_eye: Vec2::new(u.water_grid[0], u.water_grid[1]),
         inverse_tile: u.wave_params[0],
     };
-    let sky = views.sky_distance;
     let (width, height) = (views.output_size.width, views.output_size.height);
     let is_water = |t: [f32; 4]| t.iter().any(|c| *c != 0.0);
 
-    // `global`: the scene's median d over the water pixels that see geometry.
-    let mut finite_d: Vec<f32> =
-        dbs_analysis.texels.iter().filter(|t| is_water(**t) && t[3] < sky * 0.999).map(|t| t[3]).collect();
-    finite_d.sort_by(f32::total_cmp);
-    let global_distance = finite_d.get(finite_d.len() / 2).copied().unwrap_or(crate::renderer::DEFAULT_GLOBAL_DISTANCE);
-    renderer.global_distance = global_distance;
+    let global_distance = renderer.global_distance;
 
     // The truth, traced once per water pixel across the cores.
     let tracer = SceneTracer::new(scene, views.eye)?;
@@ -368,6 +391,7 @@ fn measure(
                 gap_rate: rate(errors.band_sky + errors.band_wrong, errors.band),
                 band_sky_rate: rate(errors.band_sky, errors.band),
                 band_wrong_object_rate: rate(errors.band_wrong, errors.band),
+                contact_gap_rate: rate(errors.contact_sky, errors.contact),
                 flip_mean,
                 outside_map_rate: rate(errors.outside, errors.valid),
                 shader_model: shader_model(method),
@@ -415,6 +439,8 @@ fn method_errors(
         band: 0,
         band_sky: 0,
         band_wrong: 0,
+        contact: 0,
+        contact_sky: 0,
         outside: 0,
         valid: 0,
     };
@@ -424,8 +450,14 @@ fn method_errors(
             continue;
         };
         let t = analysis.at(x, y);
-        let (uv, looked_up) = (Vec2::new(t[0], t[1]), t[2]);
+        let (uv, looked_up, unperturbed) = (Vec2::new(t[0], t[1]), t[2], t[3]);
         errors.valid += 1;
+        if unperturbed < CONTACT_DISTANCE {
+            errors.contact += 1;
+            if looked_up >= views.sky_distance * 0.999 {
+                errors.contact_sky += 1;
+            }
+        }
         if !inside(uv) {
             errors.outside += 1;
         }
@@ -500,22 +532,26 @@ impl TradeoffReport {
             "{} water pixels; {} with a true hit shown in the reflection map; {} in the band (true hit within {BAND_DISTANCE} m); {} perturbed rays below the horizon\n",
             self.water_pixels, self.measured_pixels, self.band_pixels, self.below_horizon_pixels
         );
-        s += &format!("global distance: {:.2} m (the median d)\n\n", self.global_distance);
+        s += &format!("global distance: {:.2} m (the median d)\n", self.global_distance);
         s += &format!(
-            "{:<16} {:>9} {:>8} {:>22} {:>8} {:>7} {:>8} {:>8}  {}\n",
-            "method", "water ms", "x dbs", "lookup px mean/p95/max", "gap", "FLIP", "outside", "k", "shader"
+            "gap: in the band, lookups that sample sky or another object; contact: of the pixels whose unperturbed lookup sees geometry within {CONTACT_DISTANCE} m of the water, lookups that sample sky\n\n"
+        );
+        s += &format!(
+            "{:<16} {:>9} {:>8} {:>22} {:>8} {:>8} {:>7} {:>8} {:>8}  {}\n",
+            "method", "water ms", "x dbs", "lookup px mean/p95/max", "gap", "contact", "FLIP", "outside", "k", "shader"
         );
         let dbs_ms = self.methods.get("dbs").map(|m| m.water_ms).unwrap_or(f64::NAN);
         for name in self.ordered() {
             let m = &self.methods[name];
             let e = &m.lookup_error_px;
             s += &format!(
-                "{:<16} {:>9.2} {:>8.3} {:>22} {:>7.1}% {:>7.4} {:>7.2}% {:>8}  {}\n",
+                "{:<16} {:>9.2} {:>8.3} {:>22} {:>7.1}% {:>7.1}% {:>7.4} {:>7.2}% {:>8}  {}\n",
                 name,
                 m.water_ms,
                 m.water_ms / dbs_ms,
                 format!("{:.2} / {:.1} / {:.0}", e.mean, e.p95, e.max),
                 100.0 * m.gap_rate,
+                100.0 * m.contact_gap_rate,
                 m.flip_mean,
                 100.0 * m.outside_map_rate,
                 m.typical_k.map(|k| format!("{k:.2}")).unwrap_or_else(|| "-".into()),
