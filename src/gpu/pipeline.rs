@@ -302,3 +302,24 @@ pub fn set_viewport(gpu: &Gpu, cmd: vk::CommandBuffer, extent: vk::Extent2D) {
         gpu.device.cmd_set_scissor(cmd, 0, &[scissor]);
     }
 }
+
+/// Records one compute dispatch: binds `pipeline` and `set` (set 0 of
+/// `layout`), pushes `push` and dispatches `groups` workgroups.
+pub fn dispatch(
+    gpu: &Gpu,
+    cmd: vk::CommandBuffer,
+    pipeline: vk::Pipeline,
+    layout: vk::PipelineLayout,
+    set: vk::DescriptorSet,
+    push: &[u8],
+    groups: [u32; 3],
+) {
+    // SAFETY: recording outside a render pass; the set and push constants
+    // match the layout the pipeline was built with.
+    unsafe {
+        gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
+        gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout, 0, &[set], &[]);
+        gpu.device.cmd_push_constants(cmd, layout, vk::ShaderStageFlags::COMPUTE, 0, push);
+        gpu.device.cmd_dispatch(cmd, groups[0], groups[1], groups[2]);
+    }
+}

@@ -53,20 +53,8 @@ impl FresnelTable {
                         },
                     );
                     let params = [ior, 0.0f32, 0.0, 0.0];
-                    // SAFETY: recording outside a render pass; the set matches the layout.
-                    unsafe {
-                        gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
-                        gpu.device.cmd_bind_descriptor_sets(
-                            cmd,
-                            vk::PipelineBindPoint::COMPUTE,
-                            layout,
-                            0,
-                            &[set],
-                            &[],
-                        );
-                        gpu.device.cmd_push_constants(cmd, layout, stage, 0, bytemuck::bytes_of(&params));
-                        gpu.device.cmd_dispatch(cmd, FRESNEL_TABLE_SIZE.div_ceil(64), 1, 1);
-                    }
+                    let groups = [FRESNEL_TABLE_SIZE.div_ceil(64), 1, 1];
+                    pipeline::dispatch(gpu, cmd, pipeline, layout, set, bytemuck::bytes_of(&params), groups);
                     image_barrier(
                         gpu,
                         cmd,

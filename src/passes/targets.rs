@@ -31,17 +31,6 @@ pub struct RenderTargetDesc<'a> {
 
 impl RenderTarget {
     pub fn new(gpu: &Gpu, desc: &RenderTargetDesc) -> Result<RenderTarget> {
-        let colour = Image::new(
-            gpu,
-            &ImageDesc {
-                name: &format!("{} colour", desc.name),
-                extent: desc.extent,
-                format: desc.colour_format,
-                usage: vk::ImageUsageFlags::COLOR_ATTACHMENT
-                    | vk::ImageUsageFlags::SAMPLED
-                    | vk::ImageUsageFlags::TRANSFER_SRC,
-            },
-        )?;
         let depth = Image::new(
             gpu,
             &ImageDesc {
@@ -51,25 +40,8 @@ impl RenderTarget {
                 usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
             },
         )?;
-        let render_pass = pipeline::render_pass(
-            gpu,
-            &RenderPassDesc {
-                name: desc.name,
-                color_format: desc.colour_format,
-                color_final_layout: desc.colour_layout,
-                depth_format: DEPTH_FORMAT,
-                load_depth: false,
-                store_depth: true,
-            },
-        )?;
-        let framebuffer = pipeline::framebuffer(
-            gpu,
-            &format!("{} framebuffer", desc.name),
-            render_pass,
-            &[colour.view, depth.view],
-            desc.extent,
-        )?;
-        Ok(RenderTarget { colour, depth: Some(depth), render_pass, framebuffer, colour_layout: desc.colour_layout })
+        let view = depth.view;
+        Self::with_depth(gpu, desc, Some(depth), view)
     }
 
     /// A colour target drawn over the depth that `other`'s pass left (loaded,
@@ -79,6 +51,17 @@ impl RenderTarget {
             Some(d) => d.view,
             None => return Err(crate::error::Error::Unsupported("a shared depth target must own its depth".into())),
         };
+        Self::with_depth(gpu, desc, None, depth_view)
+    }
+
+    /// The colour image, render pass and framebuffer over `depth_view`; the
+    /// depth is cleared when this target owns it (`depth`), loaded otherwise.
+    fn with_depth(
+        gpu: &Gpu,
+        desc: &RenderTargetDesc,
+        depth: Option<Image>,
+        depth_view: vk::ImageView,
+    ) -> Result<RenderTarget> {
         let colour = Image::new(
             gpu,
             &ImageDesc {
@@ -97,7 +80,7 @@ impl RenderTarget {
                 color_format: desc.colour_format,
                 color_final_layout: desc.colour_layout,
                 depth_format: DEPTH_FORMAT,
-                load_depth: true,
+                load_depth: depth.is_none(),
                 store_depth: true,
             },
         )?;
@@ -108,7 +91,7 @@ impl RenderTarget {
             &[colour.view, depth_view],
             desc.extent,
         )?;
-        Ok(RenderTarget { colour, depth: None, render_pass, framebuffer, colour_layout: desc.colour_layout })
+        Ok(RenderTarget { colour, depth, render_pass, framebuffer, colour_layout: desc.colour_layout })
     }
 
     /// Begins the render pass, clearing colour to `clear` and depth to 0 (the

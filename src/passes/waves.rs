@@ -130,26 +130,15 @@ impl WavesPass {
                 dst_access: vk::AccessFlags::SHADER_WRITE,
             },
         );
-        // SAFETY: recording outside a render pass; the set matches the layout.
-        unsafe {
-            gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.height_pipeline);
-            gpu.device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.height_layout,
-                0,
-                &[self.set],
-                &[],
-            );
-            gpu.device.cmd_push_constants(
-                cmd,
-                self.height_layout,
-                vk::ShaderStageFlags::COMPUTE,
-                0,
-                bytemuck::bytes_of(&push),
-            );
-            gpu.device.cmd_dispatch(cmd, groups, groups, 1);
-        }
+        pipeline::dispatch(
+            gpu,
+            cmd,
+            self.height_pipeline,
+            self.height_layout,
+            self.set,
+            bytemuck::bytes_of(&push),
+            [groups, groups, 1],
+        );
         image_barrier(
             gpu,
             cmd,
@@ -180,26 +169,15 @@ impl WavesPass {
             },
         );
         let params = [self.texel_size, 0.0f32, 0.0, 0.0];
-        // SAFETY: as above.
-        unsafe {
-            gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.normal_pipeline);
-            gpu.device.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.normal_layout,
-                0,
-                &[self.set],
-                &[],
-            );
-            gpu.device.cmd_push_constants(
-                cmd,
-                self.normal_layout,
-                vk::ShaderStageFlags::COMPUTE,
-                0,
-                bytemuck::bytes_of(&params),
-            );
-            gpu.device.cmd_dispatch(cmd, groups, groups, 1);
-        }
+        pipeline::dispatch(
+            gpu,
+            cmd,
+            self.normal_pipeline,
+            self.normal_layout,
+            self.set,
+            bytemuck::bytes_of(&params),
+            [groups, groups, 1],
+        );
         image_barrier(
             gpu,
             cmd,
