@@ -90,7 +90,8 @@ impl Renderer {
         let geometry = SceneGeometry::new(gpu, scene)?;
         let shared = SharedResources::new(gpu, geometry.material_layout)?;
         let reflection = ReflectionPass::new(gpu, &views, &shared, options.floor)?;
-        let refraction = RefractionPass::new(gpu, &views, &shared, options.floor)?;
+        let anything_below = scene.objects.iter().any(|o| o.bounds.min.y < scene.water.height);
+        let refraction = RefractionPass::new(gpu, &views, &shared, anything_below, options.floor)?;
         let waves = WavesPass::new(gpu, &scene.water)?;
         let fresnel = FresnelTable::new(gpu, scene.water.ior as f32)?;
         let main_view = RenderTarget::new(

@@ -54,3 +54,21 @@ fn every_bundled_scene_renders_with_every_method() {
     }
     common::finish(&gpu);
 }
+
+#[test]
+fn a_scene_with_nothing_below_the_water_gets_a_one_texel_refraction_map() {
+    // Only what the scene requires: a wall standing on the water, nothing
+    // under it; the refraction map can hold only deep water.
+    let text = common::scene_header([0.0, 2.0, 0.0], [0.0, 0.5, -10.0], [160, 120])
+        + &common::water(common::HARBOR_WAVES)
+        + &common::object("wall", "wall", [0.0, 0.0, -10.0], [20.0, 6.0, 1.0], [0.8, 0.7, 0.6]);
+    let scene = common::inline_scene("dry", &text);
+    let gpu = common::gpu();
+    let renderer = common::render(&gpu, &scene, Method::Dbs, false);
+    let refraction = renderer.read_refraction_map(&gpu).expect("refraction map");
+    let colour = renderer.read_colour(&gpu).expect("colour");
+    renderer.destroy(&gpu);
+    common::finish(&gpu);
+    assert_eq!((refraction.width, refraction.height), (1, 1));
+    common::assert_finite(&colour);
+}

@@ -21,12 +21,22 @@ pub struct RefractionPass {
 }
 
 impl RefractionPass {
-    pub fn new(gpu: &Gpu, views: &Views, shared: &SharedResources, with_floor: bool) -> Result<RefractionPass> {
+    /// `anything_below` says whether any object of the scene reaches below
+    /// the water; if none does, the map cannot show anything but deep water
+    /// and is one texel.
+    pub fn new(
+        gpu: &Gpu,
+        views: &Views,
+        shared: &SharedResources,
+        anything_below: bool,
+        with_floor: bool,
+    ) -> Result<RefractionPass> {
+        let extent = if anything_below { views.output_size } else { vk::Extent2D { width: 1, height: 1 } };
         let target = RenderTarget::new(
             gpu,
             &RenderTargetDesc {
                 name: "refraction map",
-                extent: views.output_size,
+                extent,
                 colour_format: views.distance_format,
                 colour_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             },
