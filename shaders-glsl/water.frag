@@ -90,10 +90,13 @@ void main() {
     // geometry nearer than DBS assumed, as where R sees the sky but R' meets
     // a nearby object: there the DBS point lands in the sky and its own
     // estimate cannot tell.
+    // Where R sees the sky, DBS is consistent when its point shows sky too.
     float dbs_residual = secant_residual(surface_point, reflect_dir, mirror_distance, reflection_uv);
+    bool sky_assumed = mirror_distance >= 0.999 * sky_distance();
+    bool sky_found = texture(reflection_distance, reflection_uv).a >= 0.999 * sky_distance();
     float probe = frame.water.w;
     float probe_residual = secant_residual(surface_point, reflect_dir, probe, reflection_uv_at(probe * reflect_dir));
-    bool doubtful = abs(dbs_residual) > ADAPTIVE_THRESHOLD * max(mirror_distance, 0.05)
+    bool doubtful = (sky_assumed ? !sky_found : abs(dbs_residual) > ADAPTIVE_THRESHOLD * max(mirror_distance, 0.05))
         || (probe < mirror_distance && probe_residual < 0.0);
     if (doubtful)
 #endif

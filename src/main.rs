@@ -40,7 +40,8 @@ enum Command {
         /// Scene file (TOML), e.g. assets/scenes/harbor.toml.
         #[arg(long, value_name = "FILE")]
         scene: PathBuf,
-        /// Reflection lookup: typical, dbs or dbp.
+        /// Reflection lookup: typical, dbs, dbp (the paper's), or direction, global,
+        /// dbs-iter1 to dbs-iter4, secant, adaptive.
         #[arg(long, default_value = "dbs")]
         method: Method,
         /// Output PNG.
@@ -64,7 +65,8 @@ enum Command {
         /// Scene file (TOML), e.g. assets/scenes/harbor.toml.
         #[arg(long, value_name = "FILE")]
         scene: PathBuf,
-        /// Methods to measure, comma-separated (the floor is always measured).
+        /// Methods to measure, comma-separated, from those of `render --method`
+        /// (the floor is always measured).
         #[arg(long, value_delimiter = ',', default_value = "typical,dbs,dbp")]
         methods: Vec<Method>,
         /// Measured frames per method.
