@@ -1,4 +1,5 @@
 #version 450
+#extension GL_EXT_control_flow_attributes : require
 // The water surface, per pixel (paper section 4, "render the water surface").
 // One METHOD_* macro picks where the reflection is looked up. The paper's
 // three (METHOD_TYPICAL, METHOD_DBS, METHOD_DBP) stay within what shader
@@ -71,7 +72,9 @@ void main() {
     // d_{i+1} = alpha(uv_i): re-read the distance where the last guess landed.
     float t = mirror_distance;
     vec2 reflection_uv = reflection_uv_at(t * reflect_dir);
-    for (int i = 0; i < ITERATIONS; ++i) {
+    // Unrolled: a fixed number of re-reads is a chain of dependent reads,
+    // not a loop (1 and 2 iterations fit shader model 2's four levels).
+    [[unroll]] for (int i = 0; i < ITERATIONS; ++i) {
         t = texture(reflection_distance, reflection_uv).a;
         reflection_uv = reflection_uv_at(t * reflect_dir);
     }
@@ -142,7 +145,9 @@ void main() {
     vec4 reflection = texture(reflection_map, reflection_uv);
 
 #if defined(ANALYSIS)
-    out_colour = vec4(reflection_uv, reflection.a, mirror_distance);
+    // The distance where the lookup landed, unfiltered (an extra read that
+    // only the analysis output makes).
+    out_colour = vec4(reflection_uv, texture(reflection_distance, reflection_uv).a, mirror_distance);
 #else
     // The refraction lookup: the underwater point along the straight eye ray
     // at path length s, moved by how much the wave turns the refracted ray
@@ -150,7 +155,9 @@ void main() {
     vec2 refraction_uv0 = clip_to_uv(in_view_clip);
     float path0 = texture(refraction_path, refraction_uv0).a;
     vec3 bend = refract(eye_dir, wave_normal, frame.wave_params.z) - refract(eye_dir, vec3(0.0, 1.0, 0.0), frame.wave_params.z);
-    vec4 refraction = texture(refraction_map, clip_to_uv(in_view_clip + frame.view_proj * vec4(path0 * bend, 0.0)));
+    // uv(P + s (E + T' - T)): the clip position of P + s E is (1 + s/|P|) times
+    // P's (the same eye ray), plus the projected bend.
+    vec4 refraction = texture(refraction_map, clip_to_uv(in_view_clip + frame.view_proj * vec4(path0 * (eye_dir + bend), 0.0)));
 
     // Both Fresnel terms with one read, at the eye's incidence angle.
     float cos_alpha = clamp(dot(-eye_dir, wave_normal), 0.0, 1.0);

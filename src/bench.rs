@@ -133,27 +133,45 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
     }
     let mut renderer =
         Renderer::new(gpu, scene, RendererOptions { analysis: false, floor: true, f32_distances: false })?;
+    if let Some(d) = options.global_distance {
+        renderer.global_distance = d;
+    }
+    // Each method once, in the order given.
     let mut shadings = vec![Shading::Floor];
-    shadings.extend(options.methods.iter().map(|&m| Shading::Lookup(m)));
+    for &m in &options.methods {
+        if !shadings.contains(&Shading::Lookup(m)) {
+            shadings.push(Shading::Lookup(m));
+        }
+    }
 
     let rounds = options.warmup + options.frames;
     let progress = progress_bar((rounds * shadings.len()) as u64);
     let mut records = Vec::with_capacity(options.frames * shadings.len());
     let mut last_stats = None;
-    for round in 0..rounds {
-        let time = round as f32 * SECONDS_PER_ROUND;
-        for k in 0..shadings.len() {
-            let shading = shadings[(round + k) % shadings.len()];
-            let stats = renderer.render_shaded(gpu, shading, time)?;
-            if round >= options.warmup {
-                records.push(FrameRecord { round: round - options.warmup, shading, stats: stats.clone() });
+    let measured = (|| {
+        for round in 0..rounds {
+            let time = round as f32 * SECONDS_PER_ROUND;
+            for k in 0..shadings.len() {
+                let shading = shadings[(round + k) % shadings.len()];
+                let stats = renderer.render_shaded(gpu, shading, time)?;
+                if round >= options.warmup {
+                    records.push(FrameRecord { round: round - options.warmup, shading, stats: stats.clone() });
+                }
+                last_stats = Some(stats);
+                progress.inc(1);
             }
-            last_stats = Some(stats);
-            progress.inc(1);
         }
-    }
+        Ok(())
+    })();
     progress.finish_and_clear();
-    let last = last_stats.ok_or_else(|| Error::InvalidParameter("no frame was rendered".into()))?;
+    if let Err(e) = measured {
+        renderer.destroy(gpu);
+        return Err(e);
+    }
+    let Some(last) = last_stats else {
+        renderer.destroy(gpu);
+        return Err(Error::InvalidParameter("no frame was rendered".into()));
+    };
 
     let mut methods = BTreeMap::new();
     for &shading in &shadings {
@@ -253,15 +271,19 @@ pub fn summary(values: &[f64]) -> Summary {
 }
 
 /// Median of paired ratios with the order-statistic 95 % interval: the
-/// j-th and (n-j+1)-th smallest of n values, j = n/2 - 1.96 sqrt(n)/2.
+/// j-th and (n-j+1)-th smallest of n values (counting from 1),
+/// j = floor(n/2 - 1.96 sqrt(n)/2), at least 1.
 pub fn paired_ratio(ratios: &[f64]) -> Ratio {
     let mut sorted = ratios.to_vec();
     sorted.sort_by(f64::total_cmp);
     let n = sorted.len();
+    if n == 0 {
+        return Ratio { median: f64::NAN, ci95_low: f64::NAN, ci95_high: f64::NAN };
+    }
     let half_width = 1.96 * (n as f64).sqrt() / 2.0;
-    let j = ((n as f64 / 2.0 - half_width).floor().max(0.0)) as usize;
-    let k = (n - 1).saturating_sub(j);
-    Ratio { median: quantile(&sorted, 0.5), ci95_low: sorted[j.min(n - 1)], ci95_high: sorted[k] }
+    let j = ((n as f64 / 2.0 - half_width).floor() as usize).max(1);
+    let (low, high) = (j - 1, (n - j).min(n - 1));
+    Ratio { median: quantile(&sorted, 0.5), ci95_low: sorted[low], ci95_high: sorted[high] }
 }
 
 impl BenchReport {

@@ -205,12 +205,13 @@ fn render(
             ];
         }
         gpu.check_validation()?;
-        output::write_png(out, &output::colour_image(&colour))?;
+        // The layers first: if one cannot be written, no image stands as the result.
         if let Some(dir) = layers {
             for (name, image) in &layer_images {
                 output::write_png(&dir.join(name), image)?;
             }
         }
+        output::write_png(out, &output::colour_image(&colour))?;
         eprintln!(
             "waterline: {} ({}x{}, {method}) on {}: {:.1} ms; triangles drawn: reflection {}, refraction {}, main {}, water {}",
             out.display(),
@@ -231,14 +232,13 @@ fn render(
 
 fn bench(
     scene_path: &Path,
-    mut methods: Vec<Method>,
+    methods: Vec<Method>,
     frames: usize,
     warmup: usize,
     size: Option<[u32; 2]>,
     out: &Path,
     gpu_args: &GpuArgs,
 ) -> Result<()> {
-    methods.dedup();
     let mut scene = Scene::load(scene_path)?;
     if let Some(size) = size {
         scene.set_size(size)?;

@@ -81,7 +81,7 @@ pub struct Renderer {
 
 impl Renderer {
     pub fn new(gpu: &Gpu, scene: &Scene, options: RendererOptions) -> Result<Renderer> {
-        let mut views = Views::new(scene);
+        let mut views = Views::new(scene)?;
         if options.f32_distances {
             views.distance_format = vk::Format::R32G32B32A32_SFLOAT;
         }

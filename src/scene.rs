@@ -234,6 +234,12 @@ pub struct Scene {
 
 /// The largest output side the command line and scenes accept.
 pub const MAX_OUTPUT_SIDE: u32 = 16384;
+/// The largest texture side a scene may use.
+pub const MAX_TEXTURE_SIDE: u32 = 8192;
+/// Coordinates beyond this many metres from the origin are refused: the host
+/// works in f64, but eye-relative f32 positions and the squared distances the
+/// shaders form must stay far from f32's range (3.4e38).
+pub const MAX_COORDINATE: f64 = 1.0e9;
 
 impl Scene {
     /// Loads and checks a scene file and every model and texture it names.
@@ -338,6 +344,19 @@ impl Scene {
                 water.max_slope()
             )));
         }
+        let water_far = (water.centre.abs() + water.extent * 0.5).max_element().max(water.height.abs());
+        for (what, magnitude) in [
+            ("camera.position", camera.position.abs().max_element()),
+            ("camera.target", camera.target.abs().max_element()),
+            ("water (centre, extent, height)", water_far),
+            ("water.tile", tile),
+        ] {
+            if magnitude > MAX_COORDINATE {
+                return Err(bad(format!(
+                    "{what} reaches {magnitude:.3e} m, beyond the {MAX_COORDINATE:.0e} m waterline renders"
+                )));
+            }
+        }
         if camera.position.y <= water.height {
             return Err(bad(format!(
                 "the camera (y = {}) is on or under the water (y = {}); waterline renders from above the water",
@@ -372,6 +391,16 @@ impl Scene {
                     let texture_path = base.join(t);
                     let image = image::open(&texture_path)
                         .map_err(|e| Error::input(&texture_path, format!("cannot read texture: {e}")))?;
+                    if image.width() > MAX_TEXTURE_SIDE || image.height() > MAX_TEXTURE_SIDE {
+                        return Err(Error::input(
+                            &texture_path,
+                            format!(
+                                "texture of {}x{} is larger than {MAX_TEXTURE_SIDE} texels per side",
+                                image.width(),
+                                image.height()
+                            ),
+                        ));
+                    }
                     Some(image.to_rgba8())
                 }
             };
@@ -380,6 +409,13 @@ impl Scene {
             let mut bounds = Bounds::empty();
             for v in &meshes[mesh].vertices {
                 bounds.include(transform.transform_point3(DVec3::from(v.position.map(f64::from))));
+            }
+            if !(bounds.min.abs().max(bounds.max.abs()).max_element() <= MAX_COORDINATE) {
+                return Err(bad(format!(
+                    "{} reaches {:.3e} m from the origin, beyond the {MAX_COORDINATE:.0e} m waterline renders",
+                    field("position/scale"),
+                    bounds.min.abs().max(bounds.max.abs()).max_element()
+                )));
             }
             objects.push(Object { name: o.name.clone(), mesh, transform, colour, texture, bounds });
         }

@@ -65,7 +65,8 @@ pub struct MethodFigures {
     /// the reflection map, in reflection-map pixels, over the pixels whose
     /// true hit shows in it.
     pub lookup_error_px: ErrorSummary,
-    /// In the band along the waterlines: the share of pixels whose lookup
+    /// In the band along the waterlines (true hit within `BAND_DISTANCE` and
+    /// shown in the map): the share of pixels whose lookup
     /// samples sky while the truth is geometry, or samples another object.
     pub gap_rate: f64,
     pub band_sky_rate: f64,
@@ -96,7 +97,13 @@ pub struct TradeoffReport {
     pub water_pixels: usize,
     /// Water pixels whose true hit is geometry that shows in the reflection map.
     pub measured_pixels: usize,
+    /// Pixels whose true hit is within the band's distance and shows in the
+    /// reflection map: the band of the gap rate.
     pub band_pixels: usize,
+    /// Pixels whose true hit is that near but does not show in the map (it is
+    /// hidden there, or outside it): no lookup into the map can find them, so
+    /// they are left out of the gap rate.
+    pub band_unreachable_pixels: usize,
     /// Perturbed rays that point below the horizon (excluded: they re-enter
     /// the water).
     pub below_horizon_pixels: usize,
@@ -212,7 +219,11 @@ impl Frame<'_> {
                     let d = nearest(self.reflection, uv).w;
                     (d - expected).abs() <= 0.02 * expected + 0.05
                 };
-                let colour = if shown { bilinear(self.reflection, uv, false).truncate() } else { shade(scene, &hit) };
+                let colour = if shown {
+                    bilinear(self.reflection, uv, false).truncate()
+                } else {
+                    shade(scene, &hit, reflect_dir)
+                };
                 Truth { uv: shown.then_some(uv), hit: Some(hit), colour }
             }
             None => {
@@ -226,10 +237,13 @@ impl Frame<'_> {
     }
 }
 
-/// The scene shader's lighting at a traced hit (face normal, no texture).
-fn shade(scene: &Scene, hit: &Hit) -> Vec3 {
+/// The scene shader's lighting at a traced hit, for hits the reflection map
+/// does not show (the face normal, turned towards the ray's origin, stands in
+/// for the interpolated one; textures are not sampled).
+fn shade(scene: &Scene, hit: &Hit, ray_dir: glam::DVec3) -> Vec3 {
     let object = &scene.objects[hit.object];
-    let sun = hit.normal.as_vec3().dot(scene.sun.direction).abs();
+    let normal = if hit.normal.dot(ray_dir) > 0.0 { -hit.normal } else { hit.normal };
+    let sun = normal.as_vec3().dot(scene.sun.direction).max(0.0);
     object.colour * (scene.sun.ambient + scene.sun.colour * sun)
 }
 
@@ -331,8 +345,9 @@ fn measure(
     let truths: Vec<Option<Truth>> = pixels.par_iter().map(|&(x, y)| frame.truth(scene, &tracer, x, y)).collect();
     let below_horizon = truths.iter().filter(|t| t.is_none()).count();
     let measured = truths.iter().filter(|t| matches!(t, Some(Truth { uv: Some(_), hit: Some(_), .. }))).count();
-    let band =
-        truths.iter().filter(|t| matches!(t, Some(Truth { hit: Some(h), .. }) if h.distance < BAND_DISTANCE)).count();
+    let near = |t: &&Option<Truth>| matches!(t, Some(Truth { hit: Some(h), .. }) if h.distance < BAND_DISTANCE);
+    let band = truths.iter().filter(near).filter(|t| matches!(t, Some(Truth { uv: Some(_), .. }))).count();
+    let band_unreachable = truths.iter().filter(near).count() - band;
 
     // The truth's reflected colours, as an image.
     let mut truth_colour = vec![[0u8; 3]; (width * height) as usize];
@@ -411,6 +426,7 @@ fn measure(
         water_pixels: pixels.len(),
         measured_pixels: measured,
         band_pixels: band,
+        band_unreachable_pixels: band_unreachable,
         below_horizon_pixels: below_horizon,
         global_distance: global_distance as f64,
         timing_frames: 0,
@@ -472,7 +488,9 @@ fn method_errors(
             }
             _ => heat.put_pixel(x, y, image::Rgb([90, 90, 90])),
         }
-        if let Some(hit) = truth.hit.filter(|h| h.distance < BAND_DISTANCE) {
+        // The band: pixels whose true hit is near (along each waterline) and
+        // shows in the reflection map, so that a lookup can find it.
+        if let (Some(hit), Some(_)) = (truth.hit.filter(|h| h.distance < BAND_DISTANCE), truth.uv) {
             errors.band += 1;
             if looked_up >= views.sky_distance * 0.999 {
                 errors.band_sky += 1;
@@ -529,8 +547,8 @@ impl TradeoffReport {
             self.device
         );
         s += &format!(
-            "{} water pixels; {} with a true hit shown in the reflection map; {} in the band (true hit within {BAND_DISTANCE} m); {} perturbed rays below the horizon\n",
-            self.water_pixels, self.measured_pixels, self.band_pixels, self.below_horizon_pixels
+            "{} water pixels; {} with a true hit shown in the reflection map; {} in the band (true hit within {BAND_DISTANCE} m and shown in the map; {} more that near are not in the map); {} perturbed rays below the horizon\n",
+            self.water_pixels, self.measured_pixels, self.band_pixels, self.band_unreachable_pixels, self.below_horizon_pixels
         );
         s += &format!("global distance: {:.2} m (the median d)\n", self.global_distance);
         s += &format!(

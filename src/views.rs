@@ -7,6 +7,7 @@
 use ash::vk;
 use glam::{DMat4, DVec3, Mat4, Vec3, Vec4};
 
+use crate::error::{Error, Result};
 use crate::optics;
 use crate::scene::{Bounds, Scene};
 
@@ -45,7 +46,10 @@ pub struct Views {
 }
 
 impl Views {
-    pub fn new(scene: &Scene) -> Views {
+    /// The views of `scene`; an error when the reflection map cannot cover
+    /// what the perturbed rays can reach (a field of view or aspect ratio so
+    /// wide that a half-angle plus the waves' deviation passes 80 degrees).
+    pub fn new(scene: &Scene) -> Result<Views> {
         let camera = &scene.camera;
         let eye = camera.position;
         let [width, height] = camera.size;
@@ -65,8 +69,24 @@ impl Views {
         // The perturbed rays leave the mirror rays by up to twice the waves'
         // steepest tilt: widen each half-angle by that.
         let deviation = optics::max_reflection_deviation(scene.water.max_slope() as f32) * DEVIATION_MARGIN;
-        let reflection_half_y = (half_y + deviation).min(MAX_HALF_ANGLE);
-        let reflection_half_x = (half_x + deviation).min(MAX_HALF_ANGLE);
+        let widest = (half_y.max(half_x) + deviation).to_degrees();
+        if widest > MAX_HALF_ANGLE.to_degrees() {
+            return Err(Error::input(
+                &scene.path,
+                format!(
+                    "the view's half-angle ({:.1} deg at {}x{}) plus the waves' deviation ({:.1} deg) is {widest:.1} deg, \
+                     beyond the {:.0} deg the reflection map can cover: narrow the field of view or the aspect ratio, \
+                     or calm the waves",
+                    half_y.max(half_x).to_degrees(),
+                    width,
+                    height,
+                    deviation.to_degrees(),
+                    MAX_HALF_ANGLE.to_degrees()
+                ),
+            ));
+        }
+        let reflection_half_y = half_y + deviation;
+        let reflection_half_x = half_x + deviation;
         let reflection_aspect = reflection_half_x.tan() / reflection_half_y.tan();
         let reflection_projection = glam::camera::rh::proj::vulkan::perspective_infinite_reverse(
             2.0 * reflection_half_y,
@@ -92,7 +112,7 @@ impl Views {
             vk::Format::R16G16B16A16_SFLOAT
         };
 
-        Views {
+        Ok(Views {
             eye,
             output_size: vk::Extent2D { width, height },
             reflection_size,
@@ -105,7 +125,7 @@ impl Views {
             water_height: (scene.water.height - eye.y) as f32,
             sky_distance,
             distance_format,
-        }
+        })
     }
 
     /// Object-to-eye-relative-world for an object's world transform (in f64,

@@ -310,3 +310,9 @@ fn out_without_extension() {
     let run = render_with("out_without_extension", "out", &["--scene", VALID, "--size", "64x48"], |_| {});
     assert_error(&run, &["--out", ".png"]);
 }
+
+#[test]
+fn a_field_of_view_the_reflection_map_cannot_cover() {
+    let run = render_scene("wide_field_of_view", "wide_fov.toml");
+    assert_error(&run, &["wide_fov.toml", "deviation", "field of view"]);
+}

@@ -98,8 +98,9 @@ fn paired_ratio_interval_brackets_the_median() {
     let r = paired_ratio(&ratios);
     assert!((r.median - 1.0).abs() < 1e-12);
     assert!(r.ci95_low < r.median && r.median < r.ci95_high);
-    // For n = 101 the order-statistic interval spans the 41st to the 61st value.
-    assert!((r.ci95_low - 0.990).abs() < 1e-9 && (r.ci95_high - 1.010).abs() < 1e-9, "{r:?}");
+    // For n = 101, j = floor(50.5 - 9.85) = 40: the interval spans the 40th
+    // to the 62nd smallest value.
+    assert!((r.ci95_low - 0.989).abs() < 1e-9 && (r.ci95_high - 1.011).abs() < 1e-9, "{r:?}");
     let s = summary(&[3.0, 1.0, 2.0, 5.0, 4.0]);
     assert_eq!((s.median, s.mean), (3.0, 3.0));
     assert!((s.p5 - 1.2).abs() < 1e-12 && (s.p95 - 4.8).abs() < 1e-12);

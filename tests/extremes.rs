@@ -93,11 +93,27 @@ fn scenes_from_ten_centimetres_to_ten_kilometres_across() {
 fn steep_waves() {
     let gpu = common::gpu();
     let mut scene = harbor();
-    // Make the waves as steep as the scene format allows (slope 2, 63 degrees).
+    // As steep as the reflection map can follow for this view: the widest
+    // half-angle (horizontal, 31.8 degrees) plus the deviation of the
+    // perturbed rays (1.1 x 2 atan(slope)) within 80 degrees; 95 % of that.
+    let half_x = (SIZE[0] as f64 / SIZE[1] as f64 * (scene.camera.fov_y / 2.0).tan()).atan();
+    let steepest = ((80f64.to_radians() - half_x) / 1.1 / 2.0).tan();
     let slope = scene.water.max_slope();
     for wave in &mut scene.water.waves {
-        wave.amplitude *= 1.95 / slope;
+        wave.amplitude *= 0.95 * steepest / slope;
     }
+    println!("waves steepened to a slope of {:.3}", scene.water.max_slope());
     render_checked(&gpu, &scene, "steep");
+
+    // Steeper than that, the renderer refuses the scene with a clear error.
+    for wave in &mut scene.water.waves {
+        wave.amplitude *= 1.2;
+    }
+    let refused = Renderer::new(&gpu, &scene, RendererOptions { analysis: false, floor: false, f32_distances: false });
+    let message = refused.err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(
+        message.contains("harbor.toml") && message.contains("deviation"),
+        "steeper waves were not refused: '{message}'"
+    );
     common::finish(&gpu);
 }

@@ -83,8 +83,33 @@ impl Buffer {
         staging.write(0, bytes)?;
         let result = super::commands::submit_once(gpu, |cmd| {
             let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: bytes.len() as u64 };
+            // The copy's writes are made visible to the stages that read
+            // vertex, index and uniform data in later submissions.
+            let barrier = vk::BufferMemoryBarrier::default()
+                .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
+                .dst_access_mask(
+                    vk::AccessFlags::VERTEX_ATTRIBUTE_READ
+                        | vk::AccessFlags::INDEX_READ
+                        | vk::AccessFlags::UNIFORM_READ,
+                )
+                .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                .buffer(buffer.buffer)
+                .offset(0)
+                .size(vk::WHOLE_SIZE);
             // SAFETY: both buffers are large enough and in use only by this command.
-            unsafe { gpu.device.cmd_copy_buffer(cmd, staging.buffer, buffer.buffer, &[region]) };
+            unsafe {
+                gpu.device.cmd_copy_buffer(cmd, staging.buffer, buffer.buffer, &[region]);
+                gpu.device.cmd_pipeline_barrier(
+                    cmd,
+                    vk::PipelineStageFlags::TRANSFER,
+                    vk::PipelineStageFlags::VERTEX_INPUT | vk::PipelineStageFlags::VERTEX_SHADER,
+                    vk::DependencyFlags::empty(),
+                    &[],
+                    &[barrier],
+                    &[],
+                );
+            }
             Ok(())
         });
         staging.destroy(gpu);

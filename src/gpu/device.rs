@@ -292,14 +292,29 @@ impl Gpu {
             debug_settings: Default::default(),
             buffer_device_address: false,
             allocation_sizes: Default::default(),
-        })
-        .map_err(|source| Error::Allocation { name: "allocator".into(), source })?;
+        });
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(source) => {
+                // SAFETY: nothing was created from the device yet.
+                unsafe { device.destroy_device(None) };
+                return Err(Error::Allocation { name: "allocator".into(), source });
+            }
+        };
 
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(queue_family)
             .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
         // SAFETY: valid create info.
-        let command_pool = unsafe { device.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
+        let command_pool = match unsafe { device.create_command_pool(&pool_info, None) } {
+            Ok(pool) => pool,
+            Err(e) => {
+                drop(allocator);
+                // SAFETY: the allocator, the only object made from the device, is gone.
+                unsafe { device.destroy_device(None) };
+                return Err(Error::vulkan("vkCreateCommandPool", e));
+            }
+        };
 
         let driver = driver_string(&instance, physical_device, &properties);
         let info = DeviceInfo {
