@@ -145,9 +145,10 @@ void main() {
     vec4 reflection = texture(reflection_map, reflection_uv);
 
 #if defined(ANALYSIS)
-    // The distance where the lookup landed, unfiltered (an extra read that
-    // only the analysis output makes).
-    out_colour = vec4(reflection_uv, texture(reflection_distance, reflection_uv).a, mirror_distance);
+    // The distance where the lookup landed, filtered as the colour is: it is
+    // d_sky only where every tap the colour blends is sky, that is where the
+    // pixel shows pure sky.
+    out_colour = vec4(reflection_uv, reflection.a, mirror_distance);
 #else
     // The refraction lookup: the underwater point along the straight eye ray
     // at path length s, moved by how much the wave turns the refracted ray

@@ -69,7 +69,7 @@ fn tradeoff_reports_every_method() {
         assert!(heat_map_has_water(&out.join(format!("heat-{name}.png"))), "{name}: the heat map is empty");
     }
     assert!(
-        json["band_pixels"].as_u64().unwrap_or(0) > 100,
+        json["band_pixels"].as_u64().unwrap_or(0) > 20,
         "too few pixels along the waterline: {}",
         json["band_pixels"]
     );
