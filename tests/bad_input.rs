@@ -316,3 +316,9 @@ fn a_field_of_view_the_reflection_map_cannot_cover() {
     let run = render_scene("wide_field_of_view", "wide_fov.toml");
     assert_error(&run, &["wide_fov.toml", "deviation", "field of view"]);
 }
+
+#[test]
+fn finite_coordinates_beyond_f32s_range() {
+    let run = render_scene("huge_scale", "huge_scale.toml");
+    assert_error(&run, &["huge_scale.toml", "beyond the"]);
+}
