@@ -89,18 +89,21 @@ void main() {
 #if defined(METHOD_ADAPTIVE)
     // Refine only where DBS is in doubt: the paper's error estimate (the
     // distance found at the DBS point differs from the one DBS assumed), or
-    // a probe at the scene's median distance (frame.water.w) that finds
-    // geometry nearer than DBS assumed, as where R sees the sky but R' meets
-    // a nearby object: there the DBS point lands in the sky and its own
-    // estimate cannot tell.
+    // probes along R' around the scene's median distance (frame.water.w)
+    // that find geometry nearer than DBS assumed, as where R sees the sky but
+    // R' meets a nearby object: there the DBS point lands in the sky and its
+    // own estimate cannot tell.
     // Where R sees the sky, DBS is consistent when its point shows sky too.
     float dbs_residual = secant_residual(surface_point, reflect_dir, mirror_distance, reflection_uv);
     bool sky_assumed = mirror_distance >= 0.999 * sky_distance();
     bool sky_found = texture(reflection_distance, reflection_uv).a >= 0.999 * sky_distance();
-    float probe = frame.water.w;
-    float probe_residual = secant_residual(surface_point, reflect_dir, probe, reflection_uv_at(probe * reflect_dir));
-    bool doubtful = (sky_assumed ? !sky_found : abs(dbs_residual) > ADAPTIVE_THRESHOLD * max(mirror_distance, 0.05))
-        || (probe < mirror_distance && probe_residual < 0.0);
+    bool doubtful = sky_assumed ? !sky_found : abs(dbs_residual) > ADAPTIVE_THRESHOLD * max(mirror_distance, 0.05);
+    // Probes at a fifth of, at, and at five times the scene's median distance.
+    [[unroll]] for (int i = 0; i < 3; ++i) {
+        float probe = frame.water.w * (i == 0 ? 0.2 : (i == 1 ? 1.0 : 5.0));
+        float probe_residual = secant_residual(surface_point, reflect_dir, probe, reflection_uv_at(probe * reflect_dir));
+        doubtful = doubtful || (probe < mirror_distance && probe_residual < 0.0);
+    }
     if (doubtful)
 #endif
     {

@@ -28,8 +28,9 @@ pub enum Method {
     Secant,
     /// DBS, refined by that search (8 linear steps) only where DBS is in doubt: the distance
     /// found at the DBS point differs from the one DBS assumed by more than
-    /// 5 % (the paper's error estimate), or a probe along `R'` at the scene's
-    /// median distance (`global_distance`) is already behind a surface.
+    /// 5 % (the paper's error estimate), or one of three probes along `R'`
+    /// (at 0.2, 1 and 5 times the scene's median distance, `global_distance`)
+    /// is already behind a surface.
     Adaptive,
 }
 
