@@ -176,11 +176,7 @@ fn render(
         scene.set_size(size)?;
     }
     let gpu = open_gpu(gpu_args)?;
-    let renderer = Renderer::new(&gpu, &scene, RendererOptions::default());
-    let mut renderer = match renderer {
-        Ok(r) => r,
-        Err(e) => return Err(e),
-    };
+    let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default())?;
     let result = (|| {
         let stats = renderer.render(&gpu, method, time)?;
         let colour = renderer.read_colour(&gpu)?;

@@ -410,6 +410,7 @@ impl Scene {
             for v in &meshes[mesh].vertices {
                 bounds.include(transform.transform_point3(DVec3::from(v.position.map(f64::from))));
             }
+            // Written as "not within" so that a NaN reach is refused too.
             if !(bounds.min.abs().max(bounds.max.abs()).max_element() <= MAX_COORDINATE) {
                 return Err(bad(format!(
                     "{} reaches {:.3e} m from the origin, beyond the {MAX_COORDINATE:.0e} m waterline renders",

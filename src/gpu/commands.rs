@@ -68,7 +68,7 @@ impl CommandContext {
 /// Records with `record` into a fresh command buffer, submits it and waits.
 pub fn submit_once(gpu: &Gpu, record: impl FnOnce(vk::CommandBuffer) -> Result<()>) -> Result<()> {
     let context = CommandContext::new(gpu, "one-shot commands")?;
-    let result = context.begin(gpu).and_then(|cmd| record(cmd)).and_then(|_| context.submit_and_wait(gpu).map(|_| ()));
+    let result = context.begin(gpu).and_then(record).and_then(|_| context.submit_and_wait(gpu).map(|_| ()));
     if result.is_err() {
         let _ = gpu.wait_idle();
     }
