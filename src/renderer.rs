@@ -219,10 +219,6 @@ impl Renderer {
         read_float_image(gpu, &self.fresnel.image, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
     }
 
-    pub fn scene(&self) -> &Scene {
-        &self.scene
-    }
-
     /// Sets the typical method's constant for the frames that follow.
     pub fn set_typical_k(&mut self, k: f64) {
         self.scene.water.typical_k = k;

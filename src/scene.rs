@@ -439,10 +439,6 @@ impl Scene {
         b
     }
 
-    pub fn triangle_count(&self) -> usize {
-        self.objects.iter().map(|o| self.meshes[o.mesh].triangle_count()).sum()
-    }
-
     /// Sets the output size, checking it as the scene file's size is checked.
     pub fn set_size(&mut self, size: [u32; 2]) -> Result<()> {
         check_size(Path::new("--size"), "size", size).map_err(|_| {
