@@ -31,6 +31,17 @@ const MODULES: &[(&str, &str, &[&str])] = &[
     ("water_dbs_iter4.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=4"]),
     ("water_secant.frag", "water.frag", &["METHOD_SECANT", "LINEAR_STEPS=12", "REFINE_STEPS=3"]),
     (
+        "water_march.frag",
+        "water.frag",
+        &[
+            "METHOD_MARCH",
+            "MARCH_STEP_PX=8.0",
+            "MARCH_MAX_ITERATIONS=16",
+            "MARCH_DEPTH_TOLERANCE=0.5",
+            "MARCH_BRACKET_PX=2.0",
+        ],
+    ),
+    (
         "water_adaptive.frag",
         "water.frag",
         &["METHOD_ADAPTIVE", "LINEAR_STEPS=8", "REFINE_STEPS=3", "ADAPTIVE_THRESHOLD=0.05"],
@@ -45,6 +56,18 @@ const MODULES: &[(&str, &str, &[&str])] = &[
     ("water_dbs_iter3_analysis.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=3", "ANALYSIS"]),
     ("water_dbs_iter4_analysis.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=4", "ANALYSIS"]),
     ("water_secant_analysis.frag", "water.frag", &["METHOD_SECANT", "LINEAR_STEPS=12", "REFINE_STEPS=3", "ANALYSIS"]),
+    (
+        "water_march_analysis.frag",
+        "water.frag",
+        &[
+            "METHOD_MARCH",
+            "MARCH_STEP_PX=8.0",
+            "MARCH_MAX_ITERATIONS=16",
+            "MARCH_DEPTH_TOLERANCE=0.5",
+            "MARCH_BRACKET_PX=2.0",
+            "ANALYSIS",
+        ],
+    ),
     (
         "water_adaptive_analysis.frag",
         "water.frag",

@@ -6,7 +6,7 @@
 layout(local_size_x = 64) in;
 
 // Every member is a vec4, so std430 and the test's #[repr(C)] structs agree
-// without padding: 9 and 8 vec4s.
+// without padding: 10 and 9 vec4s.
 struct OpticsInput {
     vec4 surface;      // xyz: P on the water plane, w: plane height h
     vec4 eye;          // xyz: E, w: d
@@ -17,6 +17,7 @@ struct OpticsInput {
     vec4 clip;         // a clip-space position for clip_to_uv
     vec4 typical;      // xy: uv0, zw: k
     vec4 fresnel;      // x: cos of the incidence angle, y: n1, z: n2
+    vec4 segment;      // x: s, y: far_t, z: w0, w: far_w for segment_t; segment_s of t = eye.w (d)
 };
 
 struct OpticsOutput {
@@ -29,6 +30,7 @@ struct OpticsOutput {
     vec4 mirrored_dir;    // xyz: mirror_direction(E)
     vec4 reflected;       // xyz: reflect(E, N')
     vec4 refracted;       // xyz: refract(E, N', eta)
+    vec4 segment;         // x: segment_t, y: segment_s
 };
 
 layout(std430, set = 0, binding = 0) readonly buffer Inputs { OpticsInput inputs[]; };
@@ -59,5 +61,7 @@ void main() {
     o.mirrored_dir = vec4(mirror_direction(r.eye.xyz), 0.0);
     o.reflected = vec4(reflect(r.eye.xyz, r.wave_normal.xyz), 0.0);
     o.refracted = vec4(refract(r.eye.xyz, r.wave_normal.xyz, eta), 0.0);
+    vec4 g = r.segment;
+    o.segment = vec4(segment_t(g.x, g.y, g.z, g.w), segment_s(d, g.y, g.z, g.w), 0.0, 0.0);
     outputs[i] = o;
 }

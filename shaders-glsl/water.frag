@@ -6,8 +6,8 @@
 // model 2 allowed: no loops, no branches, six texture reads at most two
 // dependent levels deep. The refined lookups (METHOD_DBS_ITERATIVE with
 // ITERATIONS, METHOD_SECANT with LINEAR_STEPS and REFINE_STEPS,
-// METHOD_ADAPTIVE with those and ADAPTIVE_THRESHOLD) loop and need
-// shader model 3; METHOD_DIRECTION and METHOD_GLOBAL are the lookups of
+// METHOD_ADAPTIVE with those and ADAPTIVE_THRESHOLD, METHOD_MARCH with the
+// MARCH_* constants) loop and need shader model 3; METHOD_DIRECTION and METHOD_GLOBAL are the lookups of
 // public engines (distance at infinity; one distance for the scene).
 // ANALYSIS: instead of a colour, write what the lookup used
 // (uv.x, uv.y, the distance found at uv, d at the unperturbed coordinate).
@@ -36,6 +36,143 @@ const float FRESNEL_TABLE_SIZE = 256.0;
 vec2 reflection_uv_at(vec3 offset) {
     return clip_to_uv(in_reflection_clip + frame.reflection_view_proj * vec4(mirror_direction(offset), 0.0));
 }
+
+#if defined(METHOD_MARCH)
+// The march: R' walked through the reflection map in steps measured in map
+// pixels. The ray P + t R', mirrored, is C(t) = C0 + t D in the map's clip
+// space; its image is a straight segment from uv(P) to uv(P + T R'), and a
+// point a fraction s along that segment (in map pixels) is, by
+// perspective-correct interpolation (t/w and 1/w are linear in s),
+//   t(s) = s T w0 / ((1 - s) wT + s w0).
+struct MapRay {
+    vec3 mirrored_point;      // M(P)
+    vec3 mirrored_dir;        // M(R')
+    float far_t;              // T: the end of the segment along R'
+    float w0;                 // C(0).w
+    float far_w;              // C(T).w
+    vec2 uv_start;            // uv(P)
+    vec2 uv_end;              // uv(P + T R')
+    float end_s;              // where the segment leaves the map (1 if it does not)
+    vec2 map_size;
+    vec2 start_px;            // uv_start in map pixels
+    vec2 delta_px;            // uv_end - uv_start in map pixels
+};
+
+MapRay map_ray(vec3 surface_point, vec3 reflect_dir) {
+    MapRay ray;
+    ray.mirrored_point = mirror_point(surface_point, water_height());
+    ray.mirrored_dir = mirror_direction(reflect_dir);
+    vec4 c0 = in_reflection_clip;
+    vec4 dir = frame.reflection_view_proj * vec4(ray.mirrored_dir, 0.0);
+    // A ray turning towards the mirrored eye's back plane ends before it
+    // crosses it (w must stay positive); otherwise at the sky distance.
+    ray.far_t = dir.w < 0.0 ? min(sky_distance(), 0.5 * c0.w / -dir.w) : sky_distance();
+    vec4 c1 = c0 + ray.far_t * dir;
+    ray.w0 = c0.w;
+    ray.far_w = c1.w;
+    ray.uv_start = c0.xy / c0.w * 0.5 + 0.5;
+    ray.uv_end = c1.xy / c1.w * 0.5 + 0.5;
+    // Clip the segment to the map: uv is linear in s, so each axis is a slab.
+    vec2 delta = ray.uv_end - ray.uv_start;
+    vec2 safe = vec2(abs(delta.x) > 1e-9 ? delta.x : 1e-9, abs(delta.y) > 1e-9 ? delta.y : 1e-9);
+    vec2 exit = max((vec2(0.0) - ray.uv_start) / safe, (vec2(1.0) - ray.uv_start) / safe);
+    ray.end_s = clamp(min(min(exit.x, exit.y), 1.0), 0.0, 1.0);
+    ray.map_size = vec2(textureSize(reflection_distance, 0));
+    ray.start_px = ray.uv_start * ray.map_size;
+    ray.delta_px = delta * ray.map_size;
+    return ray;
+}
+
+float map_ray_t(MapRay ray, float s) { return segment_t(s, ray.far_t, ray.w0, ray.far_w); }
+float map_ray_s(MapRay ray, float t) { return segment_s(t, ray.far_t, ray.w0, ray.far_w); }
+
+// g(s): the map's distance where the ray point at s shows, minus that
+// point's own distance beyond the plane r(s): positive while the ray is in
+// front of what the map shows, negative once it has passed behind it. The
+// sky is behind every ray point (d_sky is only where the map holds
+// nothing). Returns (g, r).
+vec2 map_ray_residual(MapRay ray, float s) {
+    vec2 texel = clamp(ray.start_px + s * ray.delta_px, vec2(0.0), ray.map_size - 1.0);
+    float shown = texelFetch(reflection_distance, ivec2(texel), 0).a;
+    float own = distance_beyond_plane(ray.mirrored_point + map_ray_t(ray, s) * ray.mirrored_dir, water_height());
+    return vec2(shown >= 0.999 * sky_distance() ? sky_distance() : shown - own, own);
+}
+
+// The march's states.
+const int IN_FRONT = 0;  // marching; the ray is in front of what the map shows
+const int HALVING = 1;   // a crossing is bracketed and being halved
+const int BEHIND = 2;    // marching behind a nearer surface whose edge the ray passed
+const int HIT = 3;       // the crossing is found
+const int MISSED = 4;    // the segment ended without one
+
+// The first crossing of g along R', found from DBS's guess. g(0) = d > 0.
+// Where the ray is already behind a surface at the DBS point (g < 0: the
+// paper's error estimate, the surface there is nearer than assumed), the
+// crossing is inside [0, s(d)]. Otherwise the ray is still in front there
+// and the march goes on from it to the end of the segment in steps that
+// start at one map pixel and double up to MARCH_STEP_PX: a crossing is
+// likeliest just past the guess, where a surface consistent with DBS is,
+// and may be only a pixel or two long there. Where R sees the sky there is
+// no guess and the march starts at P.
+//
+// A bracketed crossing is halved down to MARCH_BRACKET_PX map pixels. It
+// is a hit when the surface at its far end lies no nearer than the ray's
+// near end (the ray went through that surface; MARCH_DEPTH_TOLERANCE of
+// slack for surfaces seen edge-on, such as a shore rising at a shallow
+// slope); a surface nearer than that is the edge of an object the ray
+// passed behind, and the march goes on behind it until the ray is in front
+// of the map again. The hit is closed with a secant step. Returns t along
+// R'. Without a hit the ray passes in front of everything the map shows:
+// where R sees the sky it goes on to the sky (T); elsewhere it may have
+// slipped past a surface thinner than a step, and DBS's d stands.
+//
+// One loop does both the march and the halving, one residual per
+// iteration, MARCH_MAX_ITERATIONS at most, with as little state as it can
+// carry: a SIMD rasteriser such as lavapipe runs a loop's body at least
+// once for every pixel, then as long as any pixel of a group still needs
+// it, and stores every variable the body writes under a mask.
+float march(MapRay ray, float mirror_distance) {
+    float length_px = max(length(ray.delta_px), 1e-6);
+    float px = 1.0 / length_px;
+    bool sky_assumed = mirror_distance >= 0.999 * sky_distance();
+    // The last point in front of the map's surface (s, g, the ray's own r)
+    // and the first behind it (s, g, the map's d there).
+    float front_s = 0.0, front_g = mirror_distance, front_r = 0.0;
+    float back_s = 0.0, back_g = 0.0, back_d = 0.0;
+    // The march: the guess first (a zero step), then steps from a pixel up.
+    float s = sky_assumed ? 0.0 : min(map_ray_s(ray, mirror_distance), ray.end_s);
+    float step_s = sky_assumed ? px : 0.0;
+    int state = ray.end_s > 0.0 ? IN_FRONT : MISSED;
+    for (int i = 0; i < MARCH_MAX_ITERATIONS && state < HIT; ++i) {
+        bool halving = state == HALVING;
+        float s_next = halving ? 0.5 * (front_s + back_s) : min(s + step_s, ray.end_s);
+        vec2 g = map_ray_residual(ray, s_next);
+        bool behind = g.x < 0.0;
+        bool to_back = behind && state != BEHIND;
+        back_s = to_back ? s_next : back_s;
+        back_g = to_back ? g.x : back_g;
+        back_d = to_back ? g.x + g.y : back_d;
+        front_s = behind ? front_s : s_next;
+        front_g = behind ? front_g : g.x;
+        front_r = behind ? front_r : g.y;
+        s = halving ? s : s_next;
+        step_s = halving ? step_s : clamp(2.0 * step_s, px, MARCH_STEP_PX * px);
+        state = behind ? (state == IN_FRONT ? HALVING : state) : (state == BEHIND ? IN_FRONT : state);
+        bool narrow = state == HALVING && back_s - front_s <= MARCH_BRACKET_PX * px;
+        bool through = back_d >= front_r * (1.0 - MARCH_DEPTH_TOLERANCE);
+        state = narrow ? (through ? HIT : BEHIND) : state;
+        s = narrow && !through ? back_s : s;
+        state = state != HIT && state != HALVING && s >= ray.end_s ? MISSED : state;
+    }
+    if (state != HIT && state != HALVING) {
+        return sky_assumed ? ray.far_t : mirror_distance;
+    }
+    // front_g >= 0 > back_g: the secant point lies inside the bracket.
+    // (Against the sky front_g is d_sky and the point is the far end.)
+    float s_hit = front_s + (back_s - front_s) * front_g / max(front_g - back_g, 1e-20);
+    return map_ray_t(ray, s_hit);
+}
+#endif
 
 #if defined(METHOD_SECANT) || defined(METHOD_ADAPTIVE)
 // g(t): the map's distance at uv minus the ray point's own distance beyond the plane.
@@ -78,6 +215,9 @@ void main() {
         t = texture(reflection_distance, reflection_uv).a;
         reflection_uv = reflection_uv_at(t * reflect_dir);
     }
+#elif defined(METHOD_MARCH)
+    float t_hit = march(map_ray(surface_point, reflect_dir), mirror_distance);
+    vec2 reflection_uv = reflection_uv_at(t_hit * reflect_dir);
 #elif defined(METHOD_SECANT) || defined(METHOD_ADAPTIVE)
     // Root of g(t) = d_map(uv(P + t R')) - d(P + t R'): the distance the map
     // holds where the ray point shows, minus the ray point's own distance

@@ -93,6 +93,11 @@ enum Command {
         /// Directory for tradeoff.json, pareto.svg/png and the heat maps.
         #[arg(long, value_name = "DIR", default_value = "out/tradeoff")]
         out: PathBuf,
+        /// Methods to measure, comma-separated (default: every method; `typical`
+        /// brings its sweep of constants). DBS is always measured: the costs
+        /// are reported as ratios to it.
+        #[arg(long, value_delimiter = ',')]
+        methods: Vec<Method>,
         /// Frames per method for the water-pass timing.
         #[arg(long, default_value_t = 30)]
         frames: usize,
@@ -140,8 +145,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Bench { scene, methods, frames, warmup, size, out, gpu } => {
             bench(&scene, methods, frames, warmup, size, &out, &gpu)
         }
-        Command::Tradeoff { scene, out, frames, warmup, size, time, gpu } => {
-            tradeoff(&scene, &out, frames, warmup, size, time, &gpu)
+        Command::Tradeoff { scene, out, methods, frames, warmup, size, time, gpu } => {
+            tradeoff(&scene, &out, methods, frames, warmup, size, time, &gpu)
         }
         Command::Info { gpu } => info(&gpu),
     }
@@ -258,9 +263,11 @@ fn bench(
     result
 }
 
+#[allow(clippy::too_many_arguments)]
 fn tradeoff(
     scene_path: &Path,
     out: &Path,
+    methods: Vec<Method>,
     frames: usize,
     warmup: usize,
     size: Option<[u32; 2]>,
@@ -273,7 +280,7 @@ fn tradeoff(
         scene.set_size(size)?;
     }
     let gpu = open_gpu(gpu_args)?;
-    let options = waterline::tradeoff::TradeoffOptions { frames, warmup, time };
+    let options = waterline::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
     let report = waterline::tradeoff::run(&gpu, &scene, &options, out)?;
     waterline::tradeoff::write_report(&report, out)?;
     gpu.check_validation()?;

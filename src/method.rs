@@ -26,6 +26,10 @@ pub enum Method {
     /// chapter 17 searches distance maps: 12 geometric linear steps for the
     /// first crossing, 3 bisections and a secant step inside it.
     Secant,
+    /// A march along `R'` through the reflection map in steps of equal
+    /// length in map pixels (8 at most, as many as the ray's image needs),
+    /// 3 bisections and a secant step at the first crossing.
+    March,
     /// DBS, refined by that search (8 linear steps) only where DBS is in doubt: the distance
     /// found at the DBS point differs from the one DBS assumed by more than
     /// 5 % (the paper's error estimate), or one of three probes along `R'`
@@ -39,7 +43,7 @@ impl Method {
     pub const ALL: [Method; 3] = [Method::Typical, Method::Dbs, Method::Dbp];
 
     /// Every method waterline has.
-    pub const EVERY: [Method; 11] = [
+    pub const EVERY: [Method; 12] = [
         Method::Typical,
         Method::Dbs,
         Method::Dbp,
@@ -50,6 +54,7 @@ impl Method {
         Method::DbsIterative(3),
         Method::DbsIterative(4),
         Method::Secant,
+        Method::March,
         Method::Adaptive,
     ];
 
@@ -65,6 +70,7 @@ impl Method {
             Method::DbsIterative(3) => "dbs-iter3",
             Method::DbsIterative(_) => "dbs-iter4",
             Method::Secant => "secant",
+            Method::March => "march",
             Method::Adaptive => "adaptive",
         }
     }
@@ -91,6 +97,7 @@ impl Method {
             Method::DbsIterative(3) => pick!("dbs_iter3"),
             Method::DbsIterative(_) => pick!("dbs_iter4"),
             Method::Secant => pick!("secant"),
+            Method::March => pick!("march"),
             Method::Adaptive => pick!("adaptive"),
         }
     }

@@ -143,6 +143,24 @@ pub fn max_reflection_deviation(max_slope: f32) -> f32 {
     2.0 * max_slope.max(0.0).atan()
 }
 
+/// The march's parameter: the point a fraction `s` along the reflected ray's
+/// image in the reflection map (from `uv(P)` at 0 to `uv(P + far_t R')` at
+/// 1, uniform in map pixels) lies `t` along `R'`. Perspective-correct
+/// interpolation: `t / w` and `1 / w` are linear in `s`, with `w0` and
+/// `far_w` the clip-space w at the two ends (both positive). Held finite
+/// where the denominator underflows.
+pub fn segment_t(s: f32, far_t: f32, w0: f32, far_w: f32) -> f32 {
+    s * far_t * w0 / ((1.0 - s) * far_w + s * w0).max(1e-20)
+}
+
+/// The inverse of `segment_t`: the fraction along the image at which the
+/// point `t` along `R'` shows. The denominator is written as two terms
+/// that are both positive for `t` in `[0, far_t]`, so that nothing cancels
+/// when the w of the ends differ a thousandfold.
+pub fn segment_s(t: f32, far_t: f32, w0: f32, far_w: f32) -> f32 {
+    t * far_w / ((far_t - t) * w0 + t * far_w).max(1e-20)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

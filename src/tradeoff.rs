@@ -43,11 +43,25 @@ const HEAT_MAP_MAX_PX: f32 = 16.0;
 
 #[derive(Clone, Debug)]
 pub struct TradeoffOptions {
+    /// The methods measured, in `Method::EVERY`'s order, DBS among them.
+    pub methods: Vec<Method>,
     /// Frames per method for the water-pass timing.
     pub frames: usize,
     pub warmup: usize,
     /// Time (s) of the analysed frame.
     pub time: f32,
+}
+
+impl TradeoffOptions {
+    /// `methods` empty means every method; DBS is added when missing (costs
+    /// are reported against it) and repeats are dropped.
+    pub fn new(methods: Vec<Method>, frames: usize, warmup: usize, time: f32) -> TradeoffOptions {
+        let methods = Method::EVERY
+            .into_iter()
+            .filter(|m| methods.is_empty() || methods.contains(m) || *m == Method::Dbs)
+            .collect();
+        TradeoffOptions { methods, frames, warmup, time }
+    }
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -274,7 +288,7 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &TradeoffOptions, out: &Path) -> R
             gpu,
             scene,
             &BenchOptions {
-                methods: Method::EVERY.to_vec(),
+                methods: options.methods.clone(),
                 frames: options.frames,
                 warmup: options.warmup,
                 global_distance: Some(global_distance),
@@ -361,12 +375,12 @@ fn measure(
 
     let typical_k = scene.water.typical_k;
     let mut entries: Vec<(String, Method, Option<f64>)> = Vec::new();
-    for multiple in TYPICAL_SWEEP {
+    for multiple in TYPICAL_SWEEP.into_iter().filter(|_| options.methods.contains(&Method::Typical)) {
         let k = typical_k * multiple;
         let name = if multiple == 1.0 { "typical".to_string() } else { format!("typical-k{k:.2}") };
         entries.push((name, Method::Typical, Some(k)));
     }
-    for method in Method::EVERY.into_iter().filter(|m| *m != Method::Typical) {
+    for method in options.methods.iter().copied().filter(|m| *m != Method::Typical) {
         entries.push((method.name().to_string(), method, None));
     }
 

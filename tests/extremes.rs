@@ -19,7 +19,7 @@ fn render_checked(gpu: &waterline::gpu::Gpu, scene: &Scene, label: &str) -> imag
     let options = RendererOptions { analysis: true, floor: false, f32_distances: false };
     let mut renderer = Renderer::new(gpu, scene, options).expect("renderer builds");
     let mut dbs_image = None;
-    for method in [Method::Typical, Method::Dbp, Method::Secant, Method::Dbs] {
+    for method in [Method::Typical, Method::Dbp, Method::Secant, Method::March, Method::Dbs] {
         renderer.render(gpu, method, 3.0).expect("frame renders");
         let colour = renderer.read_colour(gpu).expect("colour");
         let analysis = renderer.read_analysis(gpu).expect("analysis").expect("asked for");

@@ -69,6 +69,8 @@ struct OpticsInput {
     typical: [f32; 4],
     /// x: cos of the incidence angle, y: n1, z: n2.
     fresnel: [f32; 4],
+    /// x: s, y: far_t, z: w0, w: far_w (segment_t; segment_s of d).
+    segment: [f32; 4],
 }
 
 /// `shaders-glsl/optics_test.comp`'s `OpticsOutput`.
@@ -86,6 +88,8 @@ struct OpticsOutput {
     mirrored_dir: [f32; 4],
     reflected: [f32; 4],
     refracted: [f32; 4],
+    /// x: segment_t, y: segment_s.
+    segment: [f32; 4],
 }
 
 fn v4(v: Vec3, w: f32) -> [f32; 4] {
@@ -193,6 +197,20 @@ fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Choices) -> O
     };
     let n2 = if index % 5 == 4 { choices.pick(&[1.1, 1.5, 2.4]) } else { WATER_IOR };
 
+    // The march's segment: from P (clip w0) to the sky along R', whose w
+    // grows, barely changes or shrinks (but stays positive) on the way.
+    let w0 = choices.log(1e-3, 1e5);
+    let far_t = pixel.sky;
+    let slope = choices.pick(&[1.0, 1e-3, 0.0, -0.5 * w0 / far_t, -0.999 * w0 / far_t]);
+    let far_w = w0 + far_t * slope;
+    let s = match index % 7 {
+        0 => 0.0,
+        1 => 1.0,
+        2 => 1e-7,
+        3 => 1.0 - 1e-7,
+        _ => choices.unit(),
+    };
+
     OpticsInput {
         surface: v4(p, pixel.h),
         eye: v4(eye_dir, d),
@@ -203,6 +221,7 @@ fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Choices) -> O
         clip: clip.to_array(),
         typical: [uv0.x, uv0.y, k.x, k.y],
         fresnel: [cos_incidence, AIR_IOR, n2, 0.0],
+        segment: [s, far_t, w0, far_w],
     }
 }
 
@@ -476,6 +495,14 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, comparison: &m
     // refract: k = 1 - eta^2 (1 - cos^2) is known to a few ulp; sqrt(k)
     // magnifies that near total internal reflection, where also either side
     // of the k < 0 branch is right.
+    // The march's parameter: products and quotients of sums of positive
+    // terms (for t within the segment), so a few ulp of the result.
+    let [s, far_t, w0, far_w] = input.segment;
+    let t = optics::segment_t(s, far_t, w0, far_w);
+    comparison.check(index, "segment_t", &[gpu.segment[0]], &[t], t.abs(), |_| false);
+    let s_of_d = optics::segment_s(d, far_t, w0, far_w);
+    comparison.check(index, "segment_s", &[gpu.segment[1]], &[s_of_d], s_of_d.abs(), |_| false);
+
     let refracted = optics::refract(eye_dir, wave_normal, eta);
     let k_refract = 1.0 - eta * eta * (1.0 - cos * cos);
     let k_error = SCALE_ULPS * EPS * (1.0 + eta * eta);
@@ -493,8 +520,8 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, comparison: &m
 fn records_match_the_shader_layout() {
     let bytes = waterline::gpu::shaders::spirv(SHADER).expect("optics_test.comp in build.rs");
     for (name, size, members) in [
-        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 9),
-        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 8),
+        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 10),
+        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 9),
     ] {
         let layout = spirv::block_layout(bytes, name).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(layout.size as usize, size, "{name}: size in the SPIR-V vs the host struct");

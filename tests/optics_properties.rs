@@ -421,6 +421,33 @@ proptest! {
         prop_assert!(!inside, "clip ({x}, {y}, _, {w}) behind the eye reads the map at {uv}");
     }
 
+    /// The march's parameter (`segment_t`) runs from P at s = 0 to the far
+    /// end at s = 1, never decreases, stays finite, and `segment_s` undoes
+    /// it to 1e-4 of the segment (a hundredth of a pixel on the longest
+    /// images, about 100 pixels; where far_w is much below w0, t is nearly
+    /// constant over the far part and f32 keeps fewer digits of s there):
+    /// for segments from a millimetre to 1e9 m long, from near and far
+    /// points, whose clip w grows or shrinks a thousandfold on the way.
+    #[test]
+    fn segment_parameter_runs_the_segment_and_inverts(
+        s in prop_oneof![1 => Just(0.0f32), 1 => Just(1.0f32), 8 => 0.0f32..=1.0],
+        far_t in log_uniform(1e-3, 1e9),
+        w0 in log_uniform(1e-3, 1e5),
+        ratio in log_uniform(1e-3, 1e3),
+    ) {
+        let (far_t, w0) = (far_t as f32, w0 as f32);
+        let far_w = w0 * ratio as f32;
+        let t = optics::segment_t(s, far_t, w0, far_w);
+        prop_assert!(t.is_finite() && (0.0..=far_t * (1.0 + 1e-5)).contains(&t), "t({s}) = {t} of {far_t}");
+        prop_assert_eq!(optics::segment_t(0.0, far_t, w0, far_w), 0.0);
+        let end = optics::segment_t(1.0, far_t, w0, far_w);
+        prop_assert!((end - far_t).abs() <= 1e-6 * far_t, "t(1) = {end}, not {far_t}");
+        let later = optics::segment_t((s + 1e-3).min(1.0), far_t, w0, far_w);
+        prop_assert!(later >= t, "t decreases: t({s}) = {t} > {later}");
+        let back = optics::segment_s(t, far_t, w0, far_w);
+        prop_assert!((back - s).abs() <= 1e-4, "s(t({s})) = {back}");
+    }
+
     /// The extra field of view of the reflection map: twice the steepest
     /// tilt, finite and within [0, pi) for any slope, negative or NaN ones
     /// read as flat.

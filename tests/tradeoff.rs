@@ -1,7 +1,7 @@
 //! `waterline tradeoff` on a small scene: every method's figures are in
 //! tradeoff.json and sensible, the plot and heat maps are written, and the
 //! paper's claim holds in numbers: DBS leaves far fewer gaps along the
-//! waterline than typical.
+//! waterline than typical, and the march is more accurate still.
 
 use std::process::Command;
 
@@ -48,6 +48,7 @@ fn tradeoff_reports_every_method() {
         "dbs-iter3",
         "dbs-iter4",
         "secant",
+        "march",
         "adaptive",
     ] {
         let m = methods.get(name).unwrap_or_else(|| panic!("no figures for {name}"));
@@ -87,6 +88,34 @@ fn tradeoff_reports_every_method() {
         error("dbs"),
         error("typical")
     );
+    assert!(
+        error("march") < 0.5 * error("dbs"),
+        "the march ({}) is not twice as accurate as DBS ({})",
+        error("march"),
+        error("dbs")
+    );
+}
+
+/// `--methods` measures the methods named, and DBS, which the costs are
+/// reported against; a typical method brings its sweep.
+#[test]
+fn tradeoff_measures_the_methods_asked_for() {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-methods");
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .args(["tradeoff", "--scene", "tests/data/tradeoff-post.toml", "--frames", "2", "--warmup", "1"])
+        .args(["--methods", "march,typical", "--validate", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run waterline tradeoff");
+    assert!(output.status.success(), "tradeoff failed:\n{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("tradeoff.json")).expect("read")).expect("parses");
+    let mut names: Vec<&str> = json["methods"].as_object().expect("methods").keys().map(|k| k.as_str()).collect();
+    names.sort();
+    assert_eq!(names, ["dbs", "march", "typical", "typical-k0.30", "typical-k0.60", "typical-k2.40"]);
+    assert!(!out.join("heat-secant.png").exists(), "a method not asked for has a heat map");
 }
 
 fn heat_map_has_water(path: &std::path::Path) -> bool {

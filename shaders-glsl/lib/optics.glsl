@@ -62,6 +62,21 @@ vec3 dbp_approx_point(vec3 surface_point, vec3 mirror_dir, vec3 reflect_dir, flo
 // Typical (Lombard 2004): a constant shift of the projective coordinate.
 vec2 typical_uv(vec2 uv0, vec3 wave_normal, vec2 k) { return uv0 + k * wave_normal.xz; }
 
+// The march's parameter (src/optics.rs `segment_t`): the point a fraction s
+// along the reflected ray's image in the reflection map (uv(P) at 0,
+// uv(P + far_t R') at 1, uniform in map pixels) lies t along R'.
+// Perspective-correct: t/w and 1/w are linear in s, with w0 and far_w the
+// clip w at the two ends.
+float segment_t(float s, float far_t, float w0, float far_w) {
+    return s * far_t * w0 / max((1.0 - s) * far_w + s * w0, 1e-20);
+}
+
+// The inverse: the fraction at which the point t along R' shows (two
+// positive terms below for t in [0, far_t]: nothing cancels).
+float segment_s(float t, float far_t, float w0, float far_w) {
+    return t * far_w / max((far_t - t) * w0 + t * far_w, 1e-20);
+}
+
 // One secant step towards the root of g between (t0, g0) and (t1, g1), held
 // within [0, sky]; where the two residuals are equal the step stays put.
 float secant_step(float t0, float g0, float t1, float g1, float sky) {
