@@ -215,7 +215,7 @@ fn progress_bar(len: u64) -> indicatif::ProgressBar {
 }
 
 /// Frames of one shading in round order.
-fn frames_of(records: &[FrameRecord], shading: Shading) -> Vec<&FrameStats> {
+pub fn frames_of(records: &[FrameRecord], shading: Shading) -> Vec<&FrameStats> {
     records.iter().filter(|r| r.shading == shading).map(|r| &r.stats).collect()
 }
 

@@ -17,11 +17,11 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::bench::{self, BenchOptions};
+use crate::bench::{self, BenchOptions, Ratio};
 use crate::error::{Error, Result};
 use crate::gpu::readback::FloatImage;
 use crate::gpu::Gpu;
-use crate::method::Method;
+use crate::method::{Method, Shading};
 use crate::optics;
 use crate::output;
 use crate::passes::FrameInputs;
@@ -75,6 +75,10 @@ pub struct ErrorSummary {
 pub struct MethodFigures {
     /// Median GPU time of the water pass, ms.
     pub water_ms: f64,
+    /// The water pass's time over DBS's in the same benchmark round, median
+    /// and 95 % interval of those paired ratios: steadier on a shared
+    /// machine than the ratio of two medians.
+    pub water_ratio_to_dbs: Ratio,
     /// Distance from the chosen coordinate to where the true hit shows in
     /// the reflection map, in reflection-map pixels, over the pixels whose
     /// true hit shows in it.
@@ -295,9 +299,16 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &TradeoffOptions, out: &Path) -> R
             },
         )?;
         timing.renderer.destroy(gpu);
-        let water_ms =
-            |name: &str| timing.report.methods.get(name).map(|m| m.passes["water"].median_ms).unwrap_or(f64::NAN);
-        measure(gpu, scene, &mut renderer, options, out, &water_ms)
+        let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").unwrap_or(0);
+        let dbs_frames = bench::frames_of(&timing.records, Shading::Lookup(Method::Dbs));
+        let cost = |method: Method| {
+            let median = timing.report.methods.get(method.name()).map(|m| m.passes["water"].median_ms);
+            let frames = bench::frames_of(&timing.records, Shading::Lookup(method));
+            let ratios: Vec<f64> =
+                frames.iter().zip(&dbs_frames).map(|(a, b)| a.pass_ms[water_pass] / b.pass_ms[water_pass]).collect();
+            (median.unwrap_or(f64::NAN), bench::paired_ratio(&ratios))
+        };
+        measure(gpu, scene, &mut renderer, options, out, &cost)
     })();
     renderer.destroy(gpu);
     let mut report = result?;
@@ -324,7 +335,7 @@ fn measure(
     renderer: &mut Renderer,
     options: &TradeoffOptions,
     out: &Path,
-    water_ms: &dyn Fn(&str) -> f64,
+    cost: &dyn Fn(Method) -> (f64, Ratio),
 ) -> Result<TradeoffReport> {
     // The maps do not depend on the method: read them once.
     renderer.render(gpu, Method::Dbs, options.time)?;
@@ -404,6 +415,7 @@ fn measure(
         let method_image = image::RgbImage::from_raw(width, height, errors.colour.concat()).expect("sized buffer");
         let flip_mean = flip_over(&truth_image, &method_image, &pixels);
         output::write_png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
+        let (water_ms, water_ratio_to_dbs) = cost(method);
         let mut sorted = errors.errors_px.clone();
         sorted.sort_by(f64::total_cmp);
         let summary = ErrorSummary {
@@ -415,7 +427,8 @@ fn measure(
         methods.insert(
             name.clone(),
             MethodFigures {
-                water_ms: water_ms(method.name()),
+                water_ms,
+                water_ratio_to_dbs,
                 lookup_error_px: summary,
                 gap_rate: rate(errors.band_sky + errors.band_wrong, errors.band),
                 band_sky_rate: rate(errors.band_sky, errors.band),
@@ -569,18 +582,27 @@ impl TradeoffReport {
             "gap: in the band, lookups that sample sky or another object; contact: of the pixels whose unperturbed lookup sees geometry within {CONTACT_DISTANCE} m of the water, lookups that sample sky\n\n"
         );
         s += &format!(
-            "{:<16} {:>9} {:>8} {:>22} {:>8} {:>8} {:>7} {:>8} {:>8}  {}\n",
-            "method", "water ms", "x dbs", "lookup px mean/p95/max", "gap", "contact", "FLIP", "outside", "k", "shader"
+            "{:<16} {:>9} {:>21} {:>22} {:>8} {:>8} {:>7} {:>8} {:>8}  {}\n",
+            "method",
+            "water ms",
+            "x dbs [95% CI]",
+            "lookup px mean/p95/max",
+            "gap",
+            "contact",
+            "FLIP",
+            "outside",
+            "k",
+            "shader"
         );
-        let dbs_ms = self.methods.get("dbs").map(|m| m.water_ms).unwrap_or(f64::NAN);
         for name in self.ordered() {
             let m = &self.methods[name];
             let e = &m.lookup_error_px;
+            let r = &m.water_ratio_to_dbs;
             s += &format!(
-                "{:<16} {:>9.2} {:>8.3} {:>22} {:>7.1}% {:>7.1}% {:>7.4} {:>7.2}% {:>8}  {}\n",
+                "{:<16} {:>9.2} {:>21} {:>22} {:>7.1}% {:>7.1}% {:>7.4} {:>7.2}% {:>8}  {}\n",
                 name,
                 m.water_ms,
-                m.water_ms / dbs_ms,
+                format!("{:.3} [{:.3}, {:.3}]", r.median, r.ci95_low, r.ci95_high),
                 format!("{:.2} / {:.1} / {:.0}", e.mean, e.p95, e.max),
                 100.0 * m.gap_rate,
                 100.0 * m.contact_gap_rate,

@@ -57,6 +57,15 @@ fn tradeoff_reports_every_method() {
             v.as_f64().unwrap_or_else(|| panic!("{name}.{} is not a number: {v}", path.join(".")))
         };
         assert!(number(&["water_ms"]) > 0.0, "{name}: water_ms");
+        let (low, median, high) = (
+            number(&["water_ratio_to_dbs", "ci95_low"]),
+            number(&["water_ratio_to_dbs", "median"]),
+            number(&["water_ratio_to_dbs", "ci95_high"]),
+        );
+        assert!(0.0 < low && low <= median && median <= high, "{name}: water_ratio_to_dbs {low} {median} {high}");
+        if name == "dbs" {
+            assert_eq!((low, median, high), (1.0, 1.0, 1.0), "DBS against itself");
+        }
         for stat in ["mean", "p95", "max"] {
             let v = number(&["lookup_error_px", stat]);
             assert!(v.is_finite() && v >= 0.0, "{name}: lookup_error_px.{stat} = {v}");
