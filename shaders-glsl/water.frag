@@ -6,9 +6,10 @@
 // model 2 allowed: no loops, no branches, six texture reads at most two
 // dependent levels deep. The refined lookups (METHOD_DBS_ITERATIVE with
 // ITERATIONS, METHOD_SECANT with LINEAR_STEPS and REFINE_STEPS,
-// METHOD_ADAPTIVE with those and ADAPTIVE_THRESHOLD, METHOD_MARCH with the
-// MARCH_* constants) loop and need shader model 3; METHOD_DIRECTION and METHOD_GLOBAL are the lookups of
-// public engines (distance at infinity; one distance for the scene).
+// METHOD_ADAPTIVE with those and ADAPTIVE_THRESHOLD, METHOD_MARCH with
+// the MARCH_* constants) loop and need shader model 3; METHOD_DIRECTION
+// and METHOD_GLOBAL are the lookups of public engines (distance at
+// infinity; one distance for the scene).
 // ANALYSIS: instead of a colour, write what the lookup used
 // (uv.x, uv.y, the distance found at uv, d at the unperturbed coordinate).
 #include "lib/frame.glsl"
@@ -50,8 +51,6 @@ struct MapRay {
     float far_t;              // T: the end of the segment along R'
     float w0;                 // C(0).w
     float far_w;              // C(T).w
-    vec2 uv_start;            // uv(P)
-    vec2 uv_end;              // uv(P + T R')
     float end_s;              // where the segment leaves the map (1 if it does not)
     vec2 map_size;
     vec2 start_px;            // uv_start in map pixels
@@ -64,21 +63,22 @@ MapRay map_ray(vec3 surface_point, vec3 reflect_dir) {
     ray.mirrored_dir = mirror_direction(reflect_dir);
     vec4 c0 = in_reflection_clip;
     vec4 dir = frame.reflection_view_proj * vec4(ray.mirrored_dir, 0.0);
-    // A ray turning towards the mirrored eye's back plane ends before it
-    // crosses it (w must stay positive); otherwise at the sky distance.
+    // A ray turning towards the mirrored eye's back plane ends where its w
+    // has fallen to half of P's (w must stay positive); otherwise at the sky
+    // distance.
     ray.far_t = dir.w < 0.0 ? min(sky_distance(), 0.5 * c0.w / -dir.w) : sky_distance();
     vec4 c1 = c0 + ray.far_t * dir;
     ray.w0 = c0.w;
     ray.far_w = c1.w;
-    ray.uv_start = c0.xy / c0.w * 0.5 + 0.5;
-    ray.uv_end = c1.xy / c1.w * 0.5 + 0.5;
+    vec2 uv_start = c0.xy / c0.w * 0.5 + 0.5;
+    vec2 uv_end = c1.xy / c1.w * 0.5 + 0.5;
     // Clip the segment to the map: uv is linear in s, so each axis is a slab.
-    vec2 delta = ray.uv_end - ray.uv_start;
+    vec2 delta = uv_end - uv_start;
     vec2 safe = vec2(abs(delta.x) > 1e-9 ? delta.x : 1e-9, abs(delta.y) > 1e-9 ? delta.y : 1e-9);
-    vec2 exit = max((vec2(0.0) - ray.uv_start) / safe, (vec2(1.0) - ray.uv_start) / safe);
+    vec2 exit = max((vec2(0.0) - uv_start) / safe, (vec2(1.0) - uv_start) / safe);
     ray.end_s = clamp(min(min(exit.x, exit.y), 1.0), 0.0, 1.0);
     ray.map_size = vec2(textureSize(reflection_distance, 0));
-    ray.start_px = ray.uv_start * ray.map_size;
+    ray.start_px = uv_start * ray.map_size;
     ray.delta_px = delta * ray.map_size;
     return ray;
 }
@@ -122,9 +122,13 @@ const int MISSED = 4;    // the segment ended without one
 // slope); a surface nearer than that is the edge of an object the ray
 // passed behind, and the march goes on behind it until the ray is in front
 // of the map again. The hit is closed with a secant step. Returns t along
-// R'. Without a hit the ray passes in front of everything the map shows:
-// where R sees the sky it goes on to the sky (T); elsewhere it may have
-// slipped past a surface thinner than a step, and DBS's d stands.
+// R'. Without a hit, DBS's d stands: where R sees the sky that is the sky
+// (the ray passed in front of everything the map shows), elsewhere the ray
+// may have slipped past a surface thinner than a step. So it does where the
+// 16 reads run out (about 110 map pixels from the start), and where the ray
+// comes out from behind a nearer object already behind the next surface
+// (it stays BEHIND). A thin object between P and a guess that is in front
+// of the map is not searched for.
 //
 // One loop does both the march and the halving, one residual per
 // iteration, MARCH_MAX_ITERATIONS at most, with as little state as it can
@@ -164,11 +168,15 @@ float march(MapRay ray, float mirror_distance) {
         s = narrow && !through ? back_s : s;
         state = state != HIT && state != HALVING && s >= ray.end_s ? MISSED : state;
     }
-    if (state != HIT && state != HALVING) {
-        return sky_assumed ? ray.far_t : mirror_distance;
+    // Out of iterations while halving: the bracket stands if it passes the
+    // same depth test.
+    bool through = back_d >= front_r * (1.0 - MARCH_DEPTH_TOLERANCE);
+    if (state != HIT && !(state == HALVING && through)) {
+        return mirror_distance;
     }
-    // front_g >= 0 > back_g: the secant point lies inside the bracket.
-    // (Against the sky front_g is d_sky and the point is the far end.)
+    // front_g >= 0 > back_g: the secant point lies inside the bracket (in s,
+    // unlike secant_step's in t). Against the sky front_g is d_sky and the
+    // point is the far end.
     float s_hit = front_s + (back_s - front_s) * front_g / max(front_g - back_g, 1e-20);
     return map_ray_t(ray, s_hit);
 }

@@ -215,7 +215,7 @@ fn progress_bar(len: u64) -> indicatif::ProgressBar {
 }
 
 /// Frames of one shading in round order.
-pub fn frames_of(records: &[FrameRecord], shading: Shading) -> Vec<&FrameStats> {
+fn frames_of(records: &[FrameRecord], shading: Shading) -> Vec<&FrameStats> {
     records.iter().filter(|r| r.shading == shading).map(|r| &r.stats).collect()
 }
 
@@ -268,6 +268,20 @@ pub fn summary(values: &[f64]) -> Summary {
         p95: quantile(&sorted, 0.95),
         mean: sorted.iter().sum::<f64>() / sorted.len().max(1) as f64,
     }
+}
+
+/// One pass's time under `shading` over its time under `base`, paired by
+/// round (the frames of a round ran back to back): the median of the
+/// per-round ratios with their 95 % interval. `pass` indexes `PASS_NAMES`.
+pub fn paired_pass_ratio(records: &[FrameRecord], shading: Shading, base: Shading, pass: usize) -> Ratio {
+    let base_by_round: BTreeMap<usize, f64> =
+        records.iter().filter(|r| r.shading == base).map(|r| (r.round, r.stats.pass_ms[pass])).collect();
+    let ratios: Vec<f64> = records
+        .iter()
+        .filter(|r| r.shading == shading)
+        .filter_map(|r| base_by_round.get(&r.round).map(|b| r.stats.pass_ms[pass] / b))
+        .collect();
+    paired_ratio(&ratios)
 }
 
 /// Median of paired ratios with the order-statistic 95 % interval: the
@@ -415,4 +429,43 @@ pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path) -> Result<()> {
         output::write_png(&dir.join("figure7.png"), &output::side_by_side(&images[0], &images[1]))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(round: usize, method: Method, water_ms: f64) -> FrameRecord {
+        let water = PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
+        let mut pass_ms = [0.0; PASS_NAMES.len()];
+        pass_ms[water] = water_ms;
+        let stats = FrameStats {
+            wall_ms: water_ms,
+            pass_ms,
+            gpu_ms: water_ms,
+            reflection_triangles: 0,
+            refraction_triangles: 0,
+            main_triangles: 0,
+            water_triangles: 0,
+        };
+        FrameRecord { round, shading: Shading::Lookup(method), stats }
+    }
+
+    /// Ratios are taken within a round, whatever the order of the records:
+    /// the machine slows down threefold between the rounds here, which a
+    /// ratio of medians (30 / 25 = 1.2) would mistake for the method's cost.
+    #[test]
+    fn pass_ratios_pair_frames_of_the_same_round() {
+        let records = [
+            record(0, Method::Dbs, 10.0),
+            record(0, Method::March, 20.0),
+            record(1, Method::March, 40.0),
+            record(1, Method::Dbs, 40.0),
+        ];
+        let water = PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
+        let r = paired_pass_ratio(&records, Shading::Lookup(Method::March), Shading::Lookup(Method::Dbs), water);
+        assert_eq!((r.median, r.ci95_low, r.ci95_high), (1.5, 1.0, 2.0));
+        let same = paired_pass_ratio(&records, Shading::Lookup(Method::Dbs), Shading::Lookup(Method::Dbs), water);
+        assert_eq!((same.median, same.ci95_low, same.ci95_high), (1.0, 1.0, 1.0));
+    }
 }

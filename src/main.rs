@@ -41,7 +41,7 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         scene: PathBuf,
         /// Reflection lookup: typical, dbs, dbp (the paper's), or direction, global,
-        /// dbs-iter1 to dbs-iter4, secant, adaptive.
+        /// dbs-iter1 to dbs-iter4, secant, march, adaptive.
         #[arg(long, default_value = "dbs")]
         method: Method,
         /// Output PNG.

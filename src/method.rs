@@ -26,11 +26,13 @@ pub enum Method {
     /// chapter 17 searches distance maps: 12 geometric linear steps for the
     /// first crossing, 3 bisections and a secant step inside it.
     Secant,
-    /// A march along `R'` through the reflection map in steps of equal
-    /// length in map pixels (8 at most, as many as the ray's image needs),
-    /// 3 bisections and a secant step at the first crossing.
+    /// A march along `R'` through the reflection map from DBS's guess, in
+    /// steps measured in map pixels (1, doubling up to 8), each crossing
+    /// halved down to 2 pixels, kept if the ray went through the surface
+    /// there rather than behind a nearer object's edge, and closed with a
+    /// secant step; 16 reads at most.
     March,
-    /// DBS, refined by that search (8 linear steps) only where DBS is in doubt: the distance
+    /// DBS, refined by the secant search (8 linear steps) only where DBS is in doubt: the distance
     /// found at the DBS point differs from the one DBS assumed by more than
     /// 5 % (the paper's error estimate), or one of three probes along `R'`
     /// (at 0.2, 1 and 5 times the scene's median distance, `global_distance`)

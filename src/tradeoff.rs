@@ -43,8 +43,9 @@ const HEAT_MAP_MAX_PX: f32 = 16.0;
 
 #[derive(Clone, Debug)]
 pub struct TradeoffOptions {
-    /// The methods measured, in `Method::EVERY`'s order, DBS among them.
-    pub methods: Vec<Method>,
+    /// The methods measured, in `Method::EVERY`'s order, DBS among them
+    /// (`TradeoffOptions::new` sees to it).
+    methods: Vec<Method>,
     /// Frames per method for the water-pass timing.
     pub frames: usize,
     pub warmup: usize,
@@ -299,14 +300,12 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &TradeoffOptions, out: &Path) -> R
             },
         )?;
         timing.renderer.destroy(gpu);
-        let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").unwrap_or(0);
-        let dbs_frames = bench::frames_of(&timing.records, Shading::Lookup(Method::Dbs));
+        let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
         let cost = |method: Method| {
             let median = timing.report.methods.get(method.name()).map(|m| m.passes["water"].median_ms);
-            let frames = bench::frames_of(&timing.records, Shading::Lookup(method));
-            let ratios: Vec<f64> =
-                frames.iter().zip(&dbs_frames).map(|(a, b)| a.pass_ms[water_pass] / b.pass_ms[water_pass]).collect();
-            (median.unwrap_or(f64::NAN), bench::paired_ratio(&ratios))
+            let dbs = Shading::Lookup(Method::Dbs);
+            let ratio = bench::paired_pass_ratio(&timing.records, Shading::Lookup(method), dbs, water_pass);
+            (median.unwrap_or(f64::NAN), ratio)
         };
         measure(gpu, scene, &mut renderer, options, out, &cost)
     })();

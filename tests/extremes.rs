@@ -13,7 +13,7 @@ use waterline::Method;
 
 const SIZE: [u32; 2] = [256, 192];
 
-/// Renders `scene` with the paper's methods and a refined one, checks every
+/// Renders `scene` with the paper's methods and two refined ones, checks every
 /// read-back target for NaN and infinity, and returns the DBS image.
 fn render_checked(gpu: &waterline::gpu::Gpu, scene: &Scene, label: &str) -> image::RgbImage {
     let options = RendererOptions { analysis: true, floor: false, f32_distances: false };

@@ -423,14 +423,15 @@ proptest! {
 
     /// The march's parameter (`segment_t`) runs from P at s = 0 to the far
     /// end at s = 1, never decreases, stays finite, and `segment_s` undoes
-    /// it to 1e-4 of the segment (a hundredth of a pixel on the longest
-    /// images, about 100 pixels; where far_w is much below w0, t is nearly
-    /// constant over the far part and f32 keeps fewer digits of s there):
-    /// for segments from a millimetre to 1e9 m long, from near and far
-    /// points, whose clip w grows or shrinks a thousandfold on the way.
+    /// it: for segments from a millimetre to 1e9 m long, from near and far
+    /// points, whose clip w grows or shrinks a thousandfold on the way. The
+    /// round trip is exact to a few ulp of s, and to a few ulp of s times
+    /// w0 / far_w where the far end's w is the smaller: there t is nearly
+    /// constant over the far part of the image and `far_t - t` keeps fewer
+    /// digits (at 1e3 that is a hundredth of a pixel on a 100-pixel image).
     #[test]
     fn segment_parameter_runs_the_segment_and_inverts(
-        s in prop_oneof![1 => Just(0.0f32), 1 => Just(1.0f32), 8 => 0.0f32..=1.0],
+        s in prop_oneof![1 => Just(0.0f32), 1 => Just(1.0f32), 1 => 0.0f32..=1e-3, 8 => 0.0f32..=1.0],
         far_t in log_uniform(1e-3, 1e9),
         w0 in log_uniform(1e-3, 1e5),
         ratio in log_uniform(1e-3, 1e3),
@@ -445,7 +446,30 @@ proptest! {
         let later = optics::segment_t((s + 1e-3).min(1.0), far_t, w0, far_w);
         prop_assert!(later >= t, "t decreases: t({s}) = {t} > {later}");
         let back = optics::segment_s(t, far_t, w0, far_w);
-        prop_assert!((back - s).abs() <= 1e-4, "s(t({s})) = {back}");
+        let bound = s * (1e-5 + 16.0 * f32::EPSILON * (w0 / far_w).max(1.0));
+        prop_assert!((back - s).abs() <= bound, "s(t({s})) = {back}, off by more than {bound}");
+    }
+
+    /// And it is the perspective-correct one: the point t(s) along the ray,
+    /// projected, lands a fraction s of the way along the segment's image
+    /// (where uniform steps in t would bunch up towards the far end).
+    #[test]
+    fn segment_parameter_is_perspective_correct(
+        s in 0.0f32..=1.0,
+        start in (-3.0f64..=3.0, -3.0f64..=3.0, log_uniform(0.05, 1e3)),
+        dir in (-1.0f64..=1.0, -1.0f64..=1.0, -1.0f64..=1.0),
+        far_t in log_uniform(1e-2, 1e4),
+    ) {
+        let (c0, d) = (glam::DVec3::new(start.0, start.1, start.2), glam::DVec3::new(dir.0, dir.1, dir.2));
+        // Where w falls, the segment ends at half of P's w, as the shader ends it.
+        let far_t = if d.z < 0.0 { far_t.min(0.5 * c0.z / -d.z) } else { far_t };
+        let c1 = c0 + far_t * d;
+        let uv = |c: glam::DVec3| glam::DVec2::new(c.x / c.z, c.y / c.z);
+        let t = optics::segment_t(s, far_t as f32, c0.z as f32, c1.z as f32) as f64;
+        let expected = uv(c0).lerp(uv(c1), s as f64);
+        let got = uv(c0 + t * d);
+        let span = (uv(c1) - uv(c0)).length() + uv(c0).length() * 1e-6;
+        prop_assert!((got - expected).length() <= 1e-4 * span + 1e-9, "s {s}: {got} against {expected} (span {span})");
     }
 
     /// The extra field of view of the reflection map: twice the steepest
