@@ -5,9 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-/// `(module name, source file, macro definitions as NAME or NAME=VALUE)`.
-/// The names are what the renderer asks for (`Method::fragment_shader` and
-/// the passes).
+/// `(module name, source file, macro definitions as NAME or NAME=VALUE)`,
+/// the water lookups apart (`WATER_METHODS`). The names are what the renderer
+/// asks for (the passes).
 const MODULES: &[(&str, &str, &[&str])] = &[
     ("scene_main.vert", "scene.vert", &["PASS_MAIN"]),
     ("scene_reflection.vert", "scene.vert", &["PASS_REFLECTION"]),
@@ -20,64 +20,54 @@ const MODULES: &[(&str, &str, &[&str])] = &[
     ("sky_main.frag", "sky.frag", &[]),
     ("sky_reflection.frag", "sky.frag", &["MIRRORED"]),
     ("water.vert", "water.vert", &[]),
-    ("water_typical.frag", "water.frag", &["METHOD_TYPICAL"]),
-    ("water_dbs.frag", "water.frag", &["METHOD_DBS"]),
-    ("water_dbp.frag", "water.frag", &["METHOD_DBP"]),
-    ("water_direction.frag", "water.frag", &["METHOD_DIRECTION"]),
-    ("water_global.frag", "water.frag", &["METHOD_GLOBAL"]),
-    ("water_dbs_iter1.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=1"]),
-    ("water_dbs_iter2.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=2"]),
-    ("water_dbs_iter3.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=3"]),
-    ("water_dbs_iter4.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=4"]),
-    ("water_secant.frag", "water.frag", &["METHOD_SECANT", "LINEAR_STEPS=12", "REFINE_STEPS=3"]),
-    (
-        "water_march.frag",
-        "water.frag",
-        &[
-            "METHOD_MARCH",
-            "MARCH_STEP_PX=8.0",
-            "MARCH_MAX_ITERATIONS=16",
-            "MARCH_DEPTH_TOLERANCE=0.5",
-            "MARCH_BRACKET_PX=2.0",
-        ],
-    ),
-    (
-        "water_adaptive.frag",
-        "water.frag",
-        &["METHOD_ADAPTIVE", "LINEAR_STEPS=8", "REFINE_STEPS=3", "ADAPTIVE_THRESHOLD=0.05"],
-    ),
-    ("water_typical_analysis.frag", "water.frag", &["METHOD_TYPICAL", "ANALYSIS"]),
-    ("water_dbs_analysis.frag", "water.frag", &["METHOD_DBS", "ANALYSIS"]),
-    ("water_dbp_analysis.frag", "water.frag", &["METHOD_DBP", "ANALYSIS"]),
-    ("water_direction_analysis.frag", "water.frag", &["METHOD_DIRECTION", "ANALYSIS"]),
-    ("water_global_analysis.frag", "water.frag", &["METHOD_GLOBAL", "ANALYSIS"]),
-    ("water_dbs_iter1_analysis.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=1", "ANALYSIS"]),
-    ("water_dbs_iter2_analysis.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=2", "ANALYSIS"]),
-    ("water_dbs_iter3_analysis.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=3", "ANALYSIS"]),
-    ("water_dbs_iter4_analysis.frag", "water.frag", &["METHOD_DBS_ITERATIVE", "ITERATIONS=4", "ANALYSIS"]),
-    ("water_secant_analysis.frag", "water.frag", &["METHOD_SECANT", "LINEAR_STEPS=12", "REFINE_STEPS=3", "ANALYSIS"]),
-    (
-        "water_march_analysis.frag",
-        "water.frag",
-        &[
-            "METHOD_MARCH",
-            "MARCH_STEP_PX=8.0",
-            "MARCH_MAX_ITERATIONS=16",
-            "MARCH_DEPTH_TOLERANCE=0.5",
-            "MARCH_BRACKET_PX=2.0",
-            "ANALYSIS",
-        ],
-    ),
-    (
-        "water_adaptive_analysis.frag",
-        "water.frag",
-        &["METHOD_ADAPTIVE", "LINEAR_STEPS=8", "REFINE_STEPS=3", "ADAPTIVE_THRESHOLD=0.05", "ANALYSIS"],
-    ),
     ("waves_height.comp", "waves_height.comp", &[]),
     ("waves_normal.comp", "waves_normal.comp", &[]),
     ("fresnel.comp", "fresnel.comp", &[]),
     ("optics_test.comp", "optics_test.comp", &[]),
 ];
+
+/// The water lookups (`Method::fragment_shader` names them): each is compiled
+/// from water.frag twice, as `water_<name>.frag`, which shades, and as
+/// `water_<name>_analysis.frag`, with ANALYSIS, which writes what its lookup
+/// used.
+const WATER_METHODS: &[(&str, &[&str])] = &[
+    ("typical", &["METHOD_TYPICAL"]),
+    ("dbs", &["METHOD_DBS"]),
+    ("dbp", &["METHOD_DBP"]),
+    ("direction", &["METHOD_DIRECTION"]),
+    ("global", &["METHOD_GLOBAL"]),
+    ("dbs_iter1", &["METHOD_DBS_ITERATIVE", "ITERATIONS=1"]),
+    ("dbs_iter2", &["METHOD_DBS_ITERATIVE", "ITERATIONS=2"]),
+    ("dbs_iter3", &["METHOD_DBS_ITERATIVE", "ITERATIONS=3"]),
+    ("dbs_iter4", &["METHOD_DBS_ITERATIVE", "ITERATIONS=4"]),
+    ("secant", &["METHOD_SECANT", "LINEAR_STEPS=12", "REFINE_STEPS=3"]),
+    (
+        "march",
+        &[
+            "METHOD_MARCH",
+            "MARCH_STEP_PX=8.0",
+            "MARCH_MAX_ITERATIONS=16",
+            "MARCH_DEPTH_TOLERANCE=0.5",
+            "MARCH_BRACKET_PX=2.0",
+        ],
+    ),
+    ("adaptive", &["METHOD_ADAPTIVE", "LINEAR_STEPS=8", "REFINE_STEPS=3", "ADAPTIVE_THRESHOLD=0.05"]),
+];
+
+/// Every module: `MODULES`, then each water lookup shading, then each one's
+/// analysis variant.
+fn modules() -> Vec<(String, &'static str, Vec<&'static str>)> {
+    let mut all: Vec<_> =
+        MODULES.iter().map(|(name, source, defines)| (name.to_string(), *source, defines.to_vec())).collect();
+    for (method, defines) in WATER_METHODS {
+        all.push((format!("water_{method}.frag"), "water.frag", defines.to_vec()));
+    }
+    for (method, defines) in WATER_METHODS {
+        let analysis = defines.iter().copied().chain(["ANALYSIS"]).collect();
+        all.push((format!("water_{method}_analysis.frag"), "water.frag", analysis));
+    }
+    all
+}
 
 fn stage_of(source: &str) -> shaderc::ShaderKind {
     match Path::new(source).extension().and_then(|e| e.to_str()) {
@@ -102,7 +92,7 @@ fn main() {
         "/// Generated by build.rs: `(module name, SPIR-V bytes)`.\npub const SHADERS: &[(&str, &[u8])] = &[\n",
     );
     let mut failures = Vec::new();
-    for (name, source, defines) in MODULES {
+    for (name, source, defines) in modules() {
         let path = shader_dir.join(source);
         let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let mut options = shaderc::CompileOptions::new().expect("shaderc options");
@@ -111,7 +101,7 @@ fn main() {
         options.set_optimization_level(shaderc::OptimizationLevel::Performance);
         options.set_warnings_as_errors();
         options.set_generate_debug_info();
-        for define in *defines {
+        for define in &defines {
             let (name, value) = define.split_once('=').unwrap_or((define, "1"));
             options.add_macro_definition(name, Some(value));
         }
