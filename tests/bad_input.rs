@@ -279,6 +279,23 @@ fn unknown_method() {
     assert_usage_error(&run, &["--method", "foo"]);
 }
 
+/// `tradeoff --methods` with a method that does not exist: a usage error
+/// naming it, before any work, and no output directory.
+#[test]
+fn tradeoff_unknown_method() {
+    let dir = fresh_dir("tradeoff_unknown_method");
+    let out = dir.join("tradeoff");
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["tradeoff", "--scene", VALID, "--methods", "march,foo", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
+    let run = Run { dir, out: out.clone(), output };
+    assert_usage_error(&run, &["--methods", "foo"]);
+    assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
+}
+
 // 12. No Vulkan driver at all: the loader finds no ICD.
 
 #[test]
