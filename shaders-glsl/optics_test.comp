@@ -6,7 +6,7 @@
 layout(local_size_x = 64) in;
 
 // Every member is a vec4, so std430 and the test's #[repr(C)] structs agree
-// without padding: 10 and 9 vec4s.
+// without padding: 12 and 11 vec4s.
 struct OpticsInput {
     vec4 surface;      // xyz: P on the water plane, w: plane height h
     vec4 eye;          // xyz: E, w: d
@@ -18,6 +18,8 @@ struct OpticsInput {
     vec4 typical;      // xy: uv0, zw: k
     vec4 fresnel;      // x: cos of the incidence angle, y: n1, z: n2
     vec4 segment;      // x: s, y: far_t, z: w0, w: far_w for segment_t; segment_s of t = eye.w (d)
+    vec4 stand;        // a box standing on the water for standing_box_interval: min x, min z, max x, max z
+    vec4 stand_top;    // x: its top; the ray is P (surface) along R' (perturbed)
 };
 
 struct OpticsOutput {
@@ -31,6 +33,8 @@ struct OpticsOutput {
     vec4 reflected;       // xyz: reflect(E, N')
     vec4 refracted;       // xyz: refract(E, N', eta)
     vec4 segment;         // x: segment_t, y: segment_s
+    vec4 inverse;         // xyz: safe_inverse_direction(R')
+    vec4 stand;           // xy: standing_box_interval
 };
 
 layout(std430, set = 0, binding = 0) readonly buffer Inputs { OpticsInput inputs[]; };
@@ -63,5 +67,8 @@ void main() {
     o.refracted = vec4(refract(r.eye.xyz, r.wave_normal.xyz, eta), 0.0);
     vec4 g = r.segment;
     o.segment = vec4(segment_t(g.x, g.y, g.z, g.w), segment_s(d, g.y, g.z, g.w), 0.0, 0.0);
+    vec3 inv = safe_inverse_direction(r.perturbed.xyz);
+    o.inverse = vec4(inv, 0.0);
+    o.stand = vec4(standing_box_interval(r.surface.xyz, inv, r.stand, r.stand_top.x), 0.0, 0.0);
     outputs[i] = o;
 }

@@ -39,23 +39,32 @@ vec2 reflection_uv_at(vec3 offset) {
 }
 
 #if defined(METHOD_MARCH)
+#include "lib/reflected_bounds.glsl"
+
 // The march: R' walked through the reflection map in steps measured in map
 // pixels. The ray P + t R', mirrored, is C(t) = C0 + t D in the map's clip
 // space; its image is a straight segment from uv(P) to uv(P + T R'), and a
 // point a fraction s along that segment (in map pixels) is, by
 // perspective-correct interpolation (t/w and 1/w are linear in s),
 //   t(s) = s T w0 / ((1 - s) wT + s w0).
+// uv is linear in s, so the lookup's coordinate is taken from s directly.
 struct MapRay {
     vec3 mirrored_point;      // M(P)
     vec3 mirrored_dir;        // M(R')
     float far_t;              // T: the end of the segment along R'
     float w0;                 // C(0).w
     float far_w;              // C(T).w
-    float end_s;              // where the segment leaves the map (1 if it does not)
+    float begin_s;            // where R' first enters a box around the reflected geometry
+    float end_s;              // where it leaves the map or the last box, a pixel on
+    bool meets_a_box;         // false: R' meets nothing the map shows
+    float px;                 // one map pixel, in s
     vec2 map_size;
     vec2 start_px;            // uv_start in map pixels
     vec2 delta_px;            // uv_end - uv_start in map pixels
 };
+
+float map_ray_t(MapRay ray, float s) { return segment_t(s, ray.far_t, ray.w0, ray.far_w); }
+float map_ray_s(MapRay ray, float t) { return segment_s(t, ray.far_t, ray.w0, ray.far_w); }
 
 MapRay map_ray(vec3 surface_point, vec3 reflect_dir) {
     MapRay ray;
@@ -76,15 +85,18 @@ MapRay map_ray(vec3 surface_point, vec3 reflect_dir) {
     vec2 delta = uv_end - uv_start;
     vec2 safe = vec2(abs(delta.x) > 1e-9 ? delta.x : 1e-9, abs(delta.y) > 1e-9 ? delta.y : 1e-9);
     vec2 exit = max((vec2(0.0) - uv_start) / safe, (vec2(1.0) - uv_start) / safe);
-    ray.end_s = clamp(min(min(exit.x, exit.y), 1.0), 0.0, 1.0);
     ray.map_size = vec2(textureSize(reflection_distance, 0));
     ray.start_px = uv_start * ray.map_size;
     ray.delta_px = delta * ray.map_size;
+    ray.px = 1.0 / max(length(ray.delta_px), 1e-6);
+    // And to the boxes around what the map shows.
+    vec2 span = reflected_span(surface_point, reflect_dir, sky_distance());
+    ray.meets_a_box = span.x <= span.y;
+    ray.begin_s = ray.meets_a_box ? map_ray_s(ray, min(span.x, ray.far_t)) : 1.0;
+    float last_s = map_ray_s(ray, min(span.y, ray.far_t)) + ray.px;
+    ray.end_s = ray.meets_a_box ? clamp(min(min(exit.x, exit.y), last_s), 0.0, 1.0) : 0.0;
     return ray;
 }
-
-float map_ray_t(MapRay ray, float s) { return segment_t(s, ray.far_t, ray.w0, ray.far_w); }
-float map_ray_s(MapRay ray, float t) { return segment_s(t, ray.far_t, ray.w0, ray.far_w); }
 
 // g(s): the map's distance where the ray point at s shows, minus that
 // point's own distance beyond the plane r(s): positive while the ray is in
@@ -113,7 +125,17 @@ const int MISSED = 4;    // the segment ended without one
 // start at one map pixel and double up to MARCH_STEP_PX: a crossing is
 // likeliest just past the guess, where a surface consistent with DBS is,
 // and may be only a pixel or two long there. Where R sees the sky there is
-// no guess and the march starts at P.
+// no guess and the march starts where R' enters the first box around the
+// reflected geometry (at P if P is inside one).
+//
+// The segment ends a pixel past where R' leaves the last box: beyond it
+// there is nothing to meet. A ray that enters no box meets nothing and
+// sees the sky: its lookup is the segment's end, where R' shows at the sky
+// distance (DBS's lookup where R sees the sky). The boxes are what keep the
+// march affordable: most of the water sees the sky, and without them its
+// rays marched until the segment left the map (on harbor a group of 8
+// pixels read the map 7.25 times on average, with 24 boxes 0.61 times; see
+// the README).
 //
 // A bracketed crossing is halved down to MARCH_BRACKET_PX map pixels. It
 // is a hit when the surface at its far end lies no nearer than the ray's
@@ -121,14 +143,17 @@ const int MISSED = 4;    // the segment ended without one
 // slack for surfaces seen edge-on, such as a shore rising at a shallow
 // slope); a surface nearer than that is the edge of an object the ray
 // passed behind, and the march goes on behind it until the ray is in front
-// of the map again. The hit is closed with a secant step. Returns t along
-// R'. Without a hit, DBS's d stands: where R sees the sky that is the sky
-// (the ray passed in front of everything the map shows), elsewhere the ray
-// may have slipped past a surface thinner than a step. So it does where the
-// 16 reads run out (about 110 map pixels from the start), and where the ray
-// comes out from behind a nearer object already behind the next surface
-// (it stays BEHIND). A thin object between P and a guess that is in front
-// of the map is not searched for.
+// of the map again. The hit is closed with a secant step. Returns s along
+// the segment. Without a hit where R' does meet a box, DBS's d stands (its
+// s; where DBS's point would lie behind the mirrored eye, the segment's
+// end): where R sees the sky that is the sky (the ray passed in front of
+// everything the map shows), elsewhere the ray may have slipped past a
+// surface thinner than a step. So it does where the reads run out (about
+// 110 map pixels from the start), and where the ray comes out from behind
+// a nearer object already behind the next surface (it stays BEHIND). A
+// thin object between P and a guess that is in front of the map is not
+// searched for. (Looking up the sky wherever the march ends without a hit
+// measured worse on harbor: 2.02 map pixels against 1.04.)
 //
 // One loop does both the march and the halving, one residual per
 // iteration, MARCH_MAX_ITERATIONS at most, with as little state as it can
@@ -136,15 +161,15 @@ const int MISSED = 4;    // the segment ended without one
 // once for every pixel, then as long as any pixel of a group still needs
 // it, and stores every variable the body writes under a mask.
 float march(MapRay ray, float mirror_distance) {
-    float length_px = max(length(ray.delta_px), 1e-6);
-    float px = 1.0 / length_px;
+    float px = ray.px;
     bool sky_assumed = mirror_distance >= 0.999 * sky_distance();
+    float dbs_s = map_ray_s(ray, min(mirror_distance, ray.far_t));
     // The last point in front of the map's surface (s, g, the ray's own r)
     // and the first behind it (s, g, the map's d there).
     float front_s = 0.0, front_g = mirror_distance, front_r = 0.0;
     float back_s = 0.0, back_g = 0.0, back_d = 0.0;
     // The march: the guess first (a zero step), then steps from a pixel up.
-    float s = sky_assumed ? 0.0 : min(map_ray_s(ray, mirror_distance), ray.end_s);
+    float s = sky_assumed ? max(ray.begin_s - px, 0.0) : min(dbs_s, ray.end_s);
     float step_s = sky_assumed ? px : 0.0;
     int state = ray.end_s > 0.0 ? IN_FRONT : MISSED;
     for (int i = 0; i < MARCH_MAX_ITERATIONS && state < HIT; ++i) {
@@ -171,14 +196,12 @@ float march(MapRay ray, float mirror_distance) {
     // Out of iterations while halving: the bracket stands if it passes the
     // same depth test.
     bool through = back_d >= front_r * (1.0 - MARCH_DEPTH_TOLERANCE);
-    if (state != HIT && !(state == HALVING && through)) {
-        return mirror_distance;
-    }
+    bool hit = state == HIT || (state == HALVING && through);
     // front_g >= 0 > back_g: the secant point lies inside the bracket (in s,
     // unlike secant_step's in t). Against the sky front_g is d_sky and the
     // point is the far end.
     float s_hit = front_s + (back_s - front_s) * front_g / max(front_g - back_g, 1e-20);
-    return map_ray_t(ray, s_hit);
+    return hit ? s_hit : (ray.meets_a_box ? dbs_s : 1.0);
 }
 #endif
 
@@ -224,8 +247,8 @@ void main() {
         reflection_uv = reflection_uv_at(t * reflect_dir);
     }
 #elif defined(METHOD_MARCH)
-    float t_hit = march(map_ray(surface_point, reflect_dir), mirror_distance);
-    vec2 reflection_uv = reflection_uv_at(t_hit * reflect_dir);
+    MapRay ray = map_ray(surface_point, reflect_dir);
+    vec2 reflection_uv = (ray.start_px + march(ray, mirror_distance) * ray.delta_px) / ray.map_size;
 #elif defined(METHOD_SECANT) || defined(METHOD_ADAPTIVE)
     // Root of g(t) = d_map(uv(P + t R')) - d(P + t R'): the distance the map
     // holds where the ray point shows, minus the ray point's own distance

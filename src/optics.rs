@@ -161,6 +161,28 @@ pub fn segment_s(t: f32, far_t: f32, w0: f32, far_w: f32) -> f32 {
     t * far_w / ((far_t - t) * w0 + t * far_w).max(1e-20)
 }
 
+/// `1 / dir` for a ray leaving the water, every component finite: x and z
+/// under 1e-20 in size are taken as 1e-20 (a ray parallel to a slab), and
+/// y under 1e-20 (a ray along or into the water) as 1e-20, a ray rising
+/// that slowly.
+pub fn safe_inverse_direction(dir: Vec3) -> Vec3 {
+    let side = |c: f32| if c.abs() > 1e-20 { c } else { 1e-20 };
+    Vec3::new(1.0 / side(dir.x), 1.0 / if dir.y > 1e-20 { dir.y } else { 1e-20 }, 1.0 / side(dir.z))
+}
+
+/// The part of the ray `origin + t dir`, `t >= 0`, from a point on the water
+/// (`inv_dir = safe_inverse_direction(dir)`) inside a box that stands on
+/// the water: `min_xz` to `max_xz` across, up to `top`. The slab test, less
+/// the floor's slab (the ray is above the water from `t = 0` on). Returns
+/// `(t_enter, t_exit)`, a miss where `t_exit < t_enter`.
+pub fn standing_box_interval(origin: Vec3, inv_dir: Vec3, min_xz: Vec2, max_xz: Vec2, top: f32) -> (f32, f32) {
+    let (origin_xz, inv_xz) = (Vec2::new(origin.x, origin.z), Vec2::new(inv_dir.x, inv_dir.z));
+    let a = (min_xz - origin_xz) * inv_xz;
+    let b = (max_xz - origin_xz) * inv_xz;
+    let (near, far) = (a.min(b), a.max(b));
+    (near.x.max(near.y).max(0.0), far.x.min(far.y).min((top - origin.y) * inv_dir.y))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

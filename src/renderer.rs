@@ -18,7 +18,7 @@ use crate::passes::refraction::RefractionPass;
 use crate::passes::shared::SharedResources;
 use crate::passes::sky::SkyPass;
 use crate::passes::targets::{RenderTarget, RenderTargetDesc};
-use crate::passes::water::{WaterInputs, WaterPass};
+use crate::passes::water::{march_constants, WaterInputs, WaterPass};
 use crate::passes::waves::WavesPass;
 use crate::scene::Scene;
 use crate::views::Views;
@@ -312,6 +312,7 @@ impl Parts {
             main_view.render_pass,
             self.analysis_view.as_ref().map(|a| a.render_pass),
             options.floor,
+            &march_constants(scene, views),
         )?);
         self.objects = Some(ObjectsPass::new(gpu, shared, main_view.render_pass, options.floor)?);
         self.sky = Some(SkyPass::new(gpu, shared, main_view.render_pass, options.floor)?);

@@ -146,3 +146,19 @@ fn height_push_matches_the_waves_block() {
     let size = MAX_WAVES * vec4 + vec4;
     check("HeightPush", size, &fields, "Waves", &["waves_height.comp"]);
 }
+
+/// The march's pipeline fills every specialization constant its shaders
+/// declare (the boxes of `march_constants`), and no others.
+#[test]
+fn march_constants_fill_the_march_shaders() {
+    use waterline::passes::water::MARCH_CONSTANTS;
+    for module in ["water_march.frag", "water_march_analysis.frag"] {
+        let bytes = waterline::gpu::shaders::spirv(module).expect("in build.rs");
+        let ids = waterline::gpu::spirv::float_specialization_ids(bytes).expect("parses");
+        assert_eq!(ids, (0..MARCH_CONSTANTS as u32).collect::<Vec<_>>(), "{module}");
+    }
+    for module in ["water_dbs.frag", "water_typical.frag", "scene_lit.frag"] {
+        let bytes = waterline::gpu::shaders::spirv(module).expect("in build.rs");
+        assert!(waterline::gpu::spirv::float_specialization_ids(bytes).expect("parses").is_empty(), "{module}");
+    }
+}

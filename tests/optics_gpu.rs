@@ -71,6 +71,10 @@ struct OpticsInput {
     fresnel: [f32; 4],
     /// x: s, y: far_t, z: w0, w: far_w (segment_t; segment_s of d).
     segment: [f32; 4],
+    /// A box standing on the water: min x, min z, max x, max z.
+    stand: [f32; 4],
+    /// x: its top.
+    stand_top: [f32; 4],
 }
 
 /// `shaders-glsl/optics_test.comp`'s `OpticsOutput`.
@@ -90,6 +94,10 @@ struct OpticsOutput {
     refracted: [f32; 4],
     /// x: segment_t, y: segment_s.
     segment: [f32; 4],
+    /// xyz: safe_inverse_direction(R').
+    inverse: [f32; 4],
+    /// xy: standing_box_interval of P along R'.
+    stand: [f32; 4],
 }
 
 fn v4(v: Vec3, w: f32) -> [f32; 4] {
@@ -211,6 +219,22 @@ fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Choices) -> O
         _ => choices.unit(),
     };
 
+    // A box standing on the water around P, beside it, or under the water
+    // (its top below h), from a millimetre to 100 km across; a box edge
+    // sometimes exactly at P.
+    let size = Vec2::new(choices.log(1e-3, 1e5), choices.log(1e-3, 1e5));
+    let min_xz = match choices.next() % 4 {
+        0 => Vec2::new(p.x, p.z) - 0.5 * size,
+        1 => Vec2::new(p.x, p.z),
+        2 => Vec2::new(p.x, p.z) + Vec2::new(choices.log(1e-3, 1e5), -choices.log(1e-3, 1e5)),
+        _ => Vec2::new(p.x, p.z) - size,
+    };
+    let top = match choices.next() % 5 {
+        0 => pixel.h - choices.log(1e-3, 10.0),
+        1 => pixel.h,
+        _ => pixel.h + choices.log(1e-4, 1e5),
+    };
+
     OpticsInput {
         surface: v4(p, pixel.h),
         eye: v4(eye_dir, d),
@@ -222,6 +246,8 @@ fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Choices) -> O
         typical: [uv0.x, uv0.y, k.x, k.y],
         fresnel: [cos_incidence, AIR_IOR, n2, 0.0],
         segment: [s, far_t, w0, far_w],
+        stand: [min_xz.x, min_xz.y, min_xz.x + size.x, min_xz.y + size.y],
+        stand_top: [top, 0.0, 0.0, 0.0],
     }
 }
 
@@ -503,6 +529,20 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, comparison: &m
     let s_of_d = optics::segment_s(d, far_t, w0, far_w);
     comparison.check(index, "segment_s", &[gpu.segment[1]], &[s_of_d], s_of_d.abs(), |_| false);
 
+    // The march's boxes: one reciprocal, then differences times it, so a
+    // few ulp of the largest term.
+    let inverse = optics::safe_inverse_direction(reflect_dir);
+    comparison
+        .check(index, "safe_inverse_direction", &xyz(gpu.inverse).to_array(), &inverse.to_array(), 0.0, |_| false);
+    let box_min = Vec2::new(input.stand[0], input.stand[1]);
+    let box_max = Vec2::new(input.stand[2], input.stand[3]);
+    let top = input.stand_top[0];
+    let (enter, exit) = optics::standing_box_interval(p, inverse, box_min, box_max, top);
+    let reach = box_min.abs().max(box_max.abs()).max_element().max(top.abs()) + p.length();
+    let box_scale = reach * inverse.abs().max_element();
+    comparison
+        .check(index, "standing_box_interval", &[gpu.stand[0], gpu.stand[1]], &[enter, exit], box_scale, |_| false);
+
     let refracted = optics::refract(eye_dir, wave_normal, eta);
     let k_refract = 1.0 - eta * eta * (1.0 - cos * cos);
     let k_error = SCALE_ULPS * EPS * (1.0 + eta * eta);
@@ -520,8 +560,8 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, comparison: &m
 fn records_match_the_shader_layout() {
     let bytes = waterline::gpu::shaders::spirv(SHADER).expect("optics_test.comp in build.rs");
     for (name, size, members) in [
-        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 10),
-        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 9),
+        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 12),
+        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 11),
     ] {
         let layout = spirv::block_layout(bytes, name).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(layout.size as usize, size, "{name}: size in the SPIR-V vs the host struct");

@@ -472,6 +472,64 @@ proptest! {
         prop_assert!((got - expected).length() <= 1e-4 * span + 1e-9, "s {s}: {got} against {expected} (span {span})");
     }
 
+    /// The march's bound. For a box standing on the water (from a millimetre
+    /// to 100 km across, around, beside or under P's xz, its top from below
+    /// the water to 100 km up) and the pixel's own R' (grazing, steep, below
+    /// the horizon, 1e5 m out): every point of the ray inside the box has its
+    /// t within `standing_box_interval`'s, whose ends are the exact ones to
+    /// a few ulp (the slab test in f64 on the same f32 inputs). Both ends
+    /// stay finite, as does `safe_inverse_direction`.
+    #[test]
+    fn standing_box_interval_is_the_part_inside(
+        pixel in pixel(),
+        corner in (-1.2f64..=0.2, -1.2f64..=0.2),
+        size in (log_uniform(1e-3, 1e5), log_uniform(1e-3, 1e5)),
+        height in prop_oneof![1 => Just(0.0), 1 => -10.0f64..=0.0, 8 => log_uniform(1e-4, 1e5)],
+        u in 0.0f64..=1.0,
+    ) {
+        let p = pixel.surface_point;
+        let dir = pixel.reflect_dir;
+        let min_xz = Vec2::new((p.x as f64 + corner.0 * size.0) as f32, (p.z as f64 + corner.1 * size.1) as f32);
+        let max_xz = min_xz + Vec2::new(size.0 as f32, size.1 as f32);
+        let top = (pixel.h as f64 + height) as f32;
+        let inverse = optics::safe_inverse_direction(dir);
+        prop_assert!(inverse.is_finite(), "1 / {dir} = {inverse}");
+        let (enter, exit) = optics::standing_box_interval(p, inverse, min_xz, max_xz, top);
+        prop_assert!(enter.is_finite() && exit.is_finite(), "{dir} through the box: {enter}, {exit}");
+
+        // The f64 slab test: x and z, then from the water up to the top.
+        let (o, d) = (p.as_dvec3(), dir.as_dvec3());
+        let slab = |lo: f64, hi: f64, o: f64, d: f64| {
+            if d == 0.0 {
+                if (lo..=hi).contains(&o) { (f64::NEG_INFINITY, f64::INFINITY) } else { (f64::INFINITY, f64::NEG_INFINITY) }
+            } else {
+                let (a, b) = ((lo - o) / d, (hi - o) / d);
+                (a.min(b), a.max(b))
+            }
+        };
+        let (x0, x1) = slab(min_xz.x as f64, max_xz.x as f64, o.x, d.x);
+        let (z0, z1) = slab(min_xz.y as f64, max_xz.y as f64, o.z, d.z);
+        let y1 = if d.y > 0.0 { (top as f64 - o.y) / d.y } else { f64::NEG_INFINITY };
+        let (t0, t1) = (x0.max(z0).max(0.0), x1.min(z1).min(y1));
+
+        // Each end is a difference of two f32s (correctly rounded) times a
+        // rounded reciprocal, then exact min and max: a few ulp of itself.
+        // Not compared: rays with a component under 1e-20 in size but not
+        // zero, or falling (`safe_inverse_direction` has them rise that
+        // slowly; the exact ray leaves the box at once, and the bound may
+        // only be longer).
+        let ordinary = dir.to_array().iter().all(|c| *c == 0.0 || c.abs() > 1e-20) && dir.y > 1e-20;
+        let close = |f: f32, t: f64| (f as f64 - t).abs() <= 8.0 * f32::EPSILON as f64 * t.abs();
+        if ordinary && t0 <= t1 {
+            prop_assert!(close(enter, t0) && close(exit, t1), "[{enter}, {exit}], exactly [{t0}, {t1}]");
+        } else if ordinary {
+            prop_assert!(enter > exit || close(enter, t0) || close(exit, t1), "[{enter}, {exit}] for a miss ([{t0}, {t1}])");
+        } else if t0 <= t1 {
+            let t = t0 + u * (t1 - t0);
+            prop_assert!(enter as f64 <= t * (1.0 + 1e-6) && exit as f64 >= t * (1.0 - 1e-6), "t = {t} not in [{enter}, {exit}]");
+        }
+    }
+
     /// The extra field of view of the reflection map: twice the steepest
     /// tilt, finite and within [0, pi) for any slope, negative or NaN ones
     /// read as flat.

@@ -97,9 +97,11 @@ fn tradeoff_reports_every_method() {
         error("dbs"),
         error("typical")
     );
+    // The bar on harbor, here on the test scene (measured: 0.05
+    // against 1.14 map pixels).
     assert!(
-        error("march") < 0.5 * error("dbs"),
-        "the march ({}) is not twice as accurate as DBS ({})",
+        error("march") < 0.25 * error("dbs"),
+        "the march ({}) is not four times as accurate as DBS ({})",
         error("march"),
         error("dbs")
     );

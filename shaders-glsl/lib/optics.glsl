@@ -77,6 +77,28 @@ float segment_s(float t, float far_t, float w0, float far_w) {
     return t * far_w / max((far_t - t) * w0 + t * far_w, 1e-20);
 }
 
+// 1 / dir for a ray leaving the water, every component finite
+// (src/optics.rs `safe_inverse_direction`): x and z under 1e-20 in size are
+// taken as 1e-20, and y under 1e-20 (along or into the water) as 1e-20, a
+// ray rising that slowly.
+vec3 safe_inverse_direction(vec3 dir) {
+    return 1.0 / vec3(abs(dir.x) > 1e-20 ? dir.x : 1e-20, dir.y > 1e-20 ? dir.y : 1e-20,
+                      abs(dir.z) > 1e-20 ? dir.z : 1e-20);
+}
+
+// The part of the ray origin + t dir, t >= 0, from a point on the water
+// (inv_dir = safe_inverse_direction(dir)) inside a box standing on the
+// water, xz = (min x, min z, max x, max z) across, up to top
+// (src/optics.rs `standing_box_interval`): the slab test less the floor's
+// slab. (t_enter, t_exit), a miss where t_exit < t_enter.
+vec2 standing_box_interval(vec3 origin, vec3 inv_dir, vec4 xz, float top) {
+    vec2 a = (xz.xy - origin.xz) * inv_dir.xz;
+    vec2 b = (xz.zw - origin.xz) * inv_dir.xz;
+    vec2 near = min(a, b);
+    vec2 far = max(a, b);
+    return vec2(max(max(near.x, near.y), 0.0), min(min(far.x, far.y), (top - origin.y) * inv_dir.y));
+}
+
 // One secant step towards the root of g between (t0, g0) and (t1, g1), held
 // within [0, sky]; where the two residuals are equal the step stays put.
 float secant_step(float t0, float g0, float t1, float g1, float sky) {

@@ -173,6 +173,9 @@ pub struct GraphicsPipelineDesc<'a> {
     pub front_face: vk::FrontFace,
     pub depth_write: bool,
     pub depth_compare: vk::CompareOp,
+    /// The fragment shader's float specialization constants, constant_id 0,
+    /// 1, ... in order (empty: none).
+    pub fragment_constants: &'a [f32],
 }
 
 pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<vk::Pipeline> {
@@ -185,9 +188,20 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<vk::P
             return Err(e);
         }
     };
+    let size = std::mem::size_of::<f32>();
+    let entries: Vec<vk::SpecializationMapEntry> = (0..desc.fragment_constants.len())
+        .map(|i| vk::SpecializationMapEntry { constant_id: i as u32, offset: (i * size) as u32, size })
+        .collect();
+    let data: &[u8] = bytemuck::cast_slice(desc.fragment_constants);
+    let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
+    let mut fragment_stage =
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fragment).name(ENTRY);
+    if !entries.is_empty() {
+        fragment_stage = fragment_stage.specialization_info(&specialization);
+    }
     let stages = [
         vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vertex).name(ENTRY),
-        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fragment).name(ENTRY),
+        fragment_stage,
     ];
     let (bindings, attributes): (Vec<_>, Vec<_>) = match desc.vertex_layout {
         VertexLayout::None => (vec![], vec![]),

@@ -48,6 +48,7 @@ mod op {
 
 /// The decorations read here (specification section 3.20).
 mod decoration {
+    pub const SPEC_ID: u32 = 1;
     pub const BLOCK: u32 = 2;
     pub const BUFFER_BLOCK: u32 = 3;
     pub const ROW_MAJOR: u32 = 4;
@@ -103,6 +104,23 @@ pub fn block_layout(spirv_bytes: &[u8], block_name: &str) -> Result<BlockLayout>
 /// optimiser removes it.
 pub fn block_names(spirv_bytes: &[u8]) -> Result<Vec<String>> {
     Ok(Module::parse(spirv_bytes).map_err(unsupported)?.block_names())
+}
+
+/// The `SpecId` of every 32-bit float specialization constant that
+/// `spirv_bytes` declares, sorted: what a pipeline's `VkSpecializationInfo`
+/// must fill.
+pub fn float_specialization_ids(spirv_bytes: &[u8]) -> Result<Vec<u32>> {
+    let module = Module::parse(spirv_bytes).map_err(unsupported)?;
+    let mut ids = Vec::new();
+    for (id, constant) in &module.constants {
+        let float = matches!(module.types.get(&constant.type_id), Some(Type::Scalar { bytes: 4, integer: false }));
+        if constant.specialization && float {
+            let spec_id = module.decoration_value(*id, decoration::SPEC_ID).map_err(unsupported)?;
+            ids.push(spec_id.ok_or_else(|| unsupported(format!("specialization constant %{id} has no SpecId")))?);
+        }
+    }
+    ids.sort_unstable();
+    Ok(ids)
 }
 
 /// What the parser reports: a message, which the public functions turn

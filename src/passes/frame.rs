@@ -1,10 +1,10 @@
 //! What every pass of a frame reads: the shared uniforms (the water clip
 //! plane among them) and the per-object draws that survived culling.
 
-use glam::Mat3;
+use glam::{DVec3, Mat3};
 
 use super::geometry::WaterChunk;
-use crate::scene::{Bounds, Scene, Water};
+use crate::scene::{cover, Bounds, Scene, Water};
 use crate::views::Views;
 
 /// The per-frame uniform block, `Frame` in `shaders-glsl/lib/frame.glsl`
@@ -134,15 +134,10 @@ impl FrameInputs {
         // Only what the scene requires: each pass draws the objects that can
         // contribute to it.
         let h = water.height;
-        let mut reflection_draws = Vec::new();
+        let reflection_draws = reflection_draws(scene, views);
         let mut refraction_draws = Vec::new();
         let mut main_draws = Vec::new();
         for (i, o) in scene.objects.iter().enumerate() {
-            if let Some(mirrored) = views.mirrored_above_water(&o.bounds, h) {
-                if views.may_see(&views.reflection_view_proj, &mirrored) {
-                    reflection_draws.push(i);
-                }
-            }
             let seen = views.may_see(&views.view_proj, &o.bounds);
             if o.bounds.min.y < h && seen {
                 refraction_draws.push(i);
@@ -163,6 +158,32 @@ impl FrameInputs {
             ScenePass::Main => &self.main_draws,
         }
     }
+}
+
+/// The objects to draw in the reflection map: something above the water,
+/// and its mirror image inside the reflection frustum.
+pub fn reflection_draws(scene: &Scene, views: &Views) -> Vec<usize> {
+    let h = scene.water.height;
+    (0..scene.objects.len())
+        .filter(|&i| {
+            views
+                .mirrored_above_water(&scene.objects[i].bounds, h)
+                .is_some_and(|mirrored| views.may_see(&views.reflection_view_proj, &mirrored))
+        })
+        .collect()
+}
+
+/// Boxes around the part above the water of every object drawn in the
+/// reflection map, at most `count` (`scene::cover`), in world space: R'
+/// meets whatever the map shows inside them.
+pub fn reflected_boxes(scene: &Scene, views: &Views, count: usize) -> Vec<Bounds> {
+    let h = scene.water.height;
+    let above: Vec<Bounds> = reflection_draws(scene, views)
+        .iter()
+        .map(|&i| scene.objects[i].bounds)
+        .map(|b| Bounds { min: DVec3::new(b.min.x, b.min.y.max(h), b.min.z), max: b.max })
+        .collect();
+    cover(&above, count)
 }
 
 /// Whether `bounds` lies wholly under the water's surface, within its

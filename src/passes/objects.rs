@@ -33,6 +33,7 @@ impl ObjectsPass {
                 front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                 depth_write: true,
                 depth_compare: vk::CompareOp::GREATER,
+                fragment_constants: &[],
             },
             with_floor,
         )?;

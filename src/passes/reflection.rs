@@ -45,6 +45,7 @@ impl ReflectionPass {
                 front_face: vk::FrontFace::CLOCKWISE,
                 depth_write: true,
                 depth_compare: vk::CompareOp::GREATER,
+                fragment_constants: &[],
             },
             with_floor,
         )?;
@@ -61,6 +62,7 @@ impl ReflectionPass {
                 front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                 depth_write: false,
                 depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
+                fragment_constants: &[],
             },
             with_floor,
         )?;

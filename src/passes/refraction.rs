@@ -54,6 +54,7 @@ impl RefractionPass {
                 front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                 depth_write: true,
                 depth_compare: vk::CompareOp::GREATER,
+                fragment_constants: &[],
             },
             with_floor,
         )?;

@@ -27,6 +27,7 @@ impl SkyPass {
                 depth_write: false,
                 // Drawn at the far plane (depth 0 with reverse Z): only where the depth is still clear.
                 depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
+                fragment_constants: &[],
             },
             with_floor,
         )?;

@@ -13,6 +13,55 @@ use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::{image, Gpu, Image};
 use crate::method::{Method, Shading};
+use crate::passes::frame::reflected_boxes;
+use crate::scene::Scene;
+use crate::views::Views;
+
+/// How many boxes around what the reflection map shows the march's pipeline
+/// bakes in (`MARCH_BOXES` in `shaders-glsl/lib/reflected_bounds.glsl`).
+/// Measured on harbor (README, "The march's bounds"): with one box around
+/// everything a group of 8 pixels read the map 5.95 times on average, with
+/// 4 boxes 5.42, with 8 4.11.
+pub const MARCH_BOXES: usize = 24;
+/// Per box: min x, min z, max x, max z, top.
+const BOX_FLOATS: usize = 5;
+/// The march's specialization constants, constant_id 0 to this less one.
+pub const MARCH_CONSTANTS: usize = MARCH_BOXES * BOX_FLOATS;
+
+/// The march's specialization constants: `MARCH_BOXES` boxes around the
+/// part above the water of everything the reflection map shows
+/// (`frame::reflected_boxes`), eye-relative, each as min x, min z, max x,
+/// max z and top (every box stands on the water). Each is widened by a
+/// millionth of its distance and size, more than rounding to f32 can take
+/// away. Spare slots repeat the first box (a ray's span over the boxes is
+/// the same); with nothing above the water, one box below it, which no
+/// rising ray enters.
+///
+/// Constants rather than uniforms, because the camera and the scene are
+/// fixed for a renderer's life, and because on lavapipe the same 40 floats
+/// read per pixel from the frame's uniform block made the march's water
+/// pass cost 0.2 of DBS's more (README).
+pub fn march_constants(scene: &Scene, views: &Views) -> Vec<f32> {
+    let boxes = reflected_boxes(scene, views, MARCH_BOXES);
+    let h = views.water_height;
+    let mut constants: Vec<f32> = boxes
+        .iter()
+        .flat_map(|b| {
+            let (lo, hi) = (b.min - views.eye, b.max - views.eye);
+            let pad = 1e-6 * (lo.abs().max(hi.abs()).max_element() + (hi - lo).length());
+            let (lo, hi) = ((lo - pad).as_vec3(), (hi + pad).as_vec3());
+            [lo.x, lo.z, hi.x, hi.z, hi.y]
+        })
+        .collect();
+    let spare: Vec<f32> = match constants.get(..BOX_FLOATS) {
+        Some(first) => first.to_vec(),
+        None => vec![0.0, 0.0, 0.0, 0.0, h - 1.0],
+    };
+    while constants.len() < MARCH_CONSTANTS {
+        constants.extend_from_slice(&spare);
+    }
+    constants
+}
 
 /// The images the water shader samples.
 pub struct WaterInputs<'a> {
@@ -45,6 +94,7 @@ impl WaterPass {
         main_pass: vk::RenderPass,
         analysis_pass: Option<vk::RenderPass>,
         with_floor: bool,
+        march_constants: &[f32],
     ) -> Result<WaterPass> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
         let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
@@ -124,6 +174,7 @@ impl WaterPass {
                         front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                         depth_write: !analysis,
                         depth_compare: compare,
+                        fragment_constants: if method == Method::March { march_constants } else { &[] },
                     },
                 );
                 match pipeline {
@@ -151,6 +202,7 @@ impl WaterPass {
                     front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                     depth_write: true,
                     depth_compare: vk::CompareOp::GREATER,
+                    fragment_constants: &[],
                 },
             );
             match floor {
@@ -201,5 +253,77 @@ impl WaterPass {
             gpu.device.destroy_pipeline_layout(self.layout, None);
             gpu.device.destroy_descriptor_set_layout(self.set_layout, None);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::passes::frame::reflection_draws;
+    use crate::scene::Bounds;
+    use glam::DVec3;
+
+    fn harbor() -> Scene {
+        Scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/harbor.toml"))
+            .expect("the harbor scene")
+    }
+
+    /// Box `i` of the constants, back in f64: (min, max).
+    fn slot(constants: &[f32], i: usize, h: f64) -> (DVec3, DVec3) {
+        let c = &constants[BOX_FLOATS * i..BOX_FLOATS * (i + 1)];
+        (DVec3::new(c[0] as f64, h, c[1] as f64), DVec3::new(c[2] as f64, c[4] as f64, c[3] as f64))
+    }
+
+    #[test]
+    fn march_boxes_hold_everything_the_reflection_map_shows() {
+        let scene = harbor();
+        let views = Views::new(&scene).expect("views");
+        let constants = march_constants(&scene, &views);
+        assert_eq!(constants.len(), MARCH_BOXES * BOX_FLOATS);
+        assert!(constants.iter().all(|c| c.is_finite()));
+        let h = views.water_height as f64;
+        let draws = reflection_draws(&scene, &views);
+        assert!(draws.len() > MARCH_BOXES, "harbor has more objects ({}) than boxes: some share", draws.len());
+        for i in draws {
+            let b = scene.objects[i].bounds;
+            let above = Bounds { min: DVec3::new(b.min.x, b.min.y.max(scene.water.height), b.min.z), max: b.max };
+            let (lo, hi) = (above.min - views.eye, above.max - views.eye);
+            let held = (0..MARCH_BOXES).any(|k| {
+                let (min, max) = slot(&constants, k, h);
+                min.x <= lo.x && min.z <= lo.z && max.x >= hi.x && max.z >= hi.z && max.y >= hi.y
+            });
+            assert!(held, "{} ({lo} .. {hi}, eye-relative) is in no box", scene.objects[i].name);
+        }
+    }
+
+    #[test]
+    fn march_boxes_with_nothing_above_the_water_stay_under_it() {
+        let mut scene = harbor();
+        scene.objects.retain(|o| o.bounds.max.y <= scene.water.height);
+        assert!(!scene.objects.is_empty(), "the sea floor stays");
+        let views = Views::new(&scene).expect("views");
+        let constants = march_constants(&scene, &views);
+        let h = views.water_height;
+        for box_constants in constants.chunks(BOX_FLOATS) {
+            assert_eq!(box_constants, [0.0, 0.0, 0.0, 0.0, h - 1.0]);
+        }
+        // So no ray from the water enters one.
+        let inverse = crate::optics::safe_inverse_direction(glam::Vec3::new(0.3, 0.5, -0.8));
+        let origin = glam::Vec3::new(0.0, h, 0.0);
+        let (enter, exit) =
+            crate::optics::standing_box_interval(origin, inverse, glam::Vec2::ZERO, glam::Vec2::ZERO, h - 1.0);
+        assert!(enter > exit);
+    }
+
+    #[test]
+    fn spare_march_boxes_repeat_the_first() {
+        let mut scene = harbor();
+        let keep = ["boat", "rock-1", "tower-left"];
+        scene.objects.retain(|o| keep.contains(&o.name.as_str()));
+        let views = Views::new(&scene).expect("views");
+        let constants = march_constants(&scene, &views);
+        let first = &constants[..BOX_FLOATS];
+        assert_eq!(constants.chunks(BOX_FLOATS).filter(|c| *c != first).count(), 2, "three boxes, then copies");
+        assert!(constants.chunks(BOX_FLOATS).skip(3).all(|c| c == first));
     }
 }

@@ -1,0 +1,32 @@
+// The boxes around everything the reflection map shows, every one standing
+// on the water, baked into the march's pipeline as specialization
+// constants: src/passes/water.rs `march_constants`, MARCH_BOXES of them,
+// eye-relative, five per box (min x, min z, max x, max z, top).
+// BOX(n) declares box n's, constant_id 5n to 5n + 4.
+#define BOX(n) layout(constant_id = 5 * n) const float B##n##_min_x = 0.0; \
+    layout(constant_id = 5 * n + 1) const float B##n##_min_z = 0.0; \
+    layout(constant_id = 5 * n + 2) const float B##n##_max_x = 0.0; \
+    layout(constant_id = 5 * n + 3) const float B##n##_max_z = 0.0; \
+    layout(constant_id = 5 * n + 4) const float B##n##_top = 0.0;
+BOX(0) BOX(1) BOX(2) BOX(3) BOX(4) BOX(5) BOX(6) BOX(7)
+BOX(8) BOX(9) BOX(10) BOX(11) BOX(12) BOX(13) BOX(14) BOX(15)
+BOX(16) BOX(17) BOX(18) BOX(19) BOX(20) BOX(21) BOX(22) BOX(23)
+const int MARCH_BOXES = 24;
+
+vec2 add_to_span(vec2 span, vec2 t) { return t.x <= t.y ? vec2(min(span.x, t.x), max(span.y, t.y)) : span; }
+#define ADD_BOX(n) span = add_to_span(span, standing_box_interval(origin, inv, \
+    vec4(B##n##_min_x, B##n##_min_z, B##n##_max_x, B##n##_max_z), B##n##_top));
+
+// The part of R' (from P on the water) that can meet anything the map
+// shows: from where it first enters a box to where it last leaves one; a
+// miss (x > y) where it enters none. A falling ray is taken as rising very
+// slowly (safe_inverse_direction): it can only be given a longer span.
+// Straight-line code: one slab test per box, no reads.
+vec2 reflected_span(vec3 origin, vec3 dir, float sky) {
+    vec3 inv = safe_inverse_direction(dir);
+    vec2 span = vec2(sky, 0.0);
+    ADD_BOX(0) ADD_BOX(1) ADD_BOX(2) ADD_BOX(3) ADD_BOX(4) ADD_BOX(5) ADD_BOX(6) ADD_BOX(7)
+    ADD_BOX(8) ADD_BOX(9) ADD_BOX(10) ADD_BOX(11) ADD_BOX(12) ADD_BOX(13) ADD_BOX(14) ADD_BOX(15)
+    ADD_BOX(16) ADD_BOX(17) ADD_BOX(18) ADD_BOX(19) ADD_BOX(20) ADD_BOX(21) ADD_BOX(22) ADD_BOX(23)
+    return span;
+}
