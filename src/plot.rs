@@ -128,6 +128,85 @@ pub fn svg_to_png(svg: &str) -> Result<image::RgbImage> {
     Ok(image::DynamicImage::ImageRgba8(rgba).to_rgb8())
 }
 
+/// Where a point's label goes: its text from `x0` to `x1`, on `baseline`;
+/// `leader` when it sits far enough from its point to need a line to it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Label {
+    pub x0: f64,
+    pub x1: f64,
+    pub baseline: f64,
+    pub leader: bool,
+}
+
+impl Label {
+    /// The box the text covers (12 px type: 10 above the baseline, 3 below).
+    fn bounds(&self) -> (f64, f64, f64, f64) {
+        (self.x0, self.baseline - 10.0, self.x1, self.baseline + 3.0)
+    }
+}
+
+/// Approximate advance of a character of 12 px DejaVu Sans.
+const CHAR_WIDTH: f64 = 7.0;
+
+fn overlap(a: (f64, f64, f64, f64), b: (f64, f64, f64, f64)) -> f64 {
+    let w = (a.2.min(b.2) - a.0.max(b.0)).max(0.0);
+    let h = (a.3.min(b.3) - a.1.max(b.1)).max(0.0);
+    w * h
+}
+
+/// Labels for marks `(x, y, characters)`, kept clear of each other and of
+/// the marks, inside `area` (x0, y0, x1, y1) where they can be: each mark
+/// in turn takes the first place beside it (right, left, above, below, then
+/// further out with a leader line) that overlaps nothing placed so far,
+/// or, failing that, the place that overlaps least.
+pub fn place_labels(marks: &[(f64, f64, usize)], area: (f64, f64, f64, f64)) -> Vec<Label> {
+    const PLACES: [(f64, f64, bool, bool); 12] = [
+        (7.0, 4.0, true, false),
+        (-7.0, 4.0, false, false),
+        (5.0, -8.0, true, false),
+        (5.0, 17.0, true, false),
+        (-5.0, -8.0, false, false),
+        (-5.0, 17.0, false, false),
+        (8.0, -20.0, true, true),
+        (8.0, 29.0, true, true),
+        (-8.0, -20.0, false, true),
+        (-8.0, 29.0, false, true),
+        (12.0, -33.0, true, true),
+        (12.0, 42.0, true, true),
+    ];
+    let mut placed: Vec<Label> = Vec::new();
+    let dots: Vec<(f64, f64, f64, f64)> = marks.iter().map(|m| (m.0 - 4.0, m.1 - 4.0, m.0 + 4.0, m.1 + 4.0)).collect();
+    for (i, &(x, y, chars)) in marks.iter().enumerate() {
+        let width = CHAR_WIDTH * chars as f64;
+        let candidate = |&(dx, dy, rightwards, leader): &(f64, f64, bool, bool)| {
+            let x0 = if rightwards { x + dx } else { x + dx - width };
+            Label { x0, x1: x0 + width, baseline: y + dy, leader }
+        };
+        let cost = |label: &Label| {
+            let b = label.bounds();
+            let outside =
+                (area.0 - b.0).max(0.0) + (b.2 - area.2).max(0.0) + (area.1 - b.1).max(0.0) + (b.3 - area.3).max(0.0);
+            let labels: f64 = placed.iter().map(|p| overlap(b, p.bounds())).sum();
+            let others: f64 = dots.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, d)| overlap(b, *d)).sum();
+            labels + others + 100.0 * outside
+        };
+        let mut best = candidate(&PLACES[0]);
+        let mut best_cost = f64::INFINITY;
+        for place in &PLACES {
+            let label = candidate(place);
+            let c = cost(&label);
+            if c < best_cost {
+                (best, best_cost) = (label, c);
+            }
+            if c == 0.0 {
+                break;
+            }
+        }
+        placed.push(best);
+    }
+    placed
+}
+
 /// The trade-off's Pareto plot: water-pass time (x) against mean lookup
 /// error in reflection-map pixels (y, log scale), one labelled point per
 /// method, the Pareto front joined by a line.
@@ -209,15 +288,22 @@ pub fn pareto_svg(report: &crate::tradeoff::TradeoffReport) -> String {
             path.join(" ")
         );
     }
-    for (name, x, y, sm2) in &points {
+    let marks: Vec<(f64, f64, usize)> = points.iter().map(|p| (px(p.1), py(p.2), p.0.chars().count())).collect();
+    let labels = place_labels(&marks, (left, top, w - 10.0, h - bottom));
+    for ((name, x, y, sm2), label) in points.iter().zip(&labels) {
         let colour = if *sm2 { "#d95f02" } else { "#7570b3" };
+        let (cx, cy) = (px(*x), py(*y));
+        if label.leader {
+            let (lx, ly) = (label.x0.max(cx.min(label.x1)), label.baseline - 4.0);
+            s += &format!(
+                r##"<line x1="{cx:.1}" y1="{cy:.1}" x2="{lx:.1}" y2="{ly:.1}" stroke="#999999" stroke-width="0.8"/>
+"##
+            );
+        }
         s += &format!(
-            r#"<circle cx="{:.1}" cy="{:.1}" r="4" fill="{colour}"/><text x="{:.1}" y="{:.1}">{name}</text>
+            r#"<circle cx="{cx:.1}" cy="{cy:.1}" r="4" fill="{colour}"/><text x="{:.1}" y="{:.1}">{name}</text>
 "#,
-            px(*x),
-            py(*y),
-            px(*x) + 7.0,
-            py(*y) + 4.0
+            label.x0, label.baseline
         );
     }
     s += &format!(
@@ -232,4 +318,36 @@ pub fn pareto_svg(report: &crate::tradeoff::TradeoffReport) -> String {
     );
     s += "</svg>\n";
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_of_a_tight_cluster_do_not_overlap() {
+        // Harbor's cluster: DBS, DBP and the four iterations within a few
+        // pixels of each other, and a far point.
+        let marks = [
+            (140.0, 270.0, 3),
+            (152.0, 271.0, 3),
+            (188.0, 276.0, 9),
+            (203.0, 269.0, 9),
+            (206.0, 270.0, 9),
+            (229.0, 268.0, 9),
+            (600.0, 400.0, 5),
+        ];
+        let labels = place_labels(&marks, (80.0, 50.0, 890.0, 460.0));
+        for (i, a) in labels.iter().enumerate() {
+            for (j, b) in labels.iter().enumerate().skip(i + 1) {
+                assert_eq!(overlap(a.bounds(), b.bounds()), 0.0, "labels {i} {a:?} and {j} {b:?} overlap");
+            }
+            for (j, m) in marks.iter().enumerate() {
+                let dot = (m.0 - 4.0, m.1 - 4.0, m.0 + 4.0, m.1 + 4.0);
+                assert!(i == j || overlap(a.bounds(), dot) == 0.0, "label {i} covers point {j}");
+            }
+        }
+        // A lone point keeps the plain place, right of it.
+        assert_eq!(labels[6], Label { x0: 607.0, x1: 642.0, baseline: 404.0, leader: false });
+    }
 }
