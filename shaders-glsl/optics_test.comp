@@ -3,6 +3,8 @@
 // that src/optics.rs copies, on a list of input records: one output record
 // per input record, so that tests/optics_gpu.rs can hold the GLSL to the Rust.
 #include "lib/optics.glsl"
+// The march's boxes, as specialization constants: the test sets harbor's.
+#include "lib/reflected_bounds.glsl"
 layout(local_size_x = 64) in;
 
 // Every member is a vec4, so std430 and the test's #[repr(C)] structs agree
@@ -34,7 +36,7 @@ struct OpticsOutput {
     vec4 refracted;       // xyz: refract(E, N', eta)
     vec4 segment;         // x: segment_t, y: segment_s
     vec4 inverse;         // xyz: safe_inverse_direction(R')
-    vec4 stand;           // xy: standing_box_interval
+    vec4 stand;           // xy: standing_box_interval, zw: reflected_span of P along R'
 };
 
 layout(std430, set = 0, binding = 0) readonly buffer Inputs { OpticsInput inputs[]; };
@@ -69,6 +71,7 @@ void main() {
     o.segment = vec4(segment_t(g.x, g.y, g.z, g.w), segment_s(d, g.y, g.z, g.w), 0.0, 0.0);
     vec3 inv = safe_inverse_direction(r.perturbed.xyz);
     o.inverse = vec4(inv, 0.0);
-    o.stand = vec4(standing_box_interval(r.surface.xyz, inv, r.stand, r.stand_top.x), 0.0, 0.0);
+    o.stand = vec4(standing_box_interval(r.surface.xyz, inv, r.stand, r.stand_top.x),
+                   reflected_span(r.surface.xyz, r.perturbed.xyz, sky));
     outputs[i] = o;
 }

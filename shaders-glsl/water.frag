@@ -57,6 +57,7 @@ struct MapRay {
     float begin_s;            // where R' first enters a box around the reflected geometry
     float end_s;              // where it leaves the map or the last box, a pixel on
     bool meets_a_box;         // false: R' meets nothing the map shows
+    float last_s;             // a pixel past where R' leaves the last box
     float px;                 // one map pixel, in s
     vec2 map_size;
     vec2 start_px;            // uv_start in map pixels
@@ -93,8 +94,8 @@ MapRay map_ray(vec3 surface_point, vec3 reflect_dir) {
     vec2 span = reflected_span(surface_point, reflect_dir, sky_distance());
     ray.meets_a_box = span.x <= span.y;
     ray.begin_s = ray.meets_a_box ? map_ray_s(ray, min(span.x, ray.far_t)) : 1.0;
-    float last_s = map_ray_s(ray, min(span.y, ray.far_t)) + ray.px;
-    ray.end_s = ray.meets_a_box ? clamp(min(min(exit.x, exit.y), last_s), 0.0, 1.0) : 0.0;
+    ray.last_s = map_ray_s(ray, min(span.y, ray.far_t)) + ray.px;
+    ray.end_s = ray.meets_a_box ? clamp(min(min(exit.x, exit.y), ray.last_s), 0.0, 1.0) : 0.0;
     return ray;
 }
 
@@ -131,11 +132,11 @@ const int MISSED = 4;    // the segment ended without one
 // The segment ends a pixel past where R' leaves the last box: beyond it
 // there is nothing to meet. A ray that enters no box meets nothing and
 // sees the sky: its lookup is the segment's end, where R' shows at the sky
-// distance (DBS's lookup where R sees the sky). The boxes are what keep the
-// march affordable: most of the water sees the sky, and without them its
-// rays marched until the segment left the map (on harbor a group of 8
-// pixels read the map 7.25 times on average, with 24 boxes 0.61 times; see
-// the README).
+// distance (DBS's lookup where R sees the sky), or where its w has halved
+// for a ray turning towards the mirrored eye's back plane. The boxes are
+// what keep the march affordable: most of the water sees the sky, and
+// without them its rays marched until the segment left the map (the README
+// has the measurements).
 //
 // A bracketed crossing is halved down to MARCH_BRACKET_PX map pixels. It
 // is a hit when the surface at its far end lies no nearer than the ray's
@@ -165,11 +166,15 @@ float march(MapRay ray, float mirror_distance) {
     bool sky_assumed = mirror_distance >= 0.999 * sky_distance();
     float dbs_s = map_ray_s(ray, min(mirror_distance, ray.far_t));
     // The last point in front of the map's surface (s, g, the ray's own r)
-    // and the first behind it (s, g, the map's d there).
-    float front_s = 0.0, front_g = mirror_distance, front_r = 0.0;
+    // and the first behind it (s, g, the map's d there). Before the first
+    // box the ray meets nothing, so the front starts a pixel before it.
+    float first_s = max(ray.begin_s - px, 0.0);
+    float front_s = first_s, front_g = mirror_distance;
+    float front_r = distance_beyond_plane(ray.mirrored_point + map_ray_t(ray, first_s) * ray.mirrored_dir, water_height());
     float back_s = 0.0, back_g = 0.0, back_d = 0.0;
-    // The march: the guess first (a zero step), then steps from a pixel up.
-    float s = sky_assumed ? max(ray.begin_s - px, 0.0) : min(dbs_s, ray.end_s);
+    // The march: the guess first (a zero step; if it lies before the first
+    // box, that box's start), then steps from a pixel up.
+    float s = sky_assumed ? first_s : max(min(dbs_s, ray.end_s), first_s);
     float step_s = sky_assumed ? px : 0.0;
     int state = ray.end_s > 0.0 ? IN_FRONT : MISSED;
     for (int i = 0; i < MARCH_MAX_ITERATIONS && state < HIT; ++i) {

@@ -183,6 +183,25 @@ pub fn standing_box_interval(origin: Vec3, inv_dir: Vec3, min_xz: Vec2, max_xz: 
     (near.x.max(near.y).max(0.0), far.x.min(far.y).min((top - origin.y) * inv_dir.y))
 }
 
+/// The part of `R'`, from `origin` on the water along `dir`, that can meet
+/// anything inside the march's boxes: `boxes` holds five floats a box (min
+/// x, min z, max x, max z, top), as `passes::water::march_constants` makes
+/// them. From where the ray first enters a box to where it last leaves one;
+/// `(sky, 0)`, a miss, where it enters none. `reflected_span` in
+/// `shaders-glsl/lib/reflected_bounds.glsl`, which reads the boxes as
+/// specialization constants.
+pub fn reflected_span(origin: Vec3, dir: Vec3, boxes: &[f32], sky: f32) -> (f32, f32) {
+    let inverse = safe_inverse_direction(dir);
+    boxes.chunks_exact(5).fold((sky, 0.0), |span, b| {
+        let (enter, exit) = standing_box_interval(origin, inverse, Vec2::new(b[0], b[1]), Vec2::new(b[2], b[3]), b[4]);
+        if enter <= exit {
+            (span.0.min(enter), span.1.max(exit))
+        } else {
+            span
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -233,7 +233,8 @@ impl Bounds {
 /// keep boxes of their own and do not stretch one box over the rest. A ray
 /// outside every box meets nothing inside them. More than
 /// `COVER_PRESORT` boxes are first gathered in runs along the longest axis
-/// of the whole, which keeps the work quadratic in that bound.
+/// of the whole, so that the merging (cubic in the number of boxes) works
+/// on at most that many.
 pub fn cover(boxes: &[Bounds], count: usize) -> Vec<Bounds> {
     const COVER_PRESORT: usize = 64;
     let mut boxes: Vec<Bounds> = boxes.iter().copied().filter(|b| !b.is_empty()).collect();

@@ -147,18 +147,20 @@ fn height_push_matches_the_waves_block() {
     check("HeightPush", size, &fields, "Waves", &["waves_height.comp"]);
 }
 
-/// The march's pipeline fills every specialization constant its shaders
-/// declare (the boxes of `march_constants`), and no others.
+/// The march's pipelines (and the optics test's, which runs the march's box
+/// test) fill every specialization constant their shaders declare (the boxes
+/// of `march_constants`), and no other module declares any.
 #[test]
 fn march_constants_fill_the_march_shaders() {
     use waterline::passes::water::MARCH_CONSTANTS;
-    for module in ["water_march.frag", "water_march_analysis.frag"] {
-        let bytes = waterline::gpu::shaders::spirv(module).expect("in build.rs");
-        let ids = waterline::gpu::spirv::float_specialization_ids(bytes).expect("parses");
-        assert_eq!(ids, (0..MARCH_CONSTANTS as u32).collect::<Vec<_>>(), "{module}");
-    }
-    for module in ["water_dbs.frag", "water_typical.frag", "scene_lit.frag"] {
-        let bytes = waterline::gpu::shaders::spirv(module).expect("in build.rs");
-        assert!(waterline::gpu::spirv::float_specialization_ids(bytes).expect("parses").is_empty(), "{module}");
+    let with_boxes = ["water_march.frag", "water_march_analysis.frag", "optics_test.comp"];
+    for (module, bytes) in SHADERS {
+        let ids = spirv::specialization_ids(bytes).unwrap_or_else(|e| panic!("{module}: {e}"));
+        if with_boxes.contains(module) {
+            assert_eq!(ids, (0..MARCH_CONSTANTS as u32).collect::<Vec<_>>(), "{module}");
+            assert_eq!(spirv::float_specialization_ids(bytes).expect("parses"), ids, "{module}: all floats");
+        } else {
+            assert!(ids.is_empty(), "{module} declares specialization constants {ids:?}");
+        }
     }
 }

@@ -24,6 +24,10 @@
 //! accepted when it lies within the tolerance of the Rust value at an input a
 //! few ulp away (`FRESNEL_NEIGHBOURS`), which is what a rounding difference
 //! upstream amounts to. Any NaN or infinity fails, from either side.
+//!
+//! The march's boxes (`reflected_span`) are compiled in as specialization
+//! constants; the test gives the shader harbor's, and adds rays from harbor's
+//! water, one rising out of every box.
 
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -31,10 +35,13 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use gpu_allocator::MemoryLocation;
 use waterline::gpu::commands::submit_once;
 use waterline::gpu::descriptors::{allocate, set_layout};
-use waterline::gpu::pipeline::{compute_pipeline, pipeline_layout};
+use waterline::gpu::pipeline::{compute_pipeline_with, pipeline_layout};
 use waterline::gpu::spirv;
 use waterline::gpu::{Buffer, BufferDesc, Gpu, GpuOptions};
 use waterline::optics::{self, AIR_IOR, WATER_IOR};
+use waterline::passes::water::{march_constants, MARCH_CONSTANTS};
+use waterline::scene::Scene;
+use waterline::views::Views;
 
 const SHADER: &str = "optics_test.comp";
 const LOCAL_SIZE: u32 = 64;
@@ -96,7 +103,8 @@ struct OpticsOutput {
     segment: [f32; 4],
     /// xyz: safe_inverse_direction(R').
     inverse: [f32; 4],
-    /// xy: standing_box_interval of P along R'.
+    /// xy: standing_box_interval of P along R', zw: reflected_span of P along
+    /// R' through harbor's boxes.
     stand: [f32; 4],
 }
 
@@ -141,6 +149,17 @@ struct Pixel {
     sky: f32,
     /// R' when it is not `reflect(E, N')` (the DBP denominator cases).
     reflect_dir: Option<Vec3>,
+}
+
+fn harbor_pixel(surface_point: Vec3, reflect_dir: Vec3) -> Pixel {
+    Pixel {
+        h: surface_point.y,
+        surface_point,
+        wave_normal: Vec3::Y,
+        mirror_distance: 5.0,
+        sky: 1e3,
+        reflect_dir: Some(reflect_dir),
+    }
 }
 
 fn wave_normal(tilt_degrees: f32, azimuth: f32) -> Vec3 {
@@ -251,9 +270,30 @@ fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Choices) -> O
     }
 }
 
-/// The mix of water pixels, then the extremes one by one.
-fn pixels(choices: &mut Choices) -> Vec<Pixel> {
+/// Harbor's march boxes and its eye-relative water height.
+fn harbor_boxes() -> ([f32; MARCH_CONSTANTS], f32) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/harbor.toml");
+    let scene = Scene::load(&path).expect("the harbor scene");
+    let views = Views::new(&scene).expect("its views");
+    (march_constants(&scene, &views), views.water_height)
+}
+
+/// The mix of water pixels, then the extremes one by one, then harbor's
+/// water under its boxes.
+fn pixels(choices: &mut Choices, boxes: &[f32], harbor_h: f32) -> Vec<Pixel> {
     let mut pixels = Vec::new();
+    // Harbor's water, 40 m either side and 120 m ahead, rays rising out of
+    // it at any angle; then one ray out of the middle of every box.
+    for _ in 0..1000 {
+        let p = Vec3::new(80.0 * choices.unit() - 40.0, harbor_h, -120.0 * choices.unit());
+        let up = choices.pick(&[0.02, 0.2, 0.5, 1.0]);
+        let dir = Vec3::new(choices.unit() - 0.5, up * choices.unit(), -choices.unit()).normalize();
+        pixels.push(harbor_pixel(p, dir));
+    }
+    for b in boxes.chunks_exact(5) {
+        let p = Vec3::new(0.5 * (b[0] + b[2]), harbor_h, 0.5 * (b[1] + b[3]));
+        pixels.push(harbor_pixel(p, Vec3::new(0.05, 1.0, -0.1).normalize()));
+    }
     for _ in 0..3500 {
         let h = -choices.pick(&[1e-6, 1e-3, 0.05, 1.0, 2.0, 10.0, 1e3]);
         let r = match choices.next() % 6 {
@@ -378,11 +418,13 @@ struct Comparison {
     names: Vec<&'static str>,
     worst: Vec<Worst>,
     failures: Vec<String>,
+    /// Records whose ray enters one of harbor's boxes.
+    spans: usize,
 }
 
 impl Comparison {
     fn new() -> Self {
-        Comparison { names: Vec::new(), worst: Vec::new(), failures: Vec::new() }
+        Comparison { names: Vec::new(), worst: Vec::new(), failures: Vec::new(), spans: 0 }
     }
 
     fn slot(&mut self, name: &'static str) -> usize {
@@ -442,7 +484,7 @@ impl Comparison {
 }
 
 /// The Rust optics for one record, compared with the GPU's output.
-fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, comparison: &mut Comparison) {
+fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32], comparison: &mut Comparison) {
     let h = input.surface[3];
     let p = xyz(input.surface);
     let eye_dir = xyz(input.eye);
@@ -538,10 +580,14 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, comparison: &m
     let box_max = Vec2::new(input.stand[2], input.stand[3]);
     let top = input.stand_top[0];
     let (enter, exit) = optics::standing_box_interval(p, inverse, box_min, box_max, top);
-    let reach = box_min.abs().max(box_max.abs()).max_element().max(top.abs()) + p.length();
-    let box_scale = reach * inverse.abs().max_element();
-    comparison
-        .check(index, "standing_box_interval", &[gpu.stand[0], gpu.stand[1]], &[enter, exit], box_scale, |_| false);
+    // Each end is one difference times one reciprocal, picked by min and
+    // max: a few ulp of itself, so no absolute part.
+    comparison.check(index, "standing_box_interval", &[gpu.stand[0], gpu.stand[1]], &[enter, exit], 0.0, |_| false);
+    let (first, last) = optics::reflected_span(p, reflect_dir, boxes, sky);
+    comparison.check(index, "reflected_span", &[gpu.stand[2], gpu.stand[3]], &[first, last], 0.0, |_| false);
+    if first <= last {
+        comparison.spans += 1;
+    }
 
     let refracted = optics::refract(eye_dir, wave_normal, eta);
     let k_refract = 1.0 - eta * eta * (1.0 - cos * cos);
@@ -575,7 +621,8 @@ fn records_match_the_shader_layout() {
 #[test]
 fn glsl_optics_match_the_rust_optics() {
     let mut choices = Choices(0x0057_4154_4552);
-    let pixels = pixels(&mut choices);
+    let (boxes, harbor_h) = harbor_boxes();
+    let pixels = pixels(&mut choices, &boxes, harbor_h);
     let count = pixels.len();
     let inputs: Vec<OpticsInput> =
         pixels.iter().enumerate().map(|(i, pixel)| record(pixel, i, count, &mut choices)).collect();
@@ -586,15 +633,17 @@ fn glsl_optics_match_the_rust_optics() {
     let gpu =
         Gpu::new(&GpuOptions { validate: true, device_name: None }).expect("a Vulkan device with the validation layer");
     println!("device: {} ({})", gpu.info.name, gpu.info.driver);
-    let outputs = run(&gpu, &inputs);
+    let outputs = run(&gpu, &inputs, &boxes);
     let errors = gpu.validation_errors();
     assert!(errors.is_empty(), "{} validation error(s), the first: {}", errors.len(), errors[0]);
     drop(gpu);
 
     let mut comparison = Comparison::new();
     for (index, (input, output)) in inputs.iter().zip(&outputs).enumerate() {
-        compare(index, input, output, &mut comparison);
+        compare(index, input, output, &boxes, &mut comparison);
     }
+    println!("{} records enter one of harbor's boxes", comparison.spans);
+    assert!(comparison.spans > 250, "too few rays meet a box ({}) to test reflected_span", comparison.spans);
     println!("{count} records; tolerance 1e-5 |rust| + 16 eps * scale");
     println!(
         "{:<30} {:>10} {:>10} {:>8} {:>7} {:>9} {:>10}",
@@ -619,13 +668,13 @@ fn glsl_optics_match_the_rust_optics() {
 }
 
 /// Runs `optics_test.comp` over `inputs` and reads the outputs back.
-fn run(gpu: &Gpu, inputs: &[OpticsInput]) -> Vec<OpticsOutput> {
+fn run(gpu: &Gpu, inputs: &[OpticsInput], boxes: &[f32]) -> Vec<OpticsOutput> {
     let storage = vk::DescriptorType::STORAGE_BUFFER;
     let compute = vk::ShaderStageFlags::COMPUTE;
     let set_layout =
         set_layout(gpu, "optics test", &[(0, storage, compute), (1, storage, compute)]).expect("set layout");
     let layout = pipeline_layout(gpu, "optics test", &[set_layout], 0, compute).expect("pipeline layout");
-    let pipeline = compute_pipeline(gpu, "optics test", SHADER, layout).expect("compute pipeline");
+    let pipeline = compute_pipeline_with(gpu, "optics test", SHADER, layout, boxes).expect("compute pipeline");
 
     // descriptors::pool has no storage-buffer sizes: a pool for the one set.
     let sizes = [vk::DescriptorPoolSize { ty: storage, descriptor_count: 2 }];

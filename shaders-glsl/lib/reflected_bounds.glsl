@@ -1,7 +1,7 @@
 // The boxes around everything the reflection map shows, every one standing
 // on the water, baked into the march's pipeline as specialization
-// constants: src/passes/water.rs `march_constants`, MARCH_BOXES of them,
-// eye-relative, five per box (min x, min z, max x, max z, top).
+// constants: src/passes/water.rs `march_constants`, MARCH_BOXES (24) of
+// them, eye-relative, five per box (min x, min z, max x, max z, top).
 // BOX(n) declares box n's, constant_id 5n to 5n + 4.
 #define BOX(n) layout(constant_id = 5 * n) const float B##n##_min_x = 0.0; \
     layout(constant_id = 5 * n + 1) const float B##n##_min_z = 0.0; \
@@ -11,7 +11,6 @@
 BOX(0) BOX(1) BOX(2) BOX(3) BOX(4) BOX(5) BOX(6) BOX(7)
 BOX(8) BOX(9) BOX(10) BOX(11) BOX(12) BOX(13) BOX(14) BOX(15)
 BOX(16) BOX(17) BOX(18) BOX(19) BOX(20) BOX(21) BOX(22) BOX(23)
-const int MARCH_BOXES = 24;
 
 vec2 add_to_span(vec2 span, vec2 t) { return t.x <= t.y ? vec2(min(span.x, t.x), max(span.y, t.y)) : span; }
 #define ADD_BOX(n) span = add_to_span(span, standing_box_interval(origin, inv, \
@@ -21,7 +20,8 @@ vec2 add_to_span(vec2 span, vec2 t) { return t.x <= t.y ? vec2(min(span.x, t.x),
 // shows: from where it first enters a box to where it last leaves one; a
 // miss (x > y) where it enters none. A falling ray is taken as rising very
 // slowly (safe_inverse_direction): it can only be given a longer span.
-// Straight-line code: one slab test per box, no reads.
+// Straight-line code: one slab test per box, no reads. src/optics.rs
+// `reflected_span`; tests/optics_gpu.rs runs this one with harbor's boxes.
 vec2 reflected_span(vec3 origin, vec3 dir, float sky) {
     vec3 inv = safe_inverse_direction(dir);
     vec2 span = vec2(sky, 0.0);

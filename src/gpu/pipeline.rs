@@ -188,12 +188,9 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<vk::P
             return Err(e);
         }
     };
-    let size = std::mem::size_of::<f32>();
-    let entries: Vec<vk::SpecializationMapEntry> = (0..desc.fragment_constants.len())
-        .map(|i| vk::SpecializationMapEntry { constant_id: i as u32, offset: (i * size) as u32, size })
-        .collect();
-    let data: &[u8] = bytemuck::cast_slice(desc.fragment_constants);
-    let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(data);
+    let entries = float_constant_entries(desc.fragment_constants);
+    let specialization =
+        vk::SpecializationInfo::default().map_entries(&entries).data(bytemuck::cast_slice(desc.fragment_constants));
     let mut fragment_stage =
         vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fragment).name(ENTRY);
     if !entries.is_empty() {
@@ -285,10 +282,35 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<vk::P
     Ok(pipeline)
 }
 
+/// One map entry per float of `constants`: constant_id i at byte 4 i.
+fn float_constant_entries(constants: &[f32]) -> Vec<vk::SpecializationMapEntry> {
+    let size = std::mem::size_of::<f32>();
+    (0..constants.len())
+        .map(|i| vk::SpecializationMapEntry { constant_id: i as u32, offset: (i * size) as u32, size })
+        .collect()
+}
+
 pub fn compute_pipeline(gpu: &Gpu, name: &str, shader: &str, layout: vk::PipelineLayout) -> Result<vk::Pipeline> {
+    compute_pipeline_with(gpu, name, shader, layout, &[])
+}
+
+/// A compute pipeline whose float specialization constants 0, 1, ... are
+/// `constants`.
+pub fn compute_pipeline_with(
+    gpu: &Gpu,
+    name: &str,
+    shader: &str,
+    layout: vk::PipelineLayout,
+    constants: &[f32],
+) -> Result<vk::Pipeline> {
     let module = shader_module(gpu, shader)?;
-    let stage =
+    let entries = float_constant_entries(constants);
+    let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(bytemuck::cast_slice(constants));
+    let mut stage =
         vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::COMPUTE).module(module).name(ENTRY);
+    if !entries.is_empty() {
+        stage = stage.specialization_info(&specialization);
+    }
     let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout);
     // SAFETY: the module and layout are alive for the call.
     let result = unsafe { gpu.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) };

@@ -106,9 +106,24 @@ pub fn block_names(spirv_bytes: &[u8]) -> Result<Vec<String>> {
     Ok(Module::parse(spirv_bytes).map_err(unsupported)?.block_names())
 }
 
+/// The `SpecId` of every specialization constant that `spirv_bytes`
+/// declares, of any type, sorted (only specialization constants carry one).
+pub fn specialization_ids(spirv_bytes: &[u8]) -> Result<Vec<u32>> {
+    let module = Module::parse(spirv_bytes).map_err(unsupported)?;
+    let mut ids: Vec<u32> = module
+        .decorations
+        .values()
+        .flatten()
+        .filter(|d| d.kind == decoration::SPEC_ID)
+        .map(|d| d.value.ok_or_else(|| unsupported("a SpecId without its value".into())))
+        .collect::<Result<_>>()?;
+    ids.sort_unstable();
+    Ok(ids)
+}
+
 /// The `SpecId` of every 32-bit float specialization constant that
 /// `spirv_bytes` declares, sorted: what a pipeline's `VkSpecializationInfo`
-/// must fill.
+/// of floats must fill.
 pub fn float_specialization_ids(spirv_bytes: &[u8]) -> Result<Vec<u32>> {
     let module = Module::parse(spirv_bytes).map_err(unsupported)?;
     let mut ids = Vec::new();
@@ -1323,6 +1338,22 @@ mod tests {
 
     fn is_unsupported<T: std::fmt::Debug>(result: Result<T>) -> bool {
         matches!(result, Err(Error::Unsupported(_)))
+    }
+
+    #[test]
+    fn finds_specialization_constants() {
+        // A float constant with SpecId 3, an int one with SpecId 1.
+        let mut module = Assembler::new();
+        module
+            .instruction(op::DECORATE, &[3, decoration::SPEC_ID, 3])
+            .instruction(op::DECORATE, &[4, decoration::SPEC_ID, 1])
+            .instruction(op::TYPE_FLOAT, &[1, 32])
+            .instruction(op::TYPE_INT, &[2, 32, 0])
+            .instruction(op::SPEC_CONSTANT, &[1, 3, 0])
+            .instruction(op::SPEC_CONSTANT, &[2, 4, 7]);
+        assert_eq!(float_specialization_ids(&module.bytes()).expect("parses"), [3]);
+        assert_eq!(specialization_ids(&module.bytes()).expect("parses"), [1, 3]);
+        assert!(specialization_ids(compiled("water.vert")).expect("parses").is_empty());
     }
 
     #[test]

@@ -18,10 +18,9 @@ use crate::scene::Scene;
 use crate::views::Views;
 
 /// How many boxes around what the reflection map shows the march's pipeline
-/// bakes in (`MARCH_BOXES` in `shaders-glsl/lib/reflected_bounds.glsl`).
-/// Measured on harbor (README, "The march's bounds"): with one box around
-/// everything a group of 8 pixels read the map 5.95 times on average, with
-/// 4 boxes 5.42, with 8 4.11.
+/// bakes in (`BOX(0)` to `BOX(23)` in `shaders-glsl/lib/reflected_bounds.glsl`;
+/// `tests/layout.rs` holds the two to each other). The choice is measured
+/// in the README ("The march's bounds are what make it affordable").
 pub const MARCH_BOXES: usize = 24;
 /// Per box: min x, min z, max x, max z, top.
 const BOX_FLOATS: usize = 5;
@@ -38,10 +37,9 @@ pub const MARCH_CONSTANTS: usize = MARCH_BOXES * BOX_FLOATS;
 /// rising ray enters.
 ///
 /// Constants rather than uniforms, because the camera and the scene are
-/// fixed for a renderer's life, and because on lavapipe the same 40 floats
-/// read per pixel from the frame's uniform block made the march's water
-/// pass cost 0.2 of DBS's more (README).
-pub fn march_constants(scene: &Scene, views: &Views) -> Vec<f32> {
+/// fixed for a renderer's life, and because on lavapipe boxes read per
+/// pixel from the frame's uniform block cost much more (README).
+pub fn march_constants(scene: &Scene, views: &Views) -> [f32; MARCH_CONSTANTS] {
     let boxes = reflected_boxes(scene, views, MARCH_BOXES);
     let h = views.water_height;
     let mut constants: Vec<f32> = boxes
@@ -60,7 +58,7 @@ pub fn march_constants(scene: &Scene, views: &Views) -> Vec<f32> {
     while constants.len() < MARCH_CONSTANTS {
         constants.extend_from_slice(&spare);
     }
-    constants
+    constants.try_into().expect("at most MARCH_BOXES boxes, then spares")
 }
 
 /// The images the water shader samples.
@@ -94,7 +92,7 @@ impl WaterPass {
         main_pass: vk::RenderPass,
         analysis_pass: Option<vk::RenderPass>,
         with_floor: bool,
-        march_constants: &[f32],
+        march_constants: &[f32; MARCH_CONSTANTS],
     ) -> Result<WaterPass> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
         let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
