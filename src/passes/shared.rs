@@ -95,8 +95,13 @@ impl Pipelines {
         let shaded = pipeline::graphics_pipeline(gpu, desc)?;
         let floor = if with_floor {
             let name = format!("{} (floor)", desc.name);
-            let floor_desc =
-                pipeline::GraphicsPipelineDesc { name: &name, fragment_shader: FLOOR_FRAGMENT_SHADER, ..*desc };
+            // The floor's fragment shader has no specialization constants.
+            let floor_desc = pipeline::GraphicsPipelineDesc {
+                name: &name,
+                fragment_shader: FLOOR_FRAGMENT_SHADER,
+                fragment_constants: &[],
+                ..*desc
+            };
             match pipeline::graphics_pipeline(gpu, &floor_desc) {
                 Ok(p) => Some(p),
                 Err(e) => {
