@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 /// `(module name, source file, macro definitions as NAME or NAME=VALUE)`,
-/// the water lookups apart (`WATER_METHODS`). The names are what the renderer
+/// the water lookups apart (`METHOD_TABLE`). The names are what the renderer
 /// asks for (the passes).
 const MODULES: &[(&str, &str, &[&str])] = &[
     ("scene_main.vert", "scene.vert", &["PASS_MAIN"]),
@@ -26,45 +26,25 @@ const MODULES: &[(&str, &str, &[&str])] = &[
     ("optics_test.comp", "optics_test.comp", &[]),
 ];
 
-/// The water lookups (`Method::fragment_shader` names them): each is compiled
-/// from water.frag twice, as `water_<name>.frag`, which shades, and as
-/// `water_<name>_analysis.frag`, with ANALYSIS, which writes what its lookup
-/// used.
-const WATER_METHODS: &[(&str, &[&str])] = &[
-    ("typical", &["METHOD_TYPICAL"]),
-    ("dbs", &["METHOD_DBS"]),
-    ("dbp", &["METHOD_DBP"]),
-    ("direction", &["METHOD_DIRECTION"]),
-    ("global", &["METHOD_GLOBAL"]),
-    ("dbs_iter1", &["METHOD_DBS_ITERATIVE", "ITERATIONS=1"]),
-    ("dbs_iter2", &["METHOD_DBS_ITERATIVE", "ITERATIONS=2"]),
-    ("dbs_iter3", &["METHOD_DBS_ITERATIVE", "ITERATIONS=3"]),
-    ("dbs_iter4", &["METHOD_DBS_ITERATIVE", "ITERATIONS=4"]),
-    ("secant", &["METHOD_SECANT", "LINEAR_STEPS=12", "REFINE_STEPS=3"]),
-    (
-        "march",
-        &[
-            "METHOD_MARCH",
-            "MARCH_STEP_PX=8.0",
-            "MARCH_MAX_ITERATIONS=16",
-            "MARCH_DEPTH_TOLERANCE=0.5",
-            "MARCH_BRACKET_PX=2.0",
-        ],
-    ),
-    ("adaptive", &["METHOD_ADAPTIVE", "LINEAR_STEPS=8", "REFINE_STEPS=3", "ADAPTIVE_THRESHOLD=0.05"]),
-];
+// The water lookups: one row each, shared with the host (src/method.rs),
+// which reads the fields the build does not.
+#[allow(dead_code)]
+mod methods {
+    include!("src/method_table.rs");
+}
+use methods::{water_module_name, METHOD_TABLE};
 
 /// Every module: `MODULES`, then each water lookup shading, then each one's
 /// analysis variant.
 fn modules() -> Vec<(String, &'static str, Vec<&'static str>)> {
     let mut all: Vec<_> =
         MODULES.iter().map(|(name, source, defines)| (name.to_string(), *source, defines.to_vec())).collect();
-    for (method, defines) in WATER_METHODS {
-        all.push((format!("water_{method}.frag"), "water.frag", defines.to_vec()));
+    for row in METHOD_TABLE {
+        all.push((water_module_name(row.name, false), "water.frag", row.defines.to_vec()));
     }
-    for (method, defines) in WATER_METHODS {
-        let analysis = defines.iter().copied().chain(["ANALYSIS"]).collect();
-        all.push((format!("water_{method}_analysis.frag"), "water.frag", analysis));
+    for row in METHOD_TABLE {
+        let analysis = row.defines.iter().copied().chain(["ANALYSIS"]).collect();
+        all.push((water_module_name(row.name, true), "water.frag", analysis));
     }
     all
 }
@@ -83,6 +63,7 @@ fn main() {
     let shader_dir = root.join("shaders-glsl");
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
     println!("cargo:rerun-if-changed=shaders-glsl");
+    println!("cargo:rerun-if-changed=src/method_table.rs");
     for entry in walk(&shader_dir) {
         println!("cargo:rerun-if-changed={}", entry.display());
     }

@@ -39,6 +39,9 @@ vec2 reflection_uv_at(vec3 offset) {
 }
 
 #if defined(METHOD_MARCH)
+// The boxes are this frame's (lib/frame.glsl): they follow the camera and the objects.
+#define MARCH_BOX(n) frame.march_box[n]
+#define MARCH_TOP(n) frame.march_top[(n) / 4][(n) % 4]
 #include "lib/reflected_bounds.glsl"
 
 // The march: R' walked through the reflection map in steps measured in map
@@ -229,15 +232,15 @@ void main() {
     vec2 uv0 = clip_to_uv(in_reflection_clip);
     float mirror_distance = texture(reflection_distance, uv0).a;  // d, from the alpha channel
 #if defined(METHOD_TYPICAL)
-    vec2 reflection_uv = typical_uv(uv0, wave_normal, frame.typical.xy);
+    vec2 reflection_uv = typical_uv(uv0, wave_normal, frame.typical_k);
 #elif defined(METHOD_DIRECTION)
     // The distance taken as infinite: only the direction of R' matters.
     vec2 reflection_uv = clip_to_uv(frame.reflection_view_proj * vec4(mirror_direction(reflect_dir), 0.0));
 #elif defined(METHOD_DBS)
     vec2 reflection_uv = reflection_uv_at(dbs_approx_point(surface_point, reflect_dir, mirror_distance) - surface_point);
 #elif defined(METHOD_GLOBAL)
-    // One distance for the whole scene (frame.water.w).
-    vec2 reflection_uv = reflection_uv_at(reflect_dir * frame.water.w);
+    // One distance for the whole scene (frame.global_distance).
+    vec2 reflection_uv = reflection_uv_at(reflect_dir * frame.global_distance);
 #elif defined(METHOD_DBP)
     vec3 approx_point = dbp_approx_point(surface_point, mirror_dir, reflect_dir, mirror_distance, sky_distance());
     vec2 reflection_uv = reflection_uv_at(approx_point - surface_point);
@@ -265,7 +268,7 @@ void main() {
 #if defined(METHOD_ADAPTIVE)
     // Refine only where DBS is in doubt: the paper's error estimate (the
     // distance found at the DBS point differs from the one DBS assumed), or
-    // probes along R' around the scene's median distance (frame.water.w)
+    // probes along R' around the scene's median distance (frame.global_distance)
     // that find geometry nearer than DBS assumed, as where R sees the sky but
     // R' meets a nearby object: there the DBS point lands in the sky and its
     // own estimate cannot tell.
@@ -276,7 +279,7 @@ void main() {
     bool doubtful = sky_assumed ? !sky_found : abs(dbs_residual) > ADAPTIVE_THRESHOLD * max(mirror_distance, 0.05);
     // Probes at a fifth of, at, and at five times the scene's median distance.
     [[unroll]] for (int i = 0; i < 3; ++i) {
-        float probe = frame.water.w * (i == 0 ? 0.2 : (i == 1 ? 1.0 : 5.0));
+        float probe = frame.global_distance * (i == 0 ? 0.2 : (i == 1 ? 1.0 : 5.0));
         float probe_residual = secant_residual(surface_point, reflect_dir, probe, reflection_uv_at(probe * reflect_dir));
         doubtful = doubtful || (probe < mirror_distance && probe_residual < 0.0);
     }

@@ -10,6 +10,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
+use crate::frame::{Frame, Lookup};
 use crate::gpu::Gpu;
 use crate::method::{Method, Shading};
 use crate::output;
@@ -31,9 +32,13 @@ pub struct BenchOptions {
     pub methods: Vec<Method>,
     pub frames: usize,
     pub warmup: usize,
-    /// The distance of `Method::Global` (and the adaptive method's probe);
-    /// the renderer's default when None.
+    /// The distance of `Method::GLOBAL` (and the adaptive method's probe);
+    /// `frame::DEFAULT_GLOBAL_DISTANCE` when None.
     pub global_distance: Option<f32>,
+    /// How many times each frame draws the water pass (1 unless asked):
+    /// on a fast GPU one draw is too short for its timestamps to resolve.
+    /// The water figures are per draw; the frame's include every draw.
+    pub water_repeats: u32,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -131,10 +136,16 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
     if options.methods.is_empty() {
         return Err(Error::InvalidParameter("--methods names no method".into()));
     }
-    let mut renderer =
-        Renderer::new(gpu, scene, RendererOptions { analysis: false, floor: true, f32_distances: false })?;
+    let renderer_options = RendererOptions {
+        floor: true,
+        methods: options.methods.clone(),
+        water_repeats: options.water_repeats.max(1),
+        ..Default::default()
+    };
+    let mut renderer = Renderer::new(gpu, scene, renderer_options)?;
+    let mut lookup = Lookup::new(scene, Method::DBS);
     if let Some(d) = options.global_distance {
-        renderer.global_distance = d;
+        lookup.global_distance = d;
     }
     // Each method once, in the order given.
     let mut shadings = vec![Shading::Floor];
@@ -144,34 +155,43 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
         }
     }
 
+    // Frames are submitted back to back (the renderer keeps several in
+    // flight, with no wait per frame); each one's timestamps come back when
+    // its slot is reused, and are matched to its round by its id.
     let rounds = options.warmup + options.frames;
     let progress = progress_bar((rounds * shadings.len()) as u64);
     let mut records = Vec::with_capacity(options.frames * shadings.len());
+    let mut rounds_by_id = BTreeMap::new();
     let mut last_stats = None;
-    let measured = (|| {
-        for round in 0..rounds {
-            let time = round as f32 * SECONDS_PER_ROUND;
-            for k in 0..shadings.len() {
-                let shading = shadings[(round + k) % shadings.len()];
-                let stats = renderer.render_shaded(gpu, shading, time)?;
-                if round >= options.warmup {
-                    records.push(FrameRecord { round: round - options.warmup, shading, stats: stats.clone() });
-                }
-                last_stats = Some(stats);
-                progress.inc(1);
+    let mut keep = |stats: FrameStats, rounds_by_id: &mut BTreeMap<u64, usize>| {
+        if let Some(round) = rounds_by_id.remove(&stats.id) {
+            if round >= options.warmup {
+                records.push(FrameRecord { round: round - options.warmup, shading: stats.shading, stats: stats.clone() });
             }
         }
-        Ok(())
-    })();
-    progress.finish_and_clear();
-    if let Err(e) = measured {
-        renderer.destroy(gpu);
-        return Err(e);
+        last_stats = Some(stats);
+        progress.inc(1);
+    };
+    for round in 0..rounds {
+        let time = round as f32 * SECONDS_PER_ROUND;
+        for k in 0..shadings.len() {
+            let shading = shadings[(round + k) % shadings.len()];
+            let frame = Frame { lookup: Lookup { shading, ..lookup }, ..Frame::still(scene, Method::DBS, time) };
+            let (id, retired) = renderer.submit(gpu, &frame)?;
+            rounds_by_id.insert(id, round);
+            if let Some(stats) = retired {
+                keep(stats, &mut rounds_by_id);
+            }
+        }
     }
+    for stats in renderer.finish(gpu)? {
+        keep(stats, &mut rounds_by_id);
+    }
+    progress.finish_and_clear();
     let Some(last) = last_stats else {
-        renderer.destroy(gpu);
         return Err(Error::InvalidParameter("no frame was rendered".into()));
     };
+    records.sort_by_key(|r| r.stats.id);
 
     let mut methods = BTreeMap::new();
     for &shading in &shadings {
@@ -184,8 +204,8 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
         device_kind: info.kind.clone(),
         driver: info.driver.clone(),
         lp_num_threads: std::env::var("LP_NUM_THREADS").ok(),
-        size: scene.camera.size,
-        reflection_map_size: [renderer.views.reflection_size.width, renderer.views.reflection_size.height],
+        size: scene.size,
+        reflection_map_size: [renderer.layout().reflection_size.width, renderer.layout().reflection_size.height],
         frames: options.frames,
         warmup: options.warmup,
         triangles_per_frame: Triangles {
@@ -244,7 +264,7 @@ fn method_report(records: &[FrameRecord], shading: Shading, frames: usize) -> Me
         frame_ms: frame,
         wall_ms: summary(&wall_ms),
         passes,
-        ratio_to_typical: ratio_to(Shading::Lookup(Method::Typical)),
+        ratio_to_typical: ratio_to(Shading::Lookup(Method::TYPICAL)),
         ratio_to_floor: ratio_to(Shading::Floor),
     }
 }
@@ -420,8 +440,9 @@ pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path) -> Result<()> {
     if methods.contains(&"dbs") && methods.contains(&"typical") {
         let time = 1.0;
         let mut images = Vec::new();
-        for method in [Method::Dbs, Method::Typical] {
-            run.renderer.render(gpu, method, time)?;
+        for method in [Method::DBS, Method::TYPICAL] {
+            let frame = Frame::still(run.renderer.scene(), method, time);
+            run.renderer.render(gpu, &frame)?;
             let colour = run.renderer.read_colour(gpu)?;
             colour.check_finite()?;
             images.push(output::colour_image(&colour));
@@ -440,6 +461,8 @@ mod tests {
         let mut pass_ms = [0.0; PASS_NAMES.len()];
         pass_ms[water] = water_ms;
         let stats = FrameStats {
+            id: round as u64,
+            shading: Shading::Lookup(method),
             wall_ms: water_ms,
             pass_ms,
             gpu_ms: water_ms,
@@ -457,15 +480,15 @@ mod tests {
     #[test]
     fn pass_ratios_pair_frames_of_the_same_round() {
         let records = [
-            record(0, Method::Dbs, 10.0),
-            record(0, Method::March, 20.0),
-            record(1, Method::March, 40.0),
-            record(1, Method::Dbs, 40.0),
+            record(0, Method::DBS, 10.0),
+            record(0, Method::MARCH, 20.0),
+            record(1, Method::MARCH, 40.0),
+            record(1, Method::DBS, 40.0),
         ];
         let water = PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
-        let r = paired_pass_ratio(&records, Shading::Lookup(Method::March), Shading::Lookup(Method::Dbs), water);
+        let r = paired_pass_ratio(&records, Shading::Lookup(Method::MARCH), Shading::Lookup(Method::DBS), water);
         assert_eq!((r.median, r.ci95_low, r.ci95_high), (1.5, 1.0, 2.0));
-        let same = paired_pass_ratio(&records, Shading::Lookup(Method::Dbs), Shading::Lookup(Method::Dbs), water);
+        let same = paired_pass_ratio(&records, Shading::Lookup(Method::DBS), Shading::Lookup(Method::DBS), water);
         assert_eq!((same.median, same.ci95_low, same.ci95_high), (1.0, 1.0, 1.0));
     }
 }

@@ -11,6 +11,7 @@
 
 pub mod bench;
 pub mod error;
+pub mod frame;
 pub mod gpu;
 pub mod method;
 pub mod optics;

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 
 use waterline::gpu::{Gpu, GpuOptions};
+use waterline::frame::Frame;
 use waterline::output;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::scene::Scene;
@@ -33,6 +34,11 @@ struct GpuArgs {
     device: Option<String>,
 }
 
+/// The methods `--method` takes, from the method table.
+fn method_help() -> String {
+    format!("Reflection lookup, one of: {}", waterline::method::Method::names())
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Render one frame headlessly and write it as a PNG.
@@ -40,9 +46,7 @@ enum Command {
         /// Scene file (TOML), e.g. assets/scenes/harbor.toml.
         #[arg(long, value_name = "FILE")]
         scene: PathBuf,
-        /// Reflection lookup: typical, dbs, dbp (the paper's), or direction, global,
-        /// dbs-iter1 to dbs-iter4, secant, march, adaptive.
-        #[arg(long, default_value = "dbs")]
+        #[arg(long, default_value = "dbs", help = method_help())]
         method: Method,
         /// Output PNG.
         #[arg(long, value_name = "FILE.png")]
@@ -75,6 +79,10 @@ enum Command {
         /// Warm-up frames per method, discarded (pipelines compile on first use).
         #[arg(long, default_value_t = 10)]
         warmup: usize,
+        /// Draw the water pass this many times per frame, so that its time
+        /// resolves microseconds on a fast GPU; the water figures are per draw.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
+        water_repeats: u32,
         /// Output size, overriding the scene's (e.g. 1024x768).
         #[arg(long, value_name = "WxH", value_parser = parse_size)]
         size: Option<[u32; 2]>,
@@ -142,8 +150,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Render { scene, method, out, size, time, layers, gpu } => {
             render(&scene, method, &out, size, time, layers.as_deref(), &gpu)
         }
-        Command::Bench { scene, methods, frames, warmup, size, out, gpu } => {
-            bench(&scene, methods, frames, warmup, size, &out, &gpu)
+        Command::Bench { scene, methods, frames, warmup, water_repeats, size, out, gpu } => {
+            bench(&scene, methods, frames, warmup, water_repeats, size, &out, &gpu)
         }
         Command::Tradeoff { scene, out, methods, frames, warmup, size, time, gpu } => {
             tradeoff(&scene, &out, methods, frames, warmup, size, time, &gpu)
@@ -181,14 +189,15 @@ fn render(
         scene.set_size(size)?;
     }
     let gpu = open_gpu(gpu_args)?;
-    let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default())?;
+    // Only what this command uses is built: one water pipeline.
+    let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { methods: vec![method], ..Default::default() })?;
     let result = (|| {
-        let stats = renderer.render(&gpu, method, time)?;
+        let stats = renderer.render(&gpu, &Frame::still(&scene, method, time))?;
         let colour = renderer.read_colour(&gpu)?;
         colour.check_finite()?;
         let mut layer_images = Vec::new();
         if layers.is_some() {
-            let sky = renderer.views.sky_distance;
+            let sky = renderer.layout().sky_distance;
             let reflection = renderer.read_reflection_map(&gpu)?;
             let refraction = renderer.read_refraction_map(&gpu)?;
             let normals = renderer.read_normal_map(&gpu)?;
@@ -216,8 +225,8 @@ fn render(
         eprintln!(
             "waterline: {} ({}x{}, {method}) on {}: {:.1} ms; triangles drawn: reflection {}, refraction {}, main {}, water {}",
             out.display(),
-            scene.camera.size[0],
-            scene.camera.size[1],
+            scene.size[0],
+            scene.size[1],
             gpu.info.name,
             stats.wall_ms,
             stats.reflection_triangles,
@@ -231,11 +240,13 @@ fn render(
     result
 }
 
+#[allow(clippy::too_many_arguments)]
 fn bench(
     scene_path: &Path,
     methods: Vec<Method>,
     frames: usize,
     warmup: usize,
+    water_repeats: u32,
     size: Option<[u32; 2]>,
     out: &Path,
     gpu_args: &GpuArgs,
@@ -245,7 +256,7 @@ fn bench(
         scene.set_size(size)?;
     }
     let gpu = open_gpu(gpu_args)?;
-    let options = waterline::bench::BenchOptions { methods, frames, warmup, global_distance: None };
+    let options = waterline::bench::BenchOptions { methods, frames, warmup, global_distance: None, water_repeats };
     let mut run = waterline::bench::run(&gpu, &scene, &options)?;
     let result = (|| {
         for record in &run.records {

@@ -1,107 +1,95 @@
-//! The reflection lookup methods, keyed to their compiled shader variants.
+//! The reflection lookup methods: each is one row of `METHOD_TABLE`
+//! (src/method_table.rs, shared with build.rs), and a `Method` is an index
+//! into it.
 
 use std::fmt;
 use std::str::FromStr;
 
-/// Where the water shader looks up the reflection (DESIGN.md, "Where the
-/// reflection is looked up").
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Method {
-    /// `uv0 + k N'.xz` with a constant k (Lombard 2004).
-    Typical,
-    /// Distance-based sphere: `AP = P + d R'`.
-    Dbs,
-    /// Distance-based plane: `R'` meets the vertical plane through `RP`.
-    Dbp,
-    /// The distance taken as infinite: only `R'`'s direction (as Crest does).
-    Direction,
-    /// One distance for the whole scene (as Unreal's planar reflections'
-    /// normal-distortion strength amounts to); the renderer's
-    /// `global_distance`.
-    Global,
-    /// DBS re-reading the distance where the last guess landed, 1 to 4 times
-    /// (the paper's iterative version).
-    DbsIterative(u8),
-    /// A search on the reflection map's distances along `R'`, as GPU Gems 3
-    /// chapter 17 searches distance maps: 12 geometric linear steps for the
-    /// first crossing, 3 bisections and a secant step inside it.
-    Secant,
-    /// A march along `R'` through the reflection map from DBS's guess, in
-    /// steps measured in map pixels (1, doubling up to 8), each crossing
-    /// halved down to 2 pixels, kept if the ray went through the surface
-    /// there rather than behind a nearer object's edge, and closed with a
-    /// secant step; 16 reads at most.
-    March,
-    /// DBS, refined by the secant search (8 linear steps) only where DBS is in doubt: the distance
-    /// found at the DBS point differs from the one DBS assumed by more than
-    /// 5 % (the paper's error estimate), or one of three probes along `R'`
-    /// (at 0.2, 1 and 5 times the scene's median distance, `global_distance`)
-    /// is already behind a surface.
-    Adaptive,
-}
+include!("method_table.rs");
+
+/// Where the water shader looks up the reflection (docs/DESIGN.md, "Where
+/// the reflection is looked up"): one row of [`METHOD_TABLE`].
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Method(u8);
 
 impl Method {
-    /// The paper's three, which ran on shader model 2 hardware.
-    pub const ALL: [Method; 3] = [Method::Typical, Method::Dbs, Method::Dbp];
+    /// `uv0 + k N'.xz` with a constant k (Lombard 2004).
+    pub const TYPICAL: Method = Method::named("typical");
+    /// Distance-based sphere: `AP = P + d R'`.
+    pub const DBS: Method = Method::named("dbs");
+    /// Distance-based plane: `R'` meets the vertical plane through `RP`.
+    pub const DBP: Method = Method::named("dbp");
+    /// One distance for the whole scene.
+    pub const GLOBAL: Method = Method::named("global");
+    /// The secant search on the map's distances (GPU Gems 3, chapter 17).
+    pub const SECANT: Method = Method::named("secant");
+    /// The bounded march in map-pixel steps.
+    pub const MARCH: Method = Method::named("march");
 
-    /// Every method waterline has.
-    pub const EVERY: [Method; 12] = [
-        Method::Typical,
-        Method::Dbs,
-        Method::Dbp,
-        Method::Direction,
-        Method::Global,
-        Method::DbsIterative(1),
-        Method::DbsIterative(2),
-        Method::DbsIterative(3),
-        Method::DbsIterative(4),
-        Method::Secant,
-        Method::March,
-        Method::Adaptive,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Typical => "typical",
-            Method::Dbs => "dbs",
-            Method::Dbp => "dbp",
-            Method::Direction => "direction",
-            Method::Global => "global",
-            Method::DbsIterative(1) => "dbs-iter1",
-            Method::DbsIterative(2) => "dbs-iter2",
-            Method::DbsIterative(3) => "dbs-iter3",
-            Method::DbsIterative(_) => "dbs-iter4",
-            Method::Secant => "secant",
-            Method::March => "march",
-            Method::Adaptive => "adaptive",
+    /// The row named `name`; a compile-time error when there is none.
+    const fn named(name: &str) -> Method {
+        let mut i = 0;
+        while i < METHOD_TABLE.len() {
+            if const_str_eq(METHOD_TABLE[i].name, name) {
+                return Method(i as u8);
+            }
+            i += 1;
         }
+        panic!("no method of that name in METHOD_TABLE");
     }
 
-    /// The compiled water fragment shader of this method (build.rs names).
-    pub fn fragment_shader(self, analysis: bool) -> &'static str {
-        macro_rules! pick {
-            ($name:literal) => {
-                if analysis {
-                    concat!("water_", $name, "_analysis.frag")
-                } else {
-                    concat!("water_", $name, ".frag")
-                }
-            };
+    /// Every method, in the table's order.
+    pub fn every() -> impl Iterator<Item = Method> + Clone {
+        (0..METHOD_TABLE.len()).map(|i| Method(i as u8))
+    }
+
+    /// The paper's three, which ran on shader model 2 hardware.
+    pub fn paper() -> impl Iterator<Item = Method> + Clone {
+        Method::every().filter(|m| m.row().paper)
+    }
+
+    pub fn row(self) -> &'static MethodRow {
+        &METHOD_TABLE[self.0 as usize]
+    }
+
+    pub fn name(self) -> &'static str {
+        self.row().name
+    }
+
+    /// Whether it reads `parameter` from the frame.
+    pub fn reads(self, parameter: LookupParameter) -> bool {
+        self.row().parameters.contains(&parameter)
+    }
+
+    /// The compiled water fragment shader of this method (build.rs names it).
+    pub fn fragment_shader(self, analysis: bool) -> String {
+        water_module_name(self.name(), analysis)
+    }
+
+    /// The names of every method, comma-separated, for messages and `--help`.
+    pub fn names() -> String {
+        Method::every().map(Method::name).collect::<Vec<_>>().join(", ")
+    }
+}
+
+const fn const_str_eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
         }
-        match self {
-            Method::Typical => pick!("typical"),
-            Method::Dbs => pick!("dbs"),
-            Method::Dbp => pick!("dbp"),
-            Method::Direction => pick!("direction"),
-            Method::Global => pick!("global"),
-            Method::DbsIterative(1) => pick!("dbs_iter1"),
-            Method::DbsIterative(2) => pick!("dbs_iter2"),
-            Method::DbsIterative(3) => pick!("dbs_iter3"),
-            Method::DbsIterative(_) => pick!("dbs_iter4"),
-            Method::Secant => pick!("secant"),
-            Method::March => pick!("march"),
-            Method::Adaptive => pick!("adaptive"),
-        }
+        i += 1;
+    }
+    true
+}
+
+impl fmt::Debug for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -114,10 +102,9 @@ impl fmt::Display for Method {
 impl FromStr for Method {
     type Err = String;
     fn from_str(s: &str) -> Result<Method, String> {
-        Method::EVERY.into_iter().find(|m| m.name().eq_ignore_ascii_case(s)).ok_or_else(|| {
-            let names: Vec<&str> = Method::EVERY.iter().map(|m| m.name()).collect();
-            format!("unknown method '{s}' (expected one of {})", names.join(", "))
-        })
+        Method::every()
+            .find(|m| m.name().eq_ignore_ascii_case(s))
+            .ok_or_else(|| format!("unknown method '{s}' (expected one of {})", Method::names()))
     }
 }
 
@@ -142,5 +129,32 @@ impl Shading {
 impl fmt::Display for Shading {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_parse_back() {
+        let mut seen = std::collections::HashSet::new();
+        for m in Method::every() {
+            assert!(seen.insert(m.name()), "{m} twice");
+            assert_eq!(m.name().parse::<Method>(), Ok(m));
+            assert!(!m.row().defines.is_empty(), "{m} selects no code in water.frag");
+        }
+        assert!("nope".parse::<Method>().unwrap_err().contains("dbs, dbp"));
+        assert_eq!(Method::paper().map(Method::name).collect::<Vec<_>>(), ["typical", "dbs", "dbp"]);
+    }
+
+    #[test]
+    fn every_method_has_its_modules() {
+        for m in Method::every() {
+            for analysis in [false, true] {
+                let module = m.fragment_shader(analysis);
+                assert!(crate::gpu::shaders::spirv(&module).is_some(), "build.rs compiled no {module}");
+            }
+        }
     }
 }

@@ -26,7 +26,7 @@ use crate::views::Views;
 /// The GPU passes a frame times, in order.
 pub const PASS_NAMES: [&str; 7] = ["reflection", "refraction", "waves", "water", "objects", "sky", "analysis"];
 
-/// `Method::Global`'s distance unless set: engines that use one distance
+/// `Method::GLOBAL`'s distance unless set: engines that use one distance
 /// choose it by eye; `waterline tradeoff` sets it to the scene's median d.
 pub const DEFAULT_GLOBAL_DISTANCE: f32 = 10.0;
 
@@ -61,7 +61,7 @@ pub struct FrameStats {
 
 pub struct Renderer {
     pub views: Views,
-    /// The one distance `Method::Global` assumes for every reflection.
+    /// The one distance `Method::GLOBAL` assumes for every reflection.
     pub global_distance: f32,
     scene: Scene,
     shared: SharedResources,

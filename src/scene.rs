@@ -89,12 +89,45 @@ struct ObjectFile {
 // ---------------------------------------------------------------------------
 // The checked scene.
 
-#[derive(Clone, Debug)]
+/// A viewpoint: where the camera is, what it looks at, its vertical field
+/// of view (radians). The output size is the renderer's, not the camera's.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     pub position: DVec3,
     pub target: DVec3,
     pub fov_y: f64,
-    pub size: [u32; 2],
+}
+
+impl Camera {
+    /// What makes this camera unusable over water at `water_height`, if
+    /// anything: the checks the scene file's camera passes, for cameras
+    /// given frame by frame.
+    pub fn problem(&self, water_height: f64) -> Option<String> {
+        let finite = self.position.is_finite() && self.target.is_finite() && self.fov_y.is_finite();
+        if !finite {
+            return Some("the camera has a NaN or infinite position, target or field of view".into());
+        }
+        if !(1.0..=170.0).contains(&self.fov_y.to_degrees()) {
+            return Some(format!("the camera's field of view ({:.1} deg) is outside 1..170", self.fov_y.to_degrees()));
+        }
+        let look = self.target - self.position;
+        if look.length() < 1e-9 {
+            return Some("the camera's target is its position: the view has no direction".into());
+        }
+        if look.normalize().y.abs() > 0.9999 {
+            return Some("the camera looks straight up or down: the view's up direction is undefined".into());
+        }
+        if self.position.abs().max_element() > MAX_COORDINATE || self.target.abs().max_element() > MAX_COORDINATE {
+            return Some(format!("the camera reaches beyond the {MAX_COORDINATE:.0e} m waterline renders"));
+        }
+        if self.position.y <= water_height {
+            return Some(format!(
+                "the camera (y = {}) is on or under the water (y = {water_height}); waterline renders from above the water",
+                self.position.y
+            ));
+        }
+        None
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -291,6 +324,8 @@ pub struct Scene {
     pub path: PathBuf,
     pub name: String,
     pub camera: Camera,
+    /// The output size, width and height in pixels (`camera.size` in the file).
+    pub size: [u32; 2],
     pub sun: Sun,
     pub sky: Sky,
     pub water: Water,
@@ -325,12 +360,12 @@ impl Scene {
             position: finite3(path, "camera.position", file.camera.position)?,
             target: finite3(path, "camera.target", file.camera.target)?,
             fov_y: finite(path, "camera.fov_y_degrees", file.camera.fov_y_degrees)?.to_radians(),
-            size: file.camera.size,
         };
+        let size = file.camera.size;
         if !(1.0..=170.0).contains(&file.camera.fov_y_degrees) {
             return Err(bad(format!("camera.fov_y_degrees = {} is outside 1..170", file.camera.fov_y_degrees)));
         }
-        check_size(path, "camera.size", camera.size)?;
+        check_size(path, "camera.size", size)?;
         if (camera.target - camera.position).length() < 1e-9 {
             return Err(bad("camera.target is the camera position: the view has no direction".into()));
         }
@@ -488,10 +523,12 @@ impl Scene {
         }
 
         let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
-        Ok(Scene { path: path.to_path_buf(), name, camera, sun, sky, water, meshes, objects })
+        Ok(Scene { path: path.to_path_buf(), name, camera, size, sun, sky, water, meshes, objects })
     }
 
-    /// Bounds of everything in the scene: objects, the water rectangle and the camera.
+    /// Bounds of what the water can show: the objects and the water
+    /// rectangle. Not the camera: d and s run from a point on the water to
+    /// a point on an object, both inside these, wherever the camera is.
     pub fn bounds(&self) -> Bounds {
         let mut b = Bounds::empty();
         for o in &self.objects {
@@ -501,7 +538,6 @@ impl Scene {
         let hi = lo + self.water.extent;
         b.include(DVec3::new(lo.x, self.water.height, lo.y));
         b.include(DVec3::new(hi.x, self.water.height, hi.y));
-        b.include(self.camera.position);
         b
     }
 
@@ -513,7 +549,7 @@ impl Scene {
                 size[0], size[1]
             ))
         })?;
-        self.camera.size = size;
+        self.size = size;
         Ok(())
     }
 }

@@ -19,6 +19,7 @@ use serde::Serialize;
 
 use crate::bench::{self, BenchOptions, Ratio};
 use crate::error::{Error, Result};
+use crate::frame::{place_objects, Frame, Lookup, DEFAULT_GLOBAL_DISTANCE};
 use crate::gpu::readback::FloatImage;
 use crate::gpu::Gpu;
 use crate::method::{Method, Shading};
@@ -43,7 +44,7 @@ const HEAT_MAP_MAX_PX: f32 = 16.0;
 
 #[derive(Clone, Debug)]
 pub struct TradeoffOptions {
-    /// The methods measured, in `Method::EVERY`'s order, DBS among them
+    /// The methods measured, in the method table's order, DBS among them
     /// (`TradeoffOptions::new` sees to it).
     methods: Vec<Method>,
     /// Frames per method for the water-pass timing.
@@ -57,9 +58,8 @@ impl TradeoffOptions {
     /// `methods` empty means every method; DBS is added when missing (costs
     /// are reported against it) and repeats are dropped.
     pub fn new(methods: Vec<Method>, frames: usize, warmup: usize, time: f32) -> TradeoffOptions {
-        let methods = Method::EVERY
-            .into_iter()
-            .filter(|m| methods.is_empty() || methods.contains(m) || *m == Method::Dbs)
+        let methods = Method::every()
+            .filter(|m| methods.is_empty() || methods.contains(m) || *m == Method::DBS)
             .collect();
         TradeoffOptions { methods, frames, warmup, time }
     }
@@ -144,7 +144,7 @@ struct Truth {
 }
 
 /// Host copies of the GPU's view of a frame.
-struct Frame<'a> {
+struct MapFrame<'a> {
     views: &'a Views,
     reflection: &'a FloatImage,
     normals: &'a FloatImage,
@@ -183,7 +183,7 @@ fn inside(uv: Vec2) -> bool {
     (0.0..=1.0).contains(&uv.x) && (0.0..=1.0).contains(&uv.y)
 }
 
-impl Frame<'_> {
+impl MapFrame<'_> {
     /// Where an eye-relative point above the water shows in the reflection map.
     fn reflection_uv(&self, point: Vec3) -> Vec2 {
         let mirrored = optics::mirror_point(point, self.views.water_height);
@@ -282,12 +282,11 @@ struct MethodErrors {
 
 /// Runs the trade-off measurement of every method on `scene`.
 pub fn run(gpu: &Gpu, scene: &Scene, options: &TradeoffOptions, out: &Path) -> Result<TradeoffReport> {
-    let mut renderer =
-        Renderer::new(gpu, scene, RendererOptions { analysis: true, floor: false, f32_distances: false })?;
+    let renderer_options = RendererOptions { analysis: true, methods: options.methods.clone(), ..Default::default() };
+    let mut renderer = Renderer::new(gpu, scene, renderer_options)?;
     let result = (|| {
         // `global` and the adaptive probe use the scene's median d.
-        let global_distance = median_distance(gpu, &mut renderer, options.time)?;
-        renderer.global_distance = global_distance;
+        let global_distance = median_distance(gpu, scene, &mut renderer, options.time)?;
         // Cost: the benchmark's water pass, every method interleaved.
         let timing = bench::run(
             gpu,
@@ -297,17 +296,18 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &TradeoffOptions, out: &Path) -> R
                 frames: options.frames,
                 warmup: options.warmup,
                 global_distance: Some(global_distance),
+                water_repeats: 1,
             },
         )?;
         timing.renderer.destroy(gpu);
         let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
         let cost = |method: Method| {
             let median = timing.report.methods.get(method.name()).map(|m| m.passes["water"].median_ms);
-            let dbs = Shading::Lookup(Method::Dbs);
+            let dbs = Shading::Lookup(Method::DBS);
             let ratio = bench::paired_pass_ratio(&timing.records, Shading::Lookup(method), dbs, water_pass);
             (median.unwrap_or(f64::NAN), ratio)
         };
-        measure(gpu, scene, &mut renderer, options, out, &cost)
+        measure(gpu, scene, &mut renderer, options, global_distance, out, &cost)
     })();
     renderer.destroy(gpu);
     let mut report = result?;
@@ -318,14 +318,14 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &TradeoffOptions, out: &Path) -> R
 }
 
 /// The median d at uv0 over the water pixels whose mirror ray meets geometry.
-fn median_distance(gpu: &Gpu, renderer: &mut Renderer, time: f32) -> Result<f32> {
-    renderer.render(gpu, Method::Dbs, time)?;
+fn median_distance(gpu: &Gpu, scene: &Scene, renderer: &mut Renderer, time: f32) -> Result<f32> {
+    renderer.render(gpu, &Frame::still(scene, Method::DBS, time))?;
     let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
-    let sky = renderer.views.sky_distance;
+    let sky = renderer.views().sky_distance;
     let mut finite: Vec<f32> =
         analysis.texels.iter().filter(|t| t.iter().any(|c| *c != 0.0) && t[3] < sky * 0.999).map(|t| t[3]).collect();
     finite.sort_by(f32::total_cmp);
-    Ok(finite.get(finite.len() / 2).copied().unwrap_or(crate::renderer::DEFAULT_GLOBAL_DISTANCE))
+    Ok(finite.get(finite.len() / 2).copied().unwrap_or(DEFAULT_GLOBAL_DISTANCE))
 }
 
 fn measure(
@@ -333,20 +333,24 @@ fn measure(
     scene: &Scene,
     renderer: &mut Renderer,
     options: &TradeoffOptions,
+    global_distance: f32,
     out: &Path,
     cost: &dyn Fn(Method) -> (f64, Ratio),
 ) -> Result<TradeoffReport> {
     // The maps do not depend on the method: read them once.
-    renderer.render(gpu, Method::Dbs, options.time)?;
+    let mut dbs = Frame::still(scene, Method::DBS, options.time);
+    dbs.lookup.global_distance = global_distance;
+    renderer.render(gpu, &dbs)?;
     let reflection = renderer.read_reflection_map(gpu)?;
     let normals = renderer.read_normal_map(gpu)?;
     let dbs_analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
     reflection.check_finite()?;
     normals.check_finite()?;
-    let views = renderer.views.clone();
-    let frame_inputs = FrameInputs::new(scene, &views, &[], options.time, renderer.global_distance);
+    let views = renderer.views().clone();
+    let placements = place_objects(scene, &[], &[])?;
+    let frame_inputs = FrameInputs::new(scene, &views, &placements, &[], &dbs);
     let u = frame_inputs.uniforms;
-    let frame = Frame {
+    let frame = MapFrame {
         views: &views,
         reflection: &reflection,
         normals: &normals,
@@ -357,8 +361,6 @@ fn measure(
     };
     let (width, height) = (views.output_size.width, views.output_size.height);
     let is_water = |t: [f32; 4]| t.iter().any(|c| *c != 0.0);
-
-    let global_distance = renderer.global_distance;
 
     // The truth, traced once per water pixel across the cores.
     let tracer = SceneTracer::new(scene, views.eye)?;
@@ -385,12 +387,12 @@ fn measure(
 
     let typical_k = scene.water.typical_k;
     let mut entries: Vec<(String, Method, Option<f64>)> = Vec::new();
-    for multiple in TYPICAL_SWEEP.into_iter().filter(|_| options.methods.contains(&Method::Typical)) {
+    for multiple in TYPICAL_SWEEP.into_iter().filter(|_| options.methods.contains(&Method::TYPICAL)) {
         let k = typical_k * multiple;
         let name = if multiple == 1.0 { "typical".to_string() } else { format!("typical-k{k:.2}") };
-        entries.push((name, Method::Typical, Some(k)));
+        entries.push((name, Method::TYPICAL, Some(k)));
     }
-    for method in options.methods.iter().copied().filter(|m| *m != Method::Typical) {
+    for method in options.methods.iter().copied().filter(|m| *m != Method::TYPICAL) {
         entries.push((method.name().to_string(), method, None));
     }
 
@@ -406,8 +408,8 @@ fn measure(
 
     let mut methods = BTreeMap::new();
     for (name, method, k) in entries {
-        renderer.set_typical_k(k.unwrap_or(typical_k));
-        renderer.render(gpu, method, options.time)?;
+        let lookup = Lookup { shading: Shading::Lookup(method), typical_k: k.unwrap_or(typical_k), global_distance };
+        renderer.render(gpu, &Frame { lookup, ..dbs.clone() })?;
         let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
         analysis.check_finite()?;
         let errors = method_errors(&frame, &tracer, &analysis, &pixels, &truths);
@@ -440,7 +442,6 @@ fn measure(
             },
         );
     }
-    renderer.set_typical_k(typical_k);
     output::write_png(&out.join("truth-reflection.png"), &truth_image)?;
 
     let report = TradeoffReport {
@@ -462,7 +463,7 @@ fn measure(
 }
 
 fn method_errors(
-    frame: &Frame,
+    frame: &MapFrame,
     tracer: &SceneTracer,
     analysis: &FloatImage,
     pixels: &[(u32, u32)],
@@ -554,8 +555,8 @@ impl TradeoffReport {
             let k = |n: &str| self.methods[n].typical_k.unwrap_or(0.0);
             k(a).total_cmp(&k(b))
         });
-        for m in Method::EVERY {
-            if m != Method::Typical && self.methods.contains_key(m.name()) {
+        for m in Method::every() {
+            if m != Method::TYPICAL && self.methods.contains_key(m.name()) {
                 names.push(m.name());
             }
         }

@@ -1,5 +1,7 @@
-//! The camera's views of a scene: the main projection, the wider reflection
-//! projection, the render-target sizes and the sky distance. Everything is
+//! The camera's views of a scene: what a renderer fixes for a scene and an
+//! output size (`MapLayout`: target sizes, the sky distance, the distance
+//! format), and each frame's projections for its camera (`Views`): the
+//! main projection and the wider reflection projection. Everything is
 //! eye-relative: world space translated so the camera is at the origin
 //! (computed in f64 on the host), which keeps f32 precision on the GPU for
 //! scenes far from the origin.
@@ -9,7 +11,7 @@ use glam::{DMat4, DVec3, Mat4, Vec3, Vec4};
 
 use crate::error::{Error, Result};
 use crate::optics;
-use crate::scene::{Bounds, Scene};
+use crate::scene::{Bounds, Camera, Scene};
 
 /// Largest half-angle of the widened reflection projection.
 const MAX_HALF_ANGLE: f32 = 80.0 * std::f32::consts::PI / 180.0;
@@ -23,6 +25,91 @@ const MAX_REFLECTION_PIXEL_RATIO: f64 = 1.0;
 /// Largest distance a 16-bit float holds with room to spare (65504 is the max).
 const HALF_FLOAT_DISTANCE_LIMIT: f32 = 60000.0;
 
+/// What a renderer fixes when it is built, for a scene and an output size:
+/// the target sizes, d_sky and the format that holds distances. Nothing in
+/// it belongs to one camera.
+#[derive(Clone, Debug)]
+pub struct MapLayout {
+    pub output_size: vk::Extent2D,
+    pub reflection_size: vk::Extent2D,
+    /// The widest vertical field of view (radians) a frame may use; the
+    /// reflection map is sized for it.
+    pub max_fov_y: f64,
+    /// How far the perturbed rays leave the mirror rays, radians: each
+    /// half-angle of the reflection view is widened by this.
+    pub deviation: f32,
+    /// d_sky: beyond every object; the water shader reads it as sky.
+    pub sky_distance: f32,
+    /// Format of the targets that hold distances (d, s) in alpha.
+    pub distance_format: vk::Format,
+}
+
+impl MapLayout {
+    /// The layout for `scene` at `size`, for frames whose field of view is
+    /// at most `max_fov_y`; an error when the reflection map cannot cover
+    /// what the perturbed rays can reach (a field of view or aspect ratio so
+    /// wide that a half-angle plus the waves' deviation passes 80 degrees).
+    pub fn new(scene: &Scene, size: [u32; 2], max_fov_y: f64) -> Result<MapLayout> {
+        let [width, height] = size;
+        let (half_y, half_x) = half_angles(max_fov_y, size);
+        // The perturbed rays leave the mirror rays by up to twice the waves'
+        // steepest tilt: widen each half-angle by that.
+        let deviation = optics::max_reflection_deviation(scene.water.max_slope() as f32) * DEVIATION_MARGIN;
+        let widest = (half_y.max(half_x) + deviation).to_degrees();
+        if widest > MAX_HALF_ANGLE.to_degrees() {
+            return Err(Error::input(
+                &scene.path,
+                format!(
+                    "the view's half-angle ({:.1} deg at {}x{}) plus the waves' deviation ({:.1} deg) is {widest:.1} deg, \
+                     beyond the {:.0} deg the reflection map can cover: narrow the field of view or the aspect ratio, \
+                     or calm the waves",
+                    half_y.max(half_x).to_degrees(),
+                    width,
+                    height,
+                    deviation.to_degrees(),
+                    MAX_HALF_ANGLE.to_degrees()
+                ),
+            ));
+        }
+        let scale_x = ((half_x + deviation).tan() / half_x.tan()) as f64;
+        let scale_y = ((half_y + deviation).tan() / half_y.tan()) as f64;
+        let density = (MAX_REFLECTION_PIXEL_RATIO / (scale_x * scale_y)).sqrt().min(1.0);
+        let reflection_size = vk::Extent2D {
+            width: ((width as f64 * scale_x * density).round() as u32).max(1),
+            height: ((height as f64 * scale_y * density).round() as u32).max(1),
+        };
+
+        // d is at most the diagonal of the scene's bounds (P and the hit both
+        // lie inside them, wherever the camera is); twice that is beyond
+        // every object.
+        let bounds = scene.bounds();
+        let diagonal = (bounds.max - bounds.min).length() as f32;
+        let sky_distance = (2.0 * diagonal).max(1.0);
+        let distance_format = if sky_distance > HALF_FLOAT_DISTANCE_LIMIT {
+            vk::Format::R32G32B32A32_SFLOAT
+        } else {
+            vk::Format::R16G16B16A16_SFLOAT
+        };
+        Ok(MapLayout {
+            output_size: vk::Extent2D { width, height },
+            reflection_size,
+            max_fov_y,
+            deviation,
+            sky_distance,
+            distance_format,
+        })
+    }
+}
+
+/// Half-angles (vertical, horizontal) of a view of vertical field of view
+/// `fov_y` at `size`.
+fn half_angles(fov_y: f64, size: [u32; 2]) -> (f32, f32) {
+    let aspect = size[0] as f32 / size[1] as f32;
+    let half_y = fov_y as f32 * 0.5;
+    (half_y, (aspect * half_y.tan()).atan())
+}
+
+/// One frame's views: the layout's sizes with one camera's projections.
 #[derive(Clone, Debug)]
 pub struct Views {
     pub eye: DVec3,
@@ -46,14 +133,33 @@ pub struct Views {
 }
 
 impl Views {
-    /// The views of `scene`; an error when the reflection map cannot cover
-    /// what the perturbed rays can reach (a field of view or aspect ratio so
-    /// wide that a half-angle plus the waves' deviation passes 80 degrees).
+    /// The views of `scene`'s own camera at its own size.
     pub fn new(scene: &Scene) -> Result<Views> {
-        let camera = &scene.camera;
+        let layout = MapLayout::new(scene, scene.size, scene.camera.fov_y)?;
+        Views::for_camera(&layout, scene, &scene.camera)
+    }
+
+    /// The views of `camera` over `scene` in a renderer of `layout`; an
+    /// error naming the scene when the camera cannot be used (on or under
+    /// the water, no direction, NaN) or is wider than the layout allows.
+    pub fn for_camera(layout: &MapLayout, scene: &Scene, camera: &Camera) -> Result<Views> {
+        if let Some(problem) = camera.problem(scene.water.height) {
+            return Err(Error::input(&scene.path, problem));
+        }
+        if camera.fov_y > layout.max_fov_y * (1.0 + 1e-9) {
+            return Err(Error::input(
+                &scene.path,
+                format!(
+                    "the camera's field of view ({:.1} deg) is wider than the {:.1} deg the renderer's reflection map \
+                     was built for",
+                    camera.fov_y.to_degrees(),
+                    layout.max_fov_y.to_degrees()
+                ),
+            ));
+        }
         let eye = camera.position;
-        let [width, height] = camera.size;
-        let aspect = width as f32 / height as f32;
+        let size = [layout.output_size.width, layout.output_size.height];
+        let aspect = size[0] as f32 / size[1] as f32;
         let forward = (camera.target - eye).normalize().as_vec3();
         let view = glam::camera::rh::view::look_to_mat4(Vec3::ZERO, forward, Vec3::Y);
 
@@ -62,60 +168,20 @@ impl Views {
         // mirrored scene below it, is closer than the camera's height. With
         // reverse Z in f32, a near plane of a micrometre costs no precision.
         let near = (0.5 * height_above_water).clamp(1e-6, 0.1);
-        let half_y = camera.fov_y as f32 * 0.5;
-        let half_x = (aspect * half_y.tan()).atan();
+        let (half_y, half_x) = half_angles(camera.fov_y, size);
         let projection = glam::camera::rh::proj::vulkan::perspective_infinite_reverse(2.0 * half_y, aspect, near);
-
-        // The perturbed rays leave the mirror rays by up to twice the waves'
-        // steepest tilt: widen each half-angle by that.
-        let deviation = optics::max_reflection_deviation(scene.water.max_slope() as f32) * DEVIATION_MARGIN;
-        let widest = (half_y.max(half_x) + deviation).to_degrees();
-        if widest > MAX_HALF_ANGLE.to_degrees() {
-            return Err(Error::input(
-                &scene.path,
-                format!(
-                    "the view's half-angle ({:.1} deg at {}x{}) plus the waves' deviation ({:.1} deg) is {widest:.1} deg, \
-                     beyond the {:.0} deg the reflection map can cover: narrow the field of view or the aspect ratio, \
-                     or calm the waves",
-                    half_y.max(half_x).to_degrees(),
-                    width,
-                    height,
-                    deviation.to_degrees(),
-                    MAX_HALF_ANGLE.to_degrees()
-                ),
-            ));
-        }
-        let reflection_half_y = half_y + deviation;
-        let reflection_half_x = half_x + deviation;
+        let reflection_half_y = half_y + layout.deviation;
+        let reflection_half_x = half_x + layout.deviation;
         let reflection_aspect = reflection_half_x.tan() / reflection_half_y.tan();
         let reflection_projection = glam::camera::rh::proj::vulkan::perspective_infinite_reverse(
             2.0 * reflection_half_y,
             reflection_aspect,
             near,
         );
-        let scale_x = (reflection_half_x.tan() / half_x.tan()) as f64;
-        let scale_y = (reflection_half_y.tan() / half_y.tan()) as f64;
-        let density = (MAX_REFLECTION_PIXEL_RATIO / (scale_x * scale_y)).sqrt().min(1.0);
-        let reflection_size = vk::Extent2D {
-            width: ((width as f64 * scale_x * density).round() as u32).max(1),
-            height: ((height as f64 * scale_y * density).round() as u32).max(1),
-        };
-
-        // d is at most the diagonal of the scene's bounds (P and the hit both
-        // lie inside them); twice that is beyond every object.
-        let bounds = scene.bounds();
-        let diagonal = (bounds.max - bounds.min).length() as f32;
-        let sky_distance = (2.0 * diagonal).max(1.0);
-        let distance_format = if sky_distance > HALF_FLOAT_DISTANCE_LIMIT {
-            vk::Format::R32G32B32A32_SFLOAT
-        } else {
-            vk::Format::R16G16B16A16_SFLOAT
-        };
-
         Ok(Views {
             eye,
-            output_size: vk::Extent2D { width, height },
-            reflection_size,
+            output_size: layout.output_size,
+            reflection_size: layout.reflection_size,
             view,
             view_proj: projection * view,
             reflection_view_proj: reflection_projection * view,
@@ -123,8 +189,8 @@ impl Views {
             half_fov: (half_y, half_x),
             reflection_half_fov: (reflection_half_y, reflection_half_x),
             water_height: (scene.water.height - eye.y) as f32,
-            sky_distance,
-            distance_format,
+            sky_distance: layout.sky_distance,
+            distance_format: layout.distance_format,
         })
     }
 

@@ -35,11 +35,11 @@ fn dbs_closes_the_gap_that_typical_leaves_at_the_base_of_a_post() {
     let scene = common::inline_scene("contact", &text);
     let gpu = common::gpu();
     let mut counts = Vec::new();
-    for method in [Method::Typical, Method::Dbs, Method::Dbp] {
+    for method in [Method::TYPICAL, Method::DBS, Method::DBP] {
         let renderer = common::render(&gpu, &scene, method, true);
         let analysis = renderer.read_analysis(&gpu).expect("analysis").expect("analysis was asked for");
         common::assert_finite(&analysis);
-        let (band, gaps) = gap_count(&analysis, renderer.views.sky_distance);
+        let (band, gaps) = gap_count(&analysis, renderer.views().sky_distance);
         println!("{method}: {gaps} of {band} pixels along the post's waterline sample sky");
         counts.push((band, gaps));
         renderer.destroy(&gpu);

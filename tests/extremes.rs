@@ -6,6 +6,7 @@
 mod common;
 
 use glam::DVec3;
+use waterline::frame::Frame;
 use waterline::output::colour_image;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::scene::Scene;
@@ -16,11 +17,11 @@ const SIZE: [u32; 2] = [256, 192];
 /// Renders `scene` with the paper's methods and two refined ones, checks every
 /// read-back target for NaN and infinity, and returns the DBS image.
 fn render_checked(gpu: &waterline::gpu::Gpu, scene: &Scene, label: &str) -> image::RgbImage {
-    let options = RendererOptions { analysis: true, floor: false, f32_distances: false };
+    let options = RendererOptions { analysis: true, ..Default::default() };
     let mut renderer = Renderer::new(gpu, scene, options).expect("renderer builds");
     let mut dbs_image = None;
-    for method in [Method::Typical, Method::Dbp, Method::Secant, Method::March, Method::Dbs] {
-        renderer.render(gpu, method, 3.0).expect("frame renders");
+    for method in [Method::TYPICAL, Method::DBP, Method::SECANT, Method::MARCH, Method::DBS] {
+        renderer.render(gpu, &Frame::still(scene, method, 3.0)).expect("frame renders");
         let colour = renderer.read_colour(gpu).expect("colour");
         let analysis = renderer.read_analysis(gpu).expect("analysis").expect("asked for");
         for image in [&colour, &analysis] {
@@ -109,7 +110,7 @@ fn steep_waves() {
     for wave in &mut scene.water.waves {
         wave.amplitude *= 1.2;
     }
-    let refused = Renderer::new(&gpu, &scene, RendererOptions { analysis: false, floor: false, f32_distances: false });
+    let refused = Renderer::new(&gpu, &scene, RendererOptions::default());
     let message = refused.err().map(|e| e.to_string()).unwrap_or_default();
     assert!(
         message.contains("harbor.toml") && message.contains("deviation"),

@@ -26,7 +26,7 @@ fn the_table_on_the_gpu_matches_the_exact_formula() {
     let text = common::scene_header([0.0, 2.0, 0.0], [0.0, 0.0, -8.0], [64, 48]) + &common::water("");
     let scene = common::inline_scene("fresnel", &text);
     let gpu = common::gpu();
-    let renderer = common::render(&gpu, &scene, Method::Dbs, false);
+    let renderer = common::render(&gpu, &scene, Method::DBS, false);
     let table = renderer.read_fresnel_table(&gpu).expect("fresnel table");
     renderer.destroy(&gpu);
     common::finish(&gpu);

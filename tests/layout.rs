@@ -101,16 +101,21 @@ fn frame_uniforms_match_the_frame_block() {
         reflection_view_proj,
         inverse_view_proj,
         inverse_reflection_view_proj,
-        water,
         water_colour,
         water_grid,
         wave_params,
-        typical,
         sun_direction,
         sun_colour,
         ambient,
         sky_zenith,
         sky_horizon,
+        march_box,
+        march_top,
+        water_height,
+        sky_distance,
+        time,
+        global_distance,
+        typical_k,
     });
     let expected = [
         "water_typical.frag",
@@ -147,13 +152,14 @@ fn height_push_matches_the_waves_block() {
     check("HeightPush", size, &fields, "Waves", &["waves_height.comp"]);
 }
 
-/// The march's pipelines (and the optics test's, which runs the march's box
-/// test) fill every specialization constant their shaders declare (the boxes
-/// of `march_constants`), and no other module declares any.
+/// The optics test's pipeline, which runs the march's box test on harbor's
+/// boxes, fills every specialization constant its shader declares (the boxes
+/// of `march_box_constants`). No other module declares any: the march reads
+/// its boxes from the frame's uniforms, so no pipeline holds a camera.
 #[test]
-fn march_constants_fill_the_march_shaders() {
-    use waterline::passes::water::MARCH_CONSTANTS;
-    let with_boxes = ["water_march.frag", "water_march_analysis.frag", "optics_test.comp"];
+fn only_the_optics_test_has_specialization_constants() {
+    use waterline::passes::frame::MARCH_CONSTANTS;
+    let with_boxes = ["optics_test.comp"];
     for (module, bytes) in SHADERS {
         let ids = spirv::specialization_ids(bytes).unwrap_or_else(|e| panic!("{module}: {e}"));
         if with_boxes.contains(module) {

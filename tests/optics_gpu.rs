@@ -39,7 +39,8 @@ use waterline::gpu::pipeline::{compute_pipeline_with, pipeline_layout};
 use waterline::gpu::spirv;
 use waterline::gpu::{Buffer, BufferDesc, Gpu, GpuOptions};
 use waterline::optics::{self, AIR_IOR, WATER_IOR};
-use waterline::passes::water::{march_constants, MARCH_CONSTANTS};
+use waterline::frame::place_objects;
+use waterline::passes::frame::{march_box_constants, march_boxes, MARCH_CONSTANTS};
 use waterline::scene::Scene;
 use waterline::views::Views;
 
@@ -275,7 +276,8 @@ fn harbor_boxes() -> ([f32; MARCH_CONSTANTS], f32) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/harbor.toml");
     let scene = Scene::load(&path).expect("the harbor scene");
     let views = Views::new(&scene).expect("its views");
-    (march_constants(&scene, &views), views.water_height)
+    let placements = place_objects(&scene, &[], &[]).expect("the scene's own placement");
+    (march_box_constants(&march_boxes(&scene, &views, &placements)), views.water_height)
 }
 
 /// The mix of water pixels, then the extremes one by one, then harbor's

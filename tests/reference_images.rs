@@ -36,7 +36,7 @@ fn bundled_scenes_match_their_reference_images() {
     for name in ["harbor", "pillars", "grazing"] {
         let mut scene = common::bundled(name);
         scene.set_size(SIZE).expect("size");
-        for method in Method::ALL {
+        for method in Method::paper() {
             let renderer = common::render(&gpu, &scene, method, false);
             let colour = renderer.read_colour(&gpu).expect("colour");
             renderer.destroy(&gpu);

@@ -5,6 +5,7 @@
 mod common;
 
 use glam::{Vec3, Vec4};
+use waterline::frame::Frame;
 use waterline::gpu::readback::FloatImage;
 use waterline::views::Views;
 use waterline::Method;
@@ -36,8 +37,8 @@ fn wall_scene() -> waterline::scene::Scene {
 fn reflection_distance_matches_the_analytic_distance_to_a_wall() {
     let scene = wall_scene();
     let gpu = common::gpu();
-    let renderer = common::render(&gpu, &scene, Method::Dbs, false);
-    let views = renderer.views.clone();
+    let renderer = common::render(&gpu, &scene, Method::DBS, false);
+    let views = renderer.views().clone();
     let map = renderer.read_reflection_map(&gpu).expect("reflection map");
     renderer.destroy(&gpu);
     common::finish(&gpu);
@@ -129,10 +130,10 @@ fn sixteen_and_thirty_two_bit_distances_across_scene_scales() {
         let scene = common::transformed(&base, scale, glam::DVec3::ZERO);
         let mut errors = Vec::new();
         for f32_distances in [false, true] {
-            let options = waterline::renderer::RendererOptions { analysis: false, floor: false, f32_distances };
+            let options = waterline::renderer::RendererOptions { f32_distances, ..Default::default() };
             let mut renderer = waterline::renderer::Renderer::new(&gpu, &scene, options).expect("renderer");
-            renderer.render(&gpu, Method::Dbs, 0.0).expect("frame");
-            let views = renderer.views.clone();
+            renderer.render(&gpu, &Frame::still(&scene, Method::DBS, 0.0)).expect("frame");
+            let views = renderer.views().clone();
             let map = renderer.read_reflection_map(&gpu).expect("map");
             renderer.destroy(&gpu);
             errors.push(wall_relative_error(&map, &views, scale as f32));
@@ -193,9 +194,9 @@ fn the_clip_plane_keeps_each_map_to_its_side_of_the_water() {
     };
     let gpu = common::gpu();
     let maps = |scene| {
-        let renderer = common::render(&gpu, &scene, Method::Dbs, false);
+        let renderer = common::render(&gpu, &scene, Method::DBS, false);
         let out = (
-            renderer.views.clone(),
+            renderer.views().clone(),
             renderer.read_reflection_map(&gpu).unwrap(),
             renderer.read_refraction_map(&gpu).unwrap(),
         );

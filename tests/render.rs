@@ -4,6 +4,7 @@
 
 mod common;
 
+use waterline::frame::Frame;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::Method;
 
@@ -13,10 +14,10 @@ fn every_bundled_scene_renders_with_every_method() {
     for name in ["harbor", "pillars", "grazing"] {
         let scene = common::bundled(name);
         let mut renderer =
-            Renderer::new(&gpu, &scene, RendererOptions { analysis: true, floor: false, f32_distances: false })
+            Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() })
                 .expect("renderer builds");
-        for method in Method::ALL {
-            let stats = renderer.render(&gpu, method, 2.0).expect("frame renders");
+        for method in Method::paper() {
+            let stats = renderer.render(&gpu, &Frame::still(&scene, method, 2.0)).expect("frame renders");
             let colour = renderer.read_colour(&gpu).expect("colour reads back");
             common::assert_finite(&colour);
             // Not blank: the picture has many distinct grey levels and both
@@ -64,7 +65,7 @@ fn a_scene_with_nothing_below_the_water_gets_a_one_texel_refraction_map() {
         + &common::object("wall", "wall", [0.0, 0.0, -10.0], [20.0, 6.0, 1.0], [0.8, 0.7, 0.6]);
     let scene = common::inline_scene("dry", &text);
     let gpu = common::gpu();
-    let renderer = common::render(&gpu, &scene, Method::Dbs, false);
+    let renderer = common::render(&gpu, &scene, Method::DBS, false);
     let refraction = renderer.read_refraction_map(&gpu).expect("refraction map");
     let colour = renderer.read_colour(&gpu).expect("colour");
     renderer.destroy(&gpu);

@@ -5,6 +5,7 @@
 //! loop of waves_height.comp.
 
 use waterline::gpu::shaders;
+use waterline::method::Method;
 use waterline::gpu::spirv::{self, ShaderStats};
 use waterline::sm2::{self, PS_2_0};
 
@@ -15,13 +16,25 @@ fn stats(module: &str) -> ShaderStats {
 
 #[test]
 fn the_paper_variants_fit_ps_2_0() {
-    for module in ["water_typical.frag", "water_dbs.frag", "water_dbp.frag"] {
+    for method in Method::paper() {
+        let module = &method.fragment_shader(false);
         let stats = stats(module);
         println!("{module}: {stats:?}");
         let violations = PS_2_0.violations(&stats);
         assert!(violations.is_empty(), "{module} needs more than ps_2_0: {violations:?} ({stats:?})");
     }
     println!("{}", sm2::report().unwrap());
+}
+
+/// Each row of the method table says whether its shading variant fits
+/// ps_2_0; the compiled SPIR-V agrees, either way.
+#[test]
+fn every_method_fits_ps_2_0_as_its_row_says() {
+    for method in Method::every() {
+        let module = method.fragment_shader(false);
+        let violations = PS_2_0.violations(&stats(&module));
+        assert_eq!(violations.is_empty(), method.row().fits_ps_2_0, "{module}: {violations:?}");
+    }
 }
 
 /// water.frag's reads, in its order: the normal map (N'), the reflection

@@ -150,7 +150,7 @@ impl WaterPass {
             pipelines: HashMap::new(),
             floor: None,
         };
-        for method in Method::EVERY {
+        for method in Method::every() {
             let mut variants = vec![(false, main_pass, vk::CompareOp::GREATER)];
             if let Some(analysis) = analysis_pass {
                 // The analysis image is drawn over the main pass's depth: the
@@ -164,7 +164,7 @@ impl WaterPass {
                     &GraphicsPipelineDesc {
                         name: &name,
                         vertex_shader: "water.vert",
-                        fragment_shader: method.fragment_shader(analysis),
+                        fragment_shader: &method.fragment_shader(analysis),
                         vertex_layout: VertexLayout::WaterGrid,
                         layout,
                         render_pass,
@@ -172,7 +172,7 @@ impl WaterPass {
                         front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                         depth_write: !analysis,
                         depth_compare: compare,
-                        fragment_constants: if method == Method::March { march_constants } else { &[] },
+                        fragment_constants: if method == Method::MARCH { march_constants } else { &[] },
                     },
                 );
                 match pipeline {

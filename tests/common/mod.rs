@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use waterline::frame::Frame;
 use waterline::gpu::readback::FloatImage;
 use waterline::gpu::{Gpu, GpuOptions};
 use waterline::renderer::{Renderer, RendererOptions};
@@ -104,9 +105,9 @@ colour = {colour:?}
 
 /// Renders one frame of `scene` with `method` and returns the renderer for readback.
 pub fn render(gpu: &Gpu, scene: &Scene, method: Method, analysis: bool) -> Renderer {
-    let mut renderer = Renderer::new(gpu, scene, RendererOptions { analysis, floor: false, f32_distances: false })
+    let mut renderer = Renderer::new(gpu, scene, RendererOptions { analysis, ..Default::default() })
         .expect("renderer builds");
-    renderer.render(gpu, method, 1.5).expect("frame renders");
+    renderer.render(gpu, &Frame::still(scene, method, 1.5)).expect("frame renders");
     renderer
 }
 

@@ -1,0 +1,133 @@
+//! A frame as one value: what it shows (the camera, the time, where the
+//! objects are) and how its water looks the reflection up. The renderer
+//! turns it into that frame's views, culling and uniforms; nothing of one
+//! frame is kept for the next.
+
+use glam::{DMat4, DVec3};
+
+use crate::error::{Error, Result};
+use crate::method::{Method, Shading};
+use crate::scene::{Bounds, Camera, Scene, MAX_COORDINATE};
+
+/// `Method::GLOBAL`'s distance unless set: engines that use one distance
+/// choose it by eye; `waterline tradeoff` sets it to the scene's median d.
+pub const DEFAULT_GLOBAL_DISTANCE: f32 = 10.0;
+
+/// The lookup and its parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lookup {
+    /// The lookup method, or the benchmark's floor.
+    pub shading: Shading,
+    /// The typical method's constant, in main-view uv per unit of N'.xz.
+    pub typical_k: f64,
+    /// The one distance of `Method::GLOBAL` (and the adaptive method's
+    /// probe scale), metres.
+    pub global_distance: f32,
+}
+
+impl Lookup {
+    /// `method` with the scene's typical constant and the default global distance.
+    pub fn new(scene: &Scene, method: Method) -> Lookup {
+        Lookup::shaded(scene, Shading::Lookup(method))
+    }
+
+    pub fn shaded(scene: &Scene, shading: Shading) -> Lookup {
+        Lookup { shading, typical_k: scene.water.typical_k, global_distance: DEFAULT_GLOBAL_DISTANCE }
+    }
+}
+
+/// One frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    pub camera: Camera,
+    /// Seconds: the waves' phase.
+    pub time: f32,
+    /// Each scene object's object-to-world transform, in the scene's
+    /// order; empty for where the scene file places them.
+    pub transforms: Vec<DMat4>,
+    pub lookup: Lookup,
+}
+
+impl Frame {
+    /// The scene's own camera and placement at `time`, with `method`.
+    pub fn still(scene: &Scene, method: Method, time: f32) -> Frame {
+        Frame { camera: scene.camera, time, transforms: Vec::new(), lookup: Lookup::new(scene, method) }
+    }
+
+    pub fn with_shading(mut self, shading: Shading) -> Frame {
+        self.lookup.shading = shading;
+        self
+    }
+
+    pub fn with_camera(mut self, camera: Camera) -> Frame {
+        self.camera = camera;
+        self
+    }
+}
+
+/// Where one object is in a frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Placement {
+    /// Object to world.
+    pub transform: DMat4,
+    /// World-space bounds of the placed mesh.
+    pub bounds: Bounds,
+}
+
+/// Each object's placement in `frame`: the scene's own where the frame
+/// gives no transforms, otherwise each given transform with the bounds of
+/// its mesh's box moved by it. `mesh_bounds` are the meshes' own bounds.
+pub fn place_objects(scene: &Scene, mesh_bounds: &[Bounds], transforms: &[DMat4]) -> Result<Vec<Placement>> {
+    if transforms.is_empty() {
+        return Ok(scene.objects.iter().map(|o| Placement { transform: o.transform, bounds: o.bounds }).collect());
+    }
+    if transforms.len() != scene.objects.len() {
+        return Err(Error::InvalidParameter(format!(
+            "a frame gives {} object transforms; the scene {} has {} objects",
+            transforms.len(),
+            scene.path.display(),
+            scene.objects.len()
+        )));
+    }
+    scene
+        .objects
+        .iter()
+        .zip(transforms)
+        .map(|(object, &transform)| {
+            if !transform.is_finite() {
+                return Err(Error::InvalidParameter(format!(
+                    "object '{}' is given a transform with NaN or infinite entries",
+                    object.name
+                )));
+            }
+            let mut bounds = Bounds::empty();
+            for corner in mesh_bounds[object.mesh].corners() {
+                bounds.include(transform.transform_point3(corner));
+            }
+            let reach = bounds.min.abs().max(bounds.max.abs()).max_element();
+            if !(reach <= MAX_COORDINATE) {
+                return Err(Error::InvalidParameter(format!(
+                    "object '{}' is moved to {reach:.3e} m from the origin (or to NaN), beyond the {MAX_COORDINATE:.0e} m \
+                     waterline renders",
+                    object.name
+                )));
+            }
+            Ok(Placement { transform, bounds })
+        })
+        .collect()
+}
+
+/// The bounds of each mesh's vertices, in its own space.
+pub fn mesh_bounds(scene: &Scene) -> Vec<Bounds> {
+    scene
+        .meshes
+        .iter()
+        .map(|mesh| {
+            let mut b = Bounds::empty();
+            for v in &mesh.vertices {
+                b.include(DVec3::from(v.position.map(f64::from)));
+            }
+            b
+        })
+        .collect()
+}

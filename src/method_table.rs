@@ -1,0 +1,153 @@
+// The reflection lookup methods, one row each.
+//
+// This file is `include!`d twice: by build.rs, which compiles
+// shaders-glsl/water.frag once per row with the row's defines (and again
+// with ANALYSIS added), and by src/method.rs, where the host reads the
+// names, parameters and expectations. Adding a method is adding a row here
+// and its code in water.frag, nothing else.
+//
+// It holds plain items only, so that it compiles in both places.
+
+/// A per-frame value a lookup reads besides the maps (`frame::Lookup`
+/// carries them; the uniform block has a member for each).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LookupParameter {
+    /// The typical method's constant k, in main-view uv per unit of N'.xz.
+    TypicalK,
+    /// One distance for every reflection, in metres.
+    GlobalDistance,
+}
+
+/// One lookup method.
+#[derive(Clone, Copy, Debug)]
+pub struct MethodRow {
+    /// The command-line name, also what reports call it.
+    pub name: &'static str,
+    /// The macro definitions water.frag is compiled with (NAME or NAME=VALUE).
+    pub defines: &'static [&'static str],
+    /// The per-frame values it reads.
+    pub parameters: &'static [LookupParameter],
+    /// One of the three the paper ran (on pixel shader 2.0 hardware).
+    pub paper: bool,
+    /// Whether its shading variant fits the ps_2_0 budget (`sm2`); a test
+    /// holds the compiled SPIR-V to this.
+    pub fits_ps_2_0: bool,
+    /// One line for `--help` and the docs.
+    pub summary: &'static str,
+}
+
+pub const METHOD_TABLE: &[MethodRow] = &[
+    MethodRow {
+        name: "typical",
+        defines: &["METHOD_TYPICAL"],
+        parameters: &[LookupParameter::TypicalK],
+        paper: true,
+        fits_ps_2_0: true,
+        summary: "uv0 + k N'.xz with a constant k (Lombard 2004)",
+    },
+    MethodRow {
+        name: "dbs",
+        defines: &["METHOD_DBS"],
+        parameters: &[],
+        paper: true,
+        fits_ps_2_0: true,
+        summary: "distance-based sphere: AP = P + d R'",
+    },
+    MethodRow {
+        name: "dbp",
+        defines: &["METHOD_DBP"],
+        parameters: &[],
+        paper: true,
+        fits_ps_2_0: true,
+        summary: "distance-based plane: R' meets the vertical plane through P + d R facing the eye",
+    },
+    MethodRow {
+        name: "direction",
+        defines: &["METHOD_DIRECTION"],
+        parameters: &[],
+        paper: false,
+        fits_ps_2_0: true,
+        summary: "the distance taken as infinite: only R''s direction counts (as Crest does)",
+    },
+    MethodRow {
+        name: "global",
+        defines: &["METHOD_GLOBAL"],
+        parameters: &[LookupParameter::GlobalDistance],
+        paper: false,
+        fits_ps_2_0: true,
+        summary: "one distance for the whole scene (a planar reflection's single distortion strength)",
+    },
+    MethodRow {
+        name: "dbs-iter1",
+        defines: &["METHOD_DBS_ITERATIVE", "ITERATIONS=1"],
+        parameters: &[],
+        paper: false,
+        fits_ps_2_0: true,
+        summary: "the paper's iterative DBS, one re-read of d where the guess landed",
+    },
+    MethodRow {
+        name: "dbs-iter2",
+        defines: &["METHOD_DBS_ITERATIVE", "ITERATIONS=2"],
+        parameters: &[],
+        paper: false,
+        fits_ps_2_0: true,
+        summary: "iterative DBS, two re-reads",
+    },
+    MethodRow {
+        name: "dbs-iter3",
+        defines: &["METHOD_DBS_ITERATIVE", "ITERATIONS=3"],
+        parameters: &[],
+        paper: false,
+        fits_ps_2_0: false,
+        summary: "iterative DBS, three re-reads",
+    },
+    MethodRow {
+        name: "dbs-iter4",
+        defines: &["METHOD_DBS_ITERATIVE", "ITERATIONS=4"],
+        parameters: &[],
+        paper: false,
+        fits_ps_2_0: false,
+        summary: "iterative DBS, four re-reads",
+    },
+    MethodRow {
+        name: "secant",
+        defines: &["METHOD_SECANT", "LINEAR_STEPS=12", "REFINE_STEPS=3"],
+        parameters: &[],
+        paper: false,
+        fits_ps_2_0: false,
+        summary: "a search along R' on the map's distances: 12 geometric steps, 3 bisections, a secant step",
+    },
+    MethodRow {
+        name: "march",
+        defines: &[
+            "METHOD_MARCH",
+            "MARCH_STEP_PX=8.0",
+            "MARCH_MAX_ITERATIONS=16",
+            "MARCH_DEPTH_TOLERANCE=0.5",
+            "MARCH_BRACKET_PX=2.0",
+        ],
+        parameters: &[],
+        paper: false,
+        fits_ps_2_0: false,
+        summary: "a march along R' in map-pixel steps, bounded by boxes around what the map shows",
+    },
+    MethodRow {
+        name: "adaptive",
+        defines: &["METHOD_ADAPTIVE", "LINEAR_STEPS=8", "REFINE_STEPS=3", "ADAPTIVE_THRESHOLD=0.05"],
+        parameters: &[LookupParameter::GlobalDistance],
+        paper: false,
+        fits_ps_2_0: false,
+        summary: "DBS, refined by the secant search only where DBS is in doubt",
+    },
+];
+
+/// The compiled water fragment module of the method named `name`: it
+/// shades, or (`analysis`) writes what its lookup used.
+pub fn water_module_name(name: &str, analysis: bool) -> String {
+    let stem = name.replace('-', "_");
+    if analysis {
+        format!("water_{stem}_analysis.frag")
+    } else {
+        format!("water_{stem}.frag")
+    }
+}

@@ -1,0 +1,134 @@
+//! One renderer, many frames: a renderer built once for a scene renders
+//! any camera a frame gives it as a renderer built for that camera would,
+//! and the march's boxes follow the camera.
+
+mod common;
+
+use glam::DVec3;
+use waterline::frame::Frame;
+use waterline::gpu::Gpu;
+use waterline::renderer::{Renderer, RendererOptions};
+use waterline::scene::{Camera, Scene};
+use waterline::Method;
+
+/// FLIP mean between two linear-RGB readbacks.
+fn flip_mean(a: &image::RgbImage, b: &image::RgbImage) -> f32 {
+    let (w, h) = a.dimensions();
+    let error = nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(w, h, a.as_raw()),
+        nv_flip::FlipImageRgb8::with_data(w, h, b.as_raw()),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    );
+    nv_flip::FlipPool::from_image(&error).mean()
+}
+
+/// The colour and analysis images of `frame`.
+fn shot(gpu: &Gpu, renderer: &mut Renderer, frame: &Frame) -> (image::RgbImage, Vec<[f32; 4]>) {
+    renderer.render(gpu, frame).expect("frame renders");
+    let colour = renderer.read_colour(gpu).expect("colour");
+    let analysis = renderer.read_analysis(gpu).expect("analysis").expect("asked for");
+    (waterline::output::colour_image(&colour), analysis.texels)
+}
+
+/// The harbor at 256x192 and three of its viewpoints: the scene's own, one
+/// low and to the side, one high and turned.
+fn harbor_and_cameras() -> (Scene, [Camera; 3]) {
+    let mut scene = common::bundled("harbor");
+    scene.set_size([256, 192]).expect("size");
+    let own = scene.camera;
+    let low = Camera { position: DVec3::new(-6.0, 0.6, 12.0), target: DVec3::new(2.0, 0.4, -4.0), ..own };
+    let high = Camera { position: DVec3::new(8.0, 7.0, 18.0), target: DVec3::new(-3.0, 0.0, -10.0), ..own };
+    (scene, [own, low, high])
+}
+
+/// Mean of the analysis images' differences (uv and d), over pixels that
+/// are water in both.
+fn analysis_difference(a: &[[f32; 4]], b: &[[f32; 4]]) -> (usize, usize) {
+    let water = |t: &[f32; 4]| t.iter().any(|c| *c != 0.0);
+    let both = a.iter().zip(b).filter(|(x, y)| water(x) && water(y)).count();
+    let differ = a.iter().zip(b).filter(|(x, y)| x != y).count();
+    (both, differ)
+}
+
+#[test]
+fn cameras_rendered_by_one_renderer_match_renderers_built_for_them() {
+    let gpu = common::gpu();
+    let (scene, cameras) = harbor_and_cameras();
+    let options = RendererOptions { analysis: true, ..Default::default() };
+    let mut shared = Renderer::new(&gpu, &scene, options.clone()).expect("renderer");
+    for method in [Method::DBS, Method::MARCH] {
+        for (i, camera) in cameras.iter().enumerate() {
+            let frame = Frame::still(&scene, method, 1.25).with_camera(*camera);
+            let (colour, analysis) = shot(&gpu, &mut shared, &frame);
+
+            // A renderer built for a scene whose own camera is this one.
+            let mut own_scene = scene.clone();
+            own_scene.camera = *camera;
+            let mut own = Renderer::new(&gpu, &own_scene, options.clone()).expect("renderer");
+            let (own_colour, own_analysis) = shot(&gpu, &mut own, &Frame::still(&own_scene, method, 1.25));
+            drop(own);
+
+            let flip = flip_mean(&own_colour, &colour);
+            let (water, differ) = analysis_difference(&own_analysis, &analysis);
+            println!("{method} camera {i}: FLIP {flip:.6}, {water} water pixels, {differ} analysis texels differ");
+            assert!(water > 1000, "{method} camera {i}: only {water} water pixels");
+            assert!(flip <= 0.001, "{method} camera {i}: FLIP {flip} against a renderer built for the camera");
+            assert_eq!(differ, 0, "{method} camera {i}: the analysis output differs");
+        }
+    }
+    // The frames really differ from one another: the cameras are not the same view.
+    let (a, _) = shot(&gpu, &mut shared, &Frame::still(&scene, Method::DBS, 1.25).with_camera(cameras[0]));
+    let (b, _) = shot(&gpu, &mut shared, &Frame::still(&scene, Method::DBS, 1.25).with_camera(cameras[1]));
+    assert!(flip_mean(&a, &b) > 0.05, "two viewpoints gave nearly the same picture");
+    drop(shared);
+    common::finish(&gpu);
+}
+
+#[test]
+fn a_frame_camera_is_checked_like_the_scene_camera() {
+    let gpu = common::gpu();
+    let (scene, cameras) = harbor_and_cameras();
+    let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default()).expect("renderer");
+    let cases = [
+        (Camera { position: DVec3::new(0.0, -1.0, 10.0), ..cameras[0] }, "on or under the water"),
+        (Camera { position: DVec3::new(0.0, f64::NAN, 10.0), ..cameras[0] }, "NaN"),
+        (Camera { fov_y: 80f64.to_radians(), ..cameras[0] }, "wider than"),
+        (Camera { target: cameras[0].position, ..cameras[0] }, "no direction"),
+    ];
+    for (camera, expected) in cases {
+        let frame = Frame::still(&scene, Method::DBS, 0.0).with_camera(camera);
+        let message = renderer.render(&gpu, &frame).expect_err("a bad camera is refused").to_string();
+        assert!(message.contains(expected), "{message}");
+        assert!(message.contains("harbor.toml"), "{message}");
+    }
+    // The renderer still renders a good frame afterwards.
+    renderer.render(&gpu, &Frame::still(&scene, Method::DBS, 0.0)).expect("a good frame");
+    drop(renderer);
+    common::finish(&gpu);
+}
+
+/// Moving an object moves its march box: a post lifted out of the water by
+/// a frame's transforms is reflected where it stands in that frame.
+#[test]
+fn moved_objects_move_in_every_pass() {
+    let gpu = common::gpu();
+    let (scene, _) = harbor_and_cameras();
+    let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() })
+        .expect("renderer");
+    let still = Frame::still(&scene, Method::MARCH, 0.5);
+    let (before, _) = shot(&gpu, &mut renderer, &still);
+    // Every object 3 m to the side.
+    let moved: Vec<_> =
+        scene.objects.iter().map(|o| glam::DMat4::from_translation(DVec3::new(3.0, 0.0, 0.0)) * o.transform).collect();
+    let (after, _) = shot(&gpu, &mut renderer, &Frame { transforms: moved.clone(), ..still.clone() });
+    assert!(flip_mean(&before, &after) > 0.02, "moving the objects changed nothing");
+    // The same placement given explicitly is the scene's own.
+    let own: Vec<_> = scene.objects.iter().map(|o| o.transform).collect();
+    let (again, _) = shot(&gpu, &mut renderer, &Frame { transforms: own, ..still.clone() });
+    assert!(flip_mean(&before, &again) <= 0.001);
+    // A wrong count of transforms is refused.
+    let err = renderer.render(&gpu, &Frame { transforms: moved[1..].to_vec(), ..still }).expect_err("refused");
+    assert!(err.to_string().contains("object transforms"), "{err}");
+    drop(renderer);
+    common::finish(&gpu);
+}
