@@ -1,8 +1,11 @@
 //! The GPU context: entry, instance, optional validation, physical device,
 //! logical device with one graphics queue, allocator and a command pool.
+//! `Gpu` is a cheap shared handle to it.
 
 use std::ffi::{c_void, CStr, CString};
 use std::mem::ManuallyDrop;
+use std::ops::Deref;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use ash::{ext, vk};
@@ -32,9 +35,25 @@ impl GpuOptions {
 }
 
 /// What the validation layer said, shared with the debug messenger callback.
+/// It can outlive the context, to read what the layer said while the device
+/// was destroyed.
 #[derive(Default)]
-struct ValidationLog {
+pub struct ValidationLog {
     errors: Mutex<Vec<String>>,
+    closed: AtomicBool,
+}
+
+impl ValidationLog {
+    /// The errors reported so far.
+    pub fn errors(&self) -> Vec<String> {
+        self.errors.lock().map(|e| e.clone()).unwrap_or_default()
+    }
+
+    /// Whether the context that writes this log is gone (device and
+    /// messenger destroyed), so that nothing more will be added.
+    pub fn closed(&self) -> bool {
+        self.closed.load(Ordering::Acquire)
+    }
 }
 
 /// Facts about the chosen device, for `waterline info` and reports.
@@ -52,7 +71,21 @@ pub struct DeviceInfo {
     pub validation: bool,
 }
 
-pub struct Gpu {
+/// A shared handle to the context: cloning it is cheap, and the context is
+/// destroyed when the last handle drops.
+#[derive(Clone)]
+pub struct Gpu(Arc<Context>);
+
+impl Deref for Gpu {
+    type Target = Context;
+
+    fn deref(&self) -> &Context {
+        &self.0
+    }
+}
+
+/// The context behind `Gpu`.
+pub struct Context {
     pub entry: ash::Entry,
     pub instance: ash::Instance,
     pub physical_device: vk::PhysicalDevice,
@@ -75,7 +108,7 @@ unsafe extern "system" fn debug_callback(
     user_data: *mut c_void,
 ) -> vk::Bool32 {
     // SAFETY: the layer passes valid callback data; user_data is the
-    // `ValidationLog` that `Gpu` keeps alive until the messenger is destroyed.
+    // `ValidationLog` that the context keeps alive until the messenger is destroyed.
     let (message, log) = unsafe {
         let message = if data.is_null() || (*data).p_message.is_null() {
             String::from("(no message)")
@@ -193,13 +226,19 @@ impl Gpu {
                     .message_type(message_types)
                     .pfn_user_callback(Some(debug_callback))
                     .user_data(Arc::as_ptr(&log) as *mut c_void);
-                // SAFETY: `log` is kept alive by `Gpu` until the messenger is destroyed.
-                messenger =
-                    unsafe { utils.create_debug_utils_messenger(&info, None) }.vk("vkCreateDebugUtilsMessengerEXT")?;
+                // SAFETY: `log` is kept alive by the context until the messenger is destroyed.
+                messenger = match unsafe { utils.create_debug_utils_messenger(&info, None) } {
+                    Ok(m) => m,
+                    Err(e) => {
+                        // SAFETY: nothing was created from the instance.
+                        unsafe { instance.destroy_instance(None) };
+                        return Err(Error::vulkan("vkCreateDebugUtilsMessengerEXT", e));
+                    }
+                };
             }
         }
 
-        let result = Self::with_instance(
+        let result = Context::with_instance(
             entry.clone(),
             instance.clone(),
             options,
@@ -218,9 +257,22 @@ impl Gpu {
                 instance.destroy_instance(None);
             }
         }
-        result
+        Ok(Gpu(Arc::new(result?)))
     }
 
+    /// The validation log, which stays readable after the context is gone.
+    pub fn validation_log(&self) -> Arc<ValidationLog> {
+        self.log.clone()
+    }
+
+    /// How many handles to the context exist.
+    #[doc(hidden)]
+    pub fn handle_count(&self) -> usize {
+        Arc::strong_count(&self.0)
+    }
+}
+
+impl Context {
     fn with_instance(
         entry: ash::Entry,
         instance: ash::Instance,
@@ -228,7 +280,7 @@ impl Gpu {
         debug_utils_instance: Option<ext::debug_utils::Instance>,
         messenger: vk::DebugUtilsMessengerEXT,
         log: Arc<ValidationLog>,
-    ) -> Result<Gpu> {
+    ) -> Result<Context> {
         // SAFETY: enumeration on a live instance.
         let devices = unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
         let mut candidates = Vec::new();
@@ -331,7 +383,7 @@ impl Gpu {
         };
         let debug_utils_device =
             debug_utils_instance.as_ref().map(|_| ext::debug_utils::Device::new(&instance, &device));
-        Ok(Gpu {
+        Ok(Context {
             entry,
             instance,
             physical_device,
@@ -362,7 +414,7 @@ impl Gpu {
 
     /// Validation errors reported since the context was created.
     pub fn validation_errors(&self) -> Vec<String> {
-        self.log.errors.lock().map(|e| e.clone()).unwrap_or_default()
+        self.log.errors()
     }
 
     /// Fails if the validation layer reported any error.
@@ -400,7 +452,7 @@ fn driver_string(
     }
 }
 
-impl Drop for Gpu {
+impl Drop for Context {
     fn drop(&mut self) {
         // Documented order: wait idle, then pools, allocator, device, messenger, instance.
         // SAFETY: every object made from the device has been destroyed by its
@@ -417,5 +469,6 @@ impl Drop for Gpu {
             }
             self.instance.destroy_instance(None);
         }
+        self.log.closed.store(true, Ordering::Release);
     }
 }

@@ -12,5 +12,5 @@ pub mod spirv;
 pub mod timestamps;
 
 pub use buffer::{Buffer, BufferDesc};
-pub use device::{DeviceInfo, Gpu, GpuOptions};
+pub use device::{Context, DeviceInfo, Gpu, GpuOptions, ValidationLog};
 pub use image::{Image, ImageDesc};
