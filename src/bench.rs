@@ -148,7 +148,7 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
     let progress = progress_bar((rounds * shadings.len()) as u64);
     let mut records = Vec::with_capacity(options.frames * shadings.len());
     let mut last_stats = None;
-    let measured = (|| {
+    let measured: Result<()> = (|| {
         for round in 0..rounds {
             let time = round as f32 * SECONDS_PER_ROUND;
             for k in 0..shadings.len() {
@@ -164,12 +164,8 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
         Ok(())
     })();
     progress.finish_and_clear();
-    if let Err(e) = measured {
-        renderer.destroy(gpu);
-        return Err(e);
-    }
+    measured?;
     let Some(last) = last_stats else {
-        renderer.destroy(gpu);
         return Err(Error::InvalidParameter("no frame was rendered".into()));
     };
 

@@ -43,6 +43,8 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    #[error("injected failure creating {0}")]
+    Injected(String),
     #[error("{what} holds a non-finite value ({count} of them): the frame is not written")]
     NonFinite { what: String, count: usize },
 }

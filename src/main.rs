@@ -182,53 +182,49 @@ fn render(
     }
     let gpu = open_gpu(gpu_args)?;
     let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default())?;
-    let result = (|| {
-        let stats = renderer.render(&gpu, method, time)?;
-        let colour = renderer.read_colour(&gpu)?;
-        colour.check_finite()?;
-        let mut layer_images = Vec::new();
-        if layers.is_some() {
-            let sky = renderer.views.sky_distance;
-            let reflection = renderer.read_reflection_map(&gpu)?;
-            let refraction = renderer.read_refraction_map(&gpu)?;
-            let normals = renderer.read_normal_map(&gpu)?;
-            let fresnel = renderer.read_fresnel_table(&gpu)?;
-            for image in [&reflection, &refraction, &normals, &fresnel] {
-                image.check_finite()?;
-            }
-            layer_images = vec![
-                ("reflection-colour.png", output::colour_image(&reflection)),
-                ("reflection-distance.png", output::distance_image(&reflection, sky)),
-                ("refraction-colour.png", output::colour_image(&refraction)),
-                ("refraction-path.png", output::distance_image(&refraction, sky)),
-                ("normal-map.png", output::normal_image(&normals)),
-                ("fresnel-table.png", output::fresnel_plot(&fresnel)),
-            ];
+    let stats = renderer.render(&gpu, method, time)?;
+    let colour = renderer.read_colour(&gpu)?;
+    colour.check_finite()?;
+    let mut layer_images = Vec::new();
+    if layers.is_some() {
+        let sky = renderer.views.sky_distance;
+        let reflection = renderer.read_reflection_map(&gpu)?;
+        let refraction = renderer.read_refraction_map(&gpu)?;
+        let normals = renderer.read_normal_map(&gpu)?;
+        let fresnel = renderer.read_fresnel_table(&gpu)?;
+        for image in [&reflection, &refraction, &normals, &fresnel] {
+            image.check_finite()?;
         }
-        gpu.check_validation()?;
-        // The layers first: if one cannot be written, no image stands as the result.
-        if let Some(dir) = layers {
-            for (name, image) in &layer_images {
-                output::write_png(&dir.join(name), image)?;
-            }
+        layer_images = vec![
+            ("reflection-colour.png", output::colour_image(&reflection)),
+            ("reflection-distance.png", output::distance_image(&reflection, sky)),
+            ("refraction-colour.png", output::colour_image(&refraction)),
+            ("refraction-path.png", output::distance_image(&refraction, sky)),
+            ("normal-map.png", output::normal_image(&normals)),
+            ("fresnel-table.png", output::fresnel_plot(&fresnel)),
+        ];
+    }
+    gpu.check_validation()?;
+    // The layers first: if one cannot be written, no image stands as the result.
+    if let Some(dir) = layers {
+        for (name, image) in &layer_images {
+            output::write_png(&dir.join(name), image)?;
         }
-        output::write_png(out, &output::colour_image(&colour))?;
-        eprintln!(
-            "waterline: {} ({}x{}, {method}) on {}: {:.1} ms; triangles drawn: reflection {}, refraction {}, main {}, water {}",
-            out.display(),
-            scene.camera.size[0],
-            scene.camera.size[1],
-            gpu.info.name,
-            stats.wall_ms,
-            stats.reflection_triangles,
-            stats.refraction_triangles,
-            stats.main_triangles,
-            stats.water_triangles
-        );
-        Ok(())
-    })();
-    renderer.destroy(&gpu);
-    result
+    }
+    output::write_png(out, &output::colour_image(&colour))?;
+    eprintln!(
+        "waterline: {} ({}x{}, {method}) on {}: {:.1} ms; triangles drawn: reflection {}, refraction {}, main {}, water {}",
+        out.display(),
+        scene.camera.size[0],
+        scene.camera.size[1],
+        gpu.info.name,
+        stats.wall_ms,
+        stats.reflection_triangles,
+        stats.refraction_triangles,
+        stats.main_triangles,
+        stats.water_triangles
+    );
+    Ok(())
 }
 
 fn bench(
@@ -247,20 +243,16 @@ fn bench(
     let gpu = open_gpu(gpu_args)?;
     let options = waterline::bench::BenchOptions { methods, frames, warmup, global_distance: None };
     let mut run = waterline::bench::run(&gpu, &scene, &options)?;
-    let result = (|| {
-        for record in &run.records {
-            if !record.stats.gpu_ms.is_finite() || !record.stats.wall_ms.is_finite() {
-                return Err(Error::NonFinite { what: "a frame time".into(), count: 1 });
-            }
+    for record in &run.records {
+        if !record.stats.gpu_ms.is_finite() || !record.stats.wall_ms.is_finite() {
+            return Err(Error::NonFinite { what: "a frame time".into(), count: 1 });
         }
-        waterline::bench::write_outputs(&gpu, &mut run, out)?;
-        gpu.check_validation()?;
-        print!("{}", run.report.table());
-        println!("\nwrote {}/{{bench.json, frames.csv, frames.svg, frames.png, figure7.png}}", out.display());
-        Ok(())
-    })();
-    run.renderer.destroy(&gpu);
-    result
+    }
+    waterline::bench::write_outputs(&gpu, &mut run, out)?;
+    gpu.check_validation()?;
+    print!("{}", run.report.table());
+    println!("\nwrote {}/{{bench.json, frames.csv, frames.svg, frames.png, figure7.png}}", out.display());
+    Ok(())
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -3,7 +3,7 @@
 
 use ash::vk;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::gpu::commands::CommandContext;
 use crate::gpu::readback::{read_float_image, FloatImage};
 use crate::gpu::timestamps::Timestamps;
@@ -59,24 +59,28 @@ pub struct FrameStats {
     pub water_triangles: u64,
 }
 
+/// GPU fields are declared in the order they are destroyed: each before
+/// what it was made from or refers to. `Drop` first waits for the device.
 pub struct Renderer {
     pub views: Views,
     /// The one distance `Method::Global` assumes for every reflection.
     pub global_distance: f32,
     scene: Scene,
-    shared: SharedResources,
-    geometry: SceneGeometry,
-    reflection: ReflectionPass,
-    refraction: RefractionPass,
-    waves: WavesPass,
-    fresnel: FresnelTable,
-    main_view: RenderTarget,
-    water: WaterPass,
-    objects: ObjectsPass,
-    sky: SkyPass,
-    analysis_view: Option<RenderTarget>,
     commands: CommandContext,
     timestamps: Timestamps,
+    sky: SkyPass,
+    objects: ObjectsPass,
+    water: WaterPass,
+    /// Drawn over `main_view`'s depth.
+    analysis_view: Option<RenderTarget>,
+    main_view: RenderTarget,
+    fresnel: FresnelTable,
+    waves: WavesPass,
+    refraction: RefractionPass,
+    reflection: ReflectionPass,
+    shared: SharedResources,
+    geometry: SceneGeometry,
+    gpu: Gpu,
 }
 
 impl Renderer {
@@ -85,37 +89,61 @@ impl Renderer {
         if options.f32_distances {
             views.distance_format = vk::Format::R32G32B32A32_SFLOAT;
         }
-        // The parts are made in order; if one fails, those made before it are
-        // destroyed before the error is returned.
-        let mut parts = Parts::default();
-        let built = parts.build(gpu, scene, &views, options);
-        let renderer = built.and_then(|()| {
-            parts.take().ok_or_else(|| Error::Unsupported("renderer parts missing after building".into()))
-        });
-        match renderer {
-            Ok(p) => Ok(Renderer {
-                views,
-                global_distance: DEFAULT_GLOBAL_DISTANCE,
-                scene: scene.clone(),
-                shared: p.0,
-                geometry: p.1,
-                reflection: p.2,
-                refraction: p.3,
-                waves: p.4,
-                fresnel: p.5,
-                main_view: p.6,
-                water: p.7,
-                objects: p.8,
-                sky: p.9,
-                analysis_view: p.10,
-                commands: p.11,
-                timestamps: p.12,
-            }),
-            Err(e) => {
-                parts.destroy(gpu);
-                Err(e)
-            }
-        }
+        // If a part fails, those made before it drop and free themselves.
+        let geometry = SceneGeometry::new(gpu, scene)?;
+        let shared = SharedResources::new(gpu, *geometry.material_layout)?;
+        let reflection = ReflectionPass::new(gpu, &views, &shared, options.floor)?;
+        let anything_below = scene.objects.iter().any(|o| o.bounds.min.y < scene.water.height);
+        let refraction = RefractionPass::new(gpu, &views, &shared, anything_below, options.floor)?;
+        let waves = WavesPass::new(gpu, &scene.water)?;
+        let fresnel = FresnelTable::new(gpu, scene.water.ior as f32)?;
+        let main_view = RenderTarget::new(
+            gpu,
+            &RenderTargetDesc {
+                name: "main view",
+                extent: views.output_size,
+                colour_format: vk::Format::R16G16B16A16_SFLOAT,
+                colour_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            },
+        )?;
+        let analysis_view = if options.analysis { Some(analysis_target(gpu, &views, &main_view)?) } else { None };
+        let water = WaterPass::new(
+            gpu,
+            &shared,
+            &WaterInputs {
+                reflection_map: &reflection.target.colour,
+                refraction_map: &refraction.target.colour,
+                normal_map: &waves.normal_map,
+                fresnel_table: &fresnel.image,
+            },
+            *main_view.render_pass,
+            analysis_view.as_ref().map(|a| *a.render_pass),
+            options.floor,
+            &march_constants(scene, &views),
+        )?;
+        let objects = ObjectsPass::new(gpu, &shared, *main_view.render_pass, options.floor)?;
+        let sky = SkyPass::new(gpu, &shared, *main_view.render_pass, options.floor)?;
+        let commands = CommandContext::new(gpu, "frame commands")?;
+        let timestamps = Timestamps::new(gpu, "frame timestamps", PASS_NAMES.len() as u32 + 1)?;
+        Ok(Renderer {
+            views,
+            global_distance: DEFAULT_GLOBAL_DISTANCE,
+            scene: scene.clone(),
+            commands,
+            timestamps,
+            sky,
+            objects,
+            water,
+            analysis_view,
+            main_view,
+            fresnel,
+            waves,
+            refraction,
+            reflection,
+            shared,
+            geometry,
+            gpu: gpu.clone(),
+        })
     }
 
     /// Renders one frame with `method` at `time` seconds and waits for it.
@@ -223,168 +251,13 @@ impl Renderer {
     pub fn set_typical_k(&mut self, k: f64) {
         self.scene.water.typical_k = k;
     }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        let _ = gpu.wait_idle();
-        self.timestamps.destroy(gpu);
-        self.commands.destroy(gpu);
-        self.sky.destroy(gpu);
-        self.objects.destroy(gpu);
-        self.water.destroy(gpu);
-        if let Some(a) = self.analysis_view {
-            a.destroy(gpu);
-        }
-        self.main_view.destroy(gpu);
-        self.fresnel.destroy(gpu);
-        self.waves.destroy(gpu);
-        self.refraction.destroy(gpu);
-        self.reflection.destroy(gpu);
-        self.shared.destroy(gpu);
-        self.geometry.destroy(gpu);
-    }
 }
 
-/// The renderer's GPU objects while they are being made.
-#[derive(Default)]
-struct Parts {
-    geometry: Option<SceneGeometry>,
-    shared: Option<SharedResources>,
-    reflection: Option<ReflectionPass>,
-    refraction: Option<RefractionPass>,
-    waves: Option<WavesPass>,
-    fresnel: Option<FresnelTable>,
-    main_view: Option<RenderTarget>,
-    analysis_view: Option<RenderTarget>,
-    water: Option<WaterPass>,
-    objects: Option<ObjectsPass>,
-    sky: Option<SkyPass>,
-    commands: Option<CommandContext>,
-    timestamps: Option<Timestamps>,
-}
-
-type Built = (
-    SharedResources,
-    SceneGeometry,
-    ReflectionPass,
-    RefractionPass,
-    WavesPass,
-    FresnelTable,
-    RenderTarget,
-    WaterPass,
-    ObjectsPass,
-    SkyPass,
-    Option<RenderTarget>,
-    CommandContext,
-    Timestamps,
-);
-
-impl Parts {
-    fn build(&mut self, gpu: &Gpu, scene: &Scene, views: &Views, options: RendererOptions) -> Result<()> {
-        let geometry = self.geometry.insert(SceneGeometry::new(gpu, scene)?);
-        let shared = self.shared.insert(SharedResources::new(gpu, geometry.material_layout)?);
-        let reflection = self.reflection.insert(ReflectionPass::new(gpu, views, shared, options.floor)?);
-        let anything_below = scene.objects.iter().any(|o| o.bounds.min.y < scene.water.height);
-        let refraction =
-            self.refraction.insert(RefractionPass::new(gpu, views, shared, anything_below, options.floor)?);
-        let waves = self.waves.insert(WavesPass::new(gpu, &scene.water)?);
-        let fresnel = self.fresnel.insert(FresnelTable::new(gpu, scene.water.ior as f32)?);
-        let main_view = self.main_view.insert(RenderTarget::new(
-            gpu,
-            &RenderTargetDesc {
-                name: "main view",
-                extent: views.output_size,
-                colour_format: vk::Format::R16G16B16A16_SFLOAT,
-                colour_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            },
-        )?);
-        if options.analysis {
-            self.analysis_view = Some(analysis_target(gpu, views, main_view)?);
-        }
-        self.water = Some(WaterPass::new(
-            gpu,
-            shared,
-            &WaterInputs {
-                reflection_map: &reflection.target.colour,
-                refraction_map: &refraction.target.colour,
-                normal_map: &waves.normal_map,
-                fresnel_table: &fresnel.image,
-            },
-            main_view.render_pass,
-            self.analysis_view.as_ref().map(|a| a.render_pass),
-            options.floor,
-            &march_constants(scene, views),
-        )?);
-        self.objects = Some(ObjectsPass::new(gpu, shared, main_view.render_pass, options.floor)?);
-        self.sky = Some(SkyPass::new(gpu, shared, main_view.render_pass, options.floor)?);
-        self.commands = Some(CommandContext::new(gpu, "frame commands")?);
-        self.timestamps = Some(Timestamps::new(gpu, "frame timestamps", PASS_NAMES.len() as u32 + 1)?);
-        Ok(())
-    }
-
-    /// Every part, once all were made.
-    fn take(&mut self) -> Option<Built> {
-        if self.commands.is_none() || self.timestamps.is_none() {
-            return None;
-        }
-        Some((
-            self.shared.take()?,
-            self.geometry.take()?,
-            self.reflection.take()?,
-            self.refraction.take()?,
-            self.waves.take()?,
-            self.fresnel.take()?,
-            self.main_view.take()?,
-            self.water.take()?,
-            self.objects.take()?,
-            self.sky.take()?,
-            self.analysis_view.take(),
-            self.commands.take()?,
-            self.timestamps.take()?,
-        ))
-    }
-
-    /// Destroys the parts made so far, in the reverse order of making.
-    fn destroy(self, gpu: &Gpu) {
-        let _ = gpu.wait_idle();
-        if let Some(part) = self.timestamps {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.commands {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.sky {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.objects {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.water {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.analysis_view {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.main_view {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.fresnel {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.waves {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.refraction {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.reflection {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.shared {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.geometry {
-            part.destroy(gpu);
-        }
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        // The last frame may still be in flight if its submission failed
+        // half way; the fields free themselves once the device is idle.
+        let _ = self.gpu.wait_idle();
     }
 }
 

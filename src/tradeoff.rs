@@ -284,33 +284,30 @@ struct MethodErrors {
 pub fn run(gpu: &Gpu, scene: &Scene, options: &TradeoffOptions, out: &Path) -> Result<TradeoffReport> {
     let mut renderer =
         Renderer::new(gpu, scene, RendererOptions { analysis: true, floor: false, f32_distances: false })?;
-    let result = (|| {
-        // `global` and the adaptive probe use the scene's median d.
-        let global_distance = median_distance(gpu, &mut renderer, options.time)?;
-        renderer.global_distance = global_distance;
-        // Cost: the benchmark's water pass, every method interleaved.
-        let timing = bench::run(
-            gpu,
-            scene,
-            &BenchOptions {
-                methods: options.methods.clone(),
-                frames: options.frames,
-                warmup: options.warmup,
-                global_distance: Some(global_distance),
-            },
-        )?;
-        timing.renderer.destroy(gpu);
-        let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
-        let cost = |method: Method| {
-            let median = timing.report.methods.get(method.name()).map(|m| m.passes["water"].median_ms);
-            let dbs = Shading::Lookup(Method::Dbs);
-            let ratio = bench::paired_pass_ratio(&timing.records, Shading::Lookup(method), dbs, water_pass);
-            (median.unwrap_or(f64::NAN), ratio)
-        };
-        measure(gpu, scene, &mut renderer, options, out, &cost)
-    })();
-    renderer.destroy(gpu);
-    let mut report = result?;
+    // `global` and the adaptive probe use the scene's median d.
+    let global_distance = median_distance(gpu, &mut renderer, options.time)?;
+    renderer.global_distance = global_distance;
+    // Cost: the benchmark's water pass, every method interleaved.
+    let timing = bench::run(
+        gpu,
+        scene,
+        &BenchOptions {
+            methods: options.methods.clone(),
+            frames: options.frames,
+            warmup: options.warmup,
+            global_distance: Some(global_distance),
+        },
+    )?;
+    // The benchmark's renderer is done with.
+    drop(timing.renderer);
+    let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
+    let cost = |method: Method| {
+        let median = timing.report.methods.get(method.name()).map(|m| m.passes["water"].median_ms);
+        let dbs = Shading::Lookup(Method::Dbs);
+        let ratio = bench::paired_pass_ratio(&timing.records, Shading::Lookup(method), dbs, water_pass);
+        (median.unwrap_or(f64::NAN), ratio)
+    };
+    let mut report = measure(gpu, scene, &mut renderer, options, out, &cost)?;
     report.device = gpu.info.name.clone();
     report.driver = gpu.info.driver.clone();
     report.timing_frames = options.frames;

@@ -42,7 +42,6 @@ fn dbs_closes_the_gap_that_typical_leaves_at_the_base_of_a_post() {
         let (band, gaps) = gap_count(&analysis, renderer.views.sky_distance);
         println!("{method}: {gaps} of {band} pixels along the post's waterline sample sky");
         counts.push((band, gaps));
-        renderer.destroy(&gpu);
     }
     common::finish(&gpu);
     let (band, typical) = counts[0];

@@ -35,7 +35,6 @@ fn render_checked(gpu: &waterline::gpu::Gpu, scene: &Scene, label: &str) -> imag
     ] {
         assert_eq!(image.non_finite_count(), 0, "{label}: {} holds NaN or infinity", image.name);
     }
-    renderer.destroy(gpu);
     dbs_image.expect("rendered")
 }
 

@@ -28,7 +28,7 @@ fn the_table_on_the_gpu_matches_the_exact_formula() {
     let gpu = common::gpu();
     let renderer = common::render(&gpu, &scene, Method::Dbs, false);
     let table = renderer.read_fresnel_table(&gpu).expect("fresnel table");
-    renderer.destroy(&gpu);
+    drop(renderer);
     common::finish(&gpu);
 
     assert_eq!(table.width, FRESNEL_TABLE_SIZE);

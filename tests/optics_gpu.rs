@@ -37,7 +37,7 @@ use waterline::gpu::commands::submit_once;
 use waterline::gpu::descriptors::{allocate, set_layout};
 use waterline::gpu::pipeline::{compute_pipeline_with, pipeline_layout};
 use waterline::gpu::spirv;
-use waterline::gpu::{Buffer, BufferDesc, Gpu, GpuOptions};
+use waterline::gpu::{Buffer, BufferDesc, Gpu, GpuOptions, Owned};
 use waterline::optics::{self, AIR_IOR, WATER_IOR};
 use waterline::passes::water::{march_constants, MARCH_CONSTANTS};
 use waterline::scene::Scene;
@@ -673,15 +673,20 @@ fn run(gpu: &Gpu, inputs: &[OpticsInput], boxes: &[f32]) -> Vec<OpticsOutput> {
     let compute = vk::ShaderStageFlags::COMPUTE;
     let set_layout =
         set_layout(gpu, "optics test", &[(0, storage, compute), (1, storage, compute)]).expect("set layout");
-    let layout = pipeline_layout(gpu, "optics test", &[set_layout], 0, compute).expect("pipeline layout");
-    let pipeline = compute_pipeline_with(gpu, "optics test", SHADER, layout, boxes).expect("compute pipeline");
+    let layout = pipeline_layout(gpu, "optics test", &[*set_layout], 0, compute).expect("pipeline layout");
+    let pipeline = compute_pipeline_with(gpu, "optics test", SHADER, *layout, boxes).expect("compute pipeline");
 
     // descriptors::pool has no storage-buffer sizes: a pool for the one set.
     let sizes = [vk::DescriptorPoolSize { ty: storage, descriptor_count: 2 }];
     let pool_info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
-    // SAFETY: valid create info; destroyed below.
-    let pool = unsafe { gpu.device.create_descriptor_pool(&pool_info, None) }.expect("descriptor pool");
-    let set = allocate(gpu, pool, set_layout, "optics test").expect("descriptor set");
+    // SAFETY: valid create info; the pool is new.
+    let pool = unsafe {
+        Owned::create(gpu, "optics test", "vkCreateDescriptorPool", |device| {
+            device.create_descriptor_pool(&pool_info, None)
+        })
+    }
+    .expect("descriptor pool");
+    let set = allocate(gpu, *pool, *set_layout, "optics test").expect("descriptor set");
 
     let input_bytes: &[u8] = bytemuck::cast_slice(inputs);
     let output_size = (inputs.len() * std::mem::size_of::<OpticsOutput>()) as u64;
@@ -731,8 +736,8 @@ fn run(gpu: &Gpu, inputs: &[OpticsInput], boxes: &[f32]) -> Vec<OpticsOutput> {
         // SAFETY: recording into a fresh command buffer of this device; the
         // host wrote the inputs before the submission, which makes them visible.
         unsafe {
-            gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline);
-            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, layout, 0, &[set], &[]);
+            gpu.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, *pipeline);
+            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, *layout, 0, &[set], &[]);
             gpu.device.cmd_dispatch(cmd, groups, 1, 1);
             // The shader's writes, made available to the host's reads after the fence.
             let barrier = vk::BufferMemoryBarrier::default()
@@ -756,16 +761,6 @@ fn run(gpu: &Gpu, inputs: &[OpticsInput], boxes: &[f32]) -> Vec<OpticsOutput> {
         Ok(())
     })
     .expect("dispatch");
-    let outputs: Vec<OpticsOutput> = bytemuck::pod_collect_to_vec(output_buffer.read().expect("read outputs"));
-
-    input_buffer.destroy(gpu);
-    output_buffer.destroy(gpu);
-    // SAFETY: submit_once waited for the GPU; nothing uses these any more.
-    unsafe {
-        gpu.device.destroy_pipeline(pipeline, None);
-        gpu.device.destroy_pipeline_layout(layout, None);
-        gpu.device.destroy_descriptor_pool(pool, None);
-        gpu.device.destroy_descriptor_set_layout(set_layout, None);
-    }
-    outputs
+    // submit_once waited for the GPU: everything made here may drop.
+    bytemuck::pod_collect_to_vec(output_buffer.read().expect("read outputs"))
 }

@@ -39,7 +39,7 @@ fn bundled_scenes_match_their_reference_images() {
         for method in Method::ALL {
             let renderer = common::render(&gpu, &scene, method, false);
             let colour = renderer.read_colour(&gpu).expect("colour");
-            renderer.destroy(&gpu);
+            drop(renderer);
             let actual = colour_image(&colour);
             let file = format!("{name}-{method}");
             let reference_path: PathBuf = reference_dir.join(format!("{file}.png"));

@@ -39,7 +39,7 @@ fn reflection_distance_matches_the_analytic_distance_to_a_wall() {
     let renderer = common::render(&gpu, &scene, Method::Dbs, false);
     let views = renderer.views.clone();
     let map = renderer.read_reflection_map(&gpu).expect("reflection map");
-    renderer.destroy(&gpu);
+    drop(renderer);
     common::finish(&gpu);
     let (checked, sky_checked, worst) = check_wall_distances(&map, &views, 1.0, 2.0f32.powi(-10));
     println!(
@@ -134,7 +134,7 @@ fn sixteen_and_thirty_two_bit_distances_across_scene_scales() {
             renderer.render(&gpu, Method::Dbs, 0.0).expect("frame");
             let views = renderer.views.clone();
             let map = renderer.read_reflection_map(&gpu).expect("map");
-            renderer.destroy(&gpu);
+            drop(renderer);
             errors.push(wall_relative_error(&map, &views, scale as f32));
         }
         println!("{scale:>6}   {:>25.2e}   {:>25.2e}", errors[0], errors[1]);
@@ -194,13 +194,11 @@ fn the_clip_plane_keeps_each_map_to_its_side_of_the_water() {
     let gpu = common::gpu();
     let maps = |scene| {
         let renderer = common::render(&gpu, &scene, Method::Dbs, false);
-        let out = (
+        (
             renderer.views.clone(),
             renderer.read_reflection_map(&gpu).unwrap(),
             renderer.read_refraction_map(&gpu).unwrap(),
-        );
-        renderer.destroy(&gpu);
-        out
+        )
     };
     let (views, whole_reflection, whole_refraction) = maps(scene_with(-3.0, 6.0));
     let (_, upper_reflection, _) = maps(scene_with(0.0, 3.0));

@@ -50,7 +50,6 @@ fn every_bundled_scene_renders_with_every_method() {
                 stats.water_triangles
             );
         }
-        renderer.destroy(&gpu);
     }
     common::finish(&gpu);
 }
@@ -67,7 +66,7 @@ fn a_scene_with_nothing_below_the_water_gets_a_one_texel_refraction_map() {
     let renderer = common::render(&gpu, &scene, Method::Dbs, false);
     let refraction = renderer.read_refraction_map(&gpu).expect("refraction map");
     let colour = renderer.read_colour(&gpu).expect("colour");
-    renderer.destroy(&gpu);
+    drop(renderer);
     common::finish(&gpu);
     assert_eq!((refraction.width, refraction.height), (1, 1));
     common::assert_finite(&colour);

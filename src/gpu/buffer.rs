@@ -16,11 +16,15 @@ pub struct BufferDesc<'a> {
     pub location: MemoryLocation,
 }
 
+/// A buffer and its memory; dropping it destroys the buffer, then gives the
+/// memory back.
 pub struct Buffer {
     pub buffer: vk::Buffer,
     pub size: u64,
     pub name: String,
+    /// Null until bound.
     allocation: Allocation,
+    gpu: Gpu,
 }
 
 impl Buffer {
@@ -29,35 +33,34 @@ impl Buffer {
             .size(desc.size.max(4))
             .usage(desc.usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE);
-        // SAFETY: valid create info; destroyed in `destroy`.
-        let buffer = unsafe { gpu.device.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
-        // SAFETY: the buffer was just created on this device.
-        let requirements = unsafe { gpu.device.get_buffer_memory_requirements(buffer) };
-        let allocation = gpu
-            .allocator
-            .lock()
-            .map_err(|_| Error::Unsupported("allocator lock poisoned".into()))?
-            .allocate(&AllocationCreateDesc {
-                name: desc.name,
-                requirements,
-                location: desc.location,
-                linear: true,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            })
-            .map_err(|source| Error::Allocation { name: desc.name.into(), source });
-        let allocation = match allocation {
-            Ok(a) => a,
-            Err(e) => {
-                // SAFETY: unbound buffer, not in use.
-                unsafe { gpu.device.destroy_buffer(buffer, None) };
-                return Err(e);
-            }
+        gpu.creating("buffer", desc.name)?;
+        // SAFETY: valid create info; destroyed by `Drop`.
+        let raw = unsafe { gpu.device.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
+        gpu.object_made();
+        // Owned from here on: an error below drops it.
+        let mut buffer = Buffer {
+            buffer: raw,
+            size: desc.size,
+            name: desc.name.to_string(),
+            allocation: Allocation::default(),
+            gpu: gpu.clone(),
         };
-        // SAFETY: memory from the allocator satisfies `requirements`.
-        unsafe { gpu.device.bind_buffer_memory(buffer, allocation.memory(), allocation.offset()) }
+        // SAFETY: the buffer was just created on this device.
+        let requirements = unsafe { gpu.device.get_buffer_memory_requirements(raw) };
+        buffer.allocation = gpu.allocate(&AllocationCreateDesc {
+            name: desc.name,
+            requirements,
+            location: desc.location,
+            linear: true,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        })?;
+        let allocation = &buffer.allocation;
+        // SAFETY: memory from the allocator satisfies `requirements`; it
+        // stays allocated while bound (`Drop` frees it after the buffer).
+        unsafe { gpu.device.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) }
             .vk("vkBindBufferMemory")?;
-        gpu.set_name(buffer, desc.name);
-        Ok(Buffer { buffer, size: desc.size, name: desc.name.to_string(), allocation })
+        gpu.set_name(raw, desc.name);
+        Ok(buffer)
     }
 
     /// A device-local buffer holding `bytes`, uploaded through a staging buffer.
@@ -81,7 +84,7 @@ impl Buffer {
             },
         )?;
         staging.write(0, bytes)?;
-        let result = super::commands::submit_once(gpu, |cmd| {
+        super::commands::submit_once(gpu, |cmd| {
             let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: bytes.len() as u64 };
             // The copy's writes are made visible to the stages that read
             // vertex, index and uniform data in later submissions.
@@ -111,9 +114,7 @@ impl Buffer {
                 );
             }
             Ok(())
-        });
-        staging.destroy(gpu);
-        result?;
+        })?;
         Ok(buffer)
     }
 
@@ -140,12 +141,14 @@ impl Buffer {
             .ok_or_else(|| Error::Unsupported(format!("buffer '{}' is not host-visible", self.name)))?;
         Ok(&slice[..self.size as usize])
     }
+}
 
-    pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the caller guarantees the GPU no longer uses the buffer.
-        unsafe { gpu.device.destroy_buffer(self.buffer, None) };
-        if let Ok(mut allocator) = gpu.allocator.lock() {
-            let _ = allocator.free(self.allocation);
-        }
+impl Drop for Buffer {
+    fn drop(&mut self) {
+        // SAFETY: made on this device by `new`, owned only here; whoever
+        // submitted work that uses it has waited for that work.
+        unsafe { self.gpu.device.destroy_buffer(self.buffer, None) };
+        self.gpu.object_freed();
+        self.gpu.free(std::mem::take(&mut self.allocation));
     }
 }

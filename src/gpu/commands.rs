@@ -3,13 +3,14 @@
 use ash::vk;
 
 use super::image::full_range;
-use super::Gpu;
+use super::{Gpu, Owned};
 use crate::error::{Result, VkResultExt};
 
-/// A command buffer with its fence, reused frame after frame.
+/// A command buffer with its fence, reused frame after frame. Fields are
+/// declared in the order they are destroyed.
 pub struct CommandContext {
-    pub cmd: vk::CommandBuffer,
-    pub fence: vk::Fence,
+    pub cmd: Owned<vk::CommandBuffer>,
+    pub fence: Owned<vk::Fence>,
 }
 
 impl CommandContext {
@@ -18,12 +19,20 @@ impl CommandContext {
             .command_pool(gpu.command_pool)
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
-        // SAFETY: the pool belongs to this device.
-        let cmd = unsafe { gpu.device.allocate_command_buffers(&info) }.vk("vkAllocateCommandBuffers")?[0];
-        // SAFETY: valid create info.
-        let fence = unsafe { gpu.device.create_fence(&vk::FenceCreateInfo::default(), None) }.vk("vkCreateFence")?;
-        gpu.set_name(cmd, name);
-        gpu.set_name(fence, &format!("{name} fence"));
+        // SAFETY: one new command buffer from the context's pool, which
+        // `Owned` frees it to.
+        let cmd = unsafe {
+            Owned::create(gpu, name, "vkAllocateCommandBuffers", |device| {
+                device.allocate_command_buffers(&info).map(|cmds| cmds[0])
+            })
+        }?;
+        let fence_name = format!("{name} fence");
+        // SAFETY: valid create info; the fence is new.
+        let fence = unsafe {
+            Owned::create(gpu, &fence_name, "vkCreateFence", |device| {
+                device.create_fence(&vk::FenceCreateInfo::default(), None)
+            })
+        }?;
         Ok(CommandContext { cmd, fence })
     }
 
@@ -32,11 +41,11 @@ impl CommandContext {
         // SAFETY: the previous submission finished (`submit_and_wait` waits).
         unsafe {
             gpu.device
-                .reset_command_buffer(self.cmd, vk::CommandBufferResetFlags::empty())
+                .reset_command_buffer(*self.cmd, vk::CommandBufferResetFlags::empty())
                 .vk("vkResetCommandBuffer")?;
-            gpu.device.begin_command_buffer(self.cmd, &info).vk("vkBeginCommandBuffer")?;
+            gpu.device.begin_command_buffer(*self.cmd, &info).vk("vkBeginCommandBuffer")?;
         }
-        Ok(self.cmd)
+        Ok(*self.cmd)
     }
 
     /// Ends, submits and waits for the fence; returns the host time from
@@ -44,23 +53,15 @@ impl CommandContext {
     pub fn submit_and_wait(&self, gpu: &Gpu) -> Result<f64> {
         // SAFETY: the command buffer is in the recording state; the fence is unsignalled.
         unsafe {
-            gpu.device.end_command_buffer(self.cmd).vk("vkEndCommandBuffer")?;
-            let cmds = [self.cmd];
+            gpu.device.end_command_buffer(*self.cmd).vk("vkEndCommandBuffer")?;
+            let cmds = [*self.cmd];
             let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
             let start = std::time::Instant::now();
-            gpu.device.queue_submit(gpu.queue, &submit, self.fence).vk("vkQueueSubmit")?;
-            gpu.device.wait_for_fences(&[self.fence], true, u64::MAX).vk("vkWaitForFences")?;
+            gpu.device.queue_submit(gpu.queue, &submit, *self.fence).vk("vkQueueSubmit")?;
+            gpu.device.wait_for_fences(&[*self.fence], true, u64::MAX).vk("vkWaitForFences")?;
             let elapsed = start.elapsed().as_secs_f64();
-            gpu.device.reset_fences(&[self.fence]).vk("vkResetFences")?;
+            gpu.device.reset_fences(&[*self.fence]).vk("vkResetFences")?;
             Ok(elapsed)
-        }
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: not in use (every submission is waited for).
-        unsafe {
-            gpu.device.destroy_fence(self.fence, None);
-            gpu.device.free_command_buffers(gpu.command_pool, &[self.cmd]);
         }
     }
 }
@@ -70,9 +71,9 @@ pub fn submit_once(gpu: &Gpu, record: impl FnOnce(vk::CommandBuffer) -> Result<(
     let context = CommandContext::new(gpu, "one-shot commands")?;
     let result = context.begin(gpu).and_then(record).and_then(|_| context.submit_and_wait(gpu).map(|_| ()));
     if result.is_err() {
+        // The submission may still run; the context is freed when this returns.
         let _ = gpu.wait_idle();
     }
-    context.destroy(gpu);
     result
 }
 

@@ -2,13 +2,13 @@
 
 use ash::vk;
 
-use super::Gpu;
+use super::{Gpu, Owned};
 use crate::error::{Result, VkResultExt};
 
 /// `(binding, type, stages)` for each binding of a set layout.
 pub type Binding = (u32, vk::DescriptorType, vk::ShaderStageFlags);
 
-pub fn set_layout(gpu: &Gpu, name: &str, bindings: &[Binding]) -> Result<vk::DescriptorSetLayout> {
+pub fn set_layout(gpu: &Gpu, name: &str, bindings: &[Binding]) -> Result<Owned<vk::DescriptorSetLayout>> {
     let bindings: Vec<_> = bindings
         .iter()
         .map(|&(binding, ty, stages)| {
@@ -20,13 +20,16 @@ pub fn set_layout(gpu: &Gpu, name: &str, bindings: &[Binding]) -> Result<vk::Des
         })
         .collect();
     let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
-    // SAFETY: valid create info.
-    let layout = unsafe { gpu.device.create_descriptor_set_layout(&info, None) }.vk("vkCreateDescriptorSetLayout")?;
-    gpu.set_name(layout, name);
-    Ok(layout)
+    // SAFETY: valid create info; the layout is new.
+    unsafe {
+        Owned::create(gpu, name, "vkCreateDescriptorSetLayout", |device| {
+            device.create_descriptor_set_layout(&info, None)
+        })
+    }
 }
 
-pub fn pool(gpu: &Gpu, name: &str, max_sets: u32) -> Result<vk::DescriptorPool> {
+/// A pool for `max_sets` sets; they are freed with it.
+pub fn pool(gpu: &Gpu, name: &str, max_sets: u32) -> Result<Owned<vk::DescriptorPool>> {
     let n = max_sets.max(1) * 4;
     let sizes = [
         vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: n },
@@ -34,12 +37,12 @@ pub fn pool(gpu: &Gpu, name: &str, max_sets: u32) -> Result<vk::DescriptorPool> 
         vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: n },
     ];
     let info = vk::DescriptorPoolCreateInfo::default().max_sets(max_sets.max(1)).pool_sizes(&sizes);
-    // SAFETY: valid create info.
-    let pool = unsafe { gpu.device.create_descriptor_pool(&info, None) }.vk("vkCreateDescriptorPool")?;
-    gpu.set_name(pool, name);
-    Ok(pool)
+    // SAFETY: valid create info; the pool is new.
+    unsafe { Owned::create(gpu, name, "vkCreateDescriptorPool", |device| device.create_descriptor_pool(&info, None)) }
 }
 
+/// A set from `pool`, valid (and freed) with it: keep the pool at least as
+/// long as the set is used.
 pub fn allocate(
     gpu: &Gpu,
     pool: vk::DescriptorPool,
@@ -48,6 +51,7 @@ pub fn allocate(
 ) -> Result<vk::DescriptorSet> {
     let layouts = [layout];
     let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&layouts);
+    gpu.creating("descriptor set", name)?;
     // SAFETY: the pool has room (sized by the caller).
     let set = unsafe { gpu.device.allocate_descriptor_sets(&info) }.vk("vkAllocateDescriptorSets")?[0];
     gpu.set_name(set, name);

@@ -1,15 +1,16 @@
 //! The GPU context: entry, instance, optional validation, physical device,
 //! logical device with one graphics queue, allocator and a command pool.
-//! `Gpu` is a cheap shared handle to it.
+//! `Gpu` is a shared handle to it; every GPU object keeps one, so the device
+//! outlives everything made from it.
 
 use std::ffi::{c_void, CStr, CString};
 use std::mem::ManuallyDrop;
 use std::ops::Deref;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::{ext, vk};
-use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, Allocator, AllocatorCreateDesc};
 
 use crate::error::{Error, Result, VkResultExt};
 
@@ -72,7 +73,7 @@ pub struct DeviceInfo {
 }
 
 /// A shared handle to the context: cloning it is cheap, and the context is
-/// destroyed when the last handle drops.
+/// destroyed when the last handle (the last GPU object made from it) drops.
 #[derive(Clone)]
 pub struct Gpu(Arc<Context>);
 
@@ -92,13 +93,21 @@ pub struct Context {
     pub device: ash::Device,
     pub queue: vk::Queue,
     pub queue_family: u32,
-    pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
+    allocator: ManuallyDrop<Mutex<Allocator>>,
     pub(crate) command_pool: vk::CommandPool,
     pub info: DeviceInfo,
     debug_utils_instance: Option<ext::debug_utils::Instance>,
     debug_utils_device: Option<ext::debug_utils::Device>,
     messenger: vk::DebugUtilsMessengerEXT,
     log: Arc<ValidationLog>,
+    /// Vulkan objects and allocations made through the gpu layer and not
+    /// yet dropped.
+    live: AtomicUsize,
+    /// Creations through the gpu layer so far.
+    creations: AtomicUsize,
+    /// Fault injection: 0 when off, else one more than the creations that
+    /// still succeed before one fails.
+    fail_countdown: AtomicUsize,
 }
 
 unsafe extern "system" fn debug_callback(
@@ -265,7 +274,7 @@ impl Gpu {
         self.log.clone()
     }
 
-    /// How many handles to the context exist.
+    /// How many handles to the context exist (this one and every GPU object's).
     #[doc(hidden)]
     pub fn handle_count(&self) -> usize {
         Arc::strong_count(&self.0)
@@ -397,6 +406,9 @@ impl Context {
             debug_utils_device,
             messenger,
             log,
+            live: AtomicUsize::new(0),
+            creations: AtomicUsize::new(0),
+            fail_countdown: AtomicUsize::new(0),
         })
     }
 
@@ -430,6 +442,80 @@ impl Context {
         // SAFETY: the device is alive.
         unsafe { self.device.device_wait_idle() }.vk("vkDeviceWaitIdle")
     }
+
+    /// Every creation through the gpu layer passes here before calling
+    /// Vulkan: it counts the creation, or fails it when a fault is injected.
+    pub(crate) fn creating(&self, kind: &'static str, name: &str) -> Result<()> {
+        if self.fail_countdown.load(Ordering::Relaxed) != 0 {
+            let left = self.fail_countdown.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |n| n.checked_sub(1));
+            if left == Ok(1) {
+                return Err(Error::Injected(format!("{kind} '{name}'")));
+            }
+        }
+        self.creations.fetch_add(1, Ordering::Relaxed);
+        Ok(())
+    }
+
+    /// Counts an object or allocation made (after `creating` and a successful call).
+    pub(crate) fn object_made(&self) {
+        self.live.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Counts an object or allocation freed.
+    pub(crate) fn object_freed(&self) {
+        self.live.fetch_sub(1, Ordering::Relaxed);
+    }
+
+    /// Vulkan objects and allocations made through the gpu layer that are
+    /// still alive (descriptor sets, freed with their pool, are not counted).
+    pub fn live_objects(&self) -> usize {
+        self.live.load(Ordering::Relaxed)
+    }
+
+    /// Allocations that gpu-allocator holds.
+    pub fn live_allocations(&self) -> usize {
+        self.allocator().generate_report().allocations.len()
+    }
+
+    /// Creations through the gpu layer since the context was made.
+    #[doc(hidden)]
+    pub fn creations(&self) -> usize {
+        self.creations.load(Ordering::Relaxed)
+    }
+
+    /// Test hook: after `n` more creations through the gpu layer, the next
+    /// one fails with `Error::Injected` (once; later ones succeed). `None`
+    /// turns it off.
+    #[doc(hidden)]
+    pub fn fail_after(&self, n: Option<usize>) {
+        self.fail_countdown.store(n.map_or(0, |n| n.saturating_add(1)), Ordering::Relaxed);
+    }
+
+    /// The allocator; a poisoned lock is taken over (its state is only a
+    /// list of blocks, which a panic elsewhere does not corrupt).
+    fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        self.allocator.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// Allocates memory through gpu-allocator; give it back with `free`.
+    pub(crate) fn allocate(&self, desc: &AllocationCreateDesc) -> Result<Allocation> {
+        self.creating("allocation", desc.name)?;
+        let allocation =
+            self.allocator().allocate(desc).map_err(|source| Error::Allocation { name: desc.name.into(), source })?;
+        self.object_made();
+        Ok(allocation)
+    }
+
+    /// Frees an allocation made by `allocate` (a null one is ignored).
+    pub(crate) fn free(&self, allocation: Allocation) {
+        if allocation.is_null() {
+            return;
+        }
+        // A failure here means the allocation was not the allocator's; there
+        // is nothing left to free.
+        let _ = self.allocator().free(allocation);
+        self.object_freed();
+    }
 }
 
 fn driver_string(
@@ -455,8 +541,8 @@ fn driver_string(
 impl Drop for Context {
     fn drop(&mut self) {
         // Documented order: wait idle, then pools, allocator, device, messenger, instance.
-        // SAFETY: every object made from the device has been destroyed by its
-        // owner (passes are destroyed by value before the context drops).
+        // SAFETY: every object made through the gpu layer holds a handle to
+        // the context, so all of them have been destroyed by now.
         unsafe {
             let _ = self.device.device_wait_idle();
             self.device.destroy_command_pool(self.command_pool, None);

@@ -4,7 +4,7 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
-use super::Gpu;
+use super::{Gpu, Owned};
 use crate::error::{Error, Result, VkResultExt};
 
 /// Describes a 2D image; `name` becomes its Vulkan debug name.
@@ -16,13 +16,18 @@ pub struct ImageDesc<'a> {
     pub usage: vk::ImageUsageFlags,
 }
 
+/// An image, its view and its memory; dropping it destroys the view, then
+/// the image, then gives the memory back.
 pub struct Image {
     pub image: vk::Image,
+    /// Null until made.
     pub view: vk::ImageView,
     pub format: vk::Format,
     pub extent: vk::Extent2D,
     pub name: String,
+    /// Null until bound.
     allocation: Allocation,
+    gpu: Gpu,
 }
 
 pub fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
@@ -68,57 +73,66 @@ impl Image {
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
         let device = &gpu.device;
-        // SAFETY: valid create info; destroyed in `destroy`.
-        let image = unsafe { device.create_image(&info, None) }.vk("vkCreateImage")?;
-        // SAFETY: `image` was just created on this device.
-        let requirements = unsafe { device.get_image_memory_requirements(image) };
-        let allocation = gpu
-            .allocator
-            .lock()
-            .map_err(|_| Error::Unsupported("allocator lock poisoned".into()))?
-            .allocate(&AllocationCreateDesc {
-                name: desc.name,
-                requirements,
-                location: MemoryLocation::GpuOnly,
-                linear: false,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            })
-            .map_err(|source| Error::Allocation { name: desc.name.into(), source });
-        let allocation = match allocation {
-            Ok(a) => a,
-            Err(e) => {
-                // SAFETY: unbound image, not in use.
-                unsafe { device.destroy_image(image, None) };
-                return Err(e);
-            }
+        gpu.creating("image", desc.name)?;
+        // SAFETY: valid create info; destroyed by `Drop`.
+        let raw = unsafe { device.create_image(&info, None) }.vk("vkCreateImage")?;
+        gpu.object_made();
+        // Owned from here on: an error below drops it.
+        let mut image = Image {
+            image: raw,
+            view: vk::ImageView::null(),
+            format: desc.format,
+            extent: desc.extent,
+            name: desc.name.to_string(),
+            allocation: Allocation::default(),
+            gpu: gpu.clone(),
         };
-        // SAFETY: memory from the allocator satisfies `requirements`.
-        unsafe { device.bind_image_memory(image, allocation.memory(), allocation.offset()) }.vk("vkBindImageMemory")?;
+        // SAFETY: `raw` was just created on this device.
+        let requirements = unsafe { device.get_image_memory_requirements(raw) };
+        image.allocation = gpu.allocate(&AllocationCreateDesc {
+            name: desc.name,
+            requirements,
+            location: MemoryLocation::GpuOnly,
+            linear: false,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        })?;
+        let allocation = &image.allocation;
+        // SAFETY: memory from the allocator satisfies `requirements`; it
+        // stays allocated while bound (`Drop` frees it after the image).
+        unsafe { device.bind_image_memory(raw, allocation.memory(), allocation.offset()) }.vk("vkBindImageMemory")?;
+        gpu.set_name(raw, desc.name);
         let view_info = vk::ImageViewCreateInfo::default()
-            .image(image)
+            .image(raw)
             .view_type(vk::ImageViewType::TYPE_2D)
             .format(desc.format)
             .subresource_range(full_range(desc.format));
+        let view_name = format!("{} view", desc.name);
+        gpu.creating("image view", &view_name)?;
         // SAFETY: the image is bound to memory.
-        let view = unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
-        gpu.set_name(image, desc.name);
-        gpu.set_name(view, &format!("{} view", desc.name));
-        Ok(Image { image, view, format: desc.format, extent: desc.extent, name: desc.name.to_string(), allocation })
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the caller guarantees the GPU no longer uses the image.
-        unsafe {
-            gpu.device.destroy_image_view(self.view, None);
-            gpu.device.destroy_image(self.image, None);
-        }
-        if let Ok(mut allocator) = gpu.allocator.lock() {
-            let _ = allocator.free(self.allocation);
-        }
+        image.view = unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
+        gpu.object_made();
+        gpu.set_name(image.view, &view_name);
+        Ok(image)
     }
 
     pub fn byte_size(&self) -> usize {
         self.extent.width as usize * self.extent.height as usize * texel_size(self.format)
+    }
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        // SAFETY: made on this device by `new`, owned only here; whoever
+        // submitted work that uses them has waited for that work.
+        unsafe {
+            if self.view != vk::ImageView::null() {
+                self.gpu.device.destroy_image_view(self.view, None);
+                self.gpu.object_freed();
+            }
+            self.gpu.device.destroy_image(self.image, None);
+        }
+        self.gpu.object_freed();
+        self.gpu.free(std::mem::take(&mut self.allocation));
     }
 }
 
@@ -138,7 +152,7 @@ pub fn create_sampler(
     name: &str,
     filter: vk::Filter,
     address: vk::SamplerAddressMode,
-) -> Result<vk::Sampler> {
+) -> Result<Owned<vk::Sampler>> {
     let info = vk::SamplerCreateInfo::default()
         .mag_filter(filter)
         .min_filter(filter)
@@ -147,10 +161,8 @@ pub fn create_sampler(
         .address_mode_v(address)
         .address_mode_w(address)
         .max_lod(0.0);
-    // SAFETY: valid create info.
-    let sampler = unsafe { gpu.device.create_sampler(&info, None) }.vk("vkCreateSampler")?;
-    gpu.set_name(sampler, name);
-    Ok(sampler)
+    // SAFETY: valid create info; the sampler is new.
+    unsafe { Owned::create(gpu, name, "vkCreateSampler", |device| device.create_sampler(&info, None)) }
 }
 
 /// A sampled RGBA8 (sRGB) texture filled from host pixels through a staging
@@ -175,7 +187,7 @@ pub fn upload_rgba8(gpu: &Gpu, name: &str, width: u32, height: u32, pixels: &[u8
         },
     )?;
     staging.write(0, pixels)?;
-    let result = super::commands::submit_once(gpu, |cmd| {
+    super::commands::submit_once(gpu, |cmd| {
         use super::commands::{image_barrier, ImageBarrier};
         image_barrier(
             gpu,
@@ -224,13 +236,6 @@ pub fn upload_rgba8(gpu: &Gpu, name: &str, width: u32, height: u32, pixels: &[u8
             },
         );
         Ok(())
-    });
-    staging.destroy(gpu);
-    match result {
-        Ok(()) => Ok(image),
-        Err(e) => {
-            image.destroy(gpu);
-            Err(e)
-        }
-    }
+    })?;
+    Ok(image)
 }

@@ -4,22 +4,20 @@ use std::ffi::CStr;
 
 use ash::vk;
 
-use super::Gpu;
-use crate::error::{Error, Result, VkResultExt};
+use super::{Gpu, Owned};
+use crate::error::{Error, Result};
 
 const ENTRY: &CStr = c"main";
 
 /// A shader module from the SPIR-V that build.rs compiled.
-pub fn shader_module(gpu: &Gpu, name: &str) -> Result<vk::ShaderModule> {
+pub fn shader_module(gpu: &Gpu, name: &str) -> Result<Owned<vk::ShaderModule>> {
     let bytes = super::shaders::spirv(name)
         .ok_or_else(|| Error::Unsupported(format!("no compiled shader named '{name}' (build.rs list)")))?;
     let words = ash::util::read_spv(&mut std::io::Cursor::new(bytes))
         .map_err(|e| Error::Unsupported(format!("shader '{name}' is not SPIR-V: {e}")))?;
     let info = vk::ShaderModuleCreateInfo::default().code(&words);
-    // SAFETY: valid SPIR-V words produced by shaderc.
-    let module = unsafe { gpu.device.create_shader_module(&info, None) }.vk("vkCreateShaderModule")?;
-    gpu.set_name(module, name);
-    Ok(module)
+    // SAFETY: valid SPIR-V words produced by shaderc; the module is new.
+    unsafe { Owned::create(gpu, name, "vkCreateShaderModule", |device| device.create_shader_module(&info, None)) }
 }
 
 /// One colour target and one depth target, cleared at the start, with the
@@ -37,7 +35,7 @@ pub struct RenderPassDesc<'a> {
     pub store_depth: bool,
 }
 
-pub fn render_pass(gpu: &Gpu, desc: &RenderPassDesc) -> Result<vk::RenderPass> {
+pub fn render_pass(gpu: &Gpu, desc: &RenderPassDesc) -> Result<Owned<vk::RenderPass>> {
     let attachments = [
         vk::AttachmentDescription::default()
             .format(desc.color_format)
@@ -107,10 +105,8 @@ pub fn render_pass(gpu: &Gpu, desc: &RenderPassDesc) -> Result<vk::RenderPass> {
     ];
     let info =
         vk::RenderPassCreateInfo::default().attachments(&attachments).subpasses(&subpass).dependencies(&dependencies);
-    // SAFETY: valid create info.
-    let pass = unsafe { gpu.device.create_render_pass(&info, None) }.vk("vkCreateRenderPass")?;
-    gpu.set_name(pass, desc.name);
-    Ok(pass)
+    // SAFETY: valid create info; the render pass is new.
+    unsafe { Owned::create(gpu, desc.name, "vkCreateRenderPass", |device| device.create_render_pass(&info, None)) }
 }
 
 pub fn framebuffer(
@@ -119,17 +115,15 @@ pub fn framebuffer(
     pass: vk::RenderPass,
     views: &[vk::ImageView],
     extent: vk::Extent2D,
-) -> Result<vk::Framebuffer> {
+) -> Result<Owned<vk::Framebuffer>> {
     let info = vk::FramebufferCreateInfo::default()
         .render_pass(pass)
         .attachments(views)
         .width(extent.width)
         .height(extent.height)
         .layers(1);
-    // SAFETY: the views match the pass's attachments.
-    let fb = unsafe { gpu.device.create_framebuffer(&info, None) }.vk("vkCreateFramebuffer")?;
-    gpu.set_name(fb, name);
-    Ok(fb)
+    // SAFETY: the views match the pass's attachments; the framebuffer is new.
+    unsafe { Owned::create(gpu, name, "vkCreateFramebuffer", |device| device.create_framebuffer(&info, None)) }
 }
 
 pub fn pipeline_layout(
@@ -138,16 +132,14 @@ pub fn pipeline_layout(
     set_layouts: &[vk::DescriptorSetLayout],
     push_constant_bytes: u32,
     push_stages: vk::ShaderStageFlags,
-) -> Result<vk::PipelineLayout> {
+) -> Result<Owned<vk::PipelineLayout>> {
     let ranges = [vk::PushConstantRange { stage_flags: push_stages, offset: 0, size: push_constant_bytes }];
     let mut info = vk::PipelineLayoutCreateInfo::default().set_layouts(set_layouts);
     if push_constant_bytes > 0 {
         info = info.push_constant_ranges(&ranges);
     }
-    // SAFETY: valid create info.
-    let layout = unsafe { gpu.device.create_pipeline_layout(&info, None) }.vk("vkCreatePipelineLayout")?;
-    gpu.set_name(layout, name);
-    Ok(layout)
+    // SAFETY: valid create info; the layout is new.
+    unsafe { Owned::create(gpu, name, "vkCreatePipelineLayout", |device| device.create_pipeline_layout(&info, None)) }
 }
 
 /// The vertex formats of waterline's meshes.
@@ -178,26 +170,22 @@ pub struct GraphicsPipelineDesc<'a> {
     pub fragment_constants: &'a [f32],
 }
 
-pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<vk::Pipeline> {
+/// A graphics pipeline; its shader modules are freed once it is made.
+pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<Owned<vk::Pipeline>> {
     let vertex = shader_module(gpu, desc.vertex_shader)?;
-    let fragment = match shader_module(gpu, desc.fragment_shader) {
-        Ok(f) => f,
-        Err(e) => {
-            // SAFETY: not used by any pipeline yet.
-            unsafe { gpu.device.destroy_shader_module(vertex, None) };
-            return Err(e);
-        }
-    };
+    let fragment = shader_module(gpu, desc.fragment_shader)?;
     let entries = float_constant_entries(desc.fragment_constants);
     let specialization =
         vk::SpecializationInfo::default().map_entries(&entries).data(bytemuck::cast_slice(desc.fragment_constants));
-    let mut fragment_stage =
-        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fragment).name(ENTRY);
+    let mut fragment_stage = vk::PipelineShaderStageCreateInfo::default()
+        .stage(vk::ShaderStageFlags::FRAGMENT)
+        .module(*fragment)
+        .name(ENTRY);
     if !entries.is_empty() {
         fragment_stage = fragment_stage.specialization_info(&specialization);
     }
     let stages = [
-        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vertex).name(ENTRY),
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(*vertex).name(ENTRY),
         fragment_stage,
     ];
     let (bindings, attributes): (Vec<_>, Vec<_>) = match desc.vertex_layout {
@@ -270,16 +258,13 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<vk::P
         .layout(desc.layout)
         .render_pass(desc.render_pass)
         .subpass(0);
-    // SAFETY: every referenced object is alive for the call.
-    let result = unsafe { gpu.device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) };
-    // SAFETY: modules may be destroyed once the pipeline is created.
+    // SAFETY: every referenced object is alive for the call; one create
+    // info makes one new pipeline (none when it fails).
     unsafe {
-        gpu.device.destroy_shader_module(vertex, None);
-        gpu.device.destroy_shader_module(fragment, None);
+        Owned::create(gpu, desc.name, "vkCreateGraphicsPipelines", |device| {
+            device.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None).map(|p| p[0]).map_err(|(_, e)| e)
+        })
     }
-    let pipeline = result.map_err(|(_, e)| Error::vulkan("vkCreateGraphicsPipelines", e))?[0];
-    gpu.set_name(pipeline, desc.name);
-    Ok(pipeline)
 }
 
 /// One map entry per float of `constants`: constant_id i at byte 4 i.
@@ -290,7 +275,12 @@ fn float_constant_entries(constants: &[f32]) -> Vec<vk::SpecializationMapEntry> 
         .collect()
 }
 
-pub fn compute_pipeline(gpu: &Gpu, name: &str, shader: &str, layout: vk::PipelineLayout) -> Result<vk::Pipeline> {
+pub fn compute_pipeline(
+    gpu: &Gpu,
+    name: &str,
+    shader: &str,
+    layout: vk::PipelineLayout,
+) -> Result<Owned<vk::Pipeline>> {
     compute_pipeline_with(gpu, name, shader, layout, &[])
 }
 
@@ -302,23 +292,23 @@ pub fn compute_pipeline_with(
     shader: &str,
     layout: vk::PipelineLayout,
     constants: &[f32],
-) -> Result<vk::Pipeline> {
+) -> Result<Owned<vk::Pipeline>> {
     let module = shader_module(gpu, shader)?;
     let entries = float_constant_entries(constants);
     let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(bytemuck::cast_slice(constants));
     let mut stage =
-        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::COMPUTE).module(module).name(ENTRY);
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::COMPUTE).module(*module).name(ENTRY);
     if !entries.is_empty() {
         stage = stage.specialization_info(&specialization);
     }
     let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout);
-    // SAFETY: the module and layout are alive for the call.
-    let result = unsafe { gpu.device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) };
-    // SAFETY: as above.
-    unsafe { gpu.device.destroy_shader_module(module, None) };
-    let pipeline = result.map_err(|(_, e)| Error::vulkan("vkCreateComputePipelines", e))?[0];
-    gpu.set_name(pipeline, name);
-    Ok(pipeline)
+    // SAFETY: the module and layout are alive for the call; one create info
+    // makes one new pipeline (none when it fails).
+    unsafe {
+        Owned::create(gpu, name, "vkCreateComputePipelines", |device| {
+            device.create_compute_pipelines(vk::PipelineCache::null(), &[info], None).map(|p| p[0]).map_err(|(_, e)| e)
+        })
+    }
 }
 
 /// Sets a viewport and scissor covering `extent`.

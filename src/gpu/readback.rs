@@ -24,7 +24,7 @@ pub fn read_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<V
             location: MemoryLocation::GpuToCpu,
         },
     )?;
-    let result = submit_once(gpu, |cmd| {
+    submit_once(gpu, |cmd| {
         // Whatever wrote the image last (a render pass, a compute dispatch)
         // finished in an earlier submission; make its writes visible to the copy.
         image_barrier(
@@ -74,10 +74,8 @@ pub fn read_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<V
             },
         );
         Ok(())
-    });
-    let bytes = result.and_then(|_| buffer.read().map(|b| b.to_vec()));
-    buffer.destroy(gpu);
-    bytes
+    })?;
+    Ok(buffer.read()?.to_vec())
 }
 
 /// An image read back as RGBA f32 texels, row by row from the top.

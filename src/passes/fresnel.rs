@@ -27,73 +27,50 @@ impl FresnelTable {
                 usage: vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC,
             },
         )?;
+        // The objects that build the table are freed when this returns,
+        // after `submit_once` has waited for the build.
         let stage = vk::ShaderStageFlags::COMPUTE;
         let set_layout =
             descriptors::set_layout(gpu, "fresnel set layout", &[(0, vk::DescriptorType::STORAGE_IMAGE, stage)])?;
         let pool = descriptors::pool(gpu, "fresnel descriptor pool", 1)?;
-        let built = (|| {
-            let set = descriptors::allocate(gpu, pool, set_layout, "fresnel set")?;
-            descriptors::write(gpu, set, &[(0, Resource::Storage(image.view))]);
-            let layout = pipeline::pipeline_layout(gpu, "fresnel layout", &[set_layout], 16, stage)?;
-            let pipeline = pipeline::compute_pipeline(gpu, "fresnel pipeline", "fresnel.comp", layout);
-            let result = pipeline.and_then(|pipeline| {
-                let r = submit_once(gpu, |cmd| {
-                    image_barrier(
-                        gpu,
-                        cmd,
-                        ImageBarrier {
-                            image: image.image,
-                            format: image.format,
-                            old_layout: vk::ImageLayout::UNDEFINED,
-                            new_layout: vk::ImageLayout::GENERAL,
-                            src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
-                            src_access: vk::AccessFlags::empty(),
-                            dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                            dst_access: vk::AccessFlags::SHADER_WRITE,
-                        },
-                    );
-                    let params = [ior, 0.0f32, 0.0, 0.0];
-                    let groups = [FRESNEL_TABLE_SIZE.div_ceil(64), 1, 1];
-                    pipeline::dispatch(gpu, cmd, pipeline, layout, set, bytemuck::bytes_of(&params), groups);
-                    image_barrier(
-                        gpu,
-                        cmd,
-                        ImageBarrier {
-                            image: image.image,
-                            format: image.format,
-                            old_layout: vk::ImageLayout::GENERAL,
-                            new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                            src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                            src_access: vk::AccessFlags::SHADER_WRITE,
-                            dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
-                            dst_access: vk::AccessFlags::SHADER_READ,
-                        },
-                    );
-                    Ok(())
-                });
-                // SAFETY: the submission has completed.
-                unsafe { gpu.device.destroy_pipeline(pipeline, None) };
-                r
-            });
-            // SAFETY: no longer in use.
-            unsafe { gpu.device.destroy_pipeline_layout(layout, None) };
-            result
-        })();
-        // SAFETY: the build has completed (or failed before submitting).
-        unsafe {
-            gpu.device.destroy_descriptor_pool(pool, None);
-            gpu.device.destroy_descriptor_set_layout(set_layout, None);
-        }
-        match built {
-            Ok(()) => Ok(FresnelTable { image }),
-            Err(e) => {
-                image.destroy(gpu);
-                Err(e)
-            }
-        }
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        self.image.destroy(gpu);
+        let set = descriptors::allocate(gpu, *pool, *set_layout, "fresnel set")?;
+        descriptors::write(gpu, set, &[(0, Resource::Storage(image.view))]);
+        let layout = pipeline::pipeline_layout(gpu, "fresnel layout", &[*set_layout], 16, stage)?;
+        let pipeline = pipeline::compute_pipeline(gpu, "fresnel pipeline", "fresnel.comp", *layout)?;
+        submit_once(gpu, |cmd| {
+            image_barrier(
+                gpu,
+                cmd,
+                ImageBarrier {
+                    image: image.image,
+                    format: image.format,
+                    old_layout: vk::ImageLayout::UNDEFINED,
+                    new_layout: vk::ImageLayout::GENERAL,
+                    src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
+                    src_access: vk::AccessFlags::empty(),
+                    dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                    dst_access: vk::AccessFlags::SHADER_WRITE,
+                },
+            );
+            let params = [ior, 0.0f32, 0.0, 0.0];
+            let groups = [FRESNEL_TABLE_SIZE.div_ceil(64), 1, 1];
+            pipeline::dispatch(gpu, cmd, *pipeline, *layout, set, bytemuck::bytes_of(&params), groups);
+            image_barrier(
+                gpu,
+                cmd,
+                ImageBarrier {
+                    image: image.image,
+                    format: image.format,
+                    old_layout: vk::ImageLayout::GENERAL,
+                    new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                    src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                    src_access: vk::AccessFlags::SHADER_WRITE,
+                    dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
+                    dst_access: vk::AccessFlags::SHADER_READ,
+                },
+            );
+            Ok(())
+        })?;
+        Ok(FresnelTable { image })
     }
 }

@@ -6,7 +6,7 @@ use ash::vk;
 
 use crate::error::Result;
 use crate::gpu::descriptors::{self, Resource};
-use crate::gpu::{image, Buffer, Gpu, Image};
+use crate::gpu::{image, Buffer, Gpu, Image, Owned};
 use crate::scene::Scene;
 
 /// Where one mesh sits in the shared buffers.
@@ -17,21 +17,24 @@ pub struct MeshRange {
     pub vertex_offset: i32,
 }
 
+/// GPU fields are declared in the order they are destroyed: the material
+/// sets' pool before what the sets refer to. Fields named `_x` are held only
+/// to be freed with the geometry.
 pub struct SceneGeometry {
-    pub vertices: Buffer,
-    pub indices: Buffer,
     pub mesh_ranges: Vec<MeshRange>,
     /// Per object: which mesh, and its material set.
     pub object_meshes: Vec<usize>,
     pub material_sets: Vec<vk::DescriptorSet>,
-    pub material_layout: vk::DescriptorSetLayout,
+    _pool: Owned<vk::DescriptorPool>,
+    pub material_layout: Owned<vk::DescriptorSetLayout>,
+    _textures: Vec<Image>,
+    _sampler: Owned<vk::Sampler>,
+    pub vertices: Buffer,
+    pub indices: Buffer,
     pub water_vertices: Buffer,
     pub water_indices: Buffer,
     /// Pieces of the water grid, culled against the view each frame.
     pub water_chunks: Vec<WaterChunk>,
-    textures: Vec<Image>,
-    sampler: vk::Sampler,
-    pool: vk::DescriptorPool,
 }
 
 impl SceneGeometry {
@@ -104,44 +107,28 @@ impl SceneGeometry {
                 }
                 None => textures[0].view,
             };
-            let set = descriptors::allocate(gpu, pool, material_layout, &format!("{} material", object.name))?;
+            let set = descriptors::allocate(gpu, *pool, *material_layout, &format!("{} material", object.name))?;
             descriptors::write(
                 gpu,
                 set,
-                &[(0, Resource::Sampled(view, sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL))],
+                &[(0, Resource::Sampled(view, *sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL))],
             );
             material_sets.push(set);
         }
         Ok(SceneGeometry {
-            vertices: vertex_buffer,
-            indices: index_buffer,
             mesh_ranges,
             object_meshes: scene.objects.iter().map(|o| o.mesh).collect(),
             material_sets,
+            _pool: pool,
             material_layout,
+            _textures: textures,
+            _sampler: sampler,
+            vertices: vertex_buffer,
+            indices: index_buffer,
             water_vertices,
             water_indices,
             water_chunks,
-            textures,
-            sampler,
-            pool,
         })
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        self.vertices.destroy(gpu);
-        self.indices.destroy(gpu);
-        self.water_vertices.destroy(gpu);
-        self.water_indices.destroy(gpu);
-        for t in self.textures {
-            t.destroy(gpu);
-        }
-        // SAFETY: the GPU is idle when the renderer is destroyed.
-        unsafe {
-            gpu.device.destroy_sampler(self.sampler, None);
-            gpu.device.destroy_descriptor_pool(self.pool, None);
-            gpu.device.destroy_descriptor_set_layout(self.material_layout, None);
-        }
     }
 
     /// Records the draws of `objects` (indices into the scene's objects).

@@ -27,7 +27,7 @@ impl ObjectsPass {
                 vertex_shader: "scene_main.vert",
                 fragment_shader: "scene_lit.frag",
                 vertex_layout: VertexLayout::Mesh,
-                layout: shared.scene_layout,
+                layout: *shared.scene_layout,
                 render_pass,
                 cull_mode: vk::CullModeFlags::BACK,
                 front_face: vk::FrontFace::COUNTER_CLOCKWISE,
@@ -54,11 +54,7 @@ impl ObjectsPass {
             return;
         }
         shared::bind(gpu, cmd, self.pipeline.get(floor));
-        shared.bind_frame(gpu, cmd, shared.scene_layout);
-        geometry.draw_objects(gpu, cmd, shared.scene_layout, frame, draws);
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        self.pipeline.destroy(gpu);
+        shared.bind_frame(gpu, cmd, *shared.scene_layout);
+        geometry.draw_objects(gpu, cmd, *shared.scene_layout, frame, draws);
     }
 }

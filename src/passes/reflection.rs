@@ -14,10 +14,12 @@ use crate::gpu::pipeline::{GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::Gpu;
 use crate::views::Views;
 
+/// Fields are declared in the order they are destroyed: the pipelines
+/// before the render pass they were made for.
 pub struct ReflectionPass {
-    pub target: RenderTarget,
     scene_pipeline: Pipelines,
     sky_pipeline: Pipelines,
+    pub target: RenderTarget,
 }
 
 impl ReflectionPass {
@@ -38,8 +40,8 @@ impl ReflectionPass {
                 vertex_shader: "scene_reflection.vert",
                 fragment_shader: "scene_distance.frag",
                 vertex_layout: VertexLayout::Mesh,
-                layout: shared.scene_layout,
-                render_pass: target.render_pass,
+                layout: *shared.scene_layout,
+                render_pass: *target.render_pass,
                 cull_mode: vk::CullModeFlags::BACK,
                 // Mirroring flips the winding of every triangle.
                 front_face: vk::FrontFace::CLOCKWISE,
@@ -56,8 +58,8 @@ impl ReflectionPass {
                 vertex_shader: "sky_reflection.vert",
                 fragment_shader: "sky_reflection.frag",
                 vertex_layout: VertexLayout::None,
-                layout: shared.sky_layout,
-                render_pass: target.render_pass,
+                layout: *shared.sky_layout,
+                render_pass: *target.render_pass,
                 cull_mode: vk::CullModeFlags::NONE,
                 front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                 depth_write: false,
@@ -66,7 +68,7 @@ impl ReflectionPass {
             },
             with_floor,
         )?;
-        Ok(ReflectionPass { target, scene_pipeline, sky_pipeline })
+        Ok(ReflectionPass { scene_pipeline, sky_pipeline, target })
     }
 
     pub fn record(
@@ -83,18 +85,12 @@ impl ReflectionPass {
         let draws = frame.draws(ScenePass::Reflection);
         if !draws.is_empty() {
             shared::bind(gpu, cmd, self.scene_pipeline.get(floor));
-            shared.bind_frame(gpu, cmd, shared.scene_layout);
-            geometry.draw_objects(gpu, cmd, shared.scene_layout, frame, draws);
+            shared.bind_frame(gpu, cmd, *shared.scene_layout);
+            geometry.draw_objects(gpu, cmd, *shared.scene_layout, frame, draws);
         }
         shared::bind(gpu, cmd, self.sky_pipeline.get(floor));
-        shared.bind_frame(gpu, cmd, shared.sky_layout);
+        shared.bind_frame(gpu, cmd, *shared.sky_layout);
         shared::draw_fullscreen(gpu, cmd);
         self.target.end(gpu, cmd);
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        self.scene_pipeline.destroy(gpu);
-        self.sky_pipeline.destroy(gpu);
-        self.target.destroy(gpu);
     }
 }

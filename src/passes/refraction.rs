@@ -15,9 +15,11 @@ use crate::gpu::pipeline::{GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::Gpu;
 use crate::views::Views;
 
+/// Fields are declared in the order they are destroyed: the pipelines
+/// before the render pass they were made for.
 pub struct RefractionPass {
-    pub target: RenderTarget,
     scene_pipeline: Pipelines,
+    pub target: RenderTarget,
 }
 
 impl RefractionPass {
@@ -48,8 +50,8 @@ impl RefractionPass {
                 vertex_shader: "scene_refraction.vert",
                 fragment_shader: "scene_distance.frag",
                 vertex_layout: VertexLayout::Mesh,
-                layout: shared.scene_layout,
-                render_pass: target.render_pass,
+                layout: *shared.scene_layout,
+                render_pass: *target.render_pass,
                 cull_mode: vk::CullModeFlags::BACK,
                 front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                 depth_write: true,
@@ -58,7 +60,7 @@ impl RefractionPass {
             },
             with_floor,
         )?;
-        Ok(RefractionPass { target, scene_pipeline })
+        Ok(RefractionPass { scene_pipeline, target })
     }
 
     pub fn record(
@@ -75,14 +77,9 @@ impl RefractionPass {
         let draws = frame.draws(ScenePass::Refraction);
         if !draws.is_empty() {
             shared::bind(gpu, cmd, self.scene_pipeline.get(floor));
-            shared.bind_frame(gpu, cmd, shared.scene_layout);
-            geometry.draw_objects(gpu, cmd, shared.scene_layout, frame, draws);
+            shared.bind_frame(gpu, cmd, *shared.scene_layout);
+            geometry.draw_objects(gpu, cmd, *shared.scene_layout, frame, draws);
         }
         self.target.end(gpu, cmd);
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        self.scene_pipeline.destroy(gpu);
-        self.target.destroy(gpu);
     }
 }

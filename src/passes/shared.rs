@@ -7,17 +7,19 @@ use gpu_allocator::MemoryLocation;
 use super::frame::{DrawPush, FrameUniforms};
 use crate::error::Result;
 use crate::gpu::descriptors::{self, Resource};
-use crate::gpu::{pipeline, Buffer, BufferDesc, Gpu};
+use crate::gpu::{pipeline, Buffer, BufferDesc, Gpu, Owned};
 
+/// Fields are declared in the order they are destroyed: dependents first.
+/// `_pool` is held only to be freed with them.
 pub struct SharedResources {
-    pub uniforms: Buffer,
-    pub frame_layout: vk::DescriptorSetLayout,
-    pub frame_set: vk::DescriptorSet,
     /// Scene draws: set 0 frame, set 1 material, push constants `DrawPush`.
-    pub scene_layout: vk::PipelineLayout,
+    pub scene_layout: Owned<vk::PipelineLayout>,
     /// The sky: set 0 only.
-    pub sky_layout: vk::PipelineLayout,
-    pool: vk::DescriptorPool,
+    pub sky_layout: Owned<vk::PipelineLayout>,
+    pub frame_set: vk::DescriptorSet,
+    _pool: Owned<vk::DescriptorPool>,
+    pub frame_layout: Owned<vk::DescriptorSetLayout>,
+    pub uniforms: Buffer,
 }
 
 impl SharedResources {
@@ -35,17 +37,17 @@ impl SharedResources {
         let frame_layout =
             descriptors::set_layout(gpu, "frame set layout", &[(0, vk::DescriptorType::UNIFORM_BUFFER, all_graphics)])?;
         let pool = descriptors::pool(gpu, "frame descriptor pool", 1)?;
-        let frame_set = descriptors::allocate(gpu, pool, frame_layout, "frame set")?;
+        let frame_set = descriptors::allocate(gpu, *pool, *frame_layout, "frame set")?;
         descriptors::write(gpu, frame_set, &[(0, Resource::Uniform(uniforms.buffer))]);
         let scene_layout = pipeline::pipeline_layout(
             gpu,
             "scene pipeline layout",
-            &[frame_layout, material_layout],
+            &[*frame_layout, material_layout],
             std::mem::size_of::<DrawPush>() as u32,
             all_graphics,
         )?;
-        let sky_layout = pipeline::pipeline_layout(gpu, "sky pipeline layout", &[frame_layout], 0, all_graphics)?;
-        Ok(SharedResources { uniforms, frame_layout, frame_set, scene_layout, sky_layout, pool })
+        let sky_layout = pipeline::pipeline_layout(gpu, "sky pipeline layout", &[*frame_layout], 0, all_graphics)?;
+        Ok(SharedResources { scene_layout, sky_layout, frame_set, _pool: pool, frame_layout, uniforms })
     }
 
     pub fn write_uniforms(&mut self, uniforms: &FrameUniforms) -> Result<()> {
@@ -57,17 +59,6 @@ impl SharedResources {
         unsafe {
             gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[self.frame_set], &[])
         };
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle when the renderer is destroyed.
-        unsafe {
-            gpu.device.destroy_pipeline_layout(self.scene_layout, None);
-            gpu.device.destroy_pipeline_layout(self.sky_layout, None);
-            gpu.device.destroy_descriptor_pool(self.pool, None);
-            gpu.device.destroy_descriptor_set_layout(self.frame_layout, None);
-        }
-        self.uniforms.destroy(gpu);
     }
 }
 
@@ -86,8 +77,8 @@ pub fn draw_fullscreen(gpu: &Gpu, cmd: vk::CommandBuffer) {
 /// A pass's pipeline and, when the benchmark asks for it, the same pipeline
 /// with the constant-output fragment shader of the floor measurement.
 pub struct Pipelines {
-    shaded: vk::Pipeline,
-    floor: Option<vk::Pipeline>,
+    shaded: Owned<vk::Pipeline>,
+    floor: Option<Owned<vk::Pipeline>>,
 }
 
 impl Pipelines {
@@ -102,14 +93,7 @@ impl Pipelines {
                 fragment_constants: &[],
                 ..*desc
             };
-            match pipeline::graphics_pipeline(gpu, &floor_desc) {
-                Ok(p) => Some(p),
-                Err(e) => {
-                    // SAFETY: not yet used.
-                    unsafe { gpu.device.destroy_pipeline(shaded, None) };
-                    return Err(e);
-                }
-            }
+            Some(pipeline::graphics_pipeline(gpu, &floor_desc)?)
         } else {
             None
         };
@@ -118,19 +102,9 @@ impl Pipelines {
 
     /// The floor pipeline when `floor` is asked for and was built, else the shaded one.
     pub fn get(&self, floor: bool) -> vk::Pipeline {
-        match (floor, self.floor) {
-            (true, Some(p)) => p,
-            _ => self.shaded,
-        }
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle.
-        unsafe {
-            gpu.device.destroy_pipeline(self.shaded, None);
-            if let Some(p) = self.floor {
-                gpu.device.destroy_pipeline(p, None);
-            }
+        match (floor, &self.floor) {
+            (true, Some(p)) => **p,
+            _ => *self.shaded,
         }
     }
 }

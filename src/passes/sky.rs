@@ -20,7 +20,7 @@ impl SkyPass {
                 vertex_shader: "sky.vert",
                 fragment_shader: "sky_main.frag",
                 vertex_layout: VertexLayout::None,
-                layout: shared.sky_layout,
+                layout: *shared.sky_layout,
                 render_pass,
                 cull_mode: vk::CullModeFlags::NONE,
                 front_face: vk::FrontFace::COUNTER_CLOCKWISE,
@@ -36,11 +36,7 @@ impl SkyPass {
 
     pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, shared: &SharedResources, floor: bool) {
         shared::bind(gpu, cmd, self.pipeline.get(floor));
-        shared.bind_frame(gpu, cmd, shared.sky_layout);
+        shared.bind_frame(gpu, cmd, *shared.sky_layout);
         shared::draw_fullscreen(gpu, cmd);
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        self.pipeline.destroy(gpu);
     }
 }

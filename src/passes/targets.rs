@@ -5,16 +5,19 @@ use ash::vk;
 
 use crate::error::Result;
 use crate::gpu::pipeline::{self, RenderPassDesc};
-use crate::gpu::{Gpu, Image, ImageDesc};
+use crate::gpu::{Gpu, Image, ImageDesc, Owned};
 
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
+/// Fields are declared in the order they are destroyed: the framebuffer
+/// before the pass and the images it was made with.
 pub struct RenderTarget {
+    pub framebuffer: Owned<vk::Framebuffer>,
+    pub render_pass: Owned<vk::RenderPass>,
     pub colour: Image,
-    /// The depth target, unless it is borrowed from another target.
+    /// The depth target, unless it is borrowed from another target (which
+    /// must then outlive this one).
     pub depth: Option<Image>,
-    pub render_pass: vk::RenderPass,
-    pub framebuffer: vk::Framebuffer,
     /// The layout the colour target is left in after the pass.
     pub colour_layout: vk::ImageLayout,
 }
@@ -45,7 +48,8 @@ impl RenderTarget {
     }
 
     /// A colour target drawn over the depth that `other`'s pass left (loaded,
-    /// not cleared); `other` keeps owning the depth image.
+    /// not cleared); `other` keeps owning the depth image, so drop this
+    /// target first.
     pub fn with_shared_depth(gpu: &Gpu, desc: &RenderTargetDesc, other: &RenderTarget) -> Result<RenderTarget> {
         let depth_view = match &other.depth {
             Some(d) => d.view,
@@ -87,11 +91,11 @@ impl RenderTarget {
         let framebuffer = pipeline::framebuffer(
             gpu,
             &format!("{} framebuffer", desc.name),
-            render_pass,
+            *render_pass,
             &[colour.view, depth_view],
             desc.extent,
         )?;
-        Ok(RenderTarget { colour, depth, render_pass, framebuffer, colour_layout: desc.colour_layout })
+        Ok(RenderTarget { framebuffer, render_pass, colour, depth, colour_layout: desc.colour_layout })
     }
 
     /// Begins the render pass, clearing colour to `clear` and depth to 0 (the
@@ -102,8 +106,8 @@ impl RenderTarget {
             vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } },
         ];
         let info = vk::RenderPassBeginInfo::default()
-            .render_pass(self.render_pass)
-            .framebuffer(self.framebuffer)
+            .render_pass(*self.render_pass)
+            .framebuffer(*self.framebuffer)
             .render_area(vk::Rect2D { offset: vk::Offset2D { x: 0, y: 0 }, extent: self.colour.extent })
             .clear_values(&clears);
         // SAFETY: recording outside any render pass.
@@ -114,17 +118,5 @@ impl RenderTarget {
     pub fn end(&self, gpu: &Gpu, cmd: vk::CommandBuffer) {
         // SAFETY: inside the render pass begun by `begin`.
         unsafe { gpu.device.cmd_end_render_pass(cmd) };
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle when passes are destroyed.
-        unsafe {
-            gpu.device.destroy_framebuffer(self.framebuffer, None);
-            gpu.device.destroy_render_pass(self.render_pass, None);
-        }
-        self.colour.destroy(gpu);
-        if let Some(depth) = self.depth {
-            depth.destroy(gpu);
-        }
     }
 }

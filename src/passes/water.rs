@@ -11,7 +11,7 @@ use super::shared::{self, SharedResources};
 use crate::error::Result;
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
-use crate::gpu::{image, Gpu, Image};
+use crate::gpu::{image, Gpu, Image, Owned};
 use crate::method::{Method, Shading};
 use crate::passes::frame::reflected_boxes;
 use crate::scene::Scene;
@@ -69,17 +69,19 @@ pub struct WaterInputs<'a> {
     pub fresnel_table: &'a Image,
 }
 
+/// Fields are declared in the order they are destroyed: dependents first.
+/// Fields named `_x` are held only to be freed with the pass.
 pub struct WaterPass {
-    layout: vk::PipelineLayout,
-    set_layout: vk::DescriptorSetLayout,
-    pool: vk::DescriptorPool,
-    set: vk::DescriptorSet,
-    clamp_sampler: vk::Sampler,
-    repeat_sampler: vk::Sampler,
-    nearest_sampler: vk::Sampler,
-    pipelines: HashMap<(Method, bool), vk::Pipeline>,
+    pipelines: HashMap<(Method, bool), Owned<vk::Pipeline>>,
     /// The benchmark's floor: the water drawn with a constant colour.
-    floor: Option<vk::Pipeline>,
+    floor: Option<Owned<vk::Pipeline>>,
+    layout: Owned<vk::PipelineLayout>,
+    set: vk::DescriptorSet,
+    _pool: Owned<vk::DescriptorPool>,
+    _set_layout: Owned<vk::DescriptorSetLayout>,
+    _clamp_sampler: Owned<vk::Sampler>,
+    _repeat_sampler: Owned<vk::Sampler>,
+    _nearest_sampler: Owned<vk::Sampler>,
 }
 
 impl WaterPass {
@@ -109,9 +111,9 @@ impl WaterPass {
             ],
         )?;
         let layout =
-            pipeline::pipeline_layout(gpu, "water pipeline layout", &[shared.frame_layout, set_layout], 0, fragment)?;
+            pipeline::pipeline_layout(gpu, "water pipeline layout", &[*shared.frame_layout, *set_layout], 0, fragment)?;
         let pool = descriptors::pool(gpu, "water descriptor pool", 1)?;
-        let set = descriptors::allocate(gpu, pool, set_layout, "water set")?;
+        let set = descriptors::allocate(gpu, *pool, *set_layout, "water set")?;
         let clamp_sampler = image::create_sampler(
             gpu,
             "clamped linear sampler",
@@ -131,25 +133,15 @@ impl WaterPass {
             gpu,
             set,
             &[
-                (0, Resource::Sampled(inputs.reflection_map.view, clamp_sampler, read)),
-                (1, Resource::Sampled(inputs.refraction_map.view, clamp_sampler, read)),
-                (2, Resource::Sampled(inputs.normal_map.view, repeat_sampler, read)),
-                (3, Resource::Sampled(inputs.fresnel_table.view, clamp_sampler, read)),
-                (4, Resource::Sampled(inputs.reflection_map.view, nearest_sampler, read)),
-                (5, Resource::Sampled(inputs.refraction_map.view, nearest_sampler, read)),
+                (0, Resource::Sampled(inputs.reflection_map.view, *clamp_sampler, read)),
+                (1, Resource::Sampled(inputs.refraction_map.view, *clamp_sampler, read)),
+                (2, Resource::Sampled(inputs.normal_map.view, *repeat_sampler, read)),
+                (3, Resource::Sampled(inputs.fresnel_table.view, *clamp_sampler, read)),
+                (4, Resource::Sampled(inputs.reflection_map.view, *nearest_sampler, read)),
+                (5, Resource::Sampled(inputs.refraction_map.view, *nearest_sampler, read)),
             ],
         );
-        let mut pass = WaterPass {
-            layout,
-            set_layout,
-            pool,
-            set,
-            clamp_sampler,
-            repeat_sampler,
-            nearest_sampler,
-            pipelines: HashMap::new(),
-            floor: None,
-        };
+        let mut pipelines = HashMap::new();
         for method in Method::EVERY {
             let mut variants = vec![(false, main_pass, vk::CompareOp::GREATER)];
             if let Some(analysis) = analysis_pass {
@@ -166,7 +158,7 @@ impl WaterPass {
                         vertex_shader: "water.vert",
                         fragment_shader: method.fragment_shader(analysis),
                         vertex_layout: VertexLayout::WaterGrid,
-                        layout,
+                        layout: *layout,
                         render_pass,
                         cull_mode: vk::CullModeFlags::NONE,
                         front_face: vk::FrontFace::COUNTER_CLOCKWISE,
@@ -174,27 +166,19 @@ impl WaterPass {
                         depth_compare: compare,
                         fragment_constants: if method == Method::March { march_constants } else { &[] },
                     },
-                );
-                match pipeline {
-                    Ok(p) => {
-                        pass.pipelines.insert((method, analysis), p);
-                    }
-                    Err(e) => {
-                        pass.destroy(gpu);
-                        return Err(e);
-                    }
-                }
+                )?;
+                pipelines.insert((method, analysis), pipeline);
             }
         }
-        if with_floor {
-            let floor = pipeline::graphics_pipeline(
+        let floor = if with_floor {
+            Some(pipeline::graphics_pipeline(
                 gpu,
                 &GraphicsPipelineDesc {
                     name: "water pipeline (floor)",
                     vertex_shader: "water.vert",
                     fragment_shader: shared::FLOOR_FRAGMENT_SHADER,
                     vertex_layout: VertexLayout::WaterGrid,
-                    layout,
+                    layout: *layout,
                     render_pass: main_pass,
                     cull_mode: vk::CullModeFlags::NONE,
                     front_face: vk::FrontFace::COUNTER_CLOCKWISE,
@@ -202,16 +186,21 @@ impl WaterPass {
                     depth_compare: vk::CompareOp::GREATER,
                     fragment_constants: &[],
                 },
-            );
-            match floor {
-                Ok(p) => pass.floor = Some(p),
-                Err(e) => {
-                    pass.destroy(gpu);
-                    return Err(e);
-                }
-            }
-        }
-        Ok(pass)
+            )?)
+        } else {
+            None
+        };
+        Ok(WaterPass {
+            pipelines,
+            floor,
+            layout,
+            set,
+            _pool: pool,
+            _set_layout: set_layout,
+            _clamp_sampler: clamp_sampler,
+            _repeat_sampler: repeat_sampler,
+            _nearest_sampler: nearest_sampler,
+        })
     }
 
     pub fn record(
@@ -225,32 +214,17 @@ impl WaterPass {
         analysis: bool,
     ) {
         let pipeline = match shading {
-            Shading::Lookup(method) => self.pipelines.get(&(method, analysis)).copied(),
-            Shading::Floor => self.floor,
+            Shading::Lookup(method) => self.pipelines.get(&(method, analysis)).map(|p| p.raw()),
+            Shading::Floor => self.floor.as_ref().map(|p| p.raw()),
         };
         let Some(pipeline) = pipeline else { return };
         shared::bind(gpu, cmd, pipeline);
-        shared.bind_frame(gpu, cmd, self.layout);
+        shared.bind_frame(gpu, cmd, *self.layout);
         // SAFETY: the water layout has the water set at set 1.
         unsafe {
-            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout, 1, &[self.set], &[])
+            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, *self.layout, 1, &[self.set], &[])
         };
         geometry.draw_water(gpu, cmd, chunks);
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle.
-        unsafe {
-            for p in self.pipelines.into_values().chain(self.floor) {
-                gpu.device.destroy_pipeline(p, None);
-            }
-            gpu.device.destroy_sampler(self.clamp_sampler, None);
-            gpu.device.destroy_sampler(self.repeat_sampler, None);
-            gpu.device.destroy_sampler(self.nearest_sampler, None);
-            gpu.device.destroy_descriptor_pool(self.pool, None);
-            gpu.device.destroy_pipeline_layout(self.layout, None);
-            gpu.device.destroy_descriptor_set_layout(self.set_layout, None);
-        }
     }
 }
 

@@ -7,7 +7,7 @@ use ash::vk;
 use crate::error::Result;
 use crate::gpu::commands::{image_barrier, ImageBarrier};
 use crate::gpu::descriptors::{self, Resource};
-use crate::gpu::{pipeline, Gpu, Image, ImageDesc};
+use crate::gpu::{pipeline, Gpu, Image, ImageDesc, Owned};
 use crate::scene::{Water, MAX_WAVES};
 
 /// Texels per side of the height and normal maps (one tile of water).
@@ -23,18 +23,20 @@ struct HeightPush {
     params: [f32; 4],
 }
 
+/// GPU fields are declared in the order they are destroyed: dependents first.
+/// Fields named `_x` are held only to be freed with the pass.
 pub struct WavesPass {
+    height_pipeline: Owned<vk::Pipeline>,
+    normal_pipeline: Owned<vk::Pipeline>,
+    height_layout: Owned<vk::PipelineLayout>,
+    normal_layout: Owned<vk::PipelineLayout>,
+    set: vk::DescriptorSet,
+    _pool: Owned<vk::DescriptorPool>,
+    _set_layout: Owned<vk::DescriptorSetLayout>,
     pub height_map: Image,
     pub normal_map: Image,
     height_push: HeightPush,
     texel_size: f32,
-    set_layout: vk::DescriptorSetLayout,
-    pool: vk::DescriptorPool,
-    set: vk::DescriptorSet,
-    height_layout: vk::PipelineLayout,
-    normal_layout: vk::PipelineLayout,
-    height_pipeline: vk::Pipeline,
-    normal_pipeline: vk::Pipeline,
 }
 
 impl WavesPass {
@@ -65,7 +67,7 @@ impl WavesPass {
             &[(0, vk::DescriptorType::STORAGE_IMAGE, stage), (1, vk::DescriptorType::STORAGE_IMAGE, stage)],
         )?;
         let pool = descriptors::pool(gpu, "waves descriptor pool", 1)?;
-        let set = descriptors::allocate(gpu, pool, set_layout, "waves set")?;
+        let set = descriptors::allocate(gpu, *pool, *set_layout, "waves set")?;
         descriptors::write(
             gpu,
             set,
@@ -74,15 +76,15 @@ impl WavesPass {
         let height_layout = pipeline::pipeline_layout(
             gpu,
             "height map layout",
-            &[set_layout],
+            &[*set_layout],
             std::mem::size_of::<HeightPush>() as u32,
             stage,
         )?;
-        let normal_layout = pipeline::pipeline_layout(gpu, "normal map layout", &[set_layout], 16, stage)?;
+        let normal_layout = pipeline::pipeline_layout(gpu, "normal map layout", &[*set_layout], 16, stage)?;
         let height_pipeline =
-            pipeline::compute_pipeline(gpu, "height map pipeline", "waves_height.comp", height_layout)?;
+            pipeline::compute_pipeline(gpu, "height map pipeline", "waves_height.comp", *height_layout)?;
         let normal_pipeline =
-            pipeline::compute_pipeline(gpu, "normal map pipeline", "waves_normal.comp", normal_layout)?;
+            pipeline::compute_pipeline(gpu, "normal map pipeline", "waves_normal.comp", *normal_layout)?;
 
         let mut height_push = HeightPush {
             waves: [[0.0; 4]; MAX_WAVES],
@@ -97,17 +99,17 @@ impl WavesPass {
             ];
         }
         Ok(WavesPass {
+            height_pipeline,
+            normal_pipeline,
+            height_layout,
+            normal_layout,
+            set,
+            _pool: pool,
+            _set_layout: set_layout,
             height_map,
             normal_map,
             height_push,
             texel_size: (water.tile / WAVE_MAP_SIZE as f64) as f32,
-            set_layout,
-            pool,
-            set,
-            height_layout,
-            normal_layout,
-            height_pipeline,
-            normal_pipeline,
         })
     }
 
@@ -133,8 +135,8 @@ impl WavesPass {
         pipeline::dispatch(
             gpu,
             cmd,
-            self.height_pipeline,
-            self.height_layout,
+            *self.height_pipeline,
+            *self.height_layout,
             self.set,
             bytemuck::bytes_of(&push),
             [groups, groups, 1],
@@ -172,8 +174,8 @@ impl WavesPass {
         pipeline::dispatch(
             gpu,
             cmd,
-            self.normal_pipeline,
-            self.normal_layout,
+            *self.normal_pipeline,
+            *self.normal_layout,
             self.set,
             bytemuck::bytes_of(&params),
             [groups, groups, 1],
@@ -192,19 +194,5 @@ impl WavesPass {
                 dst_access: vk::AccessFlags::SHADER_READ,
             },
         );
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle.
-        unsafe {
-            gpu.device.destroy_pipeline(self.height_pipeline, None);
-            gpu.device.destroy_pipeline(self.normal_pipeline, None);
-            gpu.device.destroy_pipeline_layout(self.height_layout, None);
-            gpu.device.destroy_pipeline_layout(self.normal_layout, None);
-            gpu.device.destroy_descriptor_pool(self.pool, None);
-            gpu.device.destroy_descriptor_set_layout(self.set_layout, None);
-        }
-        self.height_map.destroy(gpu);
-        self.normal_map.destroy(gpu);
     }
 }
