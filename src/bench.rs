@@ -191,7 +191,6 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
     let Some(last) = last_stats else {
         return Err(Error::InvalidParameter("no frame was rendered".into()));
     };
-    records.sort_by_key(|r| r.stats.id);
 
     let mut methods = BTreeMap::new();
     for &shading in &shadings {

@@ -74,10 +74,12 @@ pub struct Placement {
     pub bounds: Bounds,
 }
 
-/// Each object's placement in `frame`: the scene's own where the frame
+/// Each object's placement in a frame: the scene's own where the frame
 /// gives no transforms, otherwise each given transform with the bounds of
-/// its mesh's box moved by it. `mesh_bounds` are the meshes' own bounds.
-pub fn place_objects(scene: &Scene, mesh_bounds: &[Bounds], transforms: &[DMat4]) -> Result<Vec<Placement>> {
+/// its mesh's vertices moved by it (exact, as the scene loader's: the
+/// culling and the march's boxes are as tight for a moved object as for a
+/// still one).
+pub fn place_objects(scene: &Scene, transforms: &[DMat4]) -> Result<Vec<Placement>> {
     if transforms.is_empty() {
         return Ok(scene.objects.iter().map(|o| Placement { transform: o.transform, bounds: o.bounds }).collect());
     }
@@ -100,9 +102,12 @@ pub fn place_objects(scene: &Scene, mesh_bounds: &[Bounds], transforms: &[DMat4]
                     object.name
                 )));
             }
+            if transform == object.transform {
+                return Ok(Placement { transform, bounds: object.bounds });
+            }
             let mut bounds = Bounds::empty();
-            for corner in mesh_bounds[object.mesh].corners() {
-                bounds.include(transform.transform_point3(corner));
+            for v in &scene.meshes[object.mesh].vertices {
+                bounds.include(transform.transform_point3(DVec3::from(v.position.map(f64::from))));
             }
             let reach = bounds.min.abs().max(bounds.max.abs()).max_element();
             if !(reach <= MAX_COORDINATE) {
@@ -113,21 +118,6 @@ pub fn place_objects(scene: &Scene, mesh_bounds: &[Bounds], transforms: &[DMat4]
                 )));
             }
             Ok(Placement { transform, bounds })
-        })
-        .collect()
-}
-
-/// The bounds of each mesh's vertices, in its own space.
-pub fn mesh_bounds(scene: &Scene) -> Vec<Bounds> {
-    scene
-        .meshes
-        .iter()
-        .map(|mesh| {
-            let mut b = Bounds::empty();
-            for v in &mesh.vertices {
-                b.include(DVec3::from(v.position.map(f64::from)));
-            }
-            b
         })
         .collect()
 }

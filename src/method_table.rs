@@ -90,7 +90,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         defines: &["METHOD_DBS_ITERATIVE", "ITERATIONS=2"],
         parameters: &[],
         paper: false,
-        fits_ps_2_0: true,
+        fits_ps_2_0: false,
         summary: "iterative DBS, two re-reads",
     },
     MethodRow {

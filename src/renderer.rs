@@ -1,9 +1,12 @@
 //! The renderer: builds what a scene requires and records each frame in the
 //! order of the paper's section 4.
 
+use std::time::Instant;
+
 use ash::vk;
 
 use crate::error::{Error, Result};
+use crate::frame::{place_objects, Frame};
 use crate::gpu::commands::CommandContext;
 use crate::gpu::readback::{read_float_image, FloatImage};
 use crate::gpu::timestamps::Timestamps;
@@ -15,22 +18,20 @@ use crate::passes::geometry::SceneGeometry;
 use crate::passes::objects::ObjectsPass;
 use crate::passes::reflection::ReflectionPass;
 use crate::passes::refraction::RefractionPass;
-use crate::passes::shared::SharedResources;
+use crate::passes::shared::{SharedResources, FRAMES_IN_FLIGHT};
 use crate::passes::sky::SkyPass;
 use crate::passes::targets::{RenderTarget, RenderTargetDesc};
-use crate::passes::water::{march_constants, WaterInputs, WaterPass};
+use crate::passes::water::{WaterInputs, WaterPass};
 use crate::passes::waves::WavesPass;
 use crate::scene::Scene;
-use crate::views::Views;
+use crate::views::{MapLayout, Views};
 
 /// The GPU passes a frame times, in order.
 pub const PASS_NAMES: [&str; 7] = ["reflection", "refraction", "waves", "water", "objects", "sky", "analysis"];
 
-/// `Method::GLOBAL`'s distance unless set: engines that use one distance
-/// choose it by eye; `waterline tradeoff` sets it to the scene's median d.
-pub const DEFAULT_GLOBAL_DISTANCE: f32 = 10.0;
-
-#[derive(Clone, Copy, Debug, Default)]
+/// What a renderer is built with, besides the device and the scene (whose
+/// `size` is the output size). Nothing here belongs to one frame.
+#[derive(Clone, Debug, Default)]
 pub struct RendererOptions {
     /// Also build the analysis output: per water pixel, what its lookup used.
     pub analysis: bool,
@@ -39,15 +40,30 @@ pub struct RendererOptions {
     /// Store d and s as 32-bit floats whatever the scene's size (by default
     /// 16-bit unless d_sky needs more).
     pub f32_distances: bool,
+    /// Water pipelines made while the renderer is built; any other method's
+    /// is made on its first frame.
+    pub methods: Vec<Method>,
+    /// The widest vertical field of view (radians) frames will use: the
+    /// reflection map is sized for it. The scene camera's when None.
+    pub max_fov_y: Option<f64>,
+    /// How many times each frame draws the water (0 and 1: once). The
+    /// benchmark repeats it on fast GPUs, where one draw is too short for
+    /// timestamps to resolve; the water pass's time is then per draw.
+    pub water_repeats: u32,
 }
 
 /// What one frame cost and drew.
 #[derive(Clone, Debug)]
 pub struct FrameStats {
-    /// Host time from submit to fence, milliseconds.
+    /// The frame's number in submission order (from `submit`).
+    pub id: u64,
+    pub shading: Shading,
+    /// Host time from submit until the host saw the frame finished,
+    /// milliseconds (with frames in flight, that includes waiting behind
+    /// the frames before it).
     pub wall_ms: f64,
     /// GPU time of each pass of `PASS_NAMES`, milliseconds (analysis is 0
-    /// unless asked for). Their sum is `gpu_ms`.
+    /// unless asked for; water is per draw when it is repeated).
     pub pass_ms: [f64; 7],
     /// GPU time from the frame's first timestamp to its last, milliseconds.
     pub gpu_ms: f64,
@@ -59,133 +75,279 @@ pub struct FrameStats {
     pub water_triangles: u64,
 }
 
-pub struct Renderer {
-    pub views: Views,
-    /// The one distance `Method::GLOBAL` assumes for every reflection.
-    pub global_distance: f32,
-    scene: Scene,
-    shared: SharedResources,
-    geometry: SceneGeometry,
-    reflection: ReflectionPass,
-    refraction: RefractionPass,
-    waves: WavesPass,
-    fresnel: FresnelTable,
-    main_view: RenderTarget,
-    water: WaterPass,
-    objects: ObjectsPass,
-    sky: SkyPass,
-    analysis_view: Option<RenderTarget>,
+/// One frame in flight: its commands, fence and timestamps (its uniforms
+/// are `SharedResources`'), and what is known of the frame submitted from
+/// it until it is read back. Fields are declared in the order they are
+/// destroyed.
+struct FrameSlot {
     commands: CommandContext,
     timestamps: Timestamps,
+    pending: Option<Pending>,
+}
+
+/// A submitted frame, until its fence is waited for.
+struct Pending {
+    id: u64,
+    shading: Shading,
+    submitted: Instant,
+    triangles: [u64; 4],
+}
+
+/// GPU fields are declared in the order they are destroyed: each before
+/// what it was made from or refers to. `Drop` first waits for the device.
+pub struct Renderer {
+    layout: MapLayout,
+    /// The views of the last frame submitted.
+    views: Views,
+    scene: Scene,
+    water_repeats: u32,
+    next_id: u64,
+    slots: Vec<FrameSlot>,
+    sky: SkyPass,
+    objects: ObjectsPass,
+    water: WaterPass,
+    /// Drawn over `main_view`'s depth.
+    analysis_view: Option<RenderTarget>,
+    main_view: RenderTarget,
+    fresnel: FresnelTable,
+    waves: WavesPass,
+    refraction: RefractionPass,
+    reflection: ReflectionPass,
+    shared: SharedResources,
+    geometry: SceneGeometry,
+    gpu: Gpu,
 }
 
 impl Renderer {
+    /// A renderer for `scene`'s assets at its output size. Which camera,
+    /// time, placement and lookup each frame shows is the frame's
+    /// (`render`, `submit`).
     pub fn new(gpu: &Gpu, scene: &Scene, options: RendererOptions) -> Result<Renderer> {
-        let mut views = Views::new(scene)?;
+        let mut layout = MapLayout::new(scene, scene.size, options.max_fov_y.unwrap_or(scene.camera.fov_y))?;
         if options.f32_distances {
-            views.distance_format = vk::Format::R32G32B32A32_SFLOAT;
+            layout.distance_format = vk::Format::R32G32B32A32_SFLOAT;
         }
-        // The parts are made in order; if one fails, those made before it are
-        // destroyed before the error is returned.
-        let mut parts = Parts::default();
-        let built = parts.build(gpu, scene, &views, options);
-        let renderer = built.and_then(|()| {
-            parts.take().ok_or_else(|| Error::Unsupported("renderer parts missing after building".into()))
-        });
-        match renderer {
-            Ok(p) => Ok(Renderer {
-                views,
-                global_distance: DEFAULT_GLOBAL_DISTANCE,
-                scene: scene.clone(),
-                shared: p.0,
-                geometry: p.1,
-                reflection: p.2,
-                refraction: p.3,
-                waves: p.4,
-                fresnel: p.5,
-                main_view: p.6,
-                water: p.7,
-                objects: p.8,
-                sky: p.9,
-                analysis_view: p.10,
-                commands: p.11,
-                timestamps: p.12,
-            }),
-            Err(e) => {
-                parts.destroy(gpu);
-                Err(e)
-            }
+        // Until the first frame, the views are the scene camera's.
+        let views = Views::for_camera(&layout, scene, &scene.camera)?;
+        // If a part fails, those made before it drop and free themselves.
+        let geometry = SceneGeometry::new(gpu, scene)?;
+        let shared = SharedResources::new(gpu, *geometry.material_layout)?;
+        let reflection = ReflectionPass::new(gpu, &layout, &shared, options.floor)?;
+        // Only what the scene requires: one texel of deep water when nothing
+        // stands below the water as the scene places its objects. (A frame
+        // that moves an object under the water of such a scene shows deep
+        // water there; a scene whose objects move says so by placing one
+        // below.)
+        let anything_below = scene.objects.iter().any(|o| o.bounds.min.y < scene.water.height);
+        let refraction = RefractionPass::new(gpu, &layout, &shared, anything_below, options.floor)?;
+        let waves = WavesPass::new(gpu, &scene.water)?;
+        let fresnel = FresnelTable::new(gpu, scene.water.ior as f32)?;
+        let main_view = RenderTarget::new(
+            gpu,
+            &RenderTargetDesc {
+                name: "main view",
+                extent: layout.output_size,
+                colour_format: vk::Format::R16G16B16A16_SFLOAT,
+                colour_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            },
+        )?;
+        let analysis_view = if options.analysis { Some(analysis_target(gpu, &layout, &main_view)?) } else { None };
+        let mut water = WaterPass::new(
+            gpu,
+            &shared,
+            &WaterInputs {
+                reflection_map: &reflection.target.colour,
+                refraction_map: &refraction.target.colour,
+                normal_map: &waves.normal_map,
+                fresnel_table: &fresnel.image,
+            },
+            *main_view.render_pass,
+            analysis_view.as_ref().map(|a| *a.render_pass),
+            options.floor,
+        )?;
+        for &method in &options.methods {
+            water.prepare(gpu, method)?;
         }
+        let objects = ObjectsPass::new(gpu, &shared, *main_view.render_pass, options.floor)?;
+        let sky = SkyPass::new(gpu, &shared, *main_view.render_pass, options.floor)?;
+        let mut slots = Vec::with_capacity(FRAMES_IN_FLIGHT);
+        for slot in 0..FRAMES_IN_FLIGHT {
+            slots.push(FrameSlot {
+                commands: CommandContext::new(gpu, &format!("frame {slot} commands"))?,
+                timestamps: Timestamps::new(gpu, &format!("frame {slot} timestamps"), PASS_NAMES.len() as u32 + 1)?,
+                pending: None,
+            });
+        }
+        Ok(Renderer {
+            layout,
+            views,
+            scene: scene.clone(),
+            water_repeats: options.water_repeats.max(1),
+            next_id: 0,
+            slots,
+            sky,
+            objects,
+            water,
+            analysis_view,
+            main_view,
+            fresnel,
+            waves,
+            refraction,
+            reflection,
+            shared,
+            geometry,
+            gpu: gpu.clone(),
+        })
     }
 
-    /// Renders one frame with `method` at `time` seconds and waits for it.
-    pub fn render(&mut self, gpu: &Gpu, method: Method, time: f32) -> Result<FrameStats> {
-        self.render_shaded(gpu, Shading::Lookup(method), time)
+    /// Renders `frame` and waits for it (and for any frame before it): its
+    /// images can be read back when this returns.
+    pub fn render(&mut self, gpu: &Gpu, frame: &Frame) -> Result<FrameStats> {
+        let (id, _) = self.submit(gpu, frame)?;
+        let finished = self.finish(gpu)?;
+        finished.into_iter().find(|s| s.id == id).ok_or_else(|| Error::Unsupported("a frame went missing".into()))
     }
 
-    /// Renders one frame with `shading` (a lookup method, or the benchmark's
-    /// floor when the renderer was built with it) and waits for it.
-    pub fn render_shaded(&mut self, gpu: &Gpu, shading: Shading, time: f32) -> Result<FrameStats> {
-        let frame = FrameInputs::new(&self.scene, &self.views, &self.geometry.water_chunks, time, self.global_distance);
-        self.shared.write_uniforms(&frame.uniforms)?;
-        let cmd = self.commands.begin(gpu)?;
-        self.record_frame(gpu, cmd, &frame, shading);
-        let wall_seconds = self.commands.submit_and_wait(gpu)?;
-        let stamps = self.timestamps.read_ms(gpu)?;
+    /// Submits `frame` without waiting for it, and returns its id. With
+    /// every slot in flight, it first waits for the oldest frame, whose
+    /// stats it returns too. The frame is checked first: a camera, a
+    /// placement or a method this renderer cannot show is an error, and
+    /// nothing is submitted.
+    pub fn submit(&mut self, gpu: &Gpu, frame: &Frame) -> Result<(u64, Option<FrameStats>)> {
+        let views = Views::for_camera(&self.layout, &self.scene, &frame.camera)?;
+        let placements = place_objects(&self.scene, &frame.transforms)?;
+        if let Shading::Lookup(method) = frame.lookup.shading {
+            self.water.prepare(gpu, method)?;
+        }
+        let slot = (self.next_id % FRAMES_IN_FLIGHT as u64) as usize;
+        let retired = self.retire(gpu, slot)?;
+
+        let inputs = FrameInputs::new(&self.scene, &views, &placements, &self.geometry.water_chunks, frame);
+        self.shared.select(slot);
+        self.shared.write_uniforms(&inputs.uniforms)?;
+        let cmd = self.slots[slot].commands.begin(gpu)?;
+        self.record_frame(gpu, cmd, &self.slots[slot].timestamps, &inputs, frame.lookup.shading);
+        let id = self.next_id;
+        let pending = Pending {
+            id,
+            shading: frame.lookup.shading,
+            submitted: Instant::now(),
+            triangles: [
+                self.geometry.triangles(inputs.draws(ScenePass::Reflection)),
+                self.geometry.triangles(inputs.draws(ScenePass::Refraction)),
+                self.geometry.triangles(inputs.draws(ScenePass::Main)),
+                self.geometry.water_triangles(&inputs.water_chunks),
+            ],
+        };
+        self.slots[slot].commands.submit(gpu)?;
+        self.slots[slot].pending = Some(pending);
+        self.next_id += 1;
+        self.views = views;
+        Ok((id, retired))
+    }
+
+    /// Waits for every frame in flight; their stats, oldest first.
+    pub fn finish(&mut self, gpu: &Gpu) -> Result<Vec<FrameStats>> {
+        let mut order: Vec<usize> = (0..self.slots.len()).filter(|&i| self.slots[i].pending.is_some()).collect();
+        order.sort_by_key(|&i| self.slots[i].pending.as_ref().map(|p| p.id));
+        let mut stats = Vec::new();
+        for slot in order {
+            stats.extend(self.retire(gpu, slot)?);
+        }
+        Ok(stats)
+    }
+
+    /// Waits for the frame in flight in `slot`, if any, and reads its timestamps.
+    fn retire(&mut self, gpu: &Gpu, slot: usize) -> Result<Option<FrameStats>> {
+        let Some(pending) = self.slots[slot].pending.take() else { return Ok(None) };
+        self.slots[slot].commands.wait(gpu)?;
+        let wall_ms = pending.submitted.elapsed().as_secs_f64() * 1e3;
+        let stamps = self.slots[slot].timestamps.read_ms(gpu)?;
         let mut pass_ms = [0.0; PASS_NAMES.len()];
         for (i, ms) in pass_ms.iter_mut().enumerate() {
             *ms = stamps[i + 1] - stamps[i];
         }
-        Ok(FrameStats {
-            wall_ms: wall_seconds * 1e3,
+        let water = PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
+        pass_ms[water] /= self.water_repeats as f64;
+        let [reflection_triangles, refraction_triangles, main_triangles, water_triangles] = pending.triangles;
+        Ok(Some(FrameStats {
+            id: pending.id,
+            shading: pending.shading,
+            wall_ms,
             pass_ms,
             gpu_ms: stamps[PASS_NAMES.len()] - stamps[0],
-            reflection_triangles: self.geometry.triangles(frame.draws(ScenePass::Reflection)),
-            refraction_triangles: self.geometry.triangles(frame.draws(ScenePass::Refraction)),
-            main_triangles: self.geometry.triangles(frame.draws(ScenePass::Main)),
-            water_triangles: self.geometry.water_triangles(&frame.water_chunks),
-        })
+            reflection_triangles,
+            refraction_triangles,
+            main_triangles,
+            water_triangles,
+        }))
+    }
+
+    /// The views of the last frame submitted (the scene camera's before any).
+    pub fn views(&self) -> &Views {
+        &self.views
+    }
+
+    /// What the renderer was built with: target sizes, d_sky, the distance format.
+    pub fn layout(&self) -> &MapLayout {
+        &self.layout
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The methods whose water pipelines have been made so far.
+    pub fn prepared_methods(&self) -> Vec<Method> {
+        self.water.prepared()
     }
 
     /// One frame, as section 4 of the paper lists it.
-    fn record_frame(&self, gpu: &Gpu, cmd: vk::CommandBuffer, frame: &FrameInputs, shading: Shading) {
+    fn record_frame(
+        &self,
+        gpu: &Gpu,
+        cmd: vk::CommandBuffer,
+        timestamps: &Timestamps,
+        frame: &FrameInputs,
+        shading: Shading,
+    ) {
         let (shared, geometry) = (&self.shared, &self.geometry);
         let floor = shading == Shading::Floor;
-        self.timestamps.reset(gpu, cmd);
-        self.timestamps.write(gpu, cmd, 0);
+        timestamps.reset(gpu, cmd);
+        timestamps.write(gpu, cmd, 0);
 
         // 1. The water clip plane is in `frame.uniforms` (FrameInputs::new),
         //    shared by the passes below.
         // 2. The reflection map: mirrored scene above the water, wider field
         //    of view, the distance d in alpha.
         self.reflection.record(gpu, cmd, frame, shared, geometry, floor);
-        self.timestamps.write(gpu, cmd, 1);
+        timestamps.write(gpu, cmd, 1);
         // 3. The refraction map: the scene below the water, s in alpha.
         self.refraction.record(gpu, cmd, frame, shared, geometry, floor);
-        self.timestamps.write(gpu, cmd, 2);
+        timestamps.write(gpu, cmd, 2);
         // 4. The normal map, from the height map animated at this time.
         self.waves.record(gpu, cmd, frame.time);
-        self.timestamps.write(gpu, cmd, 3);
+        timestamps.write(gpu, cmd, 3);
 
         // 5. The water surface with the chosen lookup, then 6. the rest of the
         //    scene and the sky around it, in the main view.
         let sky = frame.uniforms.sky_horizon;
         self.main_view.begin(gpu, cmd, [sky[0], sky[1], sky[2], 1.0]);
-        self.water.record(gpu, cmd, shared, geometry, &frame.water_chunks, shading, false);
-        self.timestamps.write(gpu, cmd, 4);
+        self.water.record(gpu, cmd, shared, geometry, &frame.water_chunks, shading, false, self.water_repeats);
+        timestamps.write(gpu, cmd, 4);
         self.objects.record(gpu, cmd, frame, shared, geometry, floor);
-        self.timestamps.write(gpu, cmd, 5);
+        timestamps.write(gpu, cmd, 5);
         self.sky.record(gpu, cmd, shared, floor);
         self.main_view.end(gpu, cmd);
-        self.timestamps.write(gpu, cmd, 6);
+        timestamps.write(gpu, cmd, 6);
 
         // Analysis: what each water pixel's lookup used, over the main depth.
         if let Some(analysis) = &self.analysis_view {
             analysis.begin(gpu, cmd, [0.0; 4]);
-            self.water.record(gpu, cmd, shared, geometry, &frame.water_chunks, shading, true);
+            self.water.record(gpu, cmd, shared, geometry, &frame.water_chunks, shading, true, 1);
             analysis.end(gpu, cmd);
         }
-        self.timestamps.write(gpu, cmd, 7);
+        timestamps.write(gpu, cmd, 7);
     }
 
     /// The last frame's image (linear RGB in rgb).
@@ -218,183 +380,23 @@ impl Renderer {
     pub fn read_fresnel_table(&self, gpu: &Gpu) -> Result<FloatImage> {
         read_float_image(gpu, &self.fresnel.image, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
     }
-
-    /// Sets the typical method's constant for the frames that follow.
-    pub fn set_typical_k(&mut self, k: f64) {
-        self.scene.water.typical_k = k;
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        let _ = gpu.wait_idle();
-        self.timestamps.destroy(gpu);
-        self.commands.destroy(gpu);
-        self.sky.destroy(gpu);
-        self.objects.destroy(gpu);
-        self.water.destroy(gpu);
-        if let Some(a) = self.analysis_view {
-            a.destroy(gpu);
-        }
-        self.main_view.destroy(gpu);
-        self.fresnel.destroy(gpu);
-        self.waves.destroy(gpu);
-        self.refraction.destroy(gpu);
-        self.reflection.destroy(gpu);
-        self.shared.destroy(gpu);
-        self.geometry.destroy(gpu);
-    }
 }
 
-/// The renderer's GPU objects while they are being made.
-#[derive(Default)]
-struct Parts {
-    geometry: Option<SceneGeometry>,
-    shared: Option<SharedResources>,
-    reflection: Option<ReflectionPass>,
-    refraction: Option<RefractionPass>,
-    waves: Option<WavesPass>,
-    fresnel: Option<FresnelTable>,
-    main_view: Option<RenderTarget>,
-    analysis_view: Option<RenderTarget>,
-    water: Option<WaterPass>,
-    objects: Option<ObjectsPass>,
-    sky: Option<SkyPass>,
-    commands: Option<CommandContext>,
-    timestamps: Option<Timestamps>,
-}
-
-type Built = (
-    SharedResources,
-    SceneGeometry,
-    ReflectionPass,
-    RefractionPass,
-    WavesPass,
-    FresnelTable,
-    RenderTarget,
-    WaterPass,
-    ObjectsPass,
-    SkyPass,
-    Option<RenderTarget>,
-    CommandContext,
-    Timestamps,
-);
-
-impl Parts {
-    fn build(&mut self, gpu: &Gpu, scene: &Scene, views: &Views, options: RendererOptions) -> Result<()> {
-        let geometry = self.geometry.insert(SceneGeometry::new(gpu, scene)?);
-        let shared = self.shared.insert(SharedResources::new(gpu, geometry.material_layout)?);
-        let reflection = self.reflection.insert(ReflectionPass::new(gpu, views, shared, options.floor)?);
-        let anything_below = scene.objects.iter().any(|o| o.bounds.min.y < scene.water.height);
-        let refraction =
-            self.refraction.insert(RefractionPass::new(gpu, views, shared, anything_below, options.floor)?);
-        let waves = self.waves.insert(WavesPass::new(gpu, &scene.water)?);
-        let fresnel = self.fresnel.insert(FresnelTable::new(gpu, scene.water.ior as f32)?);
-        let main_view = self.main_view.insert(RenderTarget::new(
-            gpu,
-            &RenderTargetDesc {
-                name: "main view",
-                extent: views.output_size,
-                colour_format: vk::Format::R16G16B16A16_SFLOAT,
-                colour_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            },
-        )?);
-        if options.analysis {
-            self.analysis_view = Some(analysis_target(gpu, views, main_view)?);
-        }
-        self.water = Some(WaterPass::new(
-            gpu,
-            shared,
-            &WaterInputs {
-                reflection_map: &reflection.target.colour,
-                refraction_map: &refraction.target.colour,
-                normal_map: &waves.normal_map,
-                fresnel_table: &fresnel.image,
-            },
-            main_view.render_pass,
-            self.analysis_view.as_ref().map(|a| a.render_pass),
-            options.floor,
-            &march_constants(scene, views),
-        )?);
-        self.objects = Some(ObjectsPass::new(gpu, shared, main_view.render_pass, options.floor)?);
-        self.sky = Some(SkyPass::new(gpu, shared, main_view.render_pass, options.floor)?);
-        self.commands = Some(CommandContext::new(gpu, "frame commands")?);
-        self.timestamps = Some(Timestamps::new(gpu, "frame timestamps", PASS_NAMES.len() as u32 + 1)?);
-        Ok(())
-    }
-
-    /// Every part, once all were made.
-    fn take(&mut self) -> Option<Built> {
-        if self.commands.is_none() || self.timestamps.is_none() {
-            return None;
-        }
-        Some((
-            self.shared.take()?,
-            self.geometry.take()?,
-            self.reflection.take()?,
-            self.refraction.take()?,
-            self.waves.take()?,
-            self.fresnel.take()?,
-            self.main_view.take()?,
-            self.water.take()?,
-            self.objects.take()?,
-            self.sky.take()?,
-            self.analysis_view.take(),
-            self.commands.take()?,
-            self.timestamps.take()?,
-        ))
-    }
-
-    /// Destroys the parts made so far, in the reverse order of making.
-    fn destroy(self, gpu: &Gpu) {
-        let _ = gpu.wait_idle();
-        if let Some(part) = self.timestamps {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.commands {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.sky {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.objects {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.water {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.analysis_view {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.main_view {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.fresnel {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.waves {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.refraction {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.reflection {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.shared {
-            part.destroy(gpu);
-        }
-        if let Some(part) = self.geometry {
-            part.destroy(gpu);
-        }
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        // The last frame may still be in flight if its submission failed
+        // half way; the fields free themselves once the device is idle.
+        let _ = self.gpu.wait_idle();
     }
 }
 
 /// The analysis image: RGBA32F, drawn over the main view's depth.
-fn analysis_target(gpu: &Gpu, views: &Views, main_view: &RenderTarget) -> Result<RenderTarget> {
+fn analysis_target(gpu: &Gpu, layout: &MapLayout, main_view: &RenderTarget) -> Result<RenderTarget> {
     RenderTarget::with_shared_depth(
         gpu,
         &RenderTargetDesc {
             name: "analysis view",
-            extent: views.output_size,
+            extent: layout.output_size,
             colour_format: vk::Format::R32G32B32A32_SFLOAT,
             colour_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
         },

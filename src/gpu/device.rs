@@ -1,12 +1,16 @@
 //! The GPU context: entry, instance, optional validation, physical device,
 //! logical device with one graphics queue, allocator and a command pool.
+//! `Gpu` is a shared handle to it; every GPU object keeps one, so the device
+//! outlives everything made from it.
 
 use std::ffi::{c_void, CStr, CString};
 use std::mem::ManuallyDrop;
-use std::sync::{Arc, Mutex};
+use std::ops::Deref;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::{ext, vk};
-use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, Allocator, AllocatorCreateDesc};
 
 use crate::error::{Error, Result, VkResultExt};
 
@@ -32,9 +36,25 @@ impl GpuOptions {
 }
 
 /// What the validation layer said, shared with the debug messenger callback.
+/// It can outlive the context, to read what the layer said while the device
+/// was destroyed.
 #[derive(Default)]
-struct ValidationLog {
+pub struct ValidationLog {
     errors: Mutex<Vec<String>>,
+    closed: AtomicBool,
+}
+
+impl ValidationLog {
+    /// The errors reported so far.
+    pub fn errors(&self) -> Vec<String> {
+        self.errors.lock().map(|e| e.clone()).unwrap_or_default()
+    }
+
+    /// Whether the context that writes this log is gone (device and
+    /// messenger destroyed), so that nothing more will be added.
+    pub fn closed(&self) -> bool {
+        self.closed.load(Ordering::Acquire)
+    }
 }
 
 /// Facts about the chosen device, for `waterline info` and reports.
@@ -52,20 +72,45 @@ pub struct DeviceInfo {
     pub validation: bool,
 }
 
-pub struct Gpu {
+/// A shared handle to the context: cloning it is cheap, and the context is
+/// destroyed when the last handle (the last GPU object made from it) drops.
+#[derive(Clone)]
+pub struct Gpu(Arc<Context>);
+
+impl Deref for Gpu {
+    type Target = Context;
+
+    fn deref(&self) -> &Context {
+        &self.0
+    }
+}
+
+/// The context behind `Gpu`.
+pub struct Context {
     pub entry: ash::Entry,
     pub instance: ash::Instance,
     pub physical_device: vk::PhysicalDevice,
     pub device: ash::Device,
     pub queue: vk::Queue,
     pub queue_family: u32,
-    pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
+    allocator: ManuallyDrop<Mutex<Allocator>>,
     pub(crate) command_pool: vk::CommandPool,
+    /// Every pipeline is made through it, so that a pipeline made again in
+    /// the same process (another renderer, a method used again) is cheap.
+    pub(crate) pipeline_cache: vk::PipelineCache,
     pub info: DeviceInfo,
     debug_utils_instance: Option<ext::debug_utils::Instance>,
     debug_utils_device: Option<ext::debug_utils::Device>,
     messenger: vk::DebugUtilsMessengerEXT,
     log: Arc<ValidationLog>,
+    /// Vulkan objects and allocations made through the gpu layer and not
+    /// yet dropped.
+    live: AtomicUsize,
+    /// Creations through the gpu layer so far.
+    creations: AtomicUsize,
+    /// Fault injection: 0 when off, else one more than the creations that
+    /// still succeed before one fails.
+    fail_countdown: AtomicUsize,
 }
 
 unsafe extern "system" fn debug_callback(
@@ -75,7 +120,7 @@ unsafe extern "system" fn debug_callback(
     user_data: *mut c_void,
 ) -> vk::Bool32 {
     // SAFETY: the layer passes valid callback data; user_data is the
-    // `ValidationLog` that `Gpu` keeps alive until the messenger is destroyed.
+    // `ValidationLog` that the context keeps alive until the messenger is destroyed.
     let (message, log) = unsafe {
         let message = if data.is_null() || (*data).p_message.is_null() {
             String::from("(no message)")
@@ -193,13 +238,19 @@ impl Gpu {
                     .message_type(message_types)
                     .pfn_user_callback(Some(debug_callback))
                     .user_data(Arc::as_ptr(&log) as *mut c_void);
-                // SAFETY: `log` is kept alive by `Gpu` until the messenger is destroyed.
-                messenger =
-                    unsafe { utils.create_debug_utils_messenger(&info, None) }.vk("vkCreateDebugUtilsMessengerEXT")?;
+                // SAFETY: `log` is kept alive by the context until the messenger is destroyed.
+                messenger = match unsafe { utils.create_debug_utils_messenger(&info, None) } {
+                    Ok(m) => m,
+                    Err(e) => {
+                        // SAFETY: nothing was created from the instance.
+                        unsafe { instance.destroy_instance(None) };
+                        return Err(Error::vulkan("vkCreateDebugUtilsMessengerEXT", e));
+                    }
+                };
             }
         }
 
-        let result = Self::with_instance(
+        let result = Context::with_instance(
             entry.clone(),
             instance.clone(),
             options,
@@ -218,9 +269,22 @@ impl Gpu {
                 instance.destroy_instance(None);
             }
         }
-        result
+        Ok(Gpu(Arc::new(result?)))
     }
 
+    /// The validation log, which stays readable after the context is gone.
+    pub fn validation_log(&self) -> Arc<ValidationLog> {
+        self.log.clone()
+    }
+
+    /// How many handles to the context exist (this one and every GPU object's).
+    #[doc(hidden)]
+    pub fn handle_count(&self) -> usize {
+        Arc::strong_count(&self.0)
+    }
+}
+
+impl Context {
     fn with_instance(
         entry: ash::Entry,
         instance: ash::Instance,
@@ -228,7 +292,7 @@ impl Gpu {
         debug_utils_instance: Option<ext::debug_utils::Instance>,
         messenger: vk::DebugUtilsMessengerEXT,
         log: Arc<ValidationLog>,
-    ) -> Result<Gpu> {
+    ) -> Result<Context> {
         // SAFETY: enumeration on a live instance.
         let devices = unsafe { instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
         let mut candidates = Vec::new();
@@ -315,6 +379,19 @@ impl Gpu {
                 return Err(Error::vulkan("vkCreateCommandPool", e));
             }
         };
+        // SAFETY: valid create info.
+        let pipeline_cache = match unsafe { device.create_pipeline_cache(&vk::PipelineCacheCreateInfo::default(), None) }
+        {
+            Ok(cache) => cache,
+            Err(e) => {
+                // SAFETY: the pool and the allocator are the only objects made from the device.
+                unsafe { device.destroy_command_pool(command_pool, None) };
+                drop(allocator);
+                // SAFETY: as above, both are gone.
+                unsafe { device.destroy_device(None) };
+                return Err(Error::vulkan("vkCreatePipelineCache", e));
+            }
+        };
 
         let driver = driver_string(&instance, physical_device, &properties);
         let info = DeviceInfo {
@@ -331,7 +408,7 @@ impl Gpu {
         };
         let debug_utils_device =
             debug_utils_instance.as_ref().map(|_| ext::debug_utils::Device::new(&instance, &device));
-        Ok(Gpu {
+        Ok(Context {
             entry,
             instance,
             physical_device,
@@ -340,11 +417,15 @@ impl Gpu {
             queue_family,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             command_pool,
+            pipeline_cache,
             info,
             debug_utils_instance,
             debug_utils_device,
             messenger,
             log,
+            live: AtomicUsize::new(0),
+            creations: AtomicUsize::new(0),
+            fail_countdown: AtomicUsize::new(0),
         })
     }
 
@@ -362,7 +443,7 @@ impl Gpu {
 
     /// Validation errors reported since the context was created.
     pub fn validation_errors(&self) -> Vec<String> {
-        self.log.errors.lock().map(|e| e.clone()).unwrap_or_default()
+        self.log.errors()
     }
 
     /// Fails if the validation layer reported any error.
@@ -377,6 +458,80 @@ impl Gpu {
     pub fn wait_idle(&self) -> Result<()> {
         // SAFETY: the device is alive.
         unsafe { self.device.device_wait_idle() }.vk("vkDeviceWaitIdle")
+    }
+
+    /// Every creation through the gpu layer passes here before calling
+    /// Vulkan: it counts the creation, or fails it when a fault is injected.
+    pub(crate) fn creating(&self, kind: &'static str, name: &str) -> Result<()> {
+        if self.fail_countdown.load(Ordering::Relaxed) != 0 {
+            let left = self.fail_countdown.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |n| n.checked_sub(1));
+            if left == Ok(1) {
+                return Err(Error::Injected(format!("{kind} '{name}'")));
+            }
+        }
+        self.creations.fetch_add(1, Ordering::Relaxed);
+        Ok(())
+    }
+
+    /// Counts an object or allocation made (after `creating` and a successful call).
+    pub(crate) fn object_made(&self) {
+        self.live.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Counts an object or allocation freed.
+    pub(crate) fn object_freed(&self) {
+        self.live.fetch_sub(1, Ordering::Relaxed);
+    }
+
+    /// Vulkan objects and allocations made through the gpu layer that are
+    /// still alive (descriptor sets, freed with their pool, are not counted).
+    pub fn live_objects(&self) -> usize {
+        self.live.load(Ordering::Relaxed)
+    }
+
+    /// Allocations that gpu-allocator holds.
+    pub fn live_allocations(&self) -> usize {
+        self.allocator().generate_report().allocations.len()
+    }
+
+    /// Creations through the gpu layer since the context was made.
+    #[doc(hidden)]
+    pub fn creations(&self) -> usize {
+        self.creations.load(Ordering::Relaxed)
+    }
+
+    /// Test hook: after `n` more creations through the gpu layer, the next
+    /// one fails with `Error::Injected` (once; later ones succeed). `None`
+    /// turns it off.
+    #[doc(hidden)]
+    pub fn fail_after(&self, n: Option<usize>) {
+        self.fail_countdown.store(n.map_or(0, |n| n.saturating_add(1)), Ordering::Relaxed);
+    }
+
+    /// The allocator; a poisoned lock is taken over (its state is only a
+    /// list of blocks, which a panic elsewhere does not corrupt).
+    fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        self.allocator.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// Allocates memory through gpu-allocator; give it back with `free`.
+    pub(crate) fn allocate(&self, desc: &AllocationCreateDesc) -> Result<Allocation> {
+        self.creating("allocation", desc.name)?;
+        let allocation =
+            self.allocator().allocate(desc).map_err(|source| Error::Allocation { name: desc.name.into(), source })?;
+        self.object_made();
+        Ok(allocation)
+    }
+
+    /// Frees an allocation made by `allocate` (a null one is ignored).
+    pub(crate) fn free(&self, allocation: Allocation) {
+        if allocation.is_null() {
+            return;
+        }
+        // A failure here means the allocation was not the allocator's; there
+        // is nothing left to free.
+        let _ = self.allocator().free(allocation);
+        self.object_freed();
     }
 }
 
@@ -400,13 +555,14 @@ fn driver_string(
     }
 }
 
-impl Drop for Gpu {
+impl Drop for Context {
     fn drop(&mut self) {
-        // Documented order: wait idle, then pools, allocator, device, messenger, instance.
-        // SAFETY: every object made from the device has been destroyed by its
-        // owner (passes are destroyed by value before the context drops).
+        // Documented order: wait idle, then the pipeline cache, pools, allocator, device, messenger, instance.
+        // SAFETY: every object made through the gpu layer holds a handle to
+        // the context, so all of them have been destroyed by now.
         unsafe {
             let _ = self.device.device_wait_idle();
+            self.device.destroy_pipeline_cache(self.pipeline_cache, None);
             self.device.destroy_command_pool(self.command_pool, None);
             ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);
@@ -417,5 +573,6 @@ impl Drop for Gpu {
             }
             self.instance.destroy_instance(None);
         }
+        self.log.closed.store(true, Ordering::Release);
     }
 }

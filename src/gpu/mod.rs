@@ -5,6 +5,7 @@ pub mod commands;
 pub mod descriptors;
 pub mod device;
 pub mod image;
+pub mod owned;
 pub mod pipeline;
 pub mod readback;
 pub mod shaders;
@@ -12,5 +13,6 @@ pub mod spirv;
 pub mod timestamps;
 
 pub use buffer::{Buffer, BufferDesc};
-pub use device::{DeviceInfo, Gpu, GpuOptions};
+pub use device::{Context, DeviceInfo, Gpu, GpuOptions, ValidationLog};
 pub use image::{Image, ImageDesc};
+pub use owned::{DeviceObject, Owned};

@@ -1179,30 +1179,41 @@ mod tests {
     #[test]
     fn finds_the_frame_uniform_block() {
         let layout = block_layout(compiled("water.vert"), "Frame").unwrap();
-        let names = [
-            "view_proj",
-            "reflection_view_proj",
-            "inverse_view_proj",
-            "inverse_reflection_view_proj",
-            "water",
-            "water_colour",
-            "water_grid",
-            "wave_params",
-            "typical",
-            "sun_direction",
-            "sun_colour",
-            "ambient",
-            "sky_zenith",
-            "sky_horizon",
+        // std140: four mat4 of 64 bytes, eight vec4 of 16, the arrays of 24
+        // and 6 vec4, four floats, a vec2.
+        let sizes = [
+            ("view_proj", 64),
+            ("reflection_view_proj", 64),
+            ("inverse_view_proj", 64),
+            ("inverse_reflection_view_proj", 64),
+            ("water_colour", 16),
+            ("water_grid", 16),
+            ("wave_params", 16),
+            ("sun_direction", 16),
+            ("sun_colour", 16),
+            ("ambient", 16),
+            ("sky_zenith", 16),
+            ("sky_horizon", 16),
+            ("march_box", 24 * 16),
+            ("march_top", 6 * 16),
+            ("water_height", 4),
+            ("sky_distance", 4),
+            ("time", 4),
+            ("global_distance", 4),
+            ("typical_k", 8),
         ];
-        // std140: four mat4 of 64 bytes, then ten vec4 of 16.
-        let expected: Vec<BlockMember> = (0u32..)
-            .zip(names)
-            .map(|(i, name)| if i < 4 { member(name, 64 * i, 64) } else { member(name, 256 + 16 * (i - 4), 16) })
+        let mut offset = 0;
+        let expected: Vec<BlockMember> = sizes
+            .iter()
+            .map(|&(name, size)| {
+                let m = member(name, offset, size);
+                offset += size;
+                m
+            })
             .collect();
         assert_eq!(layout.name, "Frame");
         assert_eq!(layout.members, expected);
-        assert_eq!(layout.size, 416);
+        assert_eq!(layout.size, 888);
     }
 
     #[test]

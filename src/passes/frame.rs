@@ -269,3 +269,80 @@ pub fn march_box_constants(boxes: &[[f32; BOX_FLOATS]; MARCH_BOXES]) -> [f32; MA
     let flat: Vec<f32> = boxes.iter().flatten().copied().collect();
     flat.try_into().expect("MARCH_BOXES boxes of BOX_FLOATS")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frame::place_objects;
+    use crate::views::Views;
+
+    fn harbor() -> Scene {
+        Scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/harbor.toml"))
+            .expect("the harbor scene")
+    }
+
+    /// Box `i` of the constants, back in f64: (min, max).
+    fn slot(constants: &[f32], i: usize, h: f64) -> (DVec3, DVec3) {
+        let c = &constants[BOX_FLOATS * i..BOX_FLOATS * (i + 1)];
+        (DVec3::new(c[0] as f64, h, c[1] as f64), DVec3::new(c[2] as f64, c[4] as f64, c[3] as f64))
+    }
+
+    /// The harbor's march boxes from its own camera, flattened.
+    fn constants_of(scene: &Scene, views: &Views) -> [f32; MARCH_CONSTANTS] {
+        let placements = place_objects(scene, &[]).expect("the scene's own placement");
+        march_box_constants(&march_boxes(scene, views, &placements))
+    }
+
+    #[test]
+    fn march_boxes_hold_everything_the_reflection_map_shows() {
+        let scene = harbor();
+        let views = Views::new(&scene).expect("views");
+        let constants = constants_of(&scene, &views);
+        assert_eq!(constants.len(), MARCH_BOXES * BOX_FLOATS);
+        assert!(constants.iter().all(|c| c.is_finite()));
+        let h = views.water_height as f64;
+        let draws = reflection_draws(&scene, &views, &place_objects(&scene, &[]).expect("placed"));
+        assert!(draws.len() > MARCH_BOXES, "harbor has more objects ({}) than boxes: some share", draws.len());
+        for i in draws {
+            let b = scene.objects[i].bounds;
+            let above = Bounds { min: DVec3::new(b.min.x, b.min.y.max(scene.water.height), b.min.z), max: b.max };
+            let (lo, hi) = (above.min - views.eye, above.max - views.eye);
+            let held = (0..MARCH_BOXES).any(|k| {
+                let (min, max) = slot(&constants, k, h);
+                min.x <= lo.x && min.z <= lo.z && max.x >= hi.x && max.z >= hi.z && max.y >= hi.y
+            });
+            assert!(held, "{} ({lo} .. {hi}, eye-relative) is in no box", scene.objects[i].name);
+        }
+    }
+
+    #[test]
+    fn march_boxes_with_nothing_above_the_water_stay_under_it() {
+        let mut scene = harbor();
+        scene.objects.retain(|o| o.bounds.max.y <= scene.water.height);
+        assert!(!scene.objects.is_empty(), "the sea floor stays");
+        let views = Views::new(&scene).expect("views");
+        let constants = constants_of(&scene, &views);
+        let h = views.water_height;
+        for box_constants in constants.chunks(BOX_FLOATS) {
+            assert_eq!(box_constants, [0.0, 0.0, 0.0, 0.0, h - 1.0]);
+        }
+        // So no ray from the water enters one.
+        let inverse = crate::optics::safe_inverse_direction(glam::Vec3::new(0.3, 0.5, -0.8));
+        let origin = glam::Vec3::new(0.0, h, 0.0);
+        let (enter, exit) =
+            crate::optics::standing_box_interval(origin, inverse, glam::Vec2::ZERO, glam::Vec2::ZERO, h - 1.0);
+        assert!(enter > exit);
+    }
+
+    #[test]
+    fn spare_march_boxes_repeat_the_first() {
+        let mut scene = harbor();
+        let keep = ["boat", "rock-1", "tower-left"];
+        scene.objects.retain(|o| keep.contains(&o.name.as_str()));
+        let views = Views::new(&scene).expect("views");
+        let constants = constants_of(&scene, &views);
+        let first = &constants[..BOX_FLOATS];
+        assert_eq!(constants.chunks(BOX_FLOATS).filter(|c| *c != first).count(), 2, "three boxes, then copies");
+        assert!(constants.chunks(BOX_FLOATS).skip(3).all(|c| c == first));
+    }
+}

@@ -13,11 +13,13 @@ use super::targets::{RenderTarget, RenderTargetDesc};
 use crate::error::Result;
 use crate::gpu::pipeline::{GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::Gpu;
-use crate::views::Views;
+use crate::views::MapLayout;
 
+/// Fields are declared in the order they are destroyed: the pipelines
+/// before the render pass they were made for.
 pub struct RefractionPass {
-    pub target: RenderTarget,
     scene_pipeline: Pipelines,
+    pub target: RenderTarget,
 }
 
 impl RefractionPass {
@@ -26,18 +28,18 @@ impl RefractionPass {
     /// and is one texel.
     pub fn new(
         gpu: &Gpu,
-        views: &Views,
+        layout: &MapLayout,
         shared: &SharedResources,
         anything_below: bool,
         with_floor: bool,
     ) -> Result<RefractionPass> {
-        let extent = if anything_below { views.output_size } else { vk::Extent2D { width: 1, height: 1 } };
+        let extent = if anything_below { layout.output_size } else { vk::Extent2D { width: 1, height: 1 } };
         let target = RenderTarget::new(
             gpu,
             &RenderTargetDesc {
                 name: "refraction map",
                 extent,
-                colour_format: views.distance_format,
+                colour_format: layout.distance_format,
                 colour_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             },
         )?;
@@ -48,8 +50,8 @@ impl RefractionPass {
                 vertex_shader: "scene_refraction.vert",
                 fragment_shader: "scene_distance.frag",
                 vertex_layout: VertexLayout::Mesh,
-                layout: shared.scene_layout,
-                render_pass: target.render_pass,
+                layout: *shared.scene_layout,
+                render_pass: *target.render_pass,
                 cull_mode: vk::CullModeFlags::BACK,
                 front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                 depth_write: true,
@@ -58,7 +60,7 @@ impl RefractionPass {
             },
             with_floor,
         )?;
-        Ok(RefractionPass { target, scene_pipeline })
+        Ok(RefractionPass { scene_pipeline, target })
     }
 
     pub fn record(
@@ -71,18 +73,13 @@ impl RefractionPass {
         floor: bool,
     ) {
         let c = frame.uniforms.water_colour;
-        self.target.begin(gpu, cmd, [c[0], c[1], c[2], frame.uniforms.water[1]]);
+        self.target.begin(gpu, cmd, [c[0], c[1], c[2], frame.uniforms.sky_distance]);
         let draws = frame.draws(ScenePass::Refraction);
         if !draws.is_empty() {
             shared::bind(gpu, cmd, self.scene_pipeline.get(floor));
-            shared.bind_frame(gpu, cmd, shared.scene_layout);
-            geometry.draw_objects(gpu, cmd, shared.scene_layout, frame, draws);
+            shared.bind_frame(gpu, cmd, *shared.scene_layout);
+            geometry.draw_objects(gpu, cmd, *shared.scene_layout, frame, draws);
         }
         self.target.end(gpu, cmd);
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        self.scene_pipeline.destroy(gpu);
-        self.target.destroy(gpu);
     }
 }

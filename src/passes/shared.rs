@@ -7,67 +7,78 @@ use gpu_allocator::MemoryLocation;
 use super::frame::{DrawPush, FrameUniforms};
 use crate::error::Result;
 use crate::gpu::descriptors::{self, Resource};
-use crate::gpu::{pipeline, Buffer, BufferDesc, Gpu};
+use crate::gpu::{pipeline, Buffer, BufferDesc, Gpu, Owned};
 
+/// How many frames may be in flight at once. Each has its own uniform
+/// buffer and descriptor set here, and its own command buffer, fence and
+/// timestamps in the renderer; the targets are shared, and the barriers at
+/// the start of each pass order a frame after the one before.
+pub const FRAMES_IN_FLIGHT: usize = 2;
+
+/// Fields are declared in the order they are destroyed: dependents first.
+/// `_pool` is held only to be freed with them.
 pub struct SharedResources {
-    pub uniforms: Buffer,
-    pub frame_layout: vk::DescriptorSetLayout,
-    pub frame_set: vk::DescriptorSet,
     /// Scene draws: set 0 frame, set 1 material, push constants `DrawPush`.
-    pub scene_layout: vk::PipelineLayout,
+    pub scene_layout: Owned<vk::PipelineLayout>,
     /// The sky: set 0 only.
-    pub sky_layout: vk::PipelineLayout,
-    pool: vk::DescriptorPool,
+    pub sky_layout: Owned<vk::PipelineLayout>,
+    /// One set per frame in flight, each over that frame's uniform buffer.
+    frame_sets: Vec<vk::DescriptorSet>,
+    /// The frame in flight that is being recorded (`select`).
+    slot: usize,
+    _pool: Owned<vk::DescriptorPool>,
+    pub frame_layout: Owned<vk::DescriptorSetLayout>,
+    uniforms: Vec<Buffer>,
 }
 
 impl SharedResources {
     pub fn new(gpu: &Gpu, material_layout: vk::DescriptorSetLayout) -> Result<SharedResources> {
-        let uniforms = Buffer::new(
-            gpu,
-            &BufferDesc {
-                name: "frame uniforms",
-                size: std::mem::size_of::<FrameUniforms>() as u64,
-                usage: vk::BufferUsageFlags::UNIFORM_BUFFER,
-                location: MemoryLocation::CpuToGpu,
-            },
-        )?;
         let all_graphics = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         let frame_layout =
             descriptors::set_layout(gpu, "frame set layout", &[(0, vk::DescriptorType::UNIFORM_BUFFER, all_graphics)])?;
-        let pool = descriptors::pool(gpu, "frame descriptor pool", 1)?;
-        let frame_set = descriptors::allocate(gpu, pool, frame_layout, "frame set")?;
-        descriptors::write(gpu, frame_set, &[(0, Resource::Uniform(uniforms.buffer))]);
+        let pool = descriptors::pool(gpu, "frame descriptor pool", FRAMES_IN_FLIGHT as u32)?;
+        let mut uniforms = Vec::new();
+        let mut frame_sets = Vec::new();
+        for slot in 0..FRAMES_IN_FLIGHT {
+            let buffer = Buffer::new(
+                gpu,
+                &BufferDesc {
+                    name: &format!("frame {slot} uniforms"),
+                    size: std::mem::size_of::<FrameUniforms>() as u64,
+                    usage: vk::BufferUsageFlags::UNIFORM_BUFFER,
+                    location: MemoryLocation::CpuToGpu,
+                },
+            )?;
+            let set = descriptors::allocate(gpu, *pool, *frame_layout, &format!("frame {slot} set"))?;
+            descriptors::write(gpu, set, &[(0, Resource::Uniform(buffer.buffer))]);
+            uniforms.push(buffer);
+            frame_sets.push(set);
+        }
         let scene_layout = pipeline::pipeline_layout(
             gpu,
             "scene pipeline layout",
-            &[frame_layout, material_layout],
+            &[*frame_layout, material_layout],
             std::mem::size_of::<DrawPush>() as u32,
             all_graphics,
         )?;
-        let sky_layout = pipeline::pipeline_layout(gpu, "sky pipeline layout", &[frame_layout], 0, all_graphics)?;
-        Ok(SharedResources { uniforms, frame_layout, frame_set, scene_layout, sky_layout, pool })
+        let sky_layout = pipeline::pipeline_layout(gpu, "sky pipeline layout", &[*frame_layout], 0, all_graphics)?;
+        Ok(SharedResources { scene_layout, sky_layout, frame_sets, slot: 0, _pool: pool, frame_layout, uniforms })
+    }
+
+    /// Makes `slot` the frame in flight that the next writes and binds use.
+    /// The caller has waited for that slot's last frame.
+    pub fn select(&mut self, slot: usize) {
+        self.slot = slot % FRAMES_IN_FLIGHT;
     }
 
     pub fn write_uniforms(&mut self, uniforms: &FrameUniforms) -> Result<()> {
-        self.uniforms.write(0, bytemuck::bytes_of(uniforms))
+        self.uniforms[self.slot].write(0, bytemuck::bytes_of(uniforms))
     }
 
     pub fn bind_frame(&self, gpu: &Gpu, cmd: vk::CommandBuffer, layout: vk::PipelineLayout) {
+        let set = self.frame_sets[self.slot];
         // SAFETY: `layout` has the frame set layout at set 0.
-        unsafe {
-            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[self.frame_set], &[])
-        };
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle when the renderer is destroyed.
-        unsafe {
-            gpu.device.destroy_pipeline_layout(self.scene_layout, None);
-            gpu.device.destroy_pipeline_layout(self.sky_layout, None);
-            gpu.device.destroy_descriptor_pool(self.pool, None);
-            gpu.device.destroy_descriptor_set_layout(self.frame_layout, None);
-        }
-        self.uniforms.destroy(gpu);
+        unsafe { gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, &[set], &[]) };
     }
 }
 
@@ -86,8 +97,8 @@ pub fn draw_fullscreen(gpu: &Gpu, cmd: vk::CommandBuffer) {
 /// A pass's pipeline and, when the benchmark asks for it, the same pipeline
 /// with the constant-output fragment shader of the floor measurement.
 pub struct Pipelines {
-    shaded: vk::Pipeline,
-    floor: Option<vk::Pipeline>,
+    shaded: Owned<vk::Pipeline>,
+    floor: Option<Owned<vk::Pipeline>>,
 }
 
 impl Pipelines {
@@ -102,14 +113,7 @@ impl Pipelines {
                 fragment_constants: &[],
                 ..*desc
             };
-            match pipeline::graphics_pipeline(gpu, &floor_desc) {
-                Ok(p) => Some(p),
-                Err(e) => {
-                    // SAFETY: not yet used.
-                    unsafe { gpu.device.destroy_pipeline(shaded, None) };
-                    return Err(e);
-                }
-            }
+            Some(pipeline::graphics_pipeline(gpu, &floor_desc)?)
         } else {
             None
         };
@@ -118,19 +122,9 @@ impl Pipelines {
 
     /// The floor pipeline when `floor` is asked for and was built, else the shaded one.
     pub fn get(&self, floor: bool) -> vk::Pipeline {
-        match (floor, self.floor) {
-            (true, Some(p)) => p,
-            _ => self.shaded,
-        }
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle.
-        unsafe {
-            gpu.device.destroy_pipeline(self.shaded, None);
-            if let Some(p) = self.floor {
-                gpu.device.destroy_pipeline(p, None);
-            }
+        match (floor, &self.floor) {
+            (true, Some(p)) => **p,
+            _ => *self.shaded,
         }
     }
 }

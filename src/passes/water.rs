@@ -1,6 +1,8 @@
 //! Section 4, step 5: the water surface. One pipeline per lookup method
 //! (and one per method for the analysis output), all reading the reflection
-//! map, the refraction map, the normal map and the Fresnel table.
+//! map, the refraction map, the normal map and the Fresnel table. A
+//! pipeline is made when a method is first used (or when the renderer is
+//! built, for the methods a command names), never for methods not used.
 
 use std::collections::HashMap;
 
@@ -11,55 +13,8 @@ use super::shared::{self, SharedResources};
 use crate::error::Result;
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
-use crate::gpu::{image, Gpu, Image};
+use crate::gpu::{image, Gpu, Image, Owned};
 use crate::method::{Method, Shading};
-use crate::passes::frame::reflected_boxes;
-use crate::scene::Scene;
-use crate::views::Views;
-
-/// How many boxes around what the reflection map shows the march's pipeline
-/// bakes in (`BOX(0)` to `BOX(23)` in `shaders-glsl/lib/reflected_bounds.glsl`;
-/// `tests/layout.rs` holds the two to each other). The choice is measured
-/// in the README ("The march's bounds are what make it affordable").
-pub const MARCH_BOXES: usize = 24;
-/// Per box: min x, min z, max x, max z, top.
-const BOX_FLOATS: usize = 5;
-/// The march's specialization constants, constant_id 0 to this less one.
-pub const MARCH_CONSTANTS: usize = MARCH_BOXES * BOX_FLOATS;
-
-/// The march's specialization constants: `MARCH_BOXES` boxes around the
-/// part above the water of everything the reflection map shows
-/// (`frame::reflected_boxes`), eye-relative, each as min x, min z, max x,
-/// max z and top (every box stands on the water). Each is widened by a
-/// millionth of its distance and size, more than rounding to f32 can take
-/// away. Spare slots repeat the first box (a ray's span over the boxes is
-/// the same); with nothing above the water, one box below it, which no
-/// rising ray enters.
-///
-/// Constants rather than uniforms, because the camera and the scene are
-/// fixed for a renderer's life, and because on lavapipe boxes read per
-/// pixel from the frame's uniform block cost much more (README).
-pub fn march_constants(scene: &Scene, views: &Views) -> [f32; MARCH_CONSTANTS] {
-    let boxes = reflected_boxes(scene, views, MARCH_BOXES);
-    let h = views.water_height;
-    let mut constants: Vec<f32> = boxes
-        .iter()
-        .flat_map(|b| {
-            let (lo, hi) = (b.min - views.eye, b.max - views.eye);
-            let pad = 1e-6 * (lo.abs().max(hi.abs()).max_element() + (hi - lo).length());
-            let (lo, hi) = ((lo - pad).as_vec3(), (hi + pad).as_vec3());
-            [lo.x, lo.z, hi.x, hi.z, hi.y]
-        })
-        .collect();
-    let spare: Vec<f32> = match constants.get(..BOX_FLOATS) {
-        Some(first) => first.to_vec(),
-        None => vec![0.0, 0.0, 0.0, 0.0, h - 1.0],
-    };
-    while constants.len() < MARCH_CONSTANTS {
-        constants.extend_from_slice(&spare);
-    }
-    constants.try_into().expect("at most MARCH_BOXES boxes, then spares")
-}
 
 /// The images the water shader samples.
 pub struct WaterInputs<'a> {
@@ -69,17 +24,23 @@ pub struct WaterInputs<'a> {
     pub fresnel_table: &'a Image,
 }
 
+/// Fields are declared in the order they are destroyed: dependents first.
+/// Fields named `_x` are held only to be freed with the pass.
 pub struct WaterPass {
-    layout: vk::PipelineLayout,
-    set_layout: vk::DescriptorSetLayout,
-    pool: vk::DescriptorPool,
-    set: vk::DescriptorSet,
-    clamp_sampler: vk::Sampler,
-    repeat_sampler: vk::Sampler,
-    nearest_sampler: vk::Sampler,
-    pipelines: HashMap<(Method, bool), vk::Pipeline>,
+    /// Each (method, analysis) made so far.
+    pipelines: HashMap<(Method, bool), Owned<vk::Pipeline>>,
     /// The benchmark's floor: the water drawn with a constant colour.
-    floor: Option<vk::Pipeline>,
+    floor: Option<Owned<vk::Pipeline>>,
+    layout: Owned<vk::PipelineLayout>,
+    /// The render passes the pipelines are made for (owned by their targets).
+    main_pass: vk::RenderPass,
+    analysis_pass: Option<vk::RenderPass>,
+    set: vk::DescriptorSet,
+    _pool: Owned<vk::DescriptorPool>,
+    _set_layout: Owned<vk::DescriptorSetLayout>,
+    _clamp_sampler: Owned<vk::Sampler>,
+    _repeat_sampler: Owned<vk::Sampler>,
+    _nearest_sampler: Owned<vk::Sampler>,
 }
 
 impl WaterPass {
@@ -92,7 +53,6 @@ impl WaterPass {
         main_pass: vk::RenderPass,
         analysis_pass: Option<vk::RenderPass>,
         with_floor: bool,
-        march_constants: &[f32; MARCH_CONSTANTS],
     ) -> Result<WaterPass> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
         let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
@@ -109,9 +69,9 @@ impl WaterPass {
             ],
         )?;
         let layout =
-            pipeline::pipeline_layout(gpu, "water pipeline layout", &[shared.frame_layout, set_layout], 0, fragment)?;
+            pipeline::pipeline_layout(gpu, "water pipeline layout", &[*shared.frame_layout, *set_layout], 0, fragment)?;
         let pool = descriptors::pool(gpu, "water descriptor pool", 1)?;
-        let set = descriptors::allocate(gpu, pool, set_layout, "water set")?;
+        let set = descriptors::allocate(gpu, *pool, *set_layout, "water set")?;
         let clamp_sampler = image::create_sampler(
             gpu,
             "clamped linear sampler",
@@ -131,89 +91,99 @@ impl WaterPass {
             gpu,
             set,
             &[
-                (0, Resource::Sampled(inputs.reflection_map.view, clamp_sampler, read)),
-                (1, Resource::Sampled(inputs.refraction_map.view, clamp_sampler, read)),
-                (2, Resource::Sampled(inputs.normal_map.view, repeat_sampler, read)),
-                (3, Resource::Sampled(inputs.fresnel_table.view, clamp_sampler, read)),
-                (4, Resource::Sampled(inputs.reflection_map.view, nearest_sampler, read)),
-                (5, Resource::Sampled(inputs.refraction_map.view, nearest_sampler, read)),
+                (0, Resource::Sampled(inputs.reflection_map.view, *clamp_sampler, read)),
+                (1, Resource::Sampled(inputs.refraction_map.view, *clamp_sampler, read)),
+                (2, Resource::Sampled(inputs.normal_map.view, *repeat_sampler, read)),
+                (3, Resource::Sampled(inputs.fresnel_table.view, *clamp_sampler, read)),
+                (4, Resource::Sampled(inputs.reflection_map.view, *nearest_sampler, read)),
+                (5, Resource::Sampled(inputs.refraction_map.view, *nearest_sampler, read)),
             ],
         );
-        let mut pass = WaterPass {
-            layout,
-            set_layout,
-            pool,
-            set,
-            clamp_sampler,
-            repeat_sampler,
-            nearest_sampler,
-            pipelines: HashMap::new(),
-            floor: None,
-        };
-        for method in Method::every() {
-            let mut variants = vec![(false, main_pass, vk::CompareOp::GREATER)];
-            if let Some(analysis) = analysis_pass {
-                // The analysis image is drawn over the main pass's depth: the
-                // water shows where its own depth is what the main pass kept.
-                variants.push((true, analysis, vk::CompareOp::GREATER_OR_EQUAL));
-            }
-            for (analysis, render_pass, compare) in variants {
-                let name = format!("water {method}{} pipeline", if analysis { " analysis" } else { "" });
-                let pipeline = pipeline::graphics_pipeline(
-                    gpu,
-                    &GraphicsPipelineDesc {
-                        name: &name,
-                        vertex_shader: "water.vert",
-                        fragment_shader: &method.fragment_shader(analysis),
-                        vertex_layout: VertexLayout::WaterGrid,
-                        layout,
-                        render_pass,
-                        cull_mode: vk::CullModeFlags::NONE,
-                        front_face: vk::FrontFace::COUNTER_CLOCKWISE,
-                        depth_write: !analysis,
-                        depth_compare: compare,
-                        fragment_constants: if method == Method::MARCH { march_constants } else { &[] },
-                    },
-                );
-                match pipeline {
-                    Ok(p) => {
-                        pass.pipelines.insert((method, analysis), p);
-                    }
-                    Err(e) => {
-                        pass.destroy(gpu);
-                        return Err(e);
-                    }
-                }
-            }
-        }
-        if with_floor {
-            let floor = pipeline::graphics_pipeline(
+        let floor = if with_floor {
+            Some(pipeline::graphics_pipeline(
                 gpu,
                 &GraphicsPipelineDesc {
                     name: "water pipeline (floor)",
                     vertex_shader: "water.vert",
                     fragment_shader: shared::FLOOR_FRAGMENT_SHADER,
                     vertex_layout: VertexLayout::WaterGrid,
-                    layout,
+                    layout: *layout,
                     render_pass: main_pass,
                     cull_mode: vk::CullModeFlags::NONE,
                     front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                     depth_write: true,
-                    depth_compare: vk::CompareOp::GREATER,
+                    depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
                     fragment_constants: &[],
                 },
-            );
-            match floor {
-                Ok(p) => pass.floor = Some(p),
-                Err(e) => {
-                    pass.destroy(gpu);
-                    return Err(e);
-                }
-            }
-        }
-        Ok(pass)
+            )?)
+        } else {
+            None
+        };
+        Ok(WaterPass {
+            pipelines: HashMap::new(),
+            floor,
+            layout,
+            main_pass,
+            analysis_pass,
+            set,
+            _pool: pool,
+            _set_layout: set_layout,
+            _clamp_sampler: clamp_sampler,
+            _repeat_sampler: repeat_sampler,
+            _nearest_sampler: nearest_sampler,
+        })
     }
 
+    /// Makes the pipeline of `method` (and its analysis variant when the
+    /// renderer has the analysis output) unless it was made before.
+    pub fn prepare(&mut self, gpu: &Gpu, method: Method) -> Result<()> {
+        // The main view keeps the nearest surface (reverse Z), and its depth
+        // test passes at equal depth so that a repeated draw (`bench
+        // --water-repeats`) shades again rather than failing it; the water
+        // grid never covers a pixel twice in one draw. The
+        // analysis image is drawn over the main pass's depth: the water
+        // shows where its own depth is what the main pass kept.
+        let mut variants = vec![(false, self.main_pass, vk::CompareOp::GREATER_OR_EQUAL)];
+        if let Some(analysis) = self.analysis_pass {
+            variants.push((true, analysis, vk::CompareOp::GREATER_OR_EQUAL));
+        }
+        for (analysis, render_pass, compare) in variants {
+            if self.pipelines.contains_key(&(method, analysis)) {
+                continue;
+            }
+            let name = format!("water {method}{} pipeline", if analysis { " analysis" } else { "" });
+            let pipeline = pipeline::graphics_pipeline(
+                gpu,
+                &GraphicsPipelineDesc {
+                    name: &name,
+                    vertex_shader: "water.vert",
+                    fragment_shader: &method.fragment_shader(analysis),
+                    vertex_layout: VertexLayout::WaterGrid,
+                    layout: *self.layout,
+                    render_pass,
+                    cull_mode: vk::CullModeFlags::NONE,
+                    front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+                    depth_write: !analysis,
+                    depth_compare: compare,
+                    fragment_constants: &[],
+                },
+            )?;
+            self.pipelines.insert((method, analysis), pipeline);
+        }
+        Ok(())
+    }
+
+    /// The methods whose pipelines have been made.
+    pub fn prepared(&self) -> Vec<Method> {
+        let mut methods: Vec<Method> = self.pipelines.keys().map(|&(m, _)| m).collect();
+        methods.sort();
+        methods.dedup();
+        methods
+    }
+
+    /// Draws the water `repeats` times with `shading`'s pipeline (made
+    /// beforehand by `prepare`; nothing is drawn without it).
+    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
         gpu: &Gpu,
@@ -223,105 +193,22 @@ impl WaterPass {
         chunks: &[usize],
         shading: Shading,
         analysis: bool,
+        repeats: u32,
     ) {
         let pipeline = match shading {
-            Shading::Lookup(method) => self.pipelines.get(&(method, analysis)).copied(),
-            Shading::Floor => self.floor,
+            Shading::Lookup(method) => self.pipelines.get(&(method, analysis)).map(|p| p.raw()),
+            Shading::Floor => self.floor.as_ref().map(|p| p.raw()),
         };
         let Some(pipeline) = pipeline else { return };
         shared::bind(gpu, cmd, pipeline);
-        shared.bind_frame(gpu, cmd, self.layout);
+        shared.bind_frame(gpu, cmd, *self.layout);
         // SAFETY: the water layout has the water set at set 1.
         unsafe {
-            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout, 1, &[self.set], &[])
+            gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, *self.layout, 1, &[self.set], &[])
         };
-        geometry.draw_water(gpu, cmd, chunks);
-    }
-
-    pub fn destroy(self, gpu: &Gpu) {
-        // SAFETY: the GPU is idle.
-        unsafe {
-            for p in self.pipelines.into_values().chain(self.floor) {
-                gpu.device.destroy_pipeline(p, None);
-            }
-            gpu.device.destroy_sampler(self.clamp_sampler, None);
-            gpu.device.destroy_sampler(self.repeat_sampler, None);
-            gpu.device.destroy_sampler(self.nearest_sampler, None);
-            gpu.device.destroy_descriptor_pool(self.pool, None);
-            gpu.device.destroy_pipeline_layout(self.layout, None);
-            gpu.device.destroy_descriptor_set_layout(self.set_layout, None);
+        for _ in 0..repeats {
+            geometry.draw_water(gpu, cmd, chunks);
         }
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::passes::frame::reflection_draws;
-    use crate::scene::Bounds;
-    use glam::DVec3;
-
-    fn harbor() -> Scene {
-        Scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/harbor.toml"))
-            .expect("the harbor scene")
-    }
-
-    /// Box `i` of the constants, back in f64: (min, max).
-    fn slot(constants: &[f32], i: usize, h: f64) -> (DVec3, DVec3) {
-        let c = &constants[BOX_FLOATS * i..BOX_FLOATS * (i + 1)];
-        (DVec3::new(c[0] as f64, h, c[1] as f64), DVec3::new(c[2] as f64, c[4] as f64, c[3] as f64))
-    }
-
-    #[test]
-    fn march_boxes_hold_everything_the_reflection_map_shows() {
-        let scene = harbor();
-        let views = Views::new(&scene).expect("views");
-        let constants = march_constants(&scene, &views);
-        assert_eq!(constants.len(), MARCH_BOXES * BOX_FLOATS);
-        assert!(constants.iter().all(|c| c.is_finite()));
-        let h = views.water_height as f64;
-        let draws = reflection_draws(&scene, &views);
-        assert!(draws.len() > MARCH_BOXES, "harbor has more objects ({}) than boxes: some share", draws.len());
-        for i in draws {
-            let b = scene.objects[i].bounds;
-            let above = Bounds { min: DVec3::new(b.min.x, b.min.y.max(scene.water.height), b.min.z), max: b.max };
-            let (lo, hi) = (above.min - views.eye, above.max - views.eye);
-            let held = (0..MARCH_BOXES).any(|k| {
-                let (min, max) = slot(&constants, k, h);
-                min.x <= lo.x && min.z <= lo.z && max.x >= hi.x && max.z >= hi.z && max.y >= hi.y
-            });
-            assert!(held, "{} ({lo} .. {hi}, eye-relative) is in no box", scene.objects[i].name);
-        }
-    }
-
-    #[test]
-    fn march_boxes_with_nothing_above_the_water_stay_under_it() {
-        let mut scene = harbor();
-        scene.objects.retain(|o| o.bounds.max.y <= scene.water.height);
-        assert!(!scene.objects.is_empty(), "the sea floor stays");
-        let views = Views::new(&scene).expect("views");
-        let constants = march_constants(&scene, &views);
-        let h = views.water_height;
-        for box_constants in constants.chunks(BOX_FLOATS) {
-            assert_eq!(box_constants, [0.0, 0.0, 0.0, 0.0, h - 1.0]);
-        }
-        // So no ray from the water enters one.
-        let inverse = crate::optics::safe_inverse_direction(glam::Vec3::new(0.3, 0.5, -0.8));
-        let origin = glam::Vec3::new(0.0, h, 0.0);
-        let (enter, exit) =
-            crate::optics::standing_box_interval(origin, inverse, glam::Vec2::ZERO, glam::Vec2::ZERO, h - 1.0);
-        assert!(enter > exit);
-    }
-
-    #[test]
-    fn spare_march_boxes_repeat_the_first() {
-        let mut scene = harbor();
-        let keep = ["boat", "rock-1", "tower-left"];
-        scene.objects.retain(|o| keep.contains(&o.name.as_str()));
-        let views = Views::new(&scene).expect("views");
-        let constants = march_constants(&scene, &views);
-        let first = &constants[..BOX_FLOATS];
-        assert_eq!(constants.chunks(BOX_FLOATS).filter(|c| *c != first).count(), 2, "three boxes, then copies");
-        assert!(constants.chunks(BOX_FLOATS).skip(3).all(|c| c == first));
-    }
-}
