@@ -3,19 +3,7 @@
 // that src/optics.rs copies, on a list of input records: one output record
 // per input record, so that tests/optics_gpu.rs can hold the GLSL to the Rust.
 #include "lib/optics.glsl"
-// The march's boxes, as specialization constants (the test sets harbor's):
-// BOX(n) declares box n's, constant_id 5n to 5n + 4, in the order of
-// `frame::march_box_constants`: min x, min z, max x, max z, top.
-#define BOX(n) layout(constant_id = 5 * n) const float B##n##_min_x = 0.0; \
-    layout(constant_id = 5 * n + 1) const float B##n##_min_z = 0.0; \
-    layout(constant_id = 5 * n + 2) const float B##n##_max_x = 0.0; \
-    layout(constant_id = 5 * n + 3) const float B##n##_max_z = 0.0; \
-    layout(constant_id = 5 * n + 4) const float B##n##_top = 0.0;
-BOX(0) BOX(1) BOX(2) BOX(3) BOX(4) BOX(5) BOX(6) BOX(7)
-BOX(8) BOX(9) BOX(10) BOX(11) BOX(12) BOX(13) BOX(14) BOX(15)
-BOX(16) BOX(17) BOX(18) BOX(19) BOX(20) BOX(21) BOX(22) BOX(23)
-#define MARCH_BOX(n) vec4(B##n##_min_x, B##n##_min_z, B##n##_max_x, B##n##_max_z)
-#define MARCH_TOP(n) B##n##_top
+// The march's boxes, as specialization constants: the test sets harbor's, eye-relative.
 #include "lib/reflected_bounds.glsl"
 layout(local_size_x = 64) in;
 

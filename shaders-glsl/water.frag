@@ -39,10 +39,29 @@ vec2 reflection_uv_at(vec3 offset) {
 }
 
 #if defined(METHOD_MARCH)
-// The boxes are this frame's (lib/frame.glsl): they follow the camera and the objects.
-#define MARCH_BOX(n) frame.march_box[n]
-#define MARCH_TOP(n) frame.march_top[(n) / 4][(n) % 4]
 #include "lib/reflected_bounds.glsl"
+
+// Whether the pipeline reads the boxes around what a frame moved: the
+// renderer makes the march's pipeline twice, without them for frames that
+// move nothing and with them for frames that do.
+layout(constant_id = 120) const float READ_MOVED_BOXES = 0.0;
+
+// The span of R' over the fixed boxes, and over the boxes around what this
+// frame moved (lib/frame.glsl; unused ones stand under the water, where no
+// rising ray enters). Specialization constants rather than uniforms for
+// the fixed ones, and the moved ones read only where a frame moved
+// something: lavapipe reads a uniform per pixel, and 24 boxes read from the
+// uniforms made the march's water pass half as long again, 4 a tenth of
+// DBS's water pass (README).
+vec2 march_span(vec3 surface_point, vec3 dir) {
+    vec2 span = reflected_span(surface_point + frame.eye_from_origin.xyz, dir, sky_distance());
+    if (READ_MOVED_BOXES > 0.5) {
+        vec3 inv = safe_inverse_direction(dir);
+#define ADD_MOVED(n) span = add_to_span(span, standing_box_interval(surface_point, inv, frame.moved_box[n], frame.moved_top[n]));
+        ADD_MOVED(0) ADD_MOVED(1) ADD_MOVED(2) ADD_MOVED(3)
+    }
+    return span;
+}
 
 // The march: R' walked through the reflection map in steps measured in map
 // pixels. The ray P + t R', mirrored, is C(t) = C0 + t D in the map's clip
@@ -94,7 +113,7 @@ MapRay map_ray(vec3 surface_point, vec3 reflect_dir) {
     ray.delta_px = delta * ray.map_size;
     ray.px = 1.0 / max(length(ray.delta_px), 1e-6);
     // And to the boxes around what the map shows.
-    vec2 span = reflected_span(surface_point, reflect_dir, sky_distance());
+    vec2 span = march_span(surface_point, reflect_dir);
     ray.meets_a_box = span.x <= span.y;
     ray.begin_s = ray.meets_a_box ? map_ray_s(ray, min(span.x, ray.far_t)) : 1.0;
     ray.last_s = map_ray_s(ray, min(span.y, ray.far_t)) + ray.px;

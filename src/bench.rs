@@ -166,7 +166,11 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
     let mut keep = |stats: FrameStats, rounds_by_id: &mut BTreeMap<u64, usize>| {
         if let Some(round) = rounds_by_id.remove(&stats.id) {
             if round >= options.warmup {
-                records.push(FrameRecord { round: round - options.warmup, shading: stats.shading, stats: stats.clone() });
+                records.push(FrameRecord {
+                    round: round - options.warmup,
+                    shading: stats.shading,
+                    stats: stats.clone(),
+                });
             }
         }
         last_stats = Some(stats);

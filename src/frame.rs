@@ -110,7 +110,7 @@ pub fn place_objects(scene: &Scene, transforms: &[DMat4]) -> Result<Vec<Placemen
                 bounds.include(transform.transform_point3(DVec3::from(v.position.map(f64::from))));
             }
             let reach = bounds.min.abs().max(bounds.max.abs()).max_element();
-            if !(reach <= MAX_COORDINATE) {
+            if reach.is_nan() || reach > MAX_COORDINATE {
                 return Err(Error::InvalidParameter(format!(
                     "object '{}' is moved to {reach:.3e} m from the origin (or to NaN), beyond the {MAX_COORDINATE:.0e} m \
                      waterline renders",

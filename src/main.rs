@@ -5,8 +5,8 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
-use waterline::gpu::{Gpu, GpuOptions};
 use waterline::frame::Frame;
+use waterline::gpu::{Gpu, GpuOptions};
 use waterline::output;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::scene::Scene;

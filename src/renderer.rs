@@ -12,7 +12,7 @@ use crate::gpu::readback::{read_float_image, FloatImage};
 use crate::gpu::timestamps::Timestamps;
 use crate::gpu::Gpu;
 use crate::method::{Method, Shading};
-use crate::passes::frame::{FrameInputs, ScenePass};
+use crate::passes::frame::{march_fixed_constants, march_origin, FrameInputs, ScenePass};
 use crate::passes::fresnel::FresnelTable;
 use crate::passes::geometry::SceneGeometry;
 use crate::passes::objects::ObjectsPass;
@@ -164,9 +164,10 @@ impl Renderer {
             *main_view.render_pass,
             analysis_view.as_ref().map(|a| *a.render_pass),
             options.floor,
+            march_fixed_constants(scene, march_origin(scene)),
         )?;
         for &method in &options.methods {
-            water.prepare(gpu, method)?;
+            water.prepare(gpu, method, false)?;
         }
         let objects = ObjectsPass::new(gpu, &shared, *main_view.render_pass, options.floor)?;
         let sky = SkyPass::new(gpu, &shared, *main_view.render_pass, options.floor)?;
@@ -216,13 +217,13 @@ impl Renderer {
     pub fn submit(&mut self, gpu: &Gpu, frame: &Frame) -> Result<(u64, Option<FrameStats>)> {
         let views = Views::for_camera(&self.layout, &self.scene, &frame.camera)?;
         let placements = place_objects(&self.scene, &frame.transforms)?;
+        let inputs = FrameInputs::new(&self.scene, &views, &placements, &self.geometry.water_chunks, frame);
         if let Shading::Lookup(method) = frame.lookup.shading {
-            self.water.prepare(gpu, method)?;
+            self.water.prepare(gpu, method, inputs.moved)?;
         }
         let slot = (self.next_id % FRAMES_IN_FLIGHT as u64) as usize;
         let retired = self.retire(gpu, slot)?;
 
-        let inputs = FrameInputs::new(&self.scene, &views, &placements, &self.geometry.water_chunks, frame);
         self.shared.select(slot);
         self.shared.write_uniforms(&inputs.uniforms)?;
         let cmd = self.slots[slot].commands.begin(gpu)?;
@@ -333,7 +334,17 @@ impl Renderer {
         //    scene and the sky around it, in the main view.
         let sky = frame.uniforms.sky_horizon;
         self.main_view.begin(gpu, cmd, [sky[0], sky[1], sky[2], 1.0]);
-        self.water.record(gpu, cmd, shared, geometry, &frame.water_chunks, shading, false, self.water_repeats);
+        self.water.record(
+            gpu,
+            cmd,
+            shared,
+            geometry,
+            &frame.water_chunks,
+            shading,
+            false,
+            frame.moved,
+            self.water_repeats,
+        );
         timestamps.write(gpu, cmd, 4);
         self.objects.record(gpu, cmd, frame, shared, geometry, floor);
         timestamps.write(gpu, cmd, 5);
@@ -344,7 +355,7 @@ impl Renderer {
         // Analysis: what each water pixel's lookup used, over the main depth.
         if let Some(analysis) = &self.analysis_view {
             analysis.begin(gpu, cmd, [0.0; 4]);
-            self.water.record(gpu, cmd, shared, geometry, &frame.water_chunks, shading, true, 1);
+            self.water.record(gpu, cmd, shared, geometry, &frame.water_chunks, shading, true, frame.moved, 1);
             analysis.end(gpu, cmd);
         }
         timestamps.write(gpu, cmd, 7);

@@ -58,9 +58,8 @@ impl TradeoffOptions {
     /// `methods` empty means every method; DBS is added when missing (costs
     /// are reported against it) and repeats are dropped.
     pub fn new(methods: Vec<Method>, frames: usize, warmup: usize, time: f32) -> TradeoffOptions {
-        let methods = Method::every()
-            .filter(|m| methods.is_empty() || methods.contains(m) || *m == Method::DBS)
-            .collect();
+        let methods =
+            Method::every().filter(|m| methods.is_empty() || methods.contains(m) || *m == Method::DBS).collect();
         TradeoffOptions { methods, frames, warmup, time }
     }
 }

@@ -113,8 +113,8 @@ fn a_frame_camera_is_checked_like_the_scene_camera() {
 fn moved_objects_move_in_every_pass() {
     let gpu = common::gpu();
     let (scene, _) = harbor_and_cameras();
-    let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() })
-        .expect("renderer");
+    let mut renderer =
+        Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() }).expect("renderer");
     let still = Frame::still(&scene, Method::MARCH, 0.5);
     let (before, _) = shot(&gpu, &mut renderer, &still);
     // Every object 3 m to the side.
@@ -130,5 +130,58 @@ fn moved_objects_move_in_every_pass() {
     let err = renderer.render(&gpu, &Frame { transforms: moved[1..].to_vec(), ..still }).expect_err("refused");
     assert!(err.to_string().contains("object transforms"), "{err}");
     drop(renderer);
+    common::finish(&gpu);
+}
+
+/// A frame that moves the objects shows what a renderer built for a scene
+/// that places them there shows: the march finds the moved objects through
+/// the boxes around them (read from the frame's uniforms).
+#[test]
+fn moved_objects_are_marched_as_placed_objects_are() {
+    let gpu = common::gpu();
+    let (scene, _) = harbor_and_cameras();
+    // The boat and two posts, as a game moves a few things: each gets a
+    // box of its own. The scene's bounds, and so d_sky, stay the same.
+    let offset = glam::DMat4::from_translation(DVec3::new(2.0, 0.0, -1.0));
+    let movers = ["boat", "post-2", "post-5"];
+    let moved: Vec<_> = scene
+        .objects
+        .iter()
+        .map(|o| if movers.contains(&o.name.as_str()) { offset * o.transform } else { o.transform })
+        .collect();
+    let options = RendererOptions { analysis: true, ..Default::default() };
+    let mut renderer = Renderer::new(&gpu, &scene, options.clone()).expect("renderer");
+    let frame = Frame { transforms: moved.clone(), ..Frame::still(&scene, Method::MARCH, 0.5) };
+    let (colour, analysis) = shot(&gpu, &mut renderer, &frame);
+    drop(renderer);
+
+    let mut placed = scene.clone();
+    for (o, &t) in placed.objects.iter_mut().zip(&moved) {
+        let mut b = waterline::scene::Bounds::empty();
+        for v in &scene.meshes[o.mesh].vertices {
+            b.include(t.transform_point3(DVec3::from(v.position.map(f64::from))));
+        }
+        o.transform = t;
+        o.bounds = b;
+    }
+    assert_eq!(placed.bounds(), scene.bounds(), "the same bounds, so the same d_sky");
+    let mut own = Renderer::new(&gpu, &placed, options).expect("renderer");
+    let (own_colour, own_analysis) = shot(&gpu, &mut own, &Frame::still(&placed, Method::MARCH, 0.5));
+    drop(own);
+    let flip = flip_mean(&own_colour, &colour);
+    // Lookups more than a map pixel apart (uv in the analysis' xy).
+    let map = 256.0 * 1.1;
+    let far: usize = analysis
+        .iter()
+        .zip(&own_analysis)
+        .filter(|(a, b)| ((a[0] - b[0]).abs().max((a[1] - b[1]).abs())) * map > 1.0)
+        .count();
+    let water = analysis.iter().filter(|t| t.iter().any(|c| *c != 0.0)).count();
+    println!("moved against placed: FLIP {flip:.5}, {far} of {water} lookups more than a map pixel apart");
+    // Not the same to the bit: the boxes around where the scene placed the
+    // movers stay, empty now, and a march that passes one starts earlier
+    // (54 of 26 058 lookups when measured).
+    assert!(flip <= 0.002, "FLIP {flip}");
+    assert!((far as f64) < 0.005 * water as f64, "{far} of {water} lookups differ by more than a map pixel");
     common::finish(&gpu);
 }

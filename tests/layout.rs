@@ -109,8 +109,9 @@ fn frame_uniforms_match_the_frame_block() {
         ambient,
         sky_zenith,
         sky_horizon,
-        march_box,
-        march_top,
+        eye_from_origin,
+        moved_box,
+        moved_top,
         water_height,
         sky_distance,
         time,
@@ -152,18 +153,20 @@ fn height_push_matches_the_waves_block() {
     check("HeightPush", size, &fields, "Waves", &["waves_height.comp"]);
 }
 
-/// The optics test's pipeline, which runs the march's box test on harbor's
-/// boxes, fills every specialization constant its shader declares (the boxes
-/// of `march_box_constants`). No other module declares any: the march reads
-/// its boxes from the frame's uniforms, so no pipeline holds a camera.
+/// The march's pipelines (and the optics test's, which runs the march's box
+/// test) fill every specialization constant their shaders declare (the boxes
+/// of `march_fixed_constants`, which hold no camera), and no other module
+/// declares any.
 #[test]
-fn only_the_optics_test_has_specialization_constants() {
+fn march_constants_fill_the_march_shaders() {
     use waterline::passes::frame::MARCH_CONSTANTS;
-    let with_boxes = ["optics_test.comp"];
+    // The march's also say whether they read the boxes around what a frame
+    // moved: one more.
+    let with_boxes = [("water_march.frag", 1), ("water_march_analysis.frag", 1), ("optics_test.comp", 0)];
     for (module, bytes) in SHADERS {
         let ids = spirv::specialization_ids(bytes).unwrap_or_else(|e| panic!("{module}: {e}"));
-        if with_boxes.contains(module) {
-            assert_eq!(ids, (0..MARCH_CONSTANTS as u32).collect::<Vec<_>>(), "{module}");
+        if let Some((_, more)) = with_boxes.iter().find(|(m, _)| m == module) {
+            assert_eq!(ids, (0..(MARCH_CONSTANTS + more) as u32).collect::<Vec<_>>(), "{module}");
             assert_eq!(spirv::float_specialization_ids(bytes).expect("parses"), ids, "{module}: all floats");
         } else {
             assert!(ids.is_empty(), "{module} declares specialization constants {ids:?}");

@@ -39,8 +39,7 @@ use waterline::gpu::pipeline::{compute_pipeline_with, pipeline_layout};
 use waterline::gpu::spirv;
 use waterline::gpu::{Buffer, BufferDesc, Gpu, GpuOptions, Owned};
 use waterline::optics::{self, AIR_IOR, WATER_IOR};
-use waterline::frame::place_objects;
-use waterline::passes::frame::{march_box_constants, march_boxes, MARCH_CONSTANTS};
+use waterline::passes::frame::{march_fixed_constants, MARCH_CONSTANTS};
 use waterline::scene::Scene;
 use waterline::views::Views;
 
@@ -276,8 +275,7 @@ fn harbor_boxes() -> ([f32; MARCH_CONSTANTS], f32) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/harbor.toml");
     let scene = Scene::load(&path).expect("the harbor scene");
     let views = Views::new(&scene).expect("its views");
-    let placements = place_objects(&scene, &[]).expect("the scene's own placement");
-    (march_box_constants(&march_boxes(&scene, &views, &placements)), views.water_height)
+    (march_fixed_constants(&scene, views.eye), views.water_height)
 }
 
 /// The mix of water pixels, then the extremes one by one, then harbor's

@@ -86,7 +86,7 @@ fn check_wall_distances(map: &FloatImage, views: &Views, scale: f32, relative: f
                 );
                 checked += 1;
             } else if outside || t_w <= t_p {
-                assert!(is_sky(texel, &views), "texel ({x}, {y}) should see sky: alpha {}", texel[3]);
+                assert!(is_sky(texel, views), "texel ({x}, {y}) should see sky: alpha {}", texel[3]);
                 sky_checked += 1;
             }
         }

@@ -13,9 +13,8 @@ fn every_bundled_scene_renders_with_every_method() {
     let gpu = common::gpu();
     for name in ["harbor", "pillars", "grazing"] {
         let scene = common::bundled(name);
-        let mut renderer =
-            Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() })
-                .expect("renderer builds");
+        let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() })
+            .expect("renderer builds");
         for method in Method::paper() {
             let stats = renderer.render(&gpu, &Frame::still(&scene, method, 2.0)).expect("frame renders");
             let colour = renderer.read_colour(&gpu).expect("colour reads back");

@@ -5,8 +5,8 @@
 //! loop of waves_height.comp.
 
 use waterline::gpu::shaders;
-use waterline::method::Method;
 use waterline::gpu::spirv::{self, ShaderStats};
+use waterline::method::Method;
 use waterline::sm2::{self, PS_2_0};
 
 fn stats(module: &str) -> ShaderStats {

@@ -16,12 +16,15 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 ambient;
     vec4 sky_zenith;
     vec4 sky_horizon;
-    // The boxes around what this frame's reflection map shows (METHOD_MARCH,
-    // lib/reflected_bounds.glsl), eye-relative: box n spans
-    // march_box[n] = (min x, min z, max x, max z) and rises from the water
-    // to march_top[n / 4][n % 4].
-    vec4 march_box[24];
-    vec4 march_top[6];
+    // The march's boxes (METHOD_MARCH, lib/reflected_bounds.glsl). Those
+    // around where the scene places its objects are fixed for a renderer's
+    // life, given relative to a scene origin O: eye_from_origin.xyz is C - O.
+    // Those around the objects this frame moves elsewhere are here,
+    // eye-relative: moved_box[n] = (min x, min z, max x, max z), rising
+    // from the water to moved_top[n].
+    vec4 eye_from_origin;
+    vec4 moved_box[4];
+    vec4 moved_top;
     float water_height;    // h - C.y
     float sky_distance;    // d_sky
     float time;            // seconds

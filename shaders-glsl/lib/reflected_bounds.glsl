@@ -1,15 +1,26 @@
-// The boxes around everything the reflection map shows, every one standing
-// on the water (src/passes/frame.rs `march_boxes`: MARCH_BOXES, 24, of
-// them, eye-relative). The includer says where box n is:
-// MARCH_BOX(n), a vec4 (min x, min z, max x, max z), and MARCH_TOP(n), its
-// top. water.frag reads them from the frame's uniforms, so they follow the
-// camera and the objects; optics_test.comp from specialization constants.
+// The boxes around everything the scene places above the water, every one
+// standing on the water (src/passes/frame.rs `march_fixed_constants`:
+// MARCH_BOXES, 24, of them), baked into the pipeline as specialization
+// constants: they do not depend on the camera, so they are fixed for a
+// renderer's life. water.frag gives them relative to the scene origin of
+// `frame.eye_from_origin`; the optics test eye-relative. BOX(n) declares
+// box n's, constant_id 5n to 5n + 4: min x, min z, max x, max z, top.
+#define BOX(n) layout(constant_id = 5 * n) const float B##n##_min_x = 0.0; \
+    layout(constant_id = 5 * n + 1) const float B##n##_min_z = 0.0; \
+    layout(constant_id = 5 * n + 2) const float B##n##_max_x = 0.0; \
+    layout(constant_id = 5 * n + 3) const float B##n##_max_z = 0.0; \
+    layout(constant_id = 5 * n + 4) const float B##n##_top = 0.0;
+BOX(0) BOX(1) BOX(2) BOX(3) BOX(4) BOX(5) BOX(6) BOX(7)
+BOX(8) BOX(9) BOX(10) BOX(11) BOX(12) BOX(13) BOX(14) BOX(15)
+BOX(16) BOX(17) BOX(18) BOX(19) BOX(20) BOX(21) BOX(22) BOX(23)
+#define MARCH_BOX(n) vec4(B##n##_min_x, B##n##_min_z, B##n##_max_x, B##n##_max_z)
+#define MARCH_TOP(n) B##n##_top
 
 vec2 add_to_span(vec2 span, vec2 t) { return t.x <= t.y ? vec2(min(span.x, t.x), max(span.y, t.y)) : span; }
 #define ADD_BOX(n) span = add_to_span(span, standing_box_interval(origin, inv, MARCH_BOX(n), MARCH_TOP(n)));
 
-// The part of R' (from P on the water) that can meet anything the map
-// shows: from where it first enters a box to where it last leaves one; a
+// The part of R' (from P on the water, in the boxes' space) that can meet
+// anything they hold: from where it first enters a box to where it last leaves one; a
 // miss (x > y) where it enters none. A falling ray is taken as rising very
 // slowly (safe_inverse_direction): it can only be given a longer span.
 // Straight-line code: one slab test per box, no reads. src/optics.rs

@@ -380,18 +380,18 @@ impl Context {
             }
         };
         // SAFETY: valid create info.
-        let pipeline_cache = match unsafe { device.create_pipeline_cache(&vk::PipelineCacheCreateInfo::default(), None) }
-        {
-            Ok(cache) => cache,
-            Err(e) => {
-                // SAFETY: the pool and the allocator are the only objects made from the device.
-                unsafe { device.destroy_command_pool(command_pool, None) };
-                drop(allocator);
-                // SAFETY: as above, both are gone.
-                unsafe { device.destroy_device(None) };
-                return Err(Error::vulkan("vkCreatePipelineCache", e));
-            }
-        };
+        let pipeline_cache =
+            match unsafe { device.create_pipeline_cache(&vk::PipelineCacheCreateInfo::default(), None) } {
+                Ok(cache) => cache,
+                Err(e) => {
+                    // SAFETY: the pool and the allocator are the only objects made from the device.
+                    unsafe { device.destroy_command_pool(command_pool, None) };
+                    drop(allocator);
+                    // SAFETY: as above, both are gone.
+                    unsafe { device.destroy_device(None) };
+                    return Err(Error::vulkan("vkCreatePipelineCache", e));
+                }
+            };
 
         let driver = driver_string(&instance, physical_device, &properties);
         let info = DeviceInfo {

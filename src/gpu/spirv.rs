@@ -1179,8 +1179,8 @@ mod tests {
     #[test]
     fn finds_the_frame_uniform_block() {
         let layout = block_layout(compiled("water.vert"), "Frame").unwrap();
-        // std140: four mat4 of 64 bytes, eight vec4 of 16, the arrays of 24
-        // and 6 vec4, four floats, a vec2.
+        // std140: four mat4 of 64 bytes, nine vec4 of 16, an array of 4
+        // vec4, a vec4, four floats, a vec2.
         let sizes = [
             ("view_proj", 64),
             ("reflection_view_proj", 64),
@@ -1194,8 +1194,9 @@ mod tests {
             ("ambient", 16),
             ("sky_zenith", 16),
             ("sky_horizon", 16),
-            ("march_box", 24 * 16),
-            ("march_top", 6 * 16),
+            ("eye_from_origin", 16),
+            ("moved_box", 4 * 16),
+            ("moved_top", 16),
             ("water_height", 4),
             ("sky_distance", 4),
             ("time", 4),
@@ -1213,7 +1214,7 @@ mod tests {
             .collect();
         assert_eq!(layout.name, "Frame");
         assert_eq!(layout.members, expected);
-        assert_eq!(layout.size, 888);
+        assert_eq!(layout.size, 504);
     }
 
     #[test]

@@ -8,16 +8,18 @@ use crate::frame::{Frame, Placement};
 use crate::scene::{cover, Bounds, Scene, Water};
 use crate::views::Views;
 
-/// How many boxes around what the reflection map shows the march reads
-/// (`frame.march_box` in `shaders-glsl/lib/frame.glsl`; `tests/layout.rs`
-/// holds the two to each other). The choice is measured in the README
-/// ("The march's bounds are what make it affordable").
+/// How many boxes around where the scene places its objects the march's
+/// pipeline bakes in (`BOX(0)` to `BOX(23)` in
+/// `shaders-glsl/lib/reflected_bounds.glsl`; `tests/layout.rs` holds the
+/// two to each other). The choice is measured in the README ("The march's
+/// bounds are what make it affordable").
 pub const MARCH_BOXES: usize = 24;
-
+/// How many boxes around the objects a frame moves it reads from the
+/// frame's uniforms (`moved_box` in `shaders-glsl/lib/frame.glsl`).
+pub const MOVED_BOXES: usize = 4;
 /// Per box: min x, min z, max x, max z, top.
 const BOX_FLOATS: usize = 5;
-/// The boxes as specialization constants, as the optics test feeds them to
-/// `optics_test.comp`.
+/// The march's specialization constants, constant_id 0 to this less one.
 pub const MARCH_CONSTANTS: usize = MARCH_BOXES * BOX_FLOATS;
 
 /// The per-frame uniform block, `Frame` in `shaders-glsl/lib/frame.glsl`
@@ -41,10 +43,14 @@ pub struct FrameUniforms {
     pub ambient: [f32; 4],
     pub sky_zenith: [f32; 4],
     pub sky_horizon: [f32; 4],
-    /// Per box: min x, min z, max x, max z, eye-relative (`march_boxes`).
-    pub march_box: [[f32; 4]; MARCH_BOXES],
-    /// Box n's top is `march_top[n / 4][n % 4]`.
-    pub march_top: [[f32; 4]; MARCH_BOXES / 4],
+    /// xyz: the eye relative to the scene origin of the march's fixed
+    /// boxes (`march_origin`).
+    pub eye_from_origin: [f32; 4],
+    /// Per box around an object this frame moved: min x, min z, max x,
+    /// max z, eye-relative (`moved_boxes`).
+    pub moved_box: [[f32; 4]; MOVED_BOXES],
+    /// Their tops.
+    pub moved_top: [f32; MOVED_BOXES],
     /// h - C.y.
     pub water_height: f32,
     /// d_sky.
@@ -93,6 +99,9 @@ pub struct FrameInputs {
     pub main_draws: Vec<usize>,
     /// Water chunks inside the main frustum.
     pub water_chunks: Vec<usize>,
+    /// Whether the frame moves an object its reflection map shows (the
+    /// march then also reads `moved_box`).
+    pub moved: bool,
 }
 
 fn v4(v: glam::Vec3, w: f32) -> [f32; 4] {
@@ -121,12 +130,14 @@ impl FrameInputs {
         let wave_origin = (water.centre / water.tile).fract_gl();
         let (kx, kz) = views.typical_uv_scale();
         let k = frame.lookup.typical_k as f32;
-        let boxes = march_boxes(scene, views, placements);
-        let mut march_box = [[0.0; 4]; MARCH_BOXES];
-        let mut march_top = [[0.0; 4]; MARCH_BOXES / 4];
-        for (n, b) in boxes.iter().enumerate() {
-            march_box[n] = [b[0], b[1], b[2], b[3]];
-            march_top[n / 4][n % 4] = b[4];
+        let mut moved_box = [[0.0; 4]; MOVED_BOXES];
+        let mut moved_top = [0.0; MOVED_BOXES];
+        let moved = moved_boxes(scene, views, placements);
+        let under = [0.0, 0.0, 0.0, 0.0, views.water_height - 1.0];
+        let any_moved = moved.iter().any(|b| *b != under);
+        for (n, b) in moved.iter().enumerate() {
+            moved_box[n] = [b[0], b[1], b[2], b[3]];
+            moved_top[n] = b[4];
         }
         let uniforms = FrameUniforms {
             view_proj: views.view_proj.to_cols_array_2d(),
@@ -141,8 +152,9 @@ impl FrameInputs {
             ambient: v4(scene.sun.ambient, 0.0),
             sky_zenith: v4(scene.sky.zenith, 0.0),
             sky_horizon: v4(scene.sky.horizon, 0.0),
-            march_box,
-            march_top,
+            eye_from_origin: v4((views.eye - march_origin(scene)).as_vec3(), 0.0),
+            moved_box,
+            moved_top,
             water_height,
             sky_distance: views.sky_distance,
             time: frame.time,
@@ -186,7 +198,16 @@ impl FrameInputs {
         }
         let water_chunks =
             (0..water_chunks.len()).filter(|&c| views.may_see(&views.view_proj, &water_chunks[c].bounds)).collect();
-        FrameInputs { uniforms, time: frame.time, pushes, reflection_draws, refraction_draws, main_draws, water_chunks }
+        FrameInputs {
+            uniforms,
+            time: frame.time,
+            pushes,
+            reflection_draws,
+            refraction_draws,
+            main_draws,
+            water_chunks,
+            moved: any_moved,
+        }
     }
 
     pub fn draws(&self, pass: ScenePass) -> &[usize] {
@@ -211,44 +232,90 @@ pub fn reflection_draws(scene: &Scene, views: &Views, placements: &[Placement]) 
         .collect()
 }
 
-/// Boxes around the part above the water of every object drawn in the
-/// reflection map, at most `count` (`scene::cover`), in world space: R'
-/// meets whatever the map shows inside them.
-pub fn reflected_boxes(scene: &Scene, views: &Views, placements: &[Placement], count: usize) -> Vec<Bounds> {
-    let h = scene.water.height;
-    let above: Vec<Bounds> = reflection_draws(scene, views, placements)
-        .iter()
-        .map(|&i| placements[i].bounds)
-        .map(|b| Bounds { min: DVec3::new(b.min.x, b.min.y.max(h), b.min.z), max: b.max })
-        .collect();
-    cover(&above, count)
+/// The scene origin O the march's fixed boxes are given relative to: the
+/// centre of the scene's bounds, so that they and `C - O` keep f32's
+/// precision wherever the scene lies.
+pub fn march_origin(scene: &Scene) -> DVec3 {
+    scene.bounds().centre()
 }
 
-/// The march's boxes for one frame: `MARCH_BOXES` boxes around the part
-/// above the water of everything its reflection map shows
-/// (`reflected_boxes`), eye-relative, each as min x, min z, max x, max z
-/// and top (every box stands on the water). Each is widened by a millionth
-/// of its distance and size, more than rounding to f32 can take away.
-/// Spare slots repeat the first box (a ray's span over the boxes is the
-/// same); with nothing above the water, one box below it, which no rising
-/// ray enters.
+/// The march's specialization constants: `MARCH_BOXES` boxes around the
+/// part above the water of every object where the scene places it
+/// (`scene::cover`), relative to `origin` (`march_origin`, or the eye for a
+/// test), each as min x, min z, max x, max z and top (every box stands on
+/// the water). Each is widened by a millionth of the scene's reach from
+/// `origin` and of its own size: more than rounding a point of the scene,
+/// or a box, to f32 can take away. Spare slots repeat the first box (a
+/// ray's span over the boxes is the same); with nothing above the water,
+/// one box below it, which no rising ray enters.
 ///
-/// They are made anew every frame, so they follow the camera and the
-/// objects (README: what reading them from the uniforms costs).
-pub fn march_boxes(scene: &Scene, views: &Views, placements: &[Placement]) -> [[f32; BOX_FLOATS]; MARCH_BOXES] {
-    let boxes = reflected_boxes(scene, views, placements, MARCH_BOXES);
+/// They do not depend on the camera: one pipeline serves every frame.
+/// Objects a frame moves elsewhere are covered by `moved_boxes` as well.
+pub fn march_fixed_constants(scene: &Scene, origin: DVec3) -> [f32; MARCH_CONSTANTS] {
+    let h = scene.water.height;
+    let above: Vec<Bounds> = scene
+        .objects
+        .iter()
+        .filter(|o| o.bounds.max.y > h)
+        .map(|o| Bounds { min: DVec3::new(o.bounds.min.x, o.bounds.min.y.max(h), o.bounds.min.z), max: o.bounds.max })
+        .collect();
+    let bounds = scene.bounds();
+    let reach = (bounds.min - origin).abs().max((bounds.max - origin).abs()).max_element();
+    let under = [0.0, 0.0, 0.0, 0.0, (h - origin.y) as f32 - 1.0];
+    let boxes = padded(&cover(&above, MARCH_BOXES), origin, reach, MARCH_BOXES, under);
+    let flat: Vec<f32> = boxes.iter().flatten().copied().collect();
+    flat.try_into().expect("MARCH_BOXES boxes of BOX_FLOATS")
+}
+
+/// Boxes around the part above the water of each object this frame places
+/// elsewhere than the scene does and draws in its reflection map, at most
+/// `MOVED_BOXES`, eye-relative, padded as `march_fixed_constants` pads.
+/// Unused slots stand under the water.
+pub fn moved_boxes(scene: &Scene, views: &Views, placements: &[Placement]) -> [[f32; BOX_FLOATS]; MOVED_BOXES] {
+    let h = scene.water.height;
+    let moved: Vec<Bounds> = reflection_draws(scene, views, placements)
+        .into_iter()
+        .filter(|&i| placements[i].transform != scene.objects[i].transform)
+        .map(|i| placements[i].bounds)
+        .map(|b| Bounds { min: DVec3::new(b.min.x, b.min.y.max(h), b.min.z), max: b.max })
+        .collect();
+    let under = [0.0, 0.0, 0.0, 0.0, views.water_height - 1.0];
+    let boxes = cover(&moved, MOVED_BOXES);
+    let reach = boxes
+        .iter()
+        .map(|b| (b.min - views.eye).abs().max((b.max - views.eye).abs()).max_element())
+        .fold(0.0, f64::max);
+    let mut out = padded(&boxes, views.eye, reach, MOVED_BOXES, under);
+    // Unused slots stand under the water rather than repeating a box, so
+    // that a frame that moves nothing reads no box here.
+    for slot in out.iter_mut().skip(boxes.len()) {
+        *slot = under;
+    }
+    out.try_into().expect("MOVED_BOXES boxes")
+}
+
+/// `boxes` relative to `origin` in f32, each widened by a millionth of
+/// `reach` and of its size, then `count` of them: spares repeat the first,
+/// or are `empty` when there is none.
+fn padded(
+    boxes: &[Bounds],
+    origin: DVec3,
+    reach: f64,
+    count: usize,
+    empty: [f32; BOX_FLOATS],
+) -> Vec<[f32; BOX_FLOATS]> {
     let mut out: Vec<[f32; BOX_FLOATS]> = boxes
         .iter()
         .map(|b| {
-            let (lo, hi) = (b.min - views.eye, b.max - views.eye);
-            let pad = 1e-6 * (lo.abs().max(hi.abs()).max_element() + (hi - lo).length());
+            let (lo, hi) = (b.min - origin, b.max - origin);
+            let pad = 1e-6 * (reach.max(lo.abs().max(hi.abs()).max_element()) + (hi - lo).length());
             let (lo, hi) = ((lo - pad).as_vec3(), (hi + pad).as_vec3());
             [lo.x, lo.z, hi.x, hi.z, hi.y]
         })
         .collect();
-    let spare = out.first().copied().unwrap_or([0.0, 0.0, 0.0, 0.0, views.water_height - 1.0]);
-    out.resize(MARCH_BOXES, spare);
-    out.try_into().expect("at most MARCH_BOXES boxes, then spares")
+    let spare = out.first().copied().unwrap_or(empty);
+    out.resize(count, spare);
+    out
 }
 
 /// Whether `bounds` lies wholly under the water's surface, within its
@@ -263,55 +330,48 @@ fn hidden_under_water(bounds: &Bounds, water: &Water) -> bool {
         && bounds.max.z <= hi.y
 }
 
-/// The boxes flattened, box after box, as `optics_test.comp` declares its
-/// specialization constants.
-pub fn march_box_constants(boxes: &[[f32; BOX_FLOATS]; MARCH_BOXES]) -> [f32; MARCH_CONSTANTS] {
-    let flat: Vec<f32> = boxes.iter().flatten().copied().collect();
-    flat.try_into().expect("MARCH_BOXES boxes of BOX_FLOATS")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::frame::place_objects;
-    use crate::views::Views;
+    use glam::DMat4;
 
     fn harbor() -> Scene {
         Scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/harbor.toml"))
             .expect("the harbor scene")
     }
 
-    /// Box `i` of the constants, back in f64: (min, max).
-    fn slot(constants: &[f32], i: usize, h: f64) -> (DVec3, DVec3) {
+    /// Box `i` of flat constants, back in f64 and in world space: (min, max).
+    fn slot(constants: &[f32], i: usize, origin: DVec3, h: f64) -> (DVec3, DVec3) {
         let c = &constants[BOX_FLOATS * i..BOX_FLOATS * (i + 1)];
-        (DVec3::new(c[0] as f64, h, c[1] as f64), DVec3::new(c[2] as f64, c[4] as f64, c[3] as f64))
+        let min = DVec3::new(c[0] as f64, h - origin.y, c[1] as f64) + origin;
+        (min, DVec3::new(c[2] as f64, c[4] as f64, c[3] as f64) + origin)
     }
 
-    /// The harbor's march boxes from its own camera, flattened.
-    fn constants_of(scene: &Scene, views: &Views) -> [f32; MARCH_CONSTANTS] {
-        let placements = place_objects(scene, &[]).expect("the scene's own placement");
-        march_box_constants(&march_boxes(scene, views, &placements))
+    fn above_water(b: &Bounds, h: f64) -> Bounds {
+        Bounds { min: DVec3::new(b.min.x, b.min.y.max(h), b.min.z), max: b.max }
+    }
+
+    fn holds(min: DVec3, max: DVec3, b: &Bounds) -> bool {
+        min.x <= b.min.x && min.z <= b.min.z && max.x >= b.max.x && max.z >= b.max.z && max.y >= b.max.y
     }
 
     #[test]
-    fn march_boxes_hold_everything_the_reflection_map_shows() {
+    fn fixed_march_boxes_hold_everything_above_the_water() {
         let scene = harbor();
-        let views = Views::new(&scene).expect("views");
-        let constants = constants_of(&scene, &views);
-        assert_eq!(constants.len(), MARCH_BOXES * BOX_FLOATS);
+        let origin = march_origin(&scene);
+        let constants = march_fixed_constants(&scene, origin);
         assert!(constants.iter().all(|c| c.is_finite()));
-        let h = views.water_height as f64;
-        let draws = reflection_draws(&scene, &views, &place_objects(&scene, &[]).expect("placed"));
-        assert!(draws.len() > MARCH_BOXES, "harbor has more objects ({}) than boxes: some share", draws.len());
-        for i in draws {
-            let b = scene.objects[i].bounds;
-            let above = Bounds { min: DVec3::new(b.min.x, b.min.y.max(scene.water.height), b.min.z), max: b.max };
-            let (lo, hi) = (above.min - views.eye, above.max - views.eye);
+        let h = scene.water.height;
+        let above: Vec<_> = scene.objects.iter().filter(|o| o.bounds.max.y > h).collect();
+        assert!(above.len() > MARCH_BOXES, "harbor has more objects ({}) than boxes: some share", above.len());
+        for o in above {
+            let b = above_water(&o.bounds, h);
             let held = (0..MARCH_BOXES).any(|k| {
-                let (min, max) = slot(&constants, k, h);
-                min.x <= lo.x && min.z <= lo.z && max.x >= hi.x && max.z >= hi.z && max.y >= hi.y
+                let (min, max) = slot(&constants, k, origin, h);
+                holds(min, max, &b)
             });
-            assert!(held, "{} ({lo} .. {hi}, eye-relative) is in no box", scene.objects[i].name);
+            assert!(held, "{} ({} .. {}) is in no box", o.name, b.min, b.max);
         }
     }
 
@@ -321,7 +381,7 @@ mod tests {
         scene.objects.retain(|o| o.bounds.max.y <= scene.water.height);
         assert!(!scene.objects.is_empty(), "the sea floor stays");
         let views = Views::new(&scene).expect("views");
-        let constants = constants_of(&scene, &views);
+        let constants = march_fixed_constants(&scene, views.eye);
         let h = views.water_height;
         for box_constants in constants.chunks(BOX_FLOATS) {
             assert_eq!(box_constants, [0.0, 0.0, 0.0, 0.0, h - 1.0]);
@@ -339,10 +399,32 @@ mod tests {
         let mut scene = harbor();
         let keep = ["boat", "rock-1", "tower-left"];
         scene.objects.retain(|o| keep.contains(&o.name.as_str()));
-        let views = Views::new(&scene).expect("views");
-        let constants = constants_of(&scene, &views);
+        let constants = march_fixed_constants(&scene, march_origin(&scene));
         let first = &constants[..BOX_FLOATS];
         assert_eq!(constants.chunks(BOX_FLOATS).filter(|c| *c != first).count(), 2, "three boxes, then copies");
         assert!(constants.chunks(BOX_FLOATS).skip(3).all(|c| c == first));
+    }
+
+    /// A frame that moves nothing reads no moved box; one that moves a post
+    /// gets a box around it where it now stands.
+    #[test]
+    fn moved_objects_get_boxes_of_their_own() {
+        let scene = harbor();
+        let views = Views::new(&scene).expect("views");
+        let still = place_objects(&scene, &[]).expect("placed");
+        let under = [0.0, 0.0, 0.0, 0.0, views.water_height - 1.0];
+        assert!(moved_boxes(&scene, &views, &still).iter().all(|b| *b == under));
+
+        let post = scene.objects.iter().position(|o| o.name.starts_with("post")).expect("harbor has posts");
+        let mut transforms: Vec<DMat4> = scene.objects.iter().map(|o| o.transform).collect();
+        transforms[post] = DMat4::from_translation(DVec3::new(1.5, 0.0, -2.0)) * transforms[post];
+        let moved = place_objects(&scene, &transforms).expect("placed");
+        let boxes = moved_boxes(&scene, &views, &moved);
+        assert!(boxes[1..].iter().all(|b| *b == under), "one object moved: one box");
+        let b = above_water(&moved[post].bounds, scene.water.height);
+        let (lo, hi) = (b.min - views.eye, b.max - views.eye);
+        let c = boxes[0];
+        assert!(c[0] as f64 <= lo.x && c[1] as f64 <= lo.z && c[2] as f64 >= hi.x && c[3] as f64 >= hi.z);
+        assert!(c[4] as f64 >= hi.y, "the box reaches the post's top");
     }
 }

@@ -10,11 +10,12 @@ use ash::vk;
 
 use super::geometry::SceneGeometry;
 use super::shared::{self, SharedResources};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
-use crate::gpu::{image, Gpu, Image, Owned};
+use crate::gpu::{image, shaders, spirv, Gpu, Image, Owned};
 use crate::method::{Method, Shading};
+use crate::passes::frame::MARCH_CONSTANTS;
 
 /// The images the water shader samples.
 pub struct WaterInputs<'a> {
@@ -27,11 +28,14 @@ pub struct WaterInputs<'a> {
 /// Fields are declared in the order they are destroyed: dependents first.
 /// Fields named `_x` are held only to be freed with the pass.
 pub struct WaterPass {
-    /// Each (method, analysis) made so far.
-    pipelines: HashMap<(Method, bool), Owned<vk::Pipeline>>,
+    /// Each (method, analysis, reads moved boxes) made so far.
+    pipelines: HashMap<(Method, bool, bool), Owned<vk::Pipeline>>,
     /// The benchmark's floor: the water drawn with a constant colour.
     floor: Option<Owned<vk::Pipeline>>,
     layout: Owned<vk::PipelineLayout>,
+    /// The march's fixed boxes (`frame::march_fixed_constants`), for the
+    /// modules that declare specialization constants.
+    fixed_boxes: [f32; MARCH_CONSTANTS],
     /// The render passes the pipelines are made for (owned by their targets).
     main_pass: vk::RenderPass,
     analysis_pass: Option<vk::RenderPass>,
@@ -53,6 +57,7 @@ impl WaterPass {
         main_pass: vk::RenderPass,
         analysis_pass: Option<vk::RenderPass>,
         with_floor: bool,
+        fixed_boxes: [f32; MARCH_CONSTANTS],
     ) -> Result<WaterPass> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
         let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
@@ -123,6 +128,7 @@ impl WaterPass {
             pipelines: HashMap::new(),
             floor,
             layout,
+            fixed_boxes,
             main_pass,
             analysis_pass,
             set,
@@ -135,8 +141,10 @@ impl WaterPass {
     }
 
     /// Makes the pipeline of `method` (and its analysis variant when the
-    /// renderer has the analysis output) unless it was made before.
-    pub fn prepare(&mut self, gpu: &Gpu, method: Method) -> Result<()> {
+    /// renderer has the analysis output) unless it was made before; with
+    /// `moved`, the variant that also reads the boxes around objects a
+    /// frame moved (the same as the other for a method without boxes).
+    pub fn prepare(&mut self, gpu: &Gpu, method: Method, moved: bool) -> Result<()> {
         // The main view keeps the nearest surface (reverse Z), and its depth
         // test passes at equal depth so that a repeated draw (`bench
         // --water-repeats`) shades again rather than failing it; the water
@@ -148,16 +156,23 @@ impl WaterPass {
             variants.push((true, analysis, vk::CompareOp::GREATER_OR_EQUAL));
         }
         for (analysis, render_pass, compare) in variants {
-            if self.pipelines.contains_key(&(method, analysis)) {
+            if self.pipelines.contains_key(&(method, analysis, moved)) {
                 continue;
             }
             let name = format!("water {method}{} pipeline", if analysis { " analysis" } else { "" });
+            let module = method.fragment_shader(analysis);
+            // Only the modules that declare the boxes are given them.
+            let bytes = shaders::spirv(&module)
+                .ok_or_else(|| Error::Unsupported(format!("no compiled shader module named {module}")))?;
+            let declares_boxes = !spirv::specialization_ids(bytes)?.is_empty();
+            let mut constants = self.fixed_boxes.to_vec();
+            constants.push(if moved { 1.0 } else { 0.0 });
             let pipeline = pipeline::graphics_pipeline(
                 gpu,
                 &GraphicsPipelineDesc {
                     name: &name,
                     vertex_shader: "water.vert",
-                    fragment_shader: &method.fragment_shader(analysis),
+                    fragment_shader: &module,
                     vertex_layout: VertexLayout::WaterGrid,
                     layout: *self.layout,
                     render_pass,
@@ -165,17 +180,17 @@ impl WaterPass {
                     front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                     depth_write: !analysis,
                     depth_compare: compare,
-                    fragment_constants: &[],
+                    fragment_constants: if declares_boxes { &constants } else { &[] },
                 },
             )?;
-            self.pipelines.insert((method, analysis), pipeline);
+            self.pipelines.insert((method, analysis, moved), pipeline);
         }
         Ok(())
     }
 
     /// The methods whose pipelines have been made.
     pub fn prepared(&self) -> Vec<Method> {
-        let mut methods: Vec<Method> = self.pipelines.keys().map(|&(m, _)| m).collect();
+        let mut methods: Vec<Method> = self.pipelines.keys().map(|&(m, _, _)| m).collect();
         methods.sort();
         methods.dedup();
         methods
@@ -193,10 +208,11 @@ impl WaterPass {
         chunks: &[usize],
         shading: Shading,
         analysis: bool,
+        moved: bool,
         repeats: u32,
     ) {
         let pipeline = match shading {
-            Shading::Lookup(method) => self.pipelines.get(&(method, analysis)).map(|p| p.raw()),
+            Shading::Lookup(method) => self.pipelines.get(&(method, analysis, moved)).map(|p| p.raw()),
             Shading::Floor => self.floor.as_ref().map(|p| p.raw()),
         };
         let Some(pipeline) = pipeline else { return };
@@ -211,4 +227,3 @@ impl WaterPass {
         }
     }
 }
-

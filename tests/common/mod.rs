@@ -105,8 +105,8 @@ colour = {colour:?}
 
 /// Renders one frame of `scene` with `method` and returns the renderer for readback.
 pub fn render(gpu: &Gpu, scene: &Scene, method: Method, analysis: bool) -> Renderer {
-    let mut renderer = Renderer::new(gpu, scene, RendererOptions { analysis, ..Default::default() })
-        .expect("renderer builds");
+    let mut renderer =
+        Renderer::new(gpu, scene, RendererOptions { analysis, ..Default::default() }).expect("renderer builds");
     renderer.render(gpu, &Frame::still(scene, method, 1.5)).expect("frame renders");
     renderer
 }
