@@ -105,3 +105,47 @@ fn paired_ratio_interval_brackets_the_median() {
     assert_eq!((s.median, s.mean), (3.0, 3.0));
     assert!((s.p5 - 1.2).abs() < 1e-12 && (s.p95 - 4.8).abs() < 1e-12);
 }
+
+/// `--water-repeats N` draws the water N times a frame and reports it per
+/// draw: N times the water column and the other passes fit in the frame.
+#[test]
+fn repeated_water_is_reported_per_draw() {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bench-repeats");
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .args(["bench", "--scene", "assets/scenes/harbor.toml", "--methods", "dbs", "--frames", "3"])
+        .args(["--warmup", "1", "--water-repeats", "3", "--size", "160x120", "--validate", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run waterline bench");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "bench failed:\n{stderr}");
+    assert!(!stderr.contains("validation error"), "validation errors:\n{stderr}");
+    let csv = std::fs::read_to_string(out.join("frames.csv")).expect("read frames.csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let water = header.iter().position(|h| *h == "water_ms").expect("a water column");
+    let mut rows = 0;
+    for line in lines {
+        let cols: Vec<f64> = line.split(',').skip(2).map(|c| c.parse().expect("a number")).collect();
+        let frame = cols[1];
+        let passes: f64 = cols[2..].iter().sum::<f64>() + 2.0 * cols[water - 2];
+        assert!(cols[water - 2] > 0.0, "no water time: {line}");
+        assert!(
+            passes <= frame + 1e-3,
+            "three water draws and the rest, {passes} ms, exceed the frame's {frame}: {line}"
+        );
+        rows += 1;
+    }
+    assert_eq!(rows, 2 * 3, "floor and dbs, 3 frames each");
+    for bad in ["0", "1001", "x"] {
+        let status = Command::new(env!("CARGO_BIN_EXE_waterline"))
+            .args(["bench", "--scene", "assets/scenes/harbor.toml", "--water-repeats", bad])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("run waterline bench")
+            .status;
+        assert_eq!(status.code(), Some(2), "--water-repeats {bad} is a usage error");
+    }
+}
