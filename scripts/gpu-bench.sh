@@ -7,11 +7,17 @@
 # Frames are submitted back to back (the renderer keeps two in flight, with
 # no fence wait per frame), so that the clocks stay up, and the water pass
 # is drawn WATER_REPEATS times per frame, so that its time resolves
-# microseconds on a fast GPU (the water column is per draw).
+# microseconds on a fast GPU (the water column is per draw; the frame
+# times and ratios are of frames with that many water draws, so they are
+# not comparable with the lavapipe run's, which draws the water once).
 #
 # A data-centre GPU (H100, A100, L40...) has few graphics units beside its
 # compute: its figures are labelled as such and are not a gaming GPU's.
 # Under 8 minutes: FRAMES and WARMUP below are sized for that.
+#
+# On a machine without network, build here and pass the binary:
+#   BIN=target/release/waterline bash scripts/gpu-bench.sh
+# (it then installs nothing and builds nothing).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FRAMES=${FRAMES:-200}
@@ -21,9 +27,13 @@ LAVAPIPE_FRAMES=${LAVAPIPE_FRAMES:-30}
 out=out/gpu-bench
 mkdir -p "$out"
 
-bash scripts/setup.sh
-cargo build --release
-bin=target/release/waterline
+if [ -n "${BIN:-}" ]; then
+  bin=$BIN
+else
+  bash scripts/setup.sh
+  cargo build --release
+  bin=target/release/waterline
+fi
 
 echo "== device"
 if command -v nvidia-smi >/dev/null 2>&1; then
@@ -31,7 +41,7 @@ if command -v nvidia-smi >/dev/null 2>&1; then
     --format=csv | tee "$out/clocks.csv"
   name=$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1)
   case "$name" in
-    *H100*|*H200*|*A100*|*A30*|*A10*|*L40*|*L4*|*V100*|*T4*|*B100*|*B200*|*GH200*)
+    *H100*|*H200*|*A100*|*" A30"*|*" A10"*|*L40*|*" L4"|*" L4 "*|*V100*|*" T4"|*" T4 "*|*B100*|*B200*|*GH200*)
       echo "note: $name is a data-centre GPU: few graphics units; these are not a gaming GPU's figures" \
         | tee "$out/LABEL" ;;
   esac
@@ -43,10 +53,14 @@ $bin info | tee "$out/info.txt"
 # Every Vulkan device the loader sees; the NVIDIA one by name.
 if $bin info --device nvidia >/dev/null 2>&1; then
   echo "== bench on the NVIDIA driver"
-  timeout 300 $bin bench --scene assets/scenes/harbor.toml --methods typical,dbs,dbp,march \
+  # A failed or slow NVIDIA run is reported, and the lavapipe run still goes.
+  if timeout 300 $bin bench --scene assets/scenes/harbor.toml --methods typical,dbs,dbp,march \
     --frames "$FRAMES" --warmup "$WARMUP" --water-repeats "$WATER_REPEATS" --device nvidia \
-    --out "$out/nvidia" | tee "$out/nvidia.txt"
-  if [ -f "$out/LABEL" ]; then cp "$out/LABEL" "$out/nvidia/LABEL"; fi
+    --out "$out/nvidia" | tee "$out/nvidia.txt"; then
+    if [ -f "$out/LABEL" ]; then cp "$out/LABEL" "$out/nvidia/LABEL"; fi
+  else
+    echo "the NVIDIA run failed or ran past 300 s (see above)" | tee -a "$out/nvidia.txt"
+  fi
 else
   echo "no NVIDIA Vulkan device: skipping that run"
 fi

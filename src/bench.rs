@@ -70,7 +70,8 @@ pub struct MethodReport {
     pub fps: f64,
     /// GPU time of the frame (first to last timestamp).
     pub frame_ms: Summary,
-    /// Host time from submit to fence.
+    /// Host time from submit to the host seeing the frame done (with frames
+    /// in flight, that includes queueing behind the frame before).
     pub wall_ms: Summary,
     pub passes: BTreeMap<String, PassSummary>,
     /// Paired by round: this method's frame over typical's in the same round.

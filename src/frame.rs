@@ -84,23 +84,29 @@ pub fn place_objects(scene: &Scene, transforms: &[DMat4]) -> Result<Vec<Placemen
         return Ok(scene.objects.iter().map(|o| Placement { transform: o.transform, bounds: o.bounds }).collect());
     }
     if transforms.len() != scene.objects.len() {
-        return Err(Error::InvalidParameter(format!(
-            "a frame gives {} object transforms; the scene {} has {} objects",
-            transforms.len(),
-            scene.path.display(),
-            scene.objects.len()
-        )));
+        return Err(Error::input(
+            &scene.path,
+            format!(
+                "a frame gives {} object transforms; the scene has {} objects",
+                transforms.len(),
+                scene.objects.len()
+            ),
+        ));
     }
     scene
         .objects
         .iter()
         .zip(transforms)
         .map(|(object, &transform)| {
-            if !transform.is_finite() {
-                return Err(Error::InvalidParameter(format!(
-                    "object '{}' is given a transform with NaN or infinite entries",
-                    object.name
-                )));
+            let determinant = glam::DMat3::from_mat4(transform).determinant();
+            if !transform.is_finite() || determinant.is_nan() || determinant.abs() <= 1e-18 {
+                return Err(Error::input(
+                    &scene.path,
+                    format!(
+                        "a frame gives object '{}' a transform that is not finite or not invertible (determinant {determinant:e})",
+                        object.name
+                    ),
+                ));
             }
             if transform == object.transform {
                 return Ok(Placement { transform, bounds: object.bounds });
@@ -111,11 +117,14 @@ pub fn place_objects(scene: &Scene, transforms: &[DMat4]) -> Result<Vec<Placemen
             }
             let reach = bounds.min.abs().max(bounds.max.abs()).max_element();
             if reach.is_nan() || reach > MAX_COORDINATE {
-                return Err(Error::InvalidParameter(format!(
-                    "object '{}' is moved to {reach:.3e} m from the origin (or to NaN), beyond the {MAX_COORDINATE:.0e} m \
-                     waterline renders",
-                    object.name
-                )));
+                return Err(Error::input(
+                    &scene.path,
+                    format!(
+                        "a frame moves object '{}' {reach:.3e} m from the origin, beyond the {MAX_COORDINATE:.0e} m \
+                         waterline renders",
+                        object.name
+                    ),
+                ));
             }
             Ok(Placement { transform, bounds })
         })

@@ -39,6 +39,13 @@ fn method_help() -> String {
     format!("Reflection lookup, one of: {}", waterline::method::Method::names())
 }
 
+/// The same, one line a method with what it does (`--help`).
+fn method_long_help() -> String {
+    let lines: Vec<String> =
+        waterline::method::Method::every().map(|m| format!("  {:<10} {}", m.name(), m.row().summary)).collect();
+    format!("Reflection lookup, one of:\n{}", lines.join("\n"))
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Render one frame headlessly and write it as a PNG.
@@ -46,7 +53,7 @@ enum Command {
         /// Scene file (TOML), e.g. assets/scenes/harbor.toml.
         #[arg(long, value_name = "FILE")]
         scene: PathBuf,
-        #[arg(long, default_value = "dbs", help = method_help())]
+        #[arg(long, default_value = "dbs", help = method_help(), long_help = method_long_help())]
         method: Method,
         /// Output PNG.
         #[arg(long, value_name = "FILE.png")]

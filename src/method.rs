@@ -7,8 +7,8 @@ use std::str::FromStr;
 
 include!("method_table.rs");
 
-/// Where the water shader looks up the reflection (docs/DESIGN.md, "Where
-/// the reflection is looked up"): one row of [`METHOD_TABLE`].
+/// Where the water shader looks up the reflection (the README lists them,
+/// "What is computed, and where"): one row of [`METHOD_TABLE`].
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Method(u8);
 

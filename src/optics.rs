@@ -185,8 +185,8 @@ pub fn standing_box_interval(origin: Vec3, inv_dir: Vec3, min_xz: Vec2, max_xz: 
 
 /// The part of `R'`, from `origin` on the water along `dir`, that can meet
 /// anything inside the march's boxes: `boxes` holds five floats a box (min
-/// x, min z, max x, max z, top), as `passes::water::march_constants` makes
-/// them. From where the ray first enters a box to where it last leaves one;
+/// x, min z, max x, max z, top), as `passes::frame::march_fixed_constants`
+/// makes them. From where the ray first enters a box to where it last leaves one;
 /// `(sky, 0)`, a miss, where it enters none. `reflected_span` in
 /// `shaders-glsl/lib/reflected_bounds.glsl`, which reads the boxes as
 /// specialization constants.

@@ -29,6 +29,11 @@ use crate::views::{MapLayout, Views};
 /// The GPU passes a frame times, in order.
 pub const PASS_NAMES: [&str; 7] = ["reflection", "refraction", "waves", "water", "objects", "sky", "analysis"];
 
+/// The largest diagonal of a frame's bounds, as a fraction of d_sky: the
+/// water shader takes any d within 0.1 % of d_sky for the sky, so a frame's
+/// distances must stay clear of it.
+const SKY_MARGIN: f64 = 0.8;
+
 /// What a renderer is built with, besides the device and the scene (whose
 /// `size` is the output size). Nothing here belongs to one frame.
 #[derive(Clone, Debug, Default)]
@@ -97,6 +102,8 @@ struct Pending {
 /// what it was made from or refers to. `Drop` first waits for the device.
 pub struct Renderer {
     layout: MapLayout,
+    /// Whether the benchmark's floor pipelines were built.
+    floor: bool,
     /// The views of the last frame submitted.
     views: Views,
     scene: Scene,
@@ -123,7 +130,14 @@ impl Renderer {
     /// time, placement and lookup each frame shows is the frame's
     /// (`render`, `submit`).
     pub fn new(gpu: &Gpu, scene: &Scene, options: RendererOptions) -> Result<Renderer> {
-        let mut layout = MapLayout::new(scene, scene.size, options.max_fov_y.unwrap_or(scene.camera.fov_y))?;
+        let max_fov_y = options.max_fov_y.unwrap_or(scene.camera.fov_y);
+        if !(1.0..=170.0).contains(&max_fov_y.to_degrees()) {
+            return Err(Error::input(
+                &scene.path,
+                format!("the renderer's widest field of view ({:.1} deg) is outside 1..170", max_fov_y.to_degrees()),
+            ));
+        }
+        let mut layout = MapLayout::new(scene, scene.size, max_fov_y)?;
         if options.f32_distances {
             layout.distance_format = vk::Format::R32G32B32A32_SFLOAT;
         }
@@ -181,6 +195,7 @@ impl Renderer {
         }
         Ok(Renderer {
             layout,
+            floor: options.floor,
             views,
             scene: scene.clone(),
             water_repeats: options.water_repeats.max(1),
@@ -215,8 +230,27 @@ impl Renderer {
     /// placement or a method this renderer cannot show is an error, and
     /// nothing is submitted.
     pub fn submit(&mut self, gpu: &Gpu, frame: &Frame) -> Result<(u64, Option<FrameStats>)> {
+        self.check(frame)?;
         let views = Views::for_camera(&self.layout, &self.scene, &frame.camera)?;
         let placements = place_objects(&self.scene, &frame.transforms)?;
+        // d_sky was sized for the scene's bounds (twice their diagonal): a
+        // frame may move objects as far as keeps every d and s, at most the
+        // diagonal of the bounds of what it shows, well short of d_sky.
+        let mut bounds = self.scene.bounds();
+        for p in &placements {
+            bounds.union(&p.bounds);
+        }
+        let diagonal = (bounds.max - bounds.min).length();
+        if diagonal > SKY_MARGIN * self.layout.sky_distance as f64 {
+            return Err(Error::input(
+                &self.scene.path,
+                format!(
+                    "a frame moves objects so far apart ({diagonal:.1} m across) that reflections could reach the sky \
+                     distance the renderer was built with ({:.1} m, twice the scene's diagonal)",
+                    self.layout.sky_distance
+                ),
+            ));
+        }
         let inputs = FrameInputs::new(&self.scene, &views, &placements, &self.geometry.water_chunks, frame);
         if let Shading::Lookup(method) = frame.lookup.shading {
             self.water.prepare(gpu, method, inputs.moved)?;
@@ -237,7 +271,7 @@ impl Renderer {
                 self.geometry.triangles(inputs.draws(ScenePass::Reflection)),
                 self.geometry.triangles(inputs.draws(ScenePass::Refraction)),
                 self.geometry.triangles(inputs.draws(ScenePass::Main)),
-                self.geometry.water_triangles(&inputs.water_chunks),
+                self.geometry.water_triangles(&inputs.water_chunks) * self.water_repeats as u64,
             ],
         };
         self.slots[slot].commands.submit(gpu)?;
@@ -245,6 +279,34 @@ impl Renderer {
         self.next_id += 1;
         self.views = views;
         Ok((id, retired))
+    }
+
+    /// The frame's own numbers, and whether this renderer can shade it.
+    fn check(&self, frame: &Frame) -> Result<()> {
+        let lookup = &frame.lookup;
+        let numbers = [
+            ("time", frame.time as f64),
+            ("typical constant", lookup.typical_k),
+            ("global distance", lookup.global_distance as f64),
+        ];
+        for (what, value) in numbers {
+            if !value.is_finite() {
+                return Err(Error::input(&self.scene.path, format!("a frame's {what} is {value}: it must be finite")));
+            }
+        }
+        if lookup.global_distance <= 0.0 {
+            return Err(Error::input(
+                &self.scene.path,
+                format!("a frame's global distance is {} m: it must be positive", lookup.global_distance),
+            ));
+        }
+        if lookup.shading == Shading::Floor && !self.floor {
+            return Err(Error::InvalidParameter(
+                "a frame asks for the benchmark's floor, which this renderer was built without (RendererOptions::floor)"
+                    .into(),
+            ));
+        }
+        Ok(())
     }
 
     /// Waits for every frame in flight; their stats, oldest first.
@@ -260,8 +322,13 @@ impl Renderer {
 
     /// Waits for the frame in flight in `slot`, if any, and reads its timestamps.
     fn retire(&mut self, gpu: &Gpu, slot: usize) -> Result<Option<FrameStats>> {
-        let Some(pending) = self.slots[slot].pending.take() else { return Ok(None) };
+        if self.slots[slot].pending.is_none() {
+            return Ok(None);
+        }
+        // The frame stays pending until its fence is seen, so that a failed
+        // wait does not let the slot be reused under it.
         self.slots[slot].commands.wait(gpu)?;
+        let Some(pending) = self.slots[slot].pending.take() else { return Ok(None) };
         let wall_ms = pending.submitted.elapsed().as_secs_f64() * 1e3;
         let stamps = self.slots[slot].timestamps.read_ms(gpu)?;
         let mut pass_ms = [0.0; PASS_NAMES.len()];

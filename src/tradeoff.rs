@@ -22,7 +22,7 @@ use crate::error::{Error, Result};
 use crate::frame::{place_objects, Frame, Lookup, DEFAULT_GLOBAL_DISTANCE};
 use crate::gpu::readback::FloatImage;
 use crate::gpu::Gpu;
-use crate::method::{Method, Shading};
+use crate::method::{LookupParameter, Method, Shading};
 use crate::optics;
 use crate::output;
 use crate::passes::FrameInputs;
@@ -382,15 +382,21 @@ fn measure(
     std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.to_path_buf(), source })?;
 
     let typical_k = scene.water.typical_k;
+    // A method that reads the typical constant is measured over a sweep of it.
     let mut entries: Vec<(String, Method, Option<f64>)> = Vec::new();
-    for multiple in TYPICAL_SWEEP.into_iter().filter(|_| options.methods.contains(&Method::TYPICAL)) {
-        let k = typical_k * multiple;
-        let name = if multiple == 1.0 { "typical".to_string() } else { format!("typical-k{k:.2}") };
-        entries.push((name, Method::TYPICAL, Some(k)));
+    for method in options.methods.iter().copied() {
+        if method.reads(LookupParameter::TypicalK) {
+            for multiple in TYPICAL_SWEEP {
+                let k = typical_k * multiple;
+                let name =
+                    if multiple == 1.0 { method.name().to_string() } else { format!("{}-k{k:.2}", method.name()) };
+                entries.push((name, method, Some(k)));
+            }
+        } else {
+            entries.push((method.name().to_string(), method, None));
+        }
     }
-    for method in options.methods.iter().copied().filter(|m| *m != Method::TYPICAL) {
-        entries.push((method.name().to_string(), method, None));
-    }
+    entries.sort_by_key(|(_, method, _)| !method.reads(LookupParameter::TypicalK));
 
     // Each variant's shader model, measured from its SPIR-V.
     let budgets = crate::sm2::water_variants()?;

@@ -139,6 +139,23 @@ fn repeated_water_is_reported_per_draw() {
         rows += 1;
     }
     assert_eq!(rows, 2 * 3, "floor and dbs, 3 frames each");
+    // The water really is drawn three times: its triangles count thrice
+    // against a run that draws it once.
+    let water_triangles = |dir: &std::path::Path| {
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("bench.json")).expect("read")).expect("parses");
+        field(&json, "triangles_per_frame.water").as_u64().expect("a count")
+    };
+    let once = out.with_file_name("bench-repeats-once");
+    let status = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .args(["bench", "--scene", "assets/scenes/harbor.toml", "--methods", "dbs", "--frames", "2"])
+        .args(["--warmup", "0", "--size", "160x120", "--out"])
+        .arg(&once)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .status()
+        .expect("run waterline bench");
+    assert!(status.success());
+    assert_eq!(water_triangles(&out), 3 * water_triangles(&once));
     for bad in ["0", "1001", "x"] {
         let status = Command::new(env!("CARGO_BIN_EXE_waterline"))
             .args(["bench", "--scene", "assets/scenes/harbor.toml", "--water-repeats", bad])

@@ -41,8 +41,8 @@ fn harbor_and_cameras() -> (Scene, [Camera; 3]) {
     (scene, [own, low, high])
 }
 
-/// Mean of the analysis images' differences (uv and d), over pixels that
-/// are water in both.
+/// How many pixels are water in both analysis images, and how many texels
+/// differ at all.
 fn analysis_difference(a: &[[f32; 4]], b: &[[f32; 4]]) -> (usize, usize) {
     let water = |t: &[f32; 4]| t.iter().any(|c| *c != 0.0);
     let both = a.iter().zip(b).filter(|(x, y)| water(x) && water(y)).count();
@@ -101,14 +101,81 @@ fn a_frame_camera_is_checked_like_the_scene_camera() {
         assert!(message.contains(expected), "{message}");
         assert!(message.contains("harbor.toml"), "{message}");
     }
+    // The frame's own numbers and placement.
+    let still = Frame::still(&scene, Method::DBS, 0.0);
+    let mut singular: Vec<_> = scene.objects.iter().map(|o| o.transform).collect();
+    singular[3] = glam::DMat4::from_scale(DVec3::new(1.0, 0.0, 1.0)) * singular[3];
+    let far: Vec<_> =
+        scene.objects.iter().map(|o| glam::DMat4::from_translation(DVec3::new(5e3, 0.0, 0.0)) * o.transform).collect();
+    let mut nan_k = still.clone();
+    nan_k.lookup.typical_k = f64::NAN;
+    let mut no_distance = still.clone();
+    no_distance.lookup.global_distance = 0.0;
+    let frames = [
+        (Frame { time: f32::INFINITY, ..still.clone() }, "time is inf"),
+        (nan_k, "typical constant is NaN"),
+        (no_distance, "must be positive"),
+        (Frame { transforms: singular, ..still.clone() }, "not invertible"),
+        (Frame { transforms: far, ..still.clone() }, "sky distance"),
+    ];
+    for (frame, expected) in frames {
+        let message = renderer.render(&gpu, &frame).expect_err("a bad frame is refused").to_string();
+        assert!(message.contains(expected) && message.contains("harbor.toml"), "{message}");
+        assert_eq!(message.lines().count(), 1, "{message}");
+    }
+    let floor = renderer.render(&gpu, &still.clone().with_shading(waterline::method::Shading::Floor));
+    assert!(floor.expect_err("no floor was built").to_string().contains("floor"));
     // The renderer still renders a good frame afterwards.
-    renderer.render(&gpu, &Frame::still(&scene, Method::DBS, 0.0)).expect("a good frame");
+    renderer.render(&gpu, &still).expect("a good frame");
     drop(renderer);
+    // And a renderer's widest field of view is checked when it is built.
+    for fov in [f64::NAN, 0.0, 3.5] {
+        let options = RendererOptions { max_fov_y: Some(fov), ..Default::default() };
+        let message = Renderer::new(&gpu, &scene, options).err().expect("refused").to_string();
+        assert!(message.contains("widest field of view"), "{message}");
+    }
     common::finish(&gpu);
 }
 
-/// Moving an object moves its march box: a post lifted out of the water by
-/// a frame's transforms is reflected where it stands in that frame.
+/// Two frames in flight: the second, submitted before the first is waited
+/// for, shows what it shows alone. Each slot has its own uniforms.
+#[test]
+fn frames_in_flight_do_not_mix() {
+    let gpu = common::gpu();
+    let (scene, cameras) = harbor_and_cameras();
+    let options = RendererOptions { analysis: true, ..Default::default() };
+    let mut renderer = Renderer::new(&gpu, &scene, options.clone()).expect("renderer");
+    let first = Frame::still(&scene, Method::MARCH, 0.25).with_camera(cameras[1]);
+    let second = Frame::still(&scene, Method::DBS, 2.5).with_camera(cameras[2]);
+    let (a, none) = renderer.submit(&gpu, &first).expect("submitted");
+    assert!(none.is_none(), "nothing was in flight before");
+    let (b, none) = renderer.submit(&gpu, &second).expect("submitted");
+    assert!(none.is_none(), "two slots: the first is still in flight");
+    let done = renderer.finish(&gpu).expect("finished");
+    assert_eq!(
+        done.iter().map(|s| (s.id, s.shading)).collect::<Vec<_>>(),
+        [(a, waterline::method::Shading::Lookup(Method::MARCH)), (b, waterline::method::Shading::Lookup(Method::DBS))]
+    );
+    let colour = waterline::output::colour_image(&renderer.read_colour(&gpu).expect("colour"));
+    let analysis = renderer.read_analysis(&gpu).expect("analysis").expect("asked for").texels;
+
+    let mut alone = Renderer::new(&gpu, &scene, options).expect("renderer");
+    let (own_colour, own_analysis) = shot(&gpu, &mut alone, &second);
+    assert_eq!(flip_mean(&own_colour, &colour), 0.0);
+    assert_eq!(analysis_difference(&own_analysis, &analysis).1, 0);
+    // A third frame reuses the first's slot, and returns its stats.
+    let (_, retired) = renderer.submit(&gpu, &first).expect("submitted");
+    let (_, retired_too) = renderer.submit(&gpu, &second).expect("submitted");
+    assert!(retired.is_none() && retired_too.is_none(), "finish emptied both slots");
+    let (_, retired) = renderer.submit(&gpu, &first).expect("submitted");
+    assert_eq!(retired.map(|s| s.shading), Some(waterline::method::Shading::Lookup(Method::MARCH)));
+    renderer.finish(&gpu).expect("finished");
+    drop((renderer, alone));
+    common::finish(&gpu);
+}
+
+/// Objects a frame moves are drawn where it puts them, and transforms equal
+/// to the scene's own are the scene's placement.
 #[test]
 fn moved_objects_move_in_every_pass() {
     let gpu = common::gpu();
@@ -151,6 +218,8 @@ fn moved_objects_are_marched_as_placed_objects_are() {
         .collect();
     let options = RendererOptions { analysis: true, ..Default::default() };
     let mut renderer = Renderer::new(&gpu, &scene, options.clone()).expect("renderer");
+    let size = renderer.layout().reflection_size;
+    let map = size.width.max(size.height) as f32;
     let frame = Frame { transforms: moved.clone(), ..Frame::still(&scene, Method::MARCH, 0.5) };
     let (colour, analysis) = shot(&gpu, &mut renderer, &frame);
     drop(renderer);
@@ -170,7 +239,6 @@ fn moved_objects_are_marched_as_placed_objects_are() {
     drop(own);
     let flip = flip_mean(&own_colour, &colour);
     // Lookups more than a map pixel apart (uv in the analysis' xy).
-    let map = 256.0 * 1.1;
     let far: usize = analysis
         .iter()
         .zip(&own_analysis)

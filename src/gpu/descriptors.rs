@@ -28,15 +28,19 @@ pub fn set_layout(gpu: &Gpu, name: &str, bindings: &[Binding]) -> Result<Owned<v
     }
 }
 
-/// A pool for `max_sets` sets; they are freed with it.
-pub fn pool(gpu: &Gpu, name: &str, max_sets: u32) -> Result<Owned<vk::DescriptorPool>> {
-    let n = max_sets.max(1) * 4;
-    let sizes = [
-        vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: n },
-        vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: n },
-        vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: n },
-    ];
-    let info = vk::DescriptorPoolCreateInfo::default().max_sets(max_sets.max(1)).pool_sizes(&sizes);
+/// A pool for `max_sets` sets of the layout made from `bindings`; they are
+/// freed with it. It holds exactly as many descriptors of each type as
+/// those sets need.
+pub fn pool(gpu: &Gpu, name: &str, max_sets: u32, bindings: &[Binding]) -> Result<Owned<vk::DescriptorPool>> {
+    let max_sets = max_sets.max(1);
+    let mut sizes: Vec<vk::DescriptorPoolSize> = Vec::new();
+    for &(_, ty, _) in bindings {
+        match sizes.iter_mut().find(|s| s.ty == ty) {
+            Some(size) => size.descriptor_count += max_sets,
+            None => sizes.push(vk::DescriptorPoolSize { ty, descriptor_count: max_sets }),
+        }
+    }
+    let info = vk::DescriptorPoolCreateInfo::default().max_sets(max_sets).pool_sizes(&sizes);
     // SAFETY: valid create info; the pool is new.
     unsafe { Owned::create(gpu, name, "vkCreateDescriptorPool", |device| device.create_descriptor_pool(&info, None)) }
 }

@@ -4,8 +4,10 @@
 //! outlives everything made from it.
 
 use std::ffi::{c_void, CStr, CString};
+use std::marker::PhantomData;
 use std::mem::ManuallyDrop;
 use std::ops::Deref;
+use std::rc::Rc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
@@ -74,8 +76,11 @@ pub struct DeviceInfo {
 
 /// A shared handle to the context: cloning it is cheap, and the context is
 /// destroyed when the last handle (the last GPU object made from it) drops.
+/// It stays on the thread that made it (neither `Send` nor `Sync`): the
+/// queue and the command pool that every handle reaches must not be used
+/// from two threads at once, and nothing here locks them.
 #[derive(Clone)]
-pub struct Gpu(Arc<Context>);
+pub struct Gpu(Arc<Context>, PhantomData<Rc<()>>);
 
 impl Deref for Gpu {
     type Target = Context;
@@ -269,7 +274,7 @@ impl Gpu {
                 instance.destroy_instance(None);
             }
         }
-        Ok(Gpu(Arc::new(result?)))
+        Ok(Gpu(Arc::new(result?), PhantomData))
     }
 
     /// The validation log, which stays readable after the context is gone.

@@ -132,9 +132,7 @@ impl FrameInputs {
         let k = frame.lookup.typical_k as f32;
         let mut moved_box = [[0.0; 4]; MOVED_BOXES];
         let mut moved_top = [0.0; MOVED_BOXES];
-        let moved = moved_boxes(scene, views, placements);
-        let under = [0.0, 0.0, 0.0, 0.0, views.water_height - 1.0];
-        let any_moved = moved.iter().any(|b| *b != under);
+        let (moved, moved_count) = moved_boxes(scene, views, placements);
         for (n, b) in moved.iter().enumerate() {
             moved_box[n] = [b[0], b[1], b[2], b[3]];
             moved_top[n] = b[4];
@@ -206,7 +204,7 @@ impl FrameInputs {
             refraction_draws,
             main_draws,
             water_chunks,
-            moved: any_moved,
+            moved: moved_count > 0,
         }
     }
 
@@ -245,7 +243,9 @@ pub fn march_origin(scene: &Scene) -> DVec3 {
 /// test), each as min x, min z, max x, max z and top (every box stands on
 /// the water). Each is widened by a millionth of the scene's reach from
 /// `origin` and of its own size: more than rounding a point of the scene,
-/// or a box, to f32 can take away. Spare slots repeat the first box (a
+/// or a box, to f32 can take away. (A camera far outside the scene adds
+/// the rounding of `C - O` to the ray's origin, a few ten-millionths of
+/// that distance: a ray grazing a box's edge may then be taken to miss it.) Spare slots repeat the first box (a
 /// ray's span over the boxes is the same); with nothing above the water,
 /// one box below it, which no rising ray enters.
 ///
@@ -270,8 +270,12 @@ pub fn march_fixed_constants(scene: &Scene, origin: DVec3) -> [f32; MARCH_CONSTA
 /// Boxes around the part above the water of each object this frame places
 /// elsewhere than the scene does and draws in its reflection map, at most
 /// `MOVED_BOXES`, eye-relative, padded as `march_fixed_constants` pads.
-/// Unused slots stand under the water.
-pub fn moved_boxes(scene: &Scene, views: &Views, placements: &[Placement]) -> [[f32; BOX_FLOATS]; MOVED_BOXES] {
+/// Unused slots stand under the water. Also how many slots are used.
+pub fn moved_boxes(
+    scene: &Scene,
+    views: &Views,
+    placements: &[Placement],
+) -> ([[f32; BOX_FLOATS]; MOVED_BOXES], usize) {
     let h = scene.water.height;
     let moved: Vec<Bounds> = reflection_draws(scene, views, placements)
         .into_iter()
@@ -291,7 +295,7 @@ pub fn moved_boxes(scene: &Scene, views: &Views, placements: &[Placement]) -> [[
     for slot in out.iter_mut().skip(boxes.len()) {
         *slot = under;
     }
-    out.try_into().expect("MOVED_BOXES boxes")
+    (out.try_into().expect("MOVED_BOXES boxes"), boxes.len())
 }
 
 /// `boxes` relative to `origin` in f32, each widened by a millionth of
@@ -413,18 +417,50 @@ mod tests {
         let views = Views::new(&scene).expect("views");
         let still = place_objects(&scene, &[]).expect("placed");
         let under = [0.0, 0.0, 0.0, 0.0, views.water_height - 1.0];
-        assert!(moved_boxes(&scene, &views, &still).iter().all(|b| *b == under));
+        let (boxes, count) = moved_boxes(&scene, &views, &still);
+        assert_eq!(count, 0);
+        assert!(boxes.iter().all(|b| *b == under));
 
         let post = scene.objects.iter().position(|o| o.name.starts_with("post")).expect("harbor has posts");
         let mut transforms: Vec<DMat4> = scene.objects.iter().map(|o| o.transform).collect();
         transforms[post] = DMat4::from_translation(DVec3::new(1.5, 0.0, -2.0)) * transforms[post];
         let moved = place_objects(&scene, &transforms).expect("placed");
-        let boxes = moved_boxes(&scene, &views, &moved);
-        assert!(boxes[1..].iter().all(|b| *b == under), "one object moved: one box");
+        let (boxes, count) = moved_boxes(&scene, &views, &moved);
+        assert_eq!(count, 1, "one object moved: one box");
+        assert!(boxes[1..].iter().all(|b| *b == under), "the others stand under the water");
         let b = above_water(&moved[post].bounds, scene.water.height);
         let (lo, hi) = (b.min - views.eye, b.max - views.eye);
         let c = boxes[0];
         assert!(c[0] as f64 <= lo.x && c[1] as f64 <= lo.z && c[2] as f64 >= hi.x && c[3] as f64 >= hi.z);
         assert!(c[4] as f64 >= hi.y, "the box reaches the post's top");
+    }
+
+    /// The fixed boxes given relative to the scene's centre, with the ray's
+    /// origin moved by `C - O` as water.frag moves it, give the spans the
+    /// same boxes give eye-relative.
+    #[test]
+    fn scene_relative_boxes_give_the_eye_relative_spans() {
+        let scene = harbor();
+        let views = Views::new(&scene).expect("views");
+        let origin = march_origin(&scene);
+        let relative = march_fixed_constants(&scene, origin);
+        let eye = march_fixed_constants(&scene, views.eye);
+        let offset = (views.eye - origin).as_vec3();
+        let mut met = 0;
+        for i in 0..400 {
+            let (x, z) = (-30.0 + (i % 20) as f32 * 3.0, -60.0 + (i / 20) as f32 * 4.0);
+            let p = glam::Vec3::new(x, views.water_height, z);
+            let dir = glam::Vec3::new(0.3 * (i as f32).sin(), 0.2 + 0.1 * (i % 7) as f32, -1.0).normalize();
+            let (a0, a1) = crate::optics::reflected_span(p + offset, dir, &relative, views.sky_distance);
+            let (b0, b1) = crate::optics::reflected_span(p, dir, &eye, views.sky_distance);
+            assert_eq!(a0 <= a1, b0 <= b1, "ray {i}: one space meets a box, the other not");
+            if a0 <= a1 {
+                met += 1;
+                for (a, b) in [(a0, b0), (a1, b1)] {
+                    assert!((a - b).abs() <= 1e-3 * b.abs().max(1.0), "ray {i}: {a} against {b}");
+                }
+            }
+        }
+        assert!(met > 20, "only {met} rays meet a box");
     }
 }

@@ -32,7 +32,8 @@ impl FresnelTable {
         let stage = vk::ShaderStageFlags::COMPUTE;
         let set_layout =
             descriptors::set_layout(gpu, "fresnel set layout", &[(0, vk::DescriptorType::STORAGE_IMAGE, stage)])?;
-        let pool = descriptors::pool(gpu, "fresnel descriptor pool", 1)?;
+        let pool =
+            descriptors::pool(gpu, "fresnel descriptor pool", 1, &[(0, vk::DescriptorType::STORAGE_IMAGE, stage)])?;
         let set = descriptors::allocate(gpu, *pool, *set_layout, "fresnel set")?;
         descriptors::write(gpu, set, &[(0, Resource::Storage(image.view))]);
         let layout = pipeline::pipeline_layout(gpu, "fresnel layout", &[*set_layout], 16, stage)?;

@@ -91,7 +91,12 @@ impl SceneGeometry {
             &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)],
         )?;
         let mut textures = vec![image::upload_rgba8(gpu, "white texel", 1, 1, &[255, 255, 255, 255])?];
-        let pool = descriptors::pool(gpu, "material descriptor pool", scene.objects.len() as u32 + 1)?;
+        let pool = descriptors::pool(
+            gpu,
+            "material descriptor pool",
+            scene.objects.len() as u32 + 1,
+            &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)],
+        )?;
         let mut material_sets = Vec::new();
         for object in &scene.objects {
             let view = match &object.texture {

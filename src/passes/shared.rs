@@ -34,9 +34,9 @@ pub struct SharedResources {
 impl SharedResources {
     pub fn new(gpu: &Gpu, material_layout: vk::DescriptorSetLayout) -> Result<SharedResources> {
         let all_graphics = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        let frame_layout =
-            descriptors::set_layout(gpu, "frame set layout", &[(0, vk::DescriptorType::UNIFORM_BUFFER, all_graphics)])?;
-        let pool = descriptors::pool(gpu, "frame descriptor pool", FRAMES_IN_FLIGHT as u32)?;
+        let bindings = [(0, vk::DescriptorType::UNIFORM_BUFFER, all_graphics)];
+        let frame_layout = descriptors::set_layout(gpu, "frame set layout", &bindings)?;
+        let pool = descriptors::pool(gpu, "frame descriptor pool", FRAMES_IN_FLIGHT as u32, &bindings)?;
         let mut uniforms = Vec::new();
         let mut frame_sets = Vec::new();
         for slot in 0..FRAMES_IN_FLIGHT {

@@ -61,21 +61,18 @@ impl WaterPass {
     ) -> Result<WaterPass> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
         let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
-        let set_layout = descriptors::set_layout(
-            gpu,
-            "water set layout",
-            &[
-                (0, sampled, fragment),
-                (1, sampled, fragment),
-                (2, sampled, fragment),
-                (3, sampled, fragment),
-                (4, sampled, fragment),
-                (5, sampled, fragment),
-            ],
-        )?;
+        let bindings = [
+            (0, sampled, fragment),
+            (1, sampled, fragment),
+            (2, sampled, fragment),
+            (3, sampled, fragment),
+            (4, sampled, fragment),
+            (5, sampled, fragment),
+        ];
+        let set_layout = descriptors::set_layout(gpu, "water set layout", &bindings)?;
         let layout =
             pipeline::pipeline_layout(gpu, "water pipeline layout", &[*shared.frame_layout, *set_layout], 0, fragment)?;
-        let pool = descriptors::pool(gpu, "water descriptor pool", 1)?;
+        let pool = descriptors::pool(gpu, "water descriptor pool", 1, &bindings)?;
         let set = descriptors::allocate(gpu, *pool, *set_layout, "water set")?;
         let clamp_sampler = image::create_sampler(
             gpu,
@@ -148,25 +145,31 @@ impl WaterPass {
         // The main view keeps the nearest surface (reverse Z), and its depth
         // test passes at equal depth so that a repeated draw (`bench
         // --water-repeats`) shades again rather than failing it; the water
-        // grid never covers a pixel twice in one draw. The
-        // analysis image is drawn over the main pass's depth: the water
-        // shows where its own depth is what the main pass kept.
-        let mut variants = vec![(false, self.main_pass, vk::CompareOp::GREATER_OR_EQUAL)];
+        // grid never covers a pixel twice in one draw. The analysis image is
+        // drawn over the main pass's depth: the water shows where its own
+        // depth is what the main pass kept.
+        let mut variants = vec![(false, self.main_pass)];
         if let Some(analysis) = self.analysis_pass {
-            variants.push((true, analysis, vk::CompareOp::GREATER_OR_EQUAL));
+            variants.push((true, analysis));
         }
-        for (analysis, render_pass, compare) in variants {
-            if self.pipelines.contains_key(&(method, analysis, moved)) {
-                continue;
-            }
-            let name = format!("water {method}{} pipeline", if analysis { " analysis" } else { "" });
+        for (analysis, render_pass) in variants {
             let module = method.fragment_shader(analysis);
-            // Only the modules that declare the boxes are given them.
+            // Only the modules that declare the boxes are given them, and
+            // only they have a variant for frames that move objects.
             let bytes = shaders::spirv(&module)
                 .ok_or_else(|| Error::Unsupported(format!("no compiled shader module named {module}")))?;
             let declares_boxes = !spirv::specialization_ids(bytes)?.is_empty();
+            let key = (method, analysis, moved && declares_boxes);
+            if self.pipelines.contains_key(&key) {
+                continue;
+            }
+            let name = format!(
+                "water {method}{}{} pipeline",
+                if analysis { " analysis" } else { "" },
+                if key.2 { " (moved objects)" } else { "" }
+            );
             let mut constants = self.fixed_boxes.to_vec();
-            constants.push(if moved { 1.0 } else { 0.0 });
+            constants.push(if key.2 { 1.0 } else { 0.0 });
             let pipeline = pipeline::graphics_pipeline(
                 gpu,
                 &GraphicsPipelineDesc {
@@ -179,11 +182,11 @@ impl WaterPass {
                     cull_mode: vk::CullModeFlags::NONE,
                     front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                     depth_write: !analysis,
-                    depth_compare: compare,
+                    depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
                     fragment_constants: if declares_boxes { &constants } else { &[] },
                 },
             )?;
-            self.pipelines.insert((method, analysis, moved), pipeline);
+            self.pipelines.insert(key, pipeline);
         }
         Ok(())
     }
@@ -212,7 +215,11 @@ impl WaterPass {
         repeats: u32,
     ) {
         let pipeline = match shading {
-            Shading::Lookup(method) => self.pipelines.get(&(method, analysis, moved)).map(|p| p.raw()),
+            Shading::Lookup(method) => self
+                .pipelines
+                .get(&(method, analysis, moved))
+                .or_else(|| self.pipelines.get(&(method, analysis, false)))
+                .map(|p| p.raw()),
             Shading::Floor => self.floor.as_ref().map(|p| p.raw()),
         };
         let Some(pipeline) = pipeline else { return };

@@ -61,12 +61,9 @@ impl WavesPass {
             },
         )?;
         let stage = vk::ShaderStageFlags::COMPUTE;
-        let set_layout = descriptors::set_layout(
-            gpu,
-            "waves set layout",
-            &[(0, vk::DescriptorType::STORAGE_IMAGE, stage), (1, vk::DescriptorType::STORAGE_IMAGE, stage)],
-        )?;
-        let pool = descriptors::pool(gpu, "waves descriptor pool", 1)?;
+        let bindings = [(0, vk::DescriptorType::STORAGE_IMAGE, stage), (1, vk::DescriptorType::STORAGE_IMAGE, stage)];
+        let set_layout = descriptors::set_layout(gpu, "waves set layout", &bindings)?;
+        let pool = descriptors::pool(gpu, "waves descriptor pool", 1, &bindings)?;
         let set = descriptors::allocate(gpu, *pool, *set_layout, "waves set")?;
         descriptors::write(
             gpu,
