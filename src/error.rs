@@ -61,6 +61,29 @@ impl Error {
         }
     }
 
+    /// The command's exit status for this error (README, "Exit status"):
+    /// 1 bad input or a request too large, 3 no usable device or a device
+    /// lost, 4 a validation error. (2, a malformed command line, is the
+    /// argument parser's.)
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::NoLoader(_)
+            | Error::NoDevice(_)
+            | Error::NoValidationLayer
+            | Error::DeviceLost { .. }
+            | Error::Vulkan { .. }
+            | Error::Unsupported(_)
+            | Error::Injected(_) => 3,
+            Error::Validation(..) => 4,
+            Error::OutOfMemory { .. }
+            | Error::Allocation { .. }
+            | Error::Input { .. }
+            | Error::InvalidParameter(_)
+            | Error::Io { .. }
+            | Error::NonFinite { .. } => 1,
+        }
+    }
+
     pub fn input(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
         Error::Input { path: path.into(), message: message.into() }
     }

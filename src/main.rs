@@ -62,7 +62,7 @@ enum Command {
         #[arg(long, value_name = "WxH", value_parser = parse_size)]
         size: Option<[u32; 2]>,
         /// Time in seconds at which the waves are frozen.
-        #[arg(long, default_value_t = 0.0)]
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
         time: f32,
         /// Also write the intermediate targets as PNGs into DIR.
         #[arg(long, value_name = "DIR")]
@@ -123,7 +123,7 @@ enum Command {
         #[arg(long, value_name = "WxH", value_parser = parse_size)]
         size: Option<[u32; 2]>,
         /// Time in seconds of the analysed frame.
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
         time: f32,
         #[command(flatten)]
         gpu: GpuArgs,
@@ -146,10 +146,17 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("waterline: error: {e}");
-            ExitCode::FAILURE
+            eprintln!("waterline: error: {}", one_line(&e.to_string()));
+            ExitCode::from(e.exit_code())
         }
     }
+}
+
+/// `message` on one line, with nothing a terminal acts on: control
+/// characters (a newline or an escape sequence in a file or object name)
+/// are written as escapes.
+fn one_line(message: &str) -> String {
+    message.chars().map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() }).collect()
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -190,6 +197,12 @@ fn render(
     check_time(time)?;
     if out.extension().and_then(|e| e.to_str()).map(|e| e.eq_ignore_ascii_case("png")) != Some(true) {
         return Err(Error::InvalidParameter(format!("--out {}: the output must be a .png file", out.display())));
+    }
+    // An output never replaces an input.
+    if let (Ok(a), Ok(b)) = (std::fs::canonicalize(out), std::fs::canonicalize(scene_path)) {
+        if a == b {
+            return Err(Error::InvalidParameter(format!("--out {}: that is the scene file", out.display())));
+        }
     }
     let mut scene = Scene::load(scene_path)?;
     if let Some(size) = size {

@@ -333,6 +333,42 @@ pub struct Scene {
     pub objects: Vec<Object>,
 }
 
+/// The largest scene file read, in bytes.
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+/// The largest model (OBJ or MTL) file read, in bytes.
+pub const MAX_MODEL_BYTES: u64 = 1 << 30;
+/// The largest texture file read, in bytes.
+pub const MAX_TEXTURE_BYTES: u64 = 256 << 20;
+/// The largest colour component a scene may give (HDR: a sun may be bright).
+pub const MAX_COLOUR: f64 = 1.0e4;
+/// The largest typical constant, in main-view uv per unit of N'.xz: N'.xz
+/// is below 1, so beyond this every lookup leaves the map.
+pub const MAX_TYPICAL_K: f64 = 100.0;
+
+/// Reads `path` whole, if it is a regular file of at most `limit` bytes:
+/// a device, a pipe or a directory is refused before anything is read, and
+/// a file that grows while it is read stops at the limit.
+pub fn read_bounded(path: &Path, what: &str, limit: u64) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    if !meta.is_file() {
+        return Err(Error::input(path, format!("the {what} is not a regular file")));
+    }
+    if meta.len() > limit {
+        return Err(Error::input(
+            path,
+            format!("the {what} is {} bytes, more than the {limit} waterline reads", meta.len()),
+        ));
+    }
+    let file = std::fs::File::open(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    let mut bytes = Vec::new();
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    if bytes.len() as u64 > limit {
+        return Err(Error::input(path, format!("the {what} grew past the {limit} bytes waterline reads")));
+    }
+    Ok(bytes)
+}
+
 /// The largest output side the command line and scenes accept.
 pub const MAX_OUTPUT_SIDE: u32 = 16384;
 /// The largest texture side a scene may use.
@@ -345,7 +381,8 @@ pub const MAX_COORDINATE: f64 = 1.0e9;
 impl Scene {
     /// Loads and checks a scene file and every model and texture it names.
     pub fn load(path: &Path) -> Result<Scene> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        let bytes = read_bounded(path, "scene file", MAX_SCENE_BYTES)?;
+        let text = String::from_utf8(bytes).map_err(|_| Error::input(path, "the scene file is not UTF-8 text"))?;
         Scene::from_toml(path, &text)
     }
 
@@ -436,7 +473,13 @@ impl Scene {
             colour: colour(path, "water.colour", w.colour)?,
             density,
             ior,
-            typical_k: finite(path, "water.typical_k", w.typical_k)?,
+            typical_k: {
+                let k = finite(path, "water.typical_k", w.typical_k)?;
+                if !(0.0..=MAX_TYPICAL_K).contains(&k) {
+                    return Err(bad(format!("water.typical_k = {k} is outside 0..{MAX_TYPICAL_K}")));
+                }
+                k
+            },
             waves,
         };
         if water.max_slope() > 2.0 {
@@ -477,6 +520,9 @@ impl Scene {
             }
             let rotation = finite(path, &field("rotation_y_degrees"), o.rotation_y_degrees)?.to_radians();
             let colour = colour(path, &field("colour"), o.colour)?;
+            if o.model.as_os_str().is_empty() {
+                return Err(bad(format!("{} is empty: name an OBJ file", field("model"))));
+            }
             let model_path = base.join(&o.model);
             let mesh = match mesh_by_path.get(&model_path) {
                 Some(&m) => m,
@@ -490,7 +536,8 @@ impl Scene {
                 None => None,
                 Some(t) => {
                     let texture_path = base.join(t);
-                    let image = image::open(&texture_path)
+                    let bytes = read_bounded(&texture_path, "texture", MAX_TEXTURE_BYTES)?;
+                    let image = image::load_from_memory(&bytes)
                         .map_err(|e| Error::input(&texture_path, format!("cannot read texture: {e}")))?;
                     if image.width() > MAX_TEXTURE_SIDE || image.height() > MAX_TEXTURE_SIDE {
                         return Err(Error::input(
@@ -626,17 +673,30 @@ fn colour(path: &Path, what: &str, v: [f64; 3]) -> Result<Vec3> {
     if c.min_element() < 0.0 {
         return Err(Error::input(path, format!("{what} = {v:?} has a negative component")));
     }
+    if c.max_element() > MAX_COLOUR {
+        return Err(Error::input(path, format!("{what} = {v:?} has a component above {MAX_COLOUR}")));
+    }
     Ok(c.as_vec3())
 }
 
 /// Loads an OBJ with tobj (triangulated, one index per vertex) and checks
 /// what tobj lets through: non-finite numbers, an empty model.
 pub fn load_obj(path: &Path) -> Result<Mesh> {
-    if !path.is_file() {
+    if !path.exists() {
         return Err(Error::input(path, "model file not found"));
     }
-    let (models, _materials) =
-        tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| Error::input(path, format!("malformed OBJ: {e}")))?;
+    let bytes = read_bounded(path, "model file", MAX_MODEL_BYTES)?;
+    // Materials are not used; a material library is still read as any
+    // input is, bounded, so that one naming a device cannot hang the load.
+    let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let (models, _materials) = tobj::load_obj_buf(&mut std::io::Cursor::new(bytes), &tobj::GPU_LOAD_OPTIONS, |mtl| {
+        let mtl_path = dir.join(mtl);
+        match read_bounded(&mtl_path, "material library", MAX_MODEL_BYTES) {
+            Ok(text) => tobj::load_mtl_buf(&mut std::io::Cursor::new(text)),
+            Err(_) => Err(tobj::LoadError::OpenFileFailed),
+        }
+    })
+    .map_err(|e| Error::input(path, format!("malformed OBJ: {e}")))?;
     let mut vertices = Vec::new();
     let mut indices = Vec::new();
     for model in &models {

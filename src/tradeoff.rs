@@ -600,16 +600,24 @@ impl TradeoffReport {
             let m = &self.methods[name];
             let e = &m.lookup_error_px;
             let r = &m.water_ratio_to_dbs;
+            // A rate over no pixels (an empty band) is not a number: "-".
+            let percent = |rate: f64, decimals: usize| {
+                if rate.is_finite() {
+                    format!("{:.*}%", decimals, 100.0 * rate)
+                } else {
+                    "-".to_string()
+                }
+            };
             s += &format!(
-                "{:<16} {:>9.2} {:>21} {:>22} {:>7.1}% {:>7.1}% {:>7.4} {:>7.2}% {:>8}  {}\n",
+                "{:<16} {:>9.2} {:>21} {:>22} {:>8} {:>8} {:>7.4} {:>8} {:>8}  {}\n",
                 name,
                 m.water_ms,
                 format!("{:.3} [{:.3}, {:.3}]", r.median, r.ci95_low, r.ci95_high),
                 format!("{:.2} / {:.1} / {:.0}", e.mean, e.p95, e.max),
-                100.0 * m.gap_rate,
-                100.0 * m.contact_gap_rate,
+                percent(m.gap_rate, 1),
+                percent(m.contact_gap_rate, 1),
                 m.flip_mean,
-                100.0 * m.outside_map_rate,
+                percent(m.outside_map_rate, 2),
                 m.typical_k.map(|k| format!("{k:.2}")).unwrap_or_else(|| "-".into()),
                 m.shader_model
             );

@@ -84,9 +84,14 @@ fn assert_no_panic_no_output(run: &Run) {
 /// stderr line (its only `waterline:` line) is `waterline: error: ...`
 /// holding every fragment. Returns that line.
 fn assert_error(run: &Run, fragments: &[&str]) -> String {
+    assert_error_status(run, 1, fragments)
+}
+
+/// As `assert_error`, with exit status `code` (README, "Exit status").
+fn assert_error_status(run: &Run, code: i32, fragments: &[&str]) -> String {
     assert_no_panic_no_output(run);
     let context = run.context();
-    assert_eq!(run.output.status.code(), Some(1), "wrong exit code\n{context}");
+    assert_eq!(run.output.status.code(), Some(code), "wrong exit code\n{context}");
     let stderr = run.stderr();
     let last = stderr.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("").to_string();
     assert!(last.starts_with("waterline: error:"), "the last stderr line is not `waterline: error: ...`\n{context}");
@@ -311,7 +316,7 @@ fn no_vulkan_device() {
                 .env_remove("WATERLINE_VALIDATE");
         },
     );
-    assert_error(&run, &["no Vulkan device"]);
+    assert_error_status(&run, 3, &["no Vulkan device"]);
 }
 
 // 13. The output must be a PNG.
@@ -338,4 +343,71 @@ fn a_field_of_view_the_reflection_map_cannot_cover() {
 fn finite_coordinates_beyond_f32s_range() {
     let run = render_scene("huge_scale", "huge_scale.toml");
     assert_error(&run, &["huge_scale.toml", "beyond the"]);
+}
+
+// 14. Hostile input: nothing read without bound, one line per error.
+
+#[test]
+fn a_scene_path_that_is_a_device_is_not_read() {
+    for (test, path) in [("scene_is_dev_zero", "/dev/zero"), ("scene_is_a_directory", "tests/data")] {
+        let run = render(test, &["--scene", path]);
+        assert_error(&run, &[path, "not a regular file"]);
+    }
+}
+
+#[test]
+fn a_material_library_that_is_a_device_is_not_read() {
+    let run = render("mtl_device", &["--scene", "tests/data/bad/mtl_device.toml", "--size", "64x48"]);
+    assert!(run.output.status.success(), "mtl_device.toml failed\n{}", run.context());
+}
+
+#[test]
+fn an_empty_model_path_names_the_field() {
+    let run = render_scene("empty_model", "empty_model.toml");
+    assert_error(&run, &["empty_model.toml", "objects[0] ('post').model is empty"]);
+}
+
+#[test]
+fn an_absurd_typical_constant_is_refused() {
+    let run = render_scene("absurd_typical_k", "absurd_typical_k.toml");
+    assert_error(&run, &["absurd_typical_k.toml", "water.typical_k", "outside"]);
+}
+
+#[test]
+fn a_colour_beyond_range_names_the_field() {
+    let run = render_scene("huge_colour", "huge_colour.toml");
+    assert_error(&run, &["huge_colour.toml", "sun.colour", "above"]);
+}
+
+#[test]
+fn control_characters_in_a_name_stay_on_one_line() {
+    let run = render_scene("control_name", "control_name.toml");
+    let line = assert_error(&run, &["control_name.toml", "po\\nst\\u{1b}[31m", "zero component"]);
+    assert!(!run.stderr().contains('\u{1b}'), "an escape sequence reached the terminal: {line}");
+}
+
+#[test]
+fn a_negative_time_is_a_time() {
+    let run = render("negative_time", &["--scene", VALID, "--size", "64x48", "--time", "-1.5"]);
+    assert!(run.output.status.success(), "--time -1.5 failed\n{}", run.context());
+}
+
+#[test]
+fn the_output_never_replaces_the_scene() {
+    let dir = fresh_dir("out_is_the_scene");
+    let scene = dir.join("scene.png");
+    std::fs::copy(VALID, &scene).expect("copy the scene");
+    let before = std::fs::read(&scene).expect("read");
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["render", "--scene"])
+        .arg(&scene)
+        .arg("--out")
+        .arg(&scene)
+        .output()
+        .expect("run waterline");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("that is the scene file"), "{stderr}");
+    assert_eq!(std::fs::read(&scene).expect("read"), before, "the scene was overwritten");
 }
