@@ -424,21 +424,17 @@ pub fn frames_csv(records: &[FrameRecord]) -> String {
     s
 }
 
-/// Writes bench.json, frames.csv, the frame-time plot (SVG and PNG) and the
-/// paper's Figure 7 made anew (DBS and typical of the same frame side by side).
-pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.to_path_buf(), source })?;
-    let write = |name: &str, bytes: &[u8]| {
-        let path = dir.join(name);
-        std::fs::write(&path, bytes).map_err(|source| Error::Io { path, source })
-    };
+/// Stages bench.json, frames.csv, the frame-time plot (SVG and PNG) and the
+/// paper's Figure 7 made anew (DBS and typical of the same frame side by
+/// side) in `dir`; the caller commits them once the run has succeeded.
+pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path, staged: &mut output::Staged) -> Result<()> {
     let json =
         serde_json::to_string_pretty(&run.report).map_err(|e| Error::InvalidParameter(format!("bench.json: {e}")))?;
-    write("bench.json", json.as_bytes())?;
-    write("frames.csv", frames_csv(&run.records).as_bytes())?;
+    staged.write(&dir.join("bench.json"), json.as_bytes())?;
+    staged.write(&dir.join("frames.csv"), frames_csv(&run.records).as_bytes())?;
     let svg = crate::plot::frame_time_svg(&run.report, &run.records);
-    write("frames.svg", svg.as_bytes())?;
-    output::write_png(&dir.join("frames.png"), &crate::plot::svg_to_png(&svg)?)?;
+    staged.write(&dir.join("frames.svg"), svg.as_bytes())?;
+    staged.png(&dir.join("frames.png"), &crate::plot::svg_to_png(&svg)?)?;
 
     let methods: Vec<&str> = run.report.methods.keys().map(|k| k.as_str()).collect();
     if methods.contains(&"dbs") && methods.contains(&"typical") {
@@ -451,7 +447,7 @@ pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path) -> Result<()> {
             colour.check_finite()?;
             images.push(output::colour_image(&colour));
         }
-        output::write_png(&dir.join("figure7.png"), &output::side_by_side(&images[0], &images[1]))?;
+        staged.png(&dir.join("figure7.png"), &output::side_by_side(&images[0], &images[1]))?;
     }
     Ok(())
 }

@@ -233,14 +233,17 @@ fn render(
             ("fresnel-table.png", output::fresnel_plot(&fresnel)),
         ];
     }
-    gpu.check_validation()?;
-    // The layers first: if one cannot be written, no image stands as the result.
+    // Every output is staged, and put in place only once all are written
+    // and validation has passed.
+    let mut staged = output::Staged::new();
     if let Some(dir) = layers {
         for (name, image) in &layer_images {
-            output::write_png(&dir.join(name), image)?;
+            staged.png(&dir.join(name), image)?;
         }
     }
-    output::write_png(out, &output::colour_image(&colour))?;
+    staged.png(out, &output::colour_image(&colour))?;
+    gpu.check_validation()?;
+    staged.commit()?;
     eprintln!(
         "waterline: {} ({}x{}, {method}) on {}: {:.1} ms; triangles drawn: reflection {}, refraction {}, main {}, water {}",
         out.display(),
@@ -279,8 +282,10 @@ fn bench(
             return Err(Error::NonFinite { what: "a frame time".into(), count: 1 });
         }
     }
-    waterline::bench::write_outputs(&gpu, &mut run, out)?;
+    let mut staged = output::Staged::new();
+    waterline::bench::write_outputs(&gpu, &mut run, out, &mut staged)?;
     gpu.check_validation()?;
+    staged.commit()?;
     print!("{}", run.report.table());
     println!("\nwrote {}/{{bench.json, frames.csv, frames.svg, frames.png, figure7.png}}", out.display());
     Ok(())
@@ -304,9 +309,11 @@ fn tradeoff(
     }
     let gpu = open_gpu(gpu_args)?;
     let options = waterline::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
-    let report = waterline::tradeoff::run(&gpu, &scene, &options, out)?;
-    waterline::tradeoff::write_report(&report, out)?;
+    let mut staged = output::Staged::new();
+    let report = waterline::tradeoff::run(&gpu, &scene, &options, out, &mut staged)?;
+    waterline::tradeoff::write_report(&report, out, &mut staged)?;
     gpu.check_validation()?;
+    staged.commit()?;
     print!("{}", report.table());
     println!("\nthe water variants against the ps_2_0 budget (32 texture, 64 arithmetic instructions, 4 dependent levels, no flow control):");
     print!("{}", waterline::sm2::report()?);

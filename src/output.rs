@@ -1,6 +1,6 @@
 //! Turning read-back targets into PNG files a person can look at.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::gpu::readback::FloatImage;
@@ -76,6 +76,84 @@ pub fn write_png(path: &Path, image: &image::RgbImage) -> Result<()> {
         .save_with_format(&tmp, image::ImageFormat::Png)
         .map_err(|e| Error::input(&tmp, format!("cannot write PNG: {e}")))?;
     std::fs::rename(&tmp, path).map_err(|source| Error::Io { path: path.to_path_buf(), source })
+}
+
+/// A run's outputs, written under temporary names beside their final ones
+/// and renamed into place together by `commit`, once the whole run has
+/// succeeded. Dropped uncommitted (the run failed), it removes what it
+/// wrote and the folders it made: a failed run leaves nothing new behind.
+#[derive(Default)]
+pub struct Staged {
+    /// (temporary, final) paths.
+    files: Vec<(PathBuf, PathBuf)>,
+    /// Folders it made, outermost first.
+    made_dirs: Vec<PathBuf>,
+    committed: bool,
+}
+
+impl Staged {
+    pub fn new() -> Staged {
+        Staged::default()
+    }
+
+    /// Stages `bytes` for `path`, making its folder if need be.
+    pub fn write(&mut self, path: &Path, bytes: &[u8]) -> Result<()> {
+        let tmp = self.temporary(path)?;
+        std::fs::write(&tmp, bytes).map_err(|source| Error::Io { path: tmp.clone(), source })?;
+        self.files.push((tmp, path.to_path_buf()));
+        Ok(())
+    }
+
+    /// Stages a PNG of `image` for `path`.
+    pub fn png(&mut self, path: &Path, image: &image::RgbImage) -> Result<()> {
+        let tmp = self.temporary(path)?;
+        image
+            .save_with_format(&tmp, image::ImageFormat::Png)
+            .map_err(|e| Error::input(&tmp, format!("cannot write PNG: {e}")))?;
+        self.files.push((tmp, path.to_path_buf()));
+        Ok(())
+    }
+
+    /// Renames every staged file to its final name.
+    pub fn commit(mut self) -> Result<()> {
+        for (tmp, path) in std::mem::take(&mut self.files) {
+            std::fs::rename(&tmp, &path).map_err(|source| Error::Io { path: path.clone(), source })?;
+        }
+        self.committed = true;
+        Ok(())
+    }
+
+    /// A temporary name in `path`'s folder (made if missing), refusing a
+    /// folder that is not one.
+    fn temporary(&mut self, path: &Path) -> Result<PathBuf> {
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        if !dir.exists() {
+            let mut missing = Vec::new();
+            let mut d = dir;
+            while !d.as_os_str().is_empty() && !d.exists() {
+                missing.push(d.to_path_buf());
+                d = d.parent().unwrap_or(Path::new(""));
+            }
+            std::fs::create_dir_all(dir).map_err(|source| Error::Io { path: dir.to_path_buf(), source })?;
+            self.made_dirs.extend(missing.into_iter().rev());
+        }
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        Ok(dir.join(format!(".{name}.{}.partial", std::process::id())))
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if self.committed {
+            return;
+        }
+        for (tmp, _) in &self.files {
+            let _ = std::fs::remove_file(tmp);
+        }
+        for dir in self.made_dirs.iter().rev() {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
 }
 
 /// Two images side by side with a small gap (the paper's Figure 7 layout).

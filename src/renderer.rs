@@ -8,6 +8,7 @@ use ash::vk;
 use crate::error::{Error, Result};
 use crate::frame::{place_objects, Frame};
 use crate::gpu::commands::CommandContext;
+use crate::gpu::image::texel_size;
 use crate::gpu::readback::{read_float_image, FloatImage};
 use crate::gpu::timestamps::Timestamps;
 use crate::gpu::Gpu;
@@ -141,6 +142,7 @@ impl Renderer {
         if options.f32_distances {
             layout.distance_format = vk::Format::R32G32B32A32_SFLOAT;
         }
+        check_memory(gpu, &layout, &options)?;
         // Until the first frame, the views are the scene camera's.
         let views = Views::for_camera(&layout, scene, &scene.camera)?;
         // If a part fails, those made before it drop and free themselves.
@@ -466,6 +468,73 @@ impl Drop for Renderer {
         // half way; the fields free themselves once the device is idle.
         let _ = self.gpu.wait_idle();
     }
+}
+
+/// Refuses a renderer whose targets, and the host copies of reading one of
+/// them back, would not fit: the device's largest device-local heap for the
+/// targets, the host's available memory for the copies (for a CPU device,
+/// whose memory is the host's, both from the host's). The estimate counts
+/// the targets' texels; the budget keeps a tenth spare.
+fn check_memory(gpu: &Gpu, layout: &MapLayout, options: &RendererOptions) -> Result<()> {
+    let output = layout.output_size.width as u64 * layout.output_size.height as u64;
+    let reflection = layout.reflection_size.width as u64 * layout.reflection_size.height as u64;
+    let distance = texel_size(layout.distance_format) as u64;
+    let depth = 4;
+    // Main view (RGBA16F) and its depth, the analysis view, the reflection
+    // and refraction maps with their depths.
+    let device = output * (8 + depth + if options.analysis { 16 } else { 0 } + distance + depth)
+        + reflection * (distance + depth);
+    // A readback: its buffer, the host copy, the float image and an RGB8 image.
+    let largest_texel = if options.analysis { 16 } else { distance.max(8) };
+    let host = output.max(reflection) * (2 * largest_texel + 16 + 3);
+    let available = host_available_bytes();
+    let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
+    let size = format!("{}x{}", layout.output_size.width, layout.output_size.height);
+    if gpu.info.is_cpu {
+        if let Some(available) = available {
+            if (device + host) as f64 > 0.9 * available as f64 {
+                return Err(Error::InvalidParameter(format!(
+                    "rendering at {size} needs about {:.1} GiB of memory (targets {:.1}, readback {:.1}); \
+                     this machine has {:.1} GiB available",
+                    gib(device + host),
+                    gib(device),
+                    gib(host),
+                    gib(available)
+                )));
+            }
+        }
+        return Ok(());
+    }
+    if device as f64 > 0.9 * gpu.info.device_local_bytes as f64 {
+        return Err(Error::InvalidParameter(format!(
+            "the targets at {size} need about {:.1} GiB of device memory; '{}' has {:.1} GiB",
+            gib(device),
+            gpu.info.name,
+            gib(gpu.info.device_local_bytes)
+        )));
+    }
+    if let Some(available) = available {
+        if host as f64 > 0.9 * available as f64 {
+            return Err(Error::InvalidParameter(format!(
+                "reading a frame back at {size} needs about {:.1} GiB of host memory; {:.1} GiB is available",
+                gib(host),
+                gib(available)
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The host memory available now (Linux's MemAvailable), if known;
+/// `WATERLINE_HOST_MEMORY_BYTES` stands in for it (a test hook).
+fn host_available_bytes() -> Option<u64> {
+    if let Some(bytes) = std::env::var("WATERLINE_HOST_MEMORY_BYTES").ok().and_then(|v| v.parse().ok()) {
+        return Some(bytes);
+    }
+    let meminfo = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = meminfo.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }
 
 /// The analysis image: RGBA32F, drawn over the main view's depth.

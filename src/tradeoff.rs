@@ -280,7 +280,14 @@ struct MethodErrors {
 }
 
 /// Runs the trade-off measurement of every method on `scene`.
-pub fn run(gpu: &Gpu, scene: &Scene, options: &TradeoffOptions, out: &Path) -> Result<TradeoffReport> {
+/// Its images are staged in `staged` under `out`: the caller commits them.
+pub fn run(
+    gpu: &Gpu,
+    scene: &Scene,
+    options: &TradeoffOptions,
+    out: &Path,
+    staged: &mut output::Staged,
+) -> Result<TradeoffReport> {
     let renderer_options = RendererOptions { analysis: true, methods: options.methods.clone(), ..Default::default() };
     let mut renderer = Renderer::new(gpu, scene, renderer_options)?;
     // `global` and the adaptive probe use the scene's median d.
@@ -306,7 +313,7 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &TradeoffOptions, out: &Path) -> R
         let ratio = bench::paired_pass_ratio(&timing.records, Shading::Lookup(method), dbs, water_pass);
         (median.unwrap_or(f64::NAN), ratio)
     };
-    let mut report = measure(gpu, scene, &mut renderer, options, global_distance, out, &cost)?;
+    let mut report = measure(gpu, scene, &mut renderer, options, global_distance, (out, staged), &cost)?;
     report.device = gpu.info.name.clone();
     report.driver = gpu.info.driver.clone();
     report.timing_frames = options.frames;
@@ -330,7 +337,7 @@ fn measure(
     renderer: &mut Renderer,
     options: &TradeoffOptions,
     global_distance: f32,
-    out: &Path,
+    (out, staged): (&Path, &mut output::Staged),
     cost: &dyn Fn(Method) -> (f64, Ratio),
 ) -> Result<TradeoffReport> {
     // The maps do not depend on the method: read them once.
@@ -379,7 +386,6 @@ fn measure(
         }
     }
     let truth_image = image::RgbImage::from_raw(width, height, truth_colour.concat()).expect("sized buffer");
-    std::fs::create_dir_all(out).map_err(|source| Error::Io { path: out.to_path_buf(), source })?;
 
     let typical_k = scene.water.typical_k;
     // A method that reads the typical constant is measured over a sweep of it.
@@ -417,7 +423,7 @@ fn measure(
         let errors = method_errors(&frame, &tracer, &analysis, &pixels, &truths);
         let method_image = image::RgbImage::from_raw(width, height, errors.colour.concat()).expect("sized buffer");
         let flip_mean = flip_over(&truth_image, &method_image, &pixels);
-        output::write_png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
+        staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
         let (water_ms, water_ratio_to_dbs) = cost(method);
         let mut sorted = errors.errors_px.clone();
         sorted.sort_by(f64::total_cmp);
@@ -444,7 +450,7 @@ fn measure(
             },
         );
     }
-    output::write_png(&out.join("truth-reflection.png"), &truth_image)?;
+    staged.png(&out.join("truth-reflection.png"), &truth_image)?;
 
     let report = TradeoffReport {
         scene: scene.name.clone(),
@@ -628,13 +634,12 @@ impl TradeoffReport {
 
 /// Writes tradeoff.json and the Pareto plot (SVG and PNG) of water-pass cost
 /// against mean lookup error.
-pub fn write_report(report: &TradeoffReport, out: &Path) -> Result<()> {
+/// (Staged: the caller commits them with the rest of the run's outputs.)
+pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::Staged) -> Result<()> {
     let json =
         serde_json::to_string_pretty(report).map_err(|e| Error::InvalidParameter(format!("tradeoff.json: {e}")))?;
-    let path = out.join("tradeoff.json");
-    std::fs::write(&path, json).map_err(|source| Error::Io { path, source })?;
+    staged.write(&out.join("tradeoff.json"), json.as_bytes())?;
     let svg = crate::plot::pareto_svg(report);
-    let path = out.join("pareto.svg");
-    std::fs::write(&path, &svg).map_err(|source| Error::Io { path, source })?;
-    output::write_png(&out.join("pareto.png"), &crate::plot::svg_to_png(&svg)?)
+    staged.write(&out.join("pareto.svg"), svg.as_bytes())?;
+    staged.png(&out.join("pareto.png"), &crate::plot::svg_to_png(&svg)?)
 }

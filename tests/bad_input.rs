@@ -411,3 +411,34 @@ fn the_output_never_replaces_the_scene() {
     assert!(stderr.contains("that is the scene file"), "{stderr}");
     assert_eq!(std::fs::read(&scene).expect("read"), before, "the scene was overwritten");
 }
+
+#[test]
+fn a_size_beyond_memory_is_refused_before_anything_is_made() {
+    let run = render_with("size_beyond_memory", "out.png", &["--scene", VALID, "--size", "4096x4096"], |command| {
+        command.env("WATERLINE_HOST_MEMORY_BYTES", "200000000");
+    });
+    assert_error(&run, &["4096x4096", "GiB", "available"]);
+}
+
+/// A run that fails after some of its outputs were written leaves none of
+/// them, and none of the folders it made: here the layers are staged into
+/// a new folder, then the image cannot be (its folder is a file).
+#[test]
+fn a_failed_run_leaves_nothing_behind() {
+    let dir = fresh_dir("failed_run_leaves_nothing");
+    let layers = dir.join("new").join("layers");
+    let blocker = dir.join("a-file");
+    std::fs::write(&blocker, b"not a folder").expect("write");
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["render", "--scene", VALID, "--size", "64x48", "--layers"])
+        .arg(&layers)
+        .arg("--out")
+        .arg(blocker.join("out.png"))
+        .output()
+        .expect("run waterline");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    let left: Vec<_> = std::fs::read_dir(&dir).expect("read").map(|e| e.expect("entry").file_name()).collect();
+    assert_eq!(left, [std::ffi::OsString::from("a-file")], "left behind: {left:?} ({stderr})");
+}

@@ -71,6 +71,10 @@ pub struct DeviceInfo {
     pub max_image_dimension_2d: u32,
     pub max_push_constants_size: u32,
     pub max_color_attachments: u32,
+    /// The size of the largest device-local memory heap, bytes.
+    pub device_local_bytes: u64,
+    /// Whether the device is the CPU (lavapipe): its memory is the host's.
+    pub is_cpu: bool,
     pub validation: bool,
 }
 
@@ -409,6 +413,17 @@ impl Context {
             max_image_dimension_2d: properties.limits.max_image_dimension2_d,
             max_push_constants_size: properties.limits.max_push_constants_size,
             max_color_attachments: properties.limits.max_color_attachments,
+            device_local_bytes: {
+                // SAFETY: a query on a physical device of this instance.
+                let memory = unsafe { instance.get_physical_device_memory_properties(physical_device) };
+                memory.memory_heaps[..memory.memory_heap_count as usize]
+                    .iter()
+                    .filter(|h| h.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL))
+                    .map(|h| h.size)
+                    .max()
+                    .unwrap_or(0)
+            },
+            is_cpu: properties.device_type == vk::PhysicalDeviceType::CPU,
             validation: options.validate,
         };
         let debug_utils_device =

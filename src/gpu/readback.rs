@@ -75,10 +75,22 @@ pub fn read_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<V
         );
         Ok(())
     })?;
-    Ok(buffer.read()?.to_vec())
+    let bytes = buffer.read()?;
+    let mut copy = Vec::new();
+    copy.try_reserve_exact(bytes.len()).map_err(|_| host_memory(&image.name, bytes.len()))?;
+    copy.extend_from_slice(bytes);
+    Ok(copy)
 }
 
 /// An image read back as RGBA f32 texels, row by row from the top.
+/// The error for a readback the host has no memory for.
+fn host_memory(name: &str, bytes: usize) -> Error {
+    Error::InvalidParameter(format!(
+        "reading '{name}' back needs {:.1} GiB of host memory, which could not be had",
+        bytes as f64 / (1u64 << 30) as f64
+    ))
+}
+
 #[derive(Clone, Debug)]
 pub struct FloatImage {
     pub name: String,
@@ -94,19 +106,19 @@ impl FloatImage {
         if stride == 0 || bytes.len() < n * stride {
             return Err(Error::Unsupported(format!("cannot decode '{name}' in format {format:?}")));
         }
-        let texels = (0..n)
-            .map(|i| {
-                let t = &bytes[i * stride..(i + 1) * stride];
-                let f32_at = |k: usize| f32::from_le_bytes([t[4 * k], t[4 * k + 1], t[4 * k + 2], t[4 * k + 3]]);
-                let f16_at = |k: usize| half::f16::from_le_bytes([t[2 * k], t[2 * k + 1]]).to_f32();
-                match format {
-                    vk::Format::R32G32B32A32_SFLOAT => [f32_at(0), f32_at(1), f32_at(2), f32_at(3)],
-                    vk::Format::R16G16B16A16_SFLOAT => [f16_at(0), f16_at(1), f16_at(2), f16_at(3)],
-                    vk::Format::R32_SFLOAT => [f32_at(0), 0.0, 0.0, 1.0],
-                    _ => [0.0; 4],
-                }
-            })
-            .collect();
+        let mut texels = Vec::new();
+        texels.try_reserve_exact(n).map_err(|_| host_memory(name, n * 16))?;
+        texels.extend((0..n).map(|i| {
+            let t = &bytes[i * stride..(i + 1) * stride];
+            let f32_at = |k: usize| f32::from_le_bytes([t[4 * k], t[4 * k + 1], t[4 * k + 2], t[4 * k + 3]]);
+            let f16_at = |k: usize| half::f16::from_le_bytes([t[2 * k], t[2 * k + 1]]).to_f32();
+            match format {
+                vk::Format::R32G32B32A32_SFLOAT => [f32_at(0), f32_at(1), f32_at(2), f32_at(3)],
+                vk::Format::R16G16B16A16_SFLOAT => [f16_at(0), f16_at(1), f16_at(2), f16_at(3)],
+                vk::Format::R32_SFLOAT => [f32_at(0), 0.0, 0.0, 1.0],
+                _ => [0.0; 4],
+            }
+        }));
         Ok(FloatImage { name: name.to_string(), width, height, texels })
     }
 
