@@ -524,6 +524,9 @@ impl Scene {
                 return Err(bad(format!("{} is empty: name an OBJ file", field("model"))));
             }
             let model_path = base.join(&o.model);
+            if !model_path.exists() {
+                return Err(bad(format!("{} = {}: model file not found", field("model"), model_path.display())));
+            }
             let mesh = match mesh_by_path.get(&model_path) {
                 Some(&m) => m,
                 None => {
@@ -686,6 +689,12 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
         return Err(Error::input(path, "model file not found"));
     }
     let bytes = read_bounded(path, "model file", MAX_MODEL_BYTES)?;
+    obj_from_bytes(path, bytes)
+}
+
+/// An OBJ's `bytes`, read from `path` (which errors name and material
+/// libraries are found beside), checked as `load_obj` checks them.
+pub fn obj_from_bytes(path: &Path, bytes: Vec<u8>) -> Result<Mesh> {
     // Materials are not used; a material library is still read as any
     // input is, bounded, so that one naming a device cannot hang the load.
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();

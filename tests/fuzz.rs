@@ -1,0 +1,138 @@
+//! Fuzzing on stable Rust: the scene and OBJ loaders are fed inputs made by
+//! mutating the bundled files (lines dropped, repeated or swapped, numbers
+//! replaced by extremes, bytes flipped, the text cut short). Every input
+//! must give a scene or an error whose message names the file, never a
+//! panic. CI runs a short budget (`PROPTEST_CASES` sets another).
+
+use std::path::{Path, PathBuf};
+
+use proptest::prelude::*;
+use waterline::scene::{obj_from_bytes, Scene};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Numbers that break naive parsing or arithmetic.
+const EXTREMES: &[&str] =
+    &["nan", "inf", "-inf", "1e308", "-1e308", "1e-320", "0", "-0.0", "4294967296", "-1", "1e39", "\"x\"", "[]"];
+
+/// One mutation of `text`.
+#[derive(Clone, Debug)]
+enum Mutation {
+    DropLine(usize),
+    RepeatLine(usize),
+    SwapLines(usize, usize),
+    ReplaceNumber(usize, usize),
+    FlipByte(usize, u8),
+    Truncate(usize),
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    prop_oneof![
+        any::<usize>().prop_map(Mutation::DropLine),
+        any::<usize>().prop_map(Mutation::RepeatLine),
+        (any::<usize>(), any::<usize>()).prop_map(|(a, b)| Mutation::SwapLines(a, b)),
+        (any::<usize>(), any::<usize>()).prop_map(|(a, b)| Mutation::ReplaceNumber(a, b)),
+        (any::<usize>(), any::<u8>()).prop_map(|(a, b)| Mutation::FlipByte(a, b)),
+        any::<usize>().prop_map(Mutation::Truncate),
+    ]
+}
+
+fn apply(bytes: &[u8], mutations: &[Mutation]) -> Vec<u8> {
+    let mut bytes = bytes.to_vec();
+    for m in mutations {
+        let text = String::from_utf8_lossy(&bytes).into_owned();
+        let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+        let n = lines.len().max(1);
+        match *m {
+            Mutation::DropLine(i) if !lines.is_empty() => {
+                lines.remove(i % n);
+            }
+            Mutation::RepeatLine(i) if !lines.is_empty() => {
+                let line = lines[i % n].clone();
+                lines.insert(i % n, line);
+            }
+            Mutation::SwapLines(a, b) if !lines.is_empty() => lines.swap(a % n, b % n),
+            Mutation::ReplaceNumber(i, e) => {
+                // The i-th run of digits becomes an extreme.
+                let mut runs = Vec::new();
+                let mut start = None;
+                for (k, c) in text.char_indices() {
+                    match (c.is_ascii_digit() || c == '.', start) {
+                        (true, None) => start = Some(k),
+                        (false, Some(s)) => {
+                            runs.push((s, k));
+                            start = None;
+                        }
+                        _ => {}
+                    }
+                }
+                if let Some(&(s, k)) = runs.get(i % runs.len().max(1)) {
+                    bytes = format!("{}{}{}", &text[..s], EXTREMES[e % EXTREMES.len()], &text[k..]).into_bytes();
+                }
+                continue;
+            }
+            Mutation::FlipByte(i, b) if !bytes.is_empty() => {
+                let at = i % bytes.len();
+                bytes[at] ^= b | 1;
+                continue;
+            }
+            Mutation::Truncate(i) => {
+                bytes.truncate(i % (bytes.len() + 1));
+                continue;
+            }
+            _ => continue,
+        }
+        bytes = (lines.join("\n") + "\n").into_bytes();
+    }
+    bytes
+}
+
+/// Cases per test: 300 in CI, `PROPTEST_CASES` for a longer run.
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(300)
+}
+
+/// The valid scene of `tests/data/bad/` (one post), so that a case is fast.
+fn valid_scene() -> (PathBuf, Vec<u8>) {
+    let path = repo().join("tests/data/bad/valid.toml");
+    let bytes = std::fs::read(&path).expect("read valid.toml");
+    (path, bytes)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mutated_scenes_give_a_scene_or_an_error(mutations in proptest::collection::vec(mutation(), 1..4)) {
+        let (path, bytes) = valid_scene();
+        let mutated = apply(&bytes, &mutations);
+        let text = String::from_utf8_lossy(&mutated);
+        match Scene::from_toml(&path, &text) {
+            Ok(scene) => prop_assert!(!scene.objects.is_empty() || !text.contains("[[objects]]")),
+            Err(e) => {
+                let message = e.to_string();
+                prop_assert!(!message.is_empty());
+                prop_assert!(message.contains("valid.toml") || message.contains("assets/models/"), "{message}");
+            }
+        }
+    }
+
+    #[test]
+    fn mutated_objs_give_a_mesh_or_an_error(
+        model in prop_oneof![Just("post"), Just("sphere"), Just("hull"), Just("rock")],
+        mutations in proptest::collection::vec(mutation(), 1..4),
+    ) {
+        let path = repo().join("assets/models").join(format!("{model}.obj"));
+        let bytes = std::fs::read(&path).expect("read the model");
+        let mutated = apply(&bytes, &mutations);
+        match obj_from_bytes(Path::new(&path), mutated) {
+            Ok(mesh) => {
+                prop_assert!(mesh.indices.iter().all(|&i| (i as usize) < mesh.vertices.len()));
+                prop_assert!(mesh.vertices.iter().all(|v| v.position.iter().all(|c| c.is_finite())));
+            }
+            Err(e) => prop_assert!(e.to_string().contains(&format!("{model}.obj")), "{e}"),
+        }
+    }
+}
