@@ -120,9 +120,10 @@ impl Camera {
         if self.position.abs().max_element() > MAX_COORDINATE || self.target.abs().max_element() > MAX_COORDINATE {
             return Some(format!("the camera reaches beyond the {MAX_COORDINATE:.0e} m waterline renders"));
         }
-        if self.position.y <= water_height {
+        if self.position.y - water_height < MIN_CAMERA_HEIGHT {
             return Some(format!(
-                "the camera (y = {}) is on or under the water (y = {water_height}); waterline renders from above the water",
+                "the camera (y = {}) is on or under the water (y = {water_height}), or less than {MIN_CAMERA_HEIGHT:e} m \
+                 above it; waterline renders from above the water",
                 self.position.y
             ));
         }
@@ -369,6 +370,16 @@ pub fn read_bounded(path: &Path, what: &str, limit: u64) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// The nearest the near plane comes to the eye, metres: with reverse Z in
+/// f32 a micrometre costs no depth precision.
+pub const MIN_NEAR_PLANE: f64 = 1e-6;
+/// The lowest a camera may be above the water, metres: twice the nearest
+/// near plane, so that the near plane (half the camera's height) never
+/// cuts the water off. Below it the picture lost water: at 3e-7 m, 3 968
+/// of 6 784 water pixels showed; at 1e-6 m and up, all of them
+/// (tests/camera_heights.rs sweeps from here up).
+pub const MIN_CAMERA_HEIGHT: f64 = 2.0 * MIN_NEAR_PLANE;
+
 /// The largest output side the command line and scenes accept.
 pub const MAX_OUTPUT_SIDE: u32 = 16384;
 /// The largest texture side a scene may use.
@@ -501,9 +512,10 @@ impl Scene {
                 )));
             }
         }
-        if camera.position.y <= water.height {
+        if camera.position.y - water.height < MIN_CAMERA_HEIGHT {
             return Err(bad(format!(
-                "the camera (y = {}) is on or under the water (y = {}); waterline renders from above the water",
+                "the camera (y = {}) is on or under the water (y = {}), or less than {MIN_CAMERA_HEIGHT:e} m above it; \
+                 waterline renders from above the water",
                 camera.position.y, water.height
             )));
         }

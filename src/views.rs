@@ -11,7 +11,7 @@ use glam::{DMat4, DVec3, Mat4, Vec3, Vec4};
 
 use crate::error::{Error, Result};
 use crate::optics;
-use crate::scene::{Bounds, Camera, Scene};
+use crate::scene::{Bounds, Camera, Scene, MIN_NEAR_PLANE};
 
 /// Largest half-angle of the widened reflection projection.
 const MAX_HALF_ANGLE: f32 = 80.0 * std::f32::consts::PI / 180.0;
@@ -167,7 +167,7 @@ impl Views {
         // Near plane: nothing the camera sees of the water, or of the
         // mirrored scene below it, is closer than the camera's height. With
         // reverse Z in f32, a near plane of a micrometre costs no precision.
-        let near = (0.5 * height_above_water).clamp(1e-6, 0.1);
+        let near = (0.5 * height_above_water).clamp(MIN_NEAR_PLANE as f32, 0.1);
         let (half_y, half_x) = half_angles(camera.fov_y, size);
         let projection = glam::camera::rh::proj::vulkan::perspective_infinite_reverse(2.0 * half_y, aspect, near);
         let reflection_half_y = half_y + layout.deviation;
