@@ -398,8 +398,21 @@ impl Scene {
     }
 
     /// Parses scene text; `path` names the file in errors and resolves the
-    /// model and texture paths, which are relative to it.
+    /// model and texture paths, which are relative to it. An error about a
+    /// value names the value's key and its line.
     pub fn from_toml(path: &Path, text: &str) -> Result<Scene> {
+        Scene::from_checked_toml(path, text).map_err(|e| match e {
+            Error::Input { path: p, message } if p == path && !message.starts_with("line ") => {
+                match value_line(text, &message) {
+                    Some(line) => Error::Input { path: p, message: format!("line {line}: {message}") },
+                    None => Error::Input { path: p, message },
+                }
+            }
+            other => other,
+        })
+    }
+
+    fn from_checked_toml(path: &Path, text: &str) -> Result<Scene> {
         let file = parse_scene_file(path, text)?;
         let base = path.parent().unwrap_or(Path::new("."));
         let bad = |message: String| Error::input(path, message);
@@ -574,7 +587,8 @@ impl Scene {
                 bounds.include(transform.transform_point3(DVec3::from(v.position.map(f64::from))));
             }
             // Written as "not within" so that a NaN reach is refused too.
-            if !(bounds.min.abs().max(bounds.max.abs()).max_element() <= MAX_COORDINATE) {
+            let reach = bounds.min.abs().max(bounds.max.abs()).max_element();
+            if reach.is_nan() || reach > MAX_COORDINATE {
                 return Err(bad(format!(
                     "{} reaches {:.3e} m from the origin, beyond the {MAX_COORDINATE:.0e} m waterline renders",
                     field("position/scale"),
@@ -655,6 +669,80 @@ fn toml_error(path: &Path, text: &str, e: &toml::de::Error, key: &str) -> Error 
         }
         None => Error::input(path, message),
     }
+}
+
+/// The line (1-based) of the value an error message begins with: a key
+/// such as `water.typical_k`, `water.waves[1].amplitude` or
+/// `objects[2] ('post').colour`. None when the message names no key, or
+/// the key is not written in the file (a default).
+fn value_line(text: &str, message: &str) -> Option<usize> {
+    // The key path: table names and indices, then the key.
+    let mut rest = message;
+    let mut table = Vec::new();
+    let mut index = None;
+    loop {
+        let end = rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(rest.len());
+        if end == 0 {
+            return None;
+        }
+        let name = &rest[..end];
+        rest = &rest[end..];
+        if let Some(after) = rest.strip_prefix('[') {
+            let close = after.find(']')?;
+            index = Some(after[..close].parse::<usize>().ok()?);
+            rest = &after[close + 1..];
+            // `objects[i] ('name')`: the object's name is not part of the key.
+            if let Some(quoted) = rest.strip_prefix(" ('") {
+                rest = &quoted[quoted.find("')")? + 2..];
+            }
+            table.push(name);
+        } else if let Some(after) = rest.strip_prefix('.') {
+            table.push(name);
+            index = None;
+            rest = after;
+            continue;
+        } else {
+            if table.is_empty() {
+                return None;
+            }
+            let header = table.join(".");
+            return key_line(text, &header, index, name);
+        }
+        rest = rest.strip_prefix('.')?;
+    }
+}
+
+/// The line of `key` in table `header` (its `index`-th `[[header]]` when
+/// it is an array of tables).
+fn key_line(text: &str, header: &str, index: Option<usize>, key: &str) -> Option<usize> {
+    let mut seen = 0;
+    let mut inside = false;
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.starts_with('[') {
+            let name = line.trim_start_matches('[').trim_end_matches(']').trim();
+            inside = false;
+            if name == header {
+                match index {
+                    Some(i) if line.starts_with("[[") => {
+                        inside = seen == i;
+                        seen += 1;
+                    }
+                    None if !line.starts_with("[[") => inside = true,
+                    _ => {}
+                }
+            }
+            continue;
+        }
+        if inside {
+            if let Some(after) = line.strip_prefix(key) {
+                if after.trim_start().starts_with('=') {
+                    return Some(n + 1);
+                }
+            }
+        }
+    }
+    None
 }
 
 fn check_size(path: &Path, what: &str, size: [u32; 2]) -> Result<()> {
@@ -844,5 +932,18 @@ mod tests {
         assert!(cover(&scattered(5), 0).is_empty());
         let one = cube([1.0, 2.0, 3.0], [1.0, 1.0, 1.0]);
         assert_eq!(cover(&[Bounds::empty(), one], 8), vec![one]);
+    }
+
+    #[test]
+    fn value_errors_find_their_line() {
+        let text = "[camera]\nposition = [0, 1, 2]\n\n[water]\n# a comment\ntypical_k = 1e300\n[[water.waves]]\n\
+                    amplitude = 1\n[[water.waves]]\namplitude = -1\n[[objects]]\nname = \"a\"\n[[objects]]\n\
+                    colour = [1, 2, 3]\n";
+        assert_eq!(value_line(text, "camera.position = [nan] is not finite"), Some(2));
+        assert_eq!(value_line(text, "water.typical_k = 1e300 is outside 0..100"), Some(6));
+        assert_eq!(value_line(text, "water.waves[1].amplitude = -1"), Some(10));
+        assert_eq!(value_line(text, "objects[1] ('b').colour = [1, 2, 3] has"), Some(14));
+        assert_eq!(value_line(text, "water.density = 1 (a default)"), None);
+        assert_eq!(value_line(text, "the camera (y = 0) is on the water"), None);
     }
 }

@@ -203,7 +203,7 @@ fn inf_camera_position_is_not_finite() {
 #[test]
 fn inf_water_density_is_not_finite() {
     let run = render_scene("inf_water_density_is_not_finite", "inf_density.toml");
-    assert_error(&run, &["inf_density.toml", "water.density", "not a finite number"]);
+    assert_error(&run, &["inf_density.toml", "line 24", "water.density", "not a finite number"]);
 }
 
 // 9. The camera must be above the water.
@@ -251,19 +251,19 @@ fn size_zero_in_scene_file() {
 #[test]
 fn negative_water_density() {
     let run = render_scene("negative_water_density", "negative_density.toml");
-    assert_error(&run, &["negative_density.toml", "water.density", "negative"]);
+    assert_error(&run, &["negative_density.toml", "line 24", "water.density", "negative"]);
 }
 
 #[test]
 fn ior_below_one() {
     let run = render_scene("ior_below_one", "low_ior.toml");
-    assert_error(&run, &["low_ior.toml", "water.ior", "0.5"]);
+    assert_error(&run, &["low_ior.toml", "line 25", "water.ior", "0.5"]);
 }
 
 #[test]
 fn zero_field_of_view() {
     let run = render_scene("zero_field_of_view", "zero_fov.toml");
-    assert_error(&run, &["zero_fov.toml", "camera.fov_y_degrees"]);
+    assert_error(&run, &["zero_fov.toml", "line 5", "camera.fov_y_degrees"]);
 }
 
 #[test]
@@ -370,13 +370,13 @@ fn an_empty_model_path_names_the_field() {
 #[test]
 fn an_absurd_typical_constant_is_refused() {
     let run = render_scene("absurd_typical_k", "absurd_typical_k.toml");
-    assert_error(&run, &["absurd_typical_k.toml", "water.typical_k", "outside"]);
+    assert_error(&run, &["absurd_typical_k.toml", "line 26", "water.typical_k", "outside"]);
 }
 
 #[test]
 fn a_colour_beyond_range_names_the_field() {
     let run = render_scene("huge_colour", "huge_colour.toml");
-    assert_error(&run, &["huge_colour.toml", "sun.colour", "above"]);
+    assert_error(&run, &["huge_colour.toml", "line 10", "sun.colour", "above"]);
 }
 
 #[test]
