@@ -175,7 +175,9 @@ fn run(cli: Cli) -> Result<()> {
 }
 
 fn open_gpu(args: &GpuArgs) -> Result<Gpu> {
-    Gpu::new(&GpuOptions::from_env(args.validate, args.device.clone()))
+    let gpu = Gpu::new(&GpuOptions::from_env(args.validate, args.device.clone()))?;
+    gpu.arm_faults_from_env();
+    Ok(gpu)
 }
 
 fn check_time(time: f32) -> Result<()> {

@@ -442,3 +442,63 @@ fn a_failed_run_leaves_nothing_behind() {
     let left: Vec<_> = std::fs::read_dir(&dir).expect("read").map(|e| e.expect("entry").file_name()).collect();
     assert_eq!(left, [std::ffi::OsString::from("a-file")], "left behind: {left:?} ({stderr})");
 }
+
+// 15. Faults mid-run, through the test hook `WATERLINE_FAULT`.
+
+/// The device lost at each queue submission of a render in turn, from
+/// building the renderer to the last readback: each ends with one line,
+/// exit status 3 and nothing written; past the last submission the render
+/// succeeds.
+#[test]
+fn a_device_lost_at_any_submission_leaves_nothing() {
+    for n in 0..60 {
+        let test = format!("device_lost_after_{n}");
+        let dir = fresh_dir(&test);
+        let layers = dir.join("layers");
+        let out = dir.join("out.png");
+        let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(["render", "--scene", VALID, "--size", "64x48", "--layers"])
+            .arg(&layers)
+            .arg("--out")
+            .arg(&out)
+            .env("WATERLINE_FAULT", format!("device-lost-after:{n}"))
+            .output()
+            .expect("run waterline");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        if output.status.success() {
+            assert!(out.is_file() && layers.join("normal-map.png").is_file(), "{stderr}");
+            // Every submission before this one was lost in turn.
+            println!("{n} submissions lost one by one, then the render succeeded");
+            assert!(n > 5, "only {n} submissions before the render succeeded");
+            return;
+        }
+        assert_eq!(output.status.code(), Some(3), "submission {n}: {stderr}");
+        let last = stderr.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("");
+        assert!(last.starts_with("waterline: error:") && last.contains("device lost"), "submission {n}: {stderr}");
+        let left: Vec<_> = std::fs::read_dir(&dir).expect("read").collect();
+        assert!(left.is_empty(), "submission {n}: left behind {left:?}");
+    }
+    panic!("the render never succeeded within 60 submissions");
+}
+
+/// The device out of memory at a creation mid-benchmark: status 1, one
+/// line, and no output folder.
+#[test]
+fn out_of_device_memory_mid_bench_leaves_nothing() {
+    for n in [5, 60, 150] {
+        let dir = fresh_dir(&format!("bench_out_of_memory_{n}"));
+        let out = dir.join("bench");
+        let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(["bench", "--scene", VALID, "--size", "64x48", "--frames", "2", "--warmup", "0", "--out"])
+            .arg(&out)
+            .env("WATERLINE_FAULT", format!("out-of-memory-after:{n}"))
+            .output()
+            .expect("run waterline");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "creation {n}: {stderr}");
+        assert!(stderr.contains("out of device memory"), "creation {n}: {stderr}");
+        assert!(!out.exists(), "creation {n}: the output folder was made");
+    }
+}

@@ -50,6 +50,7 @@ impl CommandContext {
 
     /// Ends and submits the commands, signalling the fence when they finish.
     pub fn submit(&self, gpu: &Gpu) -> Result<()> {
+        gpu.submitting()?;
         // SAFETY: the command buffer is in the recording state; the fence is
         // unsignalled (`wait` resets it).
         unsafe {

@@ -120,6 +120,12 @@ pub struct Context {
     /// Fault injection: 0 when off, else one more than the creations that
     /// still succeed before one fails.
     fail_countdown: AtomicUsize,
+    /// Fault injection: 0 when off, else one more than the submissions that
+    /// still succeed before the device is taken as lost.
+    lose_countdown: AtomicUsize,
+    /// Whether an injected creation failure is an out-of-device-memory
+    /// error rather than `Error::Injected`.
+    fail_as_out_of_memory: AtomicBool,
 }
 
 unsafe extern "system" fn debug_callback(
@@ -446,6 +452,8 @@ impl Context {
             live: AtomicUsize::new(0),
             creations: AtomicUsize::new(0),
             fail_countdown: AtomicUsize::new(0),
+            lose_countdown: AtomicUsize::new(0),
+            fail_as_out_of_memory: AtomicBool::new(false),
         })
     }
 
@@ -486,6 +494,9 @@ impl Context {
         if self.fail_countdown.load(Ordering::Relaxed) != 0 {
             let left = self.fail_countdown.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |n| n.checked_sub(1));
             if left == Ok(1) {
+                if self.fail_as_out_of_memory.load(Ordering::Relaxed) {
+                    return Err(Error::OutOfMemory { call: "an allocation (injected)", kind: "device" });
+                }
                 return Err(Error::Injected(format!("{kind} '{name}'")));
             }
         }
@@ -525,7 +536,48 @@ impl Context {
     /// turns it off.
     #[doc(hidden)]
     pub fn fail_after(&self, n: Option<usize>) {
+        self.fail_as_out_of_memory.store(false, Ordering::Relaxed);
         self.fail_countdown.store(n.map_or(0, |n| n.saturating_add(1)), Ordering::Relaxed);
+    }
+
+    /// Test hook: as `fail_after`, but the failure is the device running
+    /// out of memory (`Error::OutOfMemory`).
+    #[doc(hidden)]
+    pub fn out_of_memory_after(&self, n: Option<usize>) {
+        self.fail_after(n);
+        self.fail_as_out_of_memory.store(n.is_some(), Ordering::Relaxed);
+    }
+
+    /// Test hook: after `n` more queue submissions, the next one finds the
+    /// device lost (`Error::DeviceLost`); `None` turns it off.
+    #[doc(hidden)]
+    pub fn lose_device_after(&self, n: Option<usize>) {
+        self.lose_countdown.store(n.map_or(0, |n| n.saturating_add(1)), Ordering::Relaxed);
+    }
+
+    /// The check every queue submission makes first (`lose_device_after`).
+    pub(crate) fn submitting(&self) -> Result<()> {
+        if self.lose_countdown.load(Ordering::Relaxed) != 0 {
+            let left = self.lose_countdown.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |n| n.checked_sub(1));
+            if left == Ok(1) {
+                return Err(Error::DeviceLost { call: "vkQueueSubmit (injected)" });
+            }
+        }
+        Ok(())
+    }
+
+    /// Arms the fault hooks from `WATERLINE_FAULT` (for tests of the
+    /// command line): `device-lost-after:N` submissions or
+    /// `out-of-memory-after:N` creations.
+    pub fn arm_faults_from_env(&self) {
+        let Ok(fault) = std::env::var("WATERLINE_FAULT") else { return };
+        let Some((kind, n)) = fault.split_once(':') else { return };
+        let Ok(n) = n.parse::<usize>() else { return };
+        match kind {
+            "device-lost-after" => self.lose_device_after(Some(n)),
+            "out-of-memory-after" => self.out_of_memory_after(Some(n)),
+            _ => {}
+        }
     }
 
     /// The allocator; a poisoned lock is taken over (its state is only a
