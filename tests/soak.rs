@@ -1,0 +1,71 @@
+//! A soak: one renderer, many frames of a camera that moves and a boat
+//! that moves with it, two frames in flight. Memory is sampled every tenth
+//! of the run after a tenth of warm-up: the resident set never grows more
+//! than 2 % past its first sample, and the gpu layer holds the same
+//! objects throughout. CI runs 300 frames with validation on.
+//!
+//! The long run is `WATERLINE_SOAK_FRAMES=10000 WATERLINE_SOAK_VALIDATE=0`:
+//! over 10 000 frames the validation layer's own bookkeeping grew the
+//! resident set by one step of 4.5 MiB (3.6 %) near frame 4 000 and then
+//! stayed flat, while without the layer it stayed within 1.2 % throughout
+//! (README).
+
+mod common;
+
+use glam::{DMat4, DVec3};
+use waterline::frame::Frame;
+use waterline::renderer::{Renderer, RendererOptions};
+use waterline::Method;
+
+/// The resident set of this process, bytes (Linux).
+fn resident_bytes() -> u64 {
+    let statm = std::fs::read_to_string("/proc/self/statm").expect("read /proc/self/statm");
+    let pages: u64 = statm.split_whitespace().nth(1).expect("resident pages").parse().expect("a number");
+    pages * 4096
+}
+
+#[test]
+fn memory_stays_flat_over_many_frames() {
+    let frames: usize = std::env::var("WATERLINE_SOAK_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(300);
+    let validate = std::env::var("WATERLINE_SOAK_VALIDATE").map(|v| v != "0").unwrap_or(true);
+    let gpu = waterline::gpu::Gpu::new(&waterline::gpu::GpuOptions { validate, device_name: None })
+        .expect("a Vulkan device (with the validation layer unless WATERLINE_SOAK_VALIDATE=0)");
+    let mut scene = common::bundled("harbor");
+    scene.set_size([96, 72]).expect("size");
+    let boat = scene.objects.iter().position(|o| o.name == "boat").expect("harbor has a boat");
+    let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default()).expect("renderer");
+    let methods = [Method::DBS, Method::MARCH, Method::TYPICAL];
+    let step = (frames / 10).max(1);
+    let mut samples = Vec::new();
+    for i in 0..frames {
+        let t = i as f64 / frames as f64;
+        let mut frame = Frame::still(&scene, methods[i % methods.len()], i as f32 / 60.0);
+        frame.camera.position += DVec3::new(8.0 * (t * std::f64::consts::TAU).sin(), 0.5 * (t * 12.0).sin(), -6.0 * t);
+        let mut transforms: Vec<DMat4> = scene.objects.iter().map(|o| o.transform).collect();
+        transforms[boat] =
+            DMat4::from_translation(DVec3::new(3.0 * (t * std::f64::consts::TAU).cos(), 0.0, 0.0)) * transforms[boat];
+        frame.transforms = transforms;
+        renderer.submit(&gpu, &frame).expect("frame submitted");
+        if i >= step && i % step == 0 {
+            renderer.finish(&gpu).expect("frames finished");
+            samples.push((i, resident_bytes(), gpu.live_objects(), gpu.live_allocations()));
+        }
+    }
+    renderer.finish(&gpu).expect("frames finished");
+    for (i, rss, objects, allocations) in &samples {
+        println!(
+            "frame {i}: resident {:.1} MiB, {objects} objects, {allocations} allocations",
+            *rss as f64 / 1048576.0
+        );
+    }
+    // Flat: no sample more than 2 % above the first after the warm-up
+    // (falling is fine: the allocator gives memory back).
+    let first = samples[0].1;
+    for (i, rss, _, _) in &samples {
+        assert!(*rss as f64 <= first as f64 * 1.02, "frame {i}: resident memory grew from {first} to {rss} bytes");
+    }
+    assert!(samples.windows(2).all(|w| w[0].2 == w[1].2 && w[0].3 == w[1].3), "the gpu layer's objects changed");
+    drop(renderer);
+    assert_eq!((gpu.live_objects(), gpu.live_allocations()), (0, 0), "objects left after the renderer");
+    common::finish(&gpu);
+}
