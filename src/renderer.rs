@@ -142,7 +142,7 @@ impl Renderer {
         if options.f32_distances {
             layout.distance_format = vk::Format::R32G32B32A32_SFLOAT;
         }
-        check_memory(gpu, &layout, &options)?;
+        check_memory(gpu, scene, &layout, &options)?;
         // Until the first frame, the views are the scene camera's.
         let views = Views::for_camera(&layout, scene, &scene.camera)?;
         // If a part fails, those made before it drop and free themselves.
@@ -475,15 +475,25 @@ impl Drop for Renderer {
 /// targets, the host's available memory for the copies (for a CPU device,
 /// whose memory is the host's, both from the host's). The estimate counts
 /// the targets' texels; the budget keeps a tenth spare.
-fn check_memory(gpu: &Gpu, layout: &MapLayout, options: &RendererOptions) -> Result<()> {
+fn check_memory(gpu: &Gpu, scene: &Scene, layout: &MapLayout, options: &RendererOptions) -> Result<()> {
     let output = layout.output_size.width as u64 * layout.output_size.height as u64;
     let reflection = layout.reflection_size.width as u64 * layout.reflection_size.height as u64;
     let distance = texel_size(layout.distance_format) as u64;
     let depth = 4;
     // Main view (RGBA16F) and its depth, the analysis view, the reflection
     // and refraction maps with their depths.
+    // The scene's meshes and textures, uploaded once.
+    let meshes: u64 = scene
+        .meshes
+        .iter()
+        .map(|m| (m.vertices.len() * std::mem::size_of::<crate::scene::MeshVertex>() + m.indices.len() * 4) as u64)
+        .sum();
+    let textures: u64 =
+        scene.objects.iter().filter_map(|o| o.texture.as_ref()).map(|t| t.width() as u64 * t.height() as u64 * 4).sum();
     let device = output * (8 + depth + if options.analysis { 16 } else { 0 } + distance + depth)
-        + reflection * (distance + depth);
+        + reflection * (distance + depth)
+        + meshes
+        + textures;
     // A readback: its buffer, the host copy, the float image and an RGB8 image.
     let largest_texel = if options.analysis { 16 } else { distance.max(8) };
     let host = output.max(reflection) * (2 * largest_texel + 16 + 3);
@@ -494,7 +504,7 @@ fn check_memory(gpu: &Gpu, layout: &MapLayout, options: &RendererOptions) -> Res
         if let Some(available) = available {
             if (device + host) as f64 > 0.9 * available as f64 {
                 return Err(Error::InvalidParameter(format!(
-                    "rendering at {size} needs about {:.1} GiB of memory (targets {:.1}, readback {:.1}); \
+                    "rendering at {size} needs about {:.1} GiB of memory (targets and scene {:.1}, readback {:.1}); \
                      this machine has {:.1} GiB available",
                     gib(device + host),
                     gib(device),
@@ -507,7 +517,8 @@ fn check_memory(gpu: &Gpu, layout: &MapLayout, options: &RendererOptions) -> Res
     }
     if device as f64 > 0.9 * gpu.info.device_local_bytes as f64 {
         return Err(Error::InvalidParameter(format!(
-            "the targets at {size} need about {:.1} GiB of device memory; '{}' has {:.1} GiB",
+            "the targets at {size} and the scene's meshes and textures need about {:.1} GiB of device memory; \
+             '{}' has {:.1} GiB",
             gib(device),
             gpu.info.name,
             gib(gpu.info.device_local_bytes)

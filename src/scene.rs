@@ -380,6 +380,33 @@ pub const MIN_NEAR_PLANE: f64 = 1e-6;
 /// (tests/camera_heights.rs sweeps from here up).
 pub const MIN_CAMERA_HEIGHT: f64 = 2.0 * MIN_NEAR_PLANE;
 
+/// Decodes a texture, refusing one whose header declares more than
+/// `MAX_TEXTURE_SIDE` texels a side before any of it is decoded (a small
+/// file can declare an image too large for memory).
+fn decode_texture(path: &Path, bytes: Vec<u8>) -> Result<image::DynamicImage> {
+    let cannot = |e: image::ImageError| Error::input(path, format!("cannot read texture: {e}"));
+    let reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
+        .with_guessed_format()
+        .map_err(|e| Error::input(path, format!("cannot read texture: {e}")))?;
+    let (width, height) = reader.into_dimensions().map_err(cannot)?;
+    if width > MAX_TEXTURE_SIDE || height > MAX_TEXTURE_SIDE {
+        return Err(Error::input(
+            path,
+            format!("texture of {width}x{height} is larger than {MAX_TEXTURE_SIDE} texels per side"),
+        ));
+    }
+    let mut reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
+        .with_guessed_format()
+        .map_err(|e| Error::input(path, format!("cannot read texture: {e}")))?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_TEXTURE_SIDE);
+    limits.max_image_height = Some(MAX_TEXTURE_SIDE);
+    // RGBA16 at the largest side, with room for the decoder's own buffers.
+    limits.max_alloc = Some(2 * 8 * MAX_TEXTURE_SIDE as u64 * MAX_TEXTURE_SIDE as u64);
+    reader.limits(limits);
+    reader.decode().map_err(cannot)
+}
+
 /// The largest output side the command line and scenes accept.
 pub const MAX_OUTPUT_SIDE: u32 = 16384;
 /// The largest texture side a scene may use.
@@ -565,18 +592,7 @@ impl Scene {
                 Some(t) => {
                     let texture_path = base.join(t);
                     let bytes = read_bounded(&texture_path, "texture", MAX_TEXTURE_BYTES)?;
-                    let image = image::load_from_memory(&bytes)
-                        .map_err(|e| Error::input(&texture_path, format!("cannot read texture: {e}")))?;
-                    if image.width() > MAX_TEXTURE_SIDE || image.height() > MAX_TEXTURE_SIDE {
-                        return Err(Error::input(
-                            &texture_path,
-                            format!(
-                                "texture of {}x{} is larger than {MAX_TEXTURE_SIDE} texels per side",
-                                image.width(),
-                                image.height()
-                            ),
-                        ));
-                    }
+                    let image = decode_texture(&texture_path, bytes)?;
                     Some(image.to_rgba8())
                 }
             };

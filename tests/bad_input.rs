@@ -502,3 +502,11 @@ fn out_of_device_memory_mid_bench_leaves_nothing() {
         assert!(!out.exists(), "creation {n}: the output folder was made");
     }
 }
+
+/// A texture whose header declares more texels than a scene may use is
+/// refused from its header, before any of it is decoded.
+#[test]
+fn a_texture_declaring_too_many_texels_is_not_decoded() {
+    let run = render_scene("png_bomb", "png_bomb.toml");
+    assert_error(&run, &["png_bomb.png", "100000x100000", "larger than"]);
+}
