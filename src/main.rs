@@ -237,7 +237,7 @@ fn render(
     }
     // Every output is staged, and put in place only once all are written
     // and validation has passed.
-    let mut staged = output::Staged::new();
+    let mut staged = output::Staged::protecting(&scene.inputs());
     if let Some(dir) = layers {
         for (name, image) in &layer_images {
             staged.png(&dir.join(name), image)?;
@@ -284,7 +284,7 @@ fn bench(
             return Err(Error::NonFinite { what: "a frame time".into(), count: 1 });
         }
     }
-    let mut staged = output::Staged::new();
+    let mut staged = output::Staged::protecting(&scene.inputs());
     waterline::bench::write_outputs(&gpu, &mut run, out, &mut staged)?;
     gpu.check_validation()?;
     staged.commit()?;
@@ -311,7 +311,7 @@ fn tradeoff(
     }
     let gpu = open_gpu(gpu_args)?;
     let options = waterline::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
-    let mut staged = output::Staged::new();
+    let mut staged = output::Staged::protecting(&scene.inputs());
     let report = waterline::tradeoff::run(&gpu, &scene, &options, out, &mut staged)?;
     waterline::tradeoff::write_report(&report, out, &mut staged)?;
     gpu.check_validation()?;

@@ -88,12 +88,21 @@ pub struct Staged {
     files: Vec<(PathBuf, PathBuf)>,
     /// Folders it made, outermost first.
     made_dirs: Vec<PathBuf>,
+    /// Inputs no output may replace, canonical.
+    inputs: Vec<PathBuf>,
     committed: bool,
 }
 
 impl Staged {
     pub fn new() -> Staged {
         Staged::default()
+    }
+
+    /// Outputs that would replace one of `inputs` are refused.
+    pub fn protecting(inputs: &[PathBuf]) -> Staged {
+        let mut staged = Staged::new();
+        staged.inputs = inputs.iter().filter_map(|p| std::fs::canonicalize(p).ok()).collect();
+        staged
     }
 
     /// Stages `bytes` for `path`, making its folder if need be.
@@ -126,6 +135,11 @@ impl Staged {
     /// A temporary name in `path`'s folder (made if missing), refusing a
     /// folder that is not one.
     fn temporary(&mut self, path: &Path) -> Result<PathBuf> {
+        if let Ok(existing) = std::fs::canonicalize(path) {
+            if self.inputs.contains(&existing) {
+                return Err(Error::input(path, "an output may not replace an input of the run"));
+            }
+        }
         let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
         if !dir.exists() {
             let mut missing = Vec::new();

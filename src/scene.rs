@@ -332,6 +332,8 @@ pub struct Scene {
     pub water: Water,
     pub meshes: Vec<Mesh>,
     pub objects: Vec<Object>,
+    /// The texture files the objects were given.
+    pub texture_paths: Vec<PathBuf>,
 }
 
 /// The largest scene file read, in bytes.
@@ -417,6 +419,15 @@ pub const MAX_TEXTURE_SIDE: u32 = 8192;
 pub const MAX_COORDINATE: f64 = 1.0e9;
 
 impl Scene {
+    /// Every file the scene was read from: the scene file, its models and
+    /// its textures (outputs must never replace one).
+    pub fn inputs(&self) -> Vec<PathBuf> {
+        let mut paths = vec![self.path.clone()];
+        paths.extend(self.meshes.iter().map(|m| m.path.clone()));
+        paths.extend(self.texture_paths.iter().cloned());
+        paths
+    }
+
     /// Loads and checks a scene file and every model and texture it names.
     pub fn load(path: &Path) -> Result<Scene> {
         let bytes = read_bounded(path, "scene file", MAX_SCENE_BYTES)?;
@@ -563,6 +574,7 @@ impl Scene {
         let mut meshes: Vec<Mesh> = Vec::new();
         let mut mesh_by_path: HashMap<PathBuf, usize> = HashMap::new();
         let mut objects = Vec::new();
+        let mut texture_paths = Vec::new();
         for (i, o) in file.objects.iter().enumerate() {
             let field = |f: &str| format!("objects[{i}] ('{}').{f}", o.name);
             let position = finite3(path, &field("position"), o.position)?;
@@ -591,6 +603,7 @@ impl Scene {
                 None => None,
                 Some(t) => {
                     let texture_path = base.join(t);
+                    texture_paths.push(texture_path.clone());
                     let bytes = read_bounded(&texture_path, "texture", MAX_TEXTURE_BYTES)?;
                     let image = decode_texture(&texture_path, bytes)?;
                     Some(image.to_rgba8())
@@ -615,7 +628,7 @@ impl Scene {
         }
 
         let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
-        Ok(Scene { path: path.to_path_buf(), name, camera, size, sun, sky, water, meshes, objects })
+        Ok(Scene { path: path.to_path_buf(), name, camera, size, sun, sky, water, meshes, objects, texture_paths })
     }
 
     /// Bounds of what the water can show: the objects and the water

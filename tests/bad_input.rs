@@ -510,3 +510,37 @@ fn a_texture_declaring_too_many_texels_is_not_decoded() {
     let run = render_scene("png_bomb", "png_bomb.toml");
     assert_error(&run, &["png_bomb.png", "100000x100000", "larger than"]);
 }
+
+/// No output replaces an input: a layer would land on the scene's texture
+/// (named as a layer is), so the run is refused and the texture kept.
+#[test]
+fn a_layer_never_replaces_an_input() {
+    let dir = fresh_dir("layer_replaces_input");
+    let texture = dir.join("normal-map.png");
+    image::RgbImage::from_pixel(4, 4, image::Rgb([200, 100, 50])).save(&texture).expect("write the texture");
+    let before = std::fs::read(&texture).expect("read");
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models/post.obj");
+    let valid = std::fs::read_to_string(VALID).expect("read valid.toml");
+    let scene = dir.join("scene.toml");
+    let text = valid
+        .replace("model = \"../../../assets/models/post.obj\"", &format!("model = {:?}", model.display().to_string()))
+        + "texture = \"normal-map.png\"\n";
+    std::fs::write(&scene, text).expect("write the scene");
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["render", "--size", "64x48", "--scene"])
+        .arg(&scene)
+        .arg("--layers")
+        .arg(&dir)
+        .arg("--out")
+        .arg(dir.join("out.png"))
+        .output()
+        .expect("run waterline");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("normal-map.png") && stderr.contains("may not replace an input"), "{stderr}");
+    assert_eq!(std::fs::read(&texture).expect("read"), before, "the texture was overwritten");
+    let mut left: Vec<_> = std::fs::read_dir(&dir).expect("read").map(|e| e.expect("entry").file_name()).collect();
+    left.sort();
+    assert_eq!(left, ["normal-map.png", "scene.toml"], "left behind: {left:?}");
+}
