@@ -3,7 +3,7 @@
 //! An implementation of "Solving Local Reflections: a Direct Methodology"
 //! (Jeremias et al.) on raw Vulkan. Read top down:
 //! - [`scene`]: what a scene file holds, checked;
-//! - [`optics`]: the optics of DESIGN.md, in plain Rust;
+//! - [`optics`]: the optics the README describes ("What is computed, and where"), in plain Rust;
 //! - [`views`]: the camera's projections, the reflection map's wider one;
 //! - [`renderer`]: the frame, in the order of the paper's section 4;
 //! - [`passes`]: one file per render pass;

@@ -120,14 +120,19 @@ impl Camera {
         if self.position.abs().max_element() > MAX_COORDINATE || self.target.abs().max_element() > MAX_COORDINATE {
             return Some(format!("the camera reaches beyond the {MAX_COORDINATE:.0e} m waterline renders"));
         }
-        if self.position.y - water_height < MIN_CAMERA_HEIGHT {
-            return Some(format!(
+        self.height_problem(water_height)
+    }
+
+    /// What is wrong with the camera's height over water at `water_height`:
+    /// on, under, or within `MIN_CAMERA_HEIGHT` of it.
+    fn height_problem(&self, water_height: f64) -> Option<String> {
+        (self.position.y - water_height < MIN_CAMERA_HEIGHT).then(|| {
+            format!(
                 "the camera (y = {}) is on or under the water (y = {water_height}), or less than {MIN_CAMERA_HEIGHT:e} m \
                  above it; waterline renders from above the water",
                 self.position.y
-            ));
-        }
-        None
+            )
+        })
     }
 }
 
@@ -563,12 +568,8 @@ impl Scene {
                 )));
             }
         }
-        if camera.position.y - water.height < MIN_CAMERA_HEIGHT {
-            return Err(bad(format!(
-                "the camera (y = {}) is on or under the water (y = {}), or less than {MIN_CAMERA_HEIGHT:e} m above it; \
-                 waterline renders from above the water",
-                camera.position.y, water.height
-            )));
+        if let Some(problem) = camera.height_problem(water.height) {
+            return Err(bad(problem));
         }
 
         let mut meshes: Vec<Mesh> = Vec::new();

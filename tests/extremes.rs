@@ -1,5 +1,5 @@
-//! Renders at the extremes of DESIGN.md stay finite and valid: a camera 1 cm
-//! above the water, the scene 100 km from the origin, scenes from 0.1 m to
+//! Renders at the extremes the README lists ("Tests") stay finite and
+//! valid: a camera 1 cm above the water, the scene 100 km from the origin, scenes from 0.1 m to
 //! 10 km across, steep waves. Moving the scene far away or scaling it must
 //! not change the picture (everything is computed eye-relative).
 

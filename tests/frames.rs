@@ -225,13 +225,10 @@ fn moved_objects_are_marched_as_placed_objects_are() {
     drop(renderer);
 
     let mut placed = scene.clone();
-    for (o, &t) in placed.objects.iter_mut().zip(&moved) {
-        let mut b = waterline::scene::Bounds::empty();
-        for v in &scene.meshes[o.mesh].vertices {
-            b.include(t.transform_point3(DVec3::from(v.position.map(f64::from))));
-        }
-        o.transform = t;
-        o.bounds = b;
+    let placements = waterline::frame::place_objects(&scene, &moved).expect("placed");
+    for (o, p) in placed.objects.iter_mut().zip(placements) {
+        o.transform = p.transform;
+        o.bounds = p.bounds;
     }
     assert_eq!(placed.bounds(), scene.bounds(), "the same bounds, so the same d_sky");
     let mut own = Renderer::new(&gpu, &placed, options).expect("renderer");

@@ -3,7 +3,7 @@
 //! on a few thousand inputs: a deterministic mix of water pixels from a
 //! micrometre above the water to a kilometre, from straight down to grazing,
 //! up to 1e5 m from the eye, with waves tilted up to 63 degrees, `d` from 0
-//! to the sky, plus the extremes of DESIGN.md listed one by one, and every
+//! to the sky, plus the extremes the README lists ("Tests") listed one by one, and every
 //! Fresnel angle from 0 to 90 degrees on both sides.
 //!
 //! Tolerance, for each output component (`tolerance`):

@@ -1,5 +1,5 @@
-//! Property tests of `src/optics.rs` at the extremes of DESIGN.md ("Extremes
-//! that must stay finite and sensible"): grazing views, `d` from 1e-6 m to the
+//! Property tests of `src/optics.rs` at the extremes the README lists
+//! ("Tests"), which must stay finite and sensible: grazing views, `d` from 1e-6 m to the
 //! sky distance, perturbed rays below the horizon, DBP's vanishing
 //! denominator, steep waves, water points 1e5 m from the eye, and every
 //! Fresnel angle on both sides of the surface.
@@ -561,7 +561,7 @@ fn fresnel_terms_conserve_energy_near_grazing_in_water() {
     assert!(error <= 1e-4, "cos(alpha) = {cos_alpha:e}, n = {WATER_IOR}: R = {r}, T = {t}, |R + T - 1| = {error:e}");
 }
 
-/// The physical facts at the ends of the Fresnel range (DESIGN.md).
+/// The physical facts at the ends of the Fresnel range (the README, "What is computed, and where").
 #[test]
 fn fresnel_at_the_ends() {
     assert!((optics::fresnel_reflectance(1.0, AIR_IOR, WATER_IOR) - 0.0204).abs() < 1e-4);

@@ -1,4 +1,4 @@
-//! The reflection and refraction maps hold what DESIGN.md says: d in the
+//! The reflection and refraction maps hold what the README says: d in the
 //! reflection map's alpha, and the clip plane keeps each map to its side of
 //! the water.
 
