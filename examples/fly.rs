@@ -13,7 +13,7 @@ fn main() -> waterline::Result<()> {
     let scene = Scene::load("assets/scenes/harbor.toml".as_ref())?;
     let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default())?;
     for i in 0..60 {
-        let mut frame = Frame::still(&scene, Method::DBS, i as f32 / 60.0);
+        let mut frame = Frame::at(&scene, Method::DBS, i as f32 / 60.0);
         frame.camera.position.x += 0.05 * i as f64; // the camera moves
         let (_id, done) = renderer.submit(&gpu, &frame)?; // no wait: two frames in flight
         if let Some(stats) = done {

@@ -24,18 +24,24 @@ layout(set = 1, binding = 3) uniform sampler2D fresnel_table;   // r: air-to-wat
 layout(set = 1, binding = 4) uniform sampler2D reflection_distance;
 layout(set = 1, binding = 5) uniform sampler2D refraction_path;
 
-layout(location = 0) in vec3 in_eye_vector;
-layout(location = 1) in vec2 in_wave_uv;
+// Each varying is P's times W, the homogeneous weight of the projected
+// grid's points (water.vert): in_eye_vector.w. Directions and projective
+// coordinates do not mind the weight; an offset added to a clip position
+// is multiplied by it, and P itself is divided by it only where a lookup
+// needs P.
+layout(location = 0) in vec4 in_eye_vector;     // (P - C) W, W
+layout(location = 1) in vec3 in_wave_uv;        // (normal-map coordinate) W, W
 layout(location = 2) in vec4 in_reflection_clip;
 layout(location = 3) in vec4 in_view_clip;
 layout(location = 0) out vec4 out_colour;
 
 const float FRESNEL_TABLE_SIZE = 256.0;
 
-// uv(AP) = Pr V M AP = Pr V P + Pr V M (AP - P): the clip position of P comes
-// interpolated from the vertex shader; only a direction is projected per pixel.
-vec2 reflection_uv_at(vec3 offset) {
-    return clip_to_uv(in_reflection_clip + frame.reflection_view_proj * vec4(mirror_direction(offset), 0.0));
+// uv(AP) for AP = P + t dir: Pr V M AP = Pr V P + t Pr V M dir. The clip
+// position of P comes interpolated from the vertex shader (times W); only
+// a direction is projected per pixel.
+vec2 reflection_uv_along(vec3 dir, float t) {
+    return clip_to_uv(in_reflection_clip + frame.reflection_view_proj * vec4(mirror_direction(dir) * (t * in_eye_vector.w), 0.0));
 }
 
 #if defined(METHOD_MARCH)
@@ -93,7 +99,7 @@ MapRay map_ray(vec3 surface_point, vec3 reflect_dir) {
     MapRay ray;
     ray.mirrored_point = mirror_point(surface_point, water_height());
     ray.mirrored_dir = mirror_direction(reflect_dir);
-    vec4 c0 = in_reflection_clip;
+    vec4 c0 = in_reflection_clip / in_eye_vector.w;
     vec4 dir = frame.reflection_view_proj * vec4(ray.mirrored_dir, 0.0);
     // A ray turning towards the mirrored eye's back plane ends where its w
     // has fallen to half of P's (w must stay positive); otherwise at the sky
@@ -241,9 +247,11 @@ float secant_residual(vec3 surface_point, vec3 reflect_dir, float t, vec2 uv) {
 #endif
 
 void main() {
-    vec3 surface_point = in_eye_vector;
-    vec3 eye_dir = normalize(in_eye_vector);
-    vec3 wave_normal = normalize(texture(normal_map, in_wave_uv).xyz);
+#if defined(METHOD_MARCH) || defined(METHOD_SECANT) || defined(METHOD_ADAPTIVE)
+    vec3 surface_point = in_eye_vector.xyz / in_eye_vector.w;
+#endif
+    vec3 eye_dir = normalize(in_eye_vector.xyz);
+    vec3 wave_normal = normalize(textureProj(normal_map, in_wave_uv).xyz);
     vec3 mirror_dir = mirror_direction(eye_dir);         // R = reflect(E, N)
     vec3 reflect_dir = reflect(eye_dir, wave_normal);     // R' = reflect(E, N')
 
@@ -256,22 +264,23 @@ void main() {
     // The distance taken as infinite: only the direction of R' matters.
     vec2 reflection_uv = clip_to_uv(frame.reflection_view_proj * vec4(mirror_direction(reflect_dir), 0.0));
 #elif defined(METHOD_DBS)
-    vec2 reflection_uv = reflection_uv_at(dbs_approx_point(surface_point, reflect_dir, mirror_distance) - surface_point);
+    // AP = P + d R' (dbs_approx_point).
+    vec2 reflection_uv = reflection_uv_along(reflect_dir, mirror_distance);
 #elif defined(METHOD_GLOBAL)
     // One distance for the whole scene (frame.global_distance).
-    vec2 reflection_uv = reflection_uv_at(reflect_dir * frame.global_distance);
+    vec2 reflection_uv = reflection_uv_along(reflect_dir, frame.global_distance);
 #elif defined(METHOD_DBP)
-    vec3 approx_point = dbp_approx_point(surface_point, mirror_dir, reflect_dir, mirror_distance, sky_distance());
-    vec2 reflection_uv = reflection_uv_at(approx_point - surface_point);
+    // AP = P + t R' (dbp_approx_point).
+    vec2 reflection_uv = reflection_uv_along(reflect_dir, dbp_distance(mirror_dir, reflect_dir, mirror_distance, sky_distance()));
 #elif defined(METHOD_DBS_ITERATIVE)
     // d_{i+1} = alpha(uv_i): re-read the distance where the last guess landed.
     float t = mirror_distance;
-    vec2 reflection_uv = reflection_uv_at(t * reflect_dir);
+    vec2 reflection_uv = reflection_uv_along(reflect_dir, t);
     // Unrolled: a fixed number of re-reads is a chain of dependent reads,
     // not a loop (1 and 2 iterations fit shader model 2's four levels).
     [[unroll]] for (int i = 0; i < ITERATIONS; ++i) {
         t = texture(reflection_distance, reflection_uv).a;
-        reflection_uv = reflection_uv_at(t * reflect_dir);
+        reflection_uv = reflection_uv_along(reflect_dir, t);
     }
 #elif defined(METHOD_MARCH)
     MapRay ray = map_ray(surface_point, reflect_dir);
@@ -283,7 +292,7 @@ void main() {
     // positive before it. As GPU Gems 3 chapter 17 searches distance maps: a
     // linear search along the ray for the first sign change, then a
     // refinement inside that bracket.
-    vec2 reflection_uv = reflection_uv_at(mirror_distance * reflect_dir);
+    vec2 reflection_uv = reflection_uv_along(reflect_dir, mirror_distance);
 #if defined(METHOD_ADAPTIVE)
     // Refine only where DBS is in doubt: the paper's error estimate (the
     // distance found at the DBS point differs from the one DBS assumed), or
@@ -299,7 +308,7 @@ void main() {
     // Probes at a fifth of, at, and at five times the scene's median distance.
     [[unroll]] for (int i = 0; i < 3; ++i) {
         float probe = frame.global_distance * (i == 0 ? 0.2 : (i == 1 ? 1.0 : 5.0));
-        float probe_residual = secant_residual(surface_point, reflect_dir, probe, reflection_uv_at(probe * reflect_dir));
+        float probe_residual = secant_residual(surface_point, reflect_dir, probe, reflection_uv_along(reflect_dir, probe));
         doubtful = doubtful || (probe < mirror_distance && probe_residual < 0.0);
     }
     if (doubtful)
@@ -316,7 +325,7 @@ void main() {
         float ratio = pow(1.0e4, 1.0 / float(LINEAR_STEPS));
         float t = sky_distance() * 1.0e-4;
         for (int i = 0; i < LINEAR_STEPS; ++i) {
-            float g = secant_residual(surface_point, reflect_dir, t, reflection_uv_at(t * reflect_dir));
+            float g = secant_residual(surface_point, reflect_dir, t, reflection_uv_along(reflect_dir, t));
             bool crossing = !found && g < 0.0;
             t1 = crossing ? t : t1;
             g1 = crossing ? g : g1;
@@ -330,7 +339,7 @@ void main() {
         // a secant step would barely move), then one secant step inside it.
         for (int i = 0; i < REFINE_STEPS; ++i) {
             float tm = t0 > 0.0 ? sqrt(t0 * t1) : 0.5 * t1;
-            float gm = secant_residual(surface_point, reflect_dir, tm, reflection_uv_at(tm * reflect_dir));
+            float gm = secant_residual(surface_point, reflect_dir, tm, reflection_uv_along(reflect_dir, tm));
             bool before = gm > 0.0;
             t0 = before ? tm : t0;
             g0 = before ? gm : g0;
@@ -340,7 +349,7 @@ void main() {
         // Without a crossing (the ray passes a thin surface between two
         // steps, or misses everything), DBS's estimate stands.
         float t_hit = found ? secant_step(t0, g0, t1, g1, sky_distance()) : mirror_distance;
-        reflection_uv = reflection_uv_at(t_hit * reflect_dir);
+        reflection_uv = reflection_uv_along(reflect_dir, t_hit);
     }
 #endif
     vec4 reflection = texture(reflection_map, reflection_uv);
@@ -359,7 +368,7 @@ void main() {
     vec3 bend = refract(eye_dir, wave_normal, frame.wave_params.z) - refract(eye_dir, vec3(0.0, 1.0, 0.0), frame.wave_params.z);
     // uv(P + s (E + T' - T)): the clip position of P + s E is (1 + s/|P|) times
     // P's (the same eye ray), plus the projected bend.
-    vec4 refraction = texture(refraction_map, clip_to_uv(in_view_clip + frame.view_proj * vec4(path0 * (eye_dir + bend), 0.0)));
+    vec4 refraction = texture(refraction_map, clip_to_uv(in_view_clip + frame.view_proj * vec4((path0 * in_eye_vector.w) * (eye_dir + bend), 0.0)));
 
     // Both Fresnel terms with one read, at the eye's incidence angle.
     float cos_alpha = clamp(dot(-eye_dir, wave_normal), 0.0, 1.0);

@@ -181,7 +181,7 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
         let time = round as f32 * SECONDS_PER_ROUND;
         for k in 0..shadings.len() {
             let shading = shadings[(round + k) % shadings.len()];
-            let frame = Frame { lookup: Lookup { shading, ..lookup }, ..Frame::still(scene, Method::DBS, time) };
+            let frame = Frame { lookup: Lookup { shading, ..lookup }, ..Frame::at(scene, Method::DBS, time) };
             let (id, retired) = renderer.submit(gpu, &frame)?;
             rounds_by_id.insert(id, round);
             if let Some(stats) = retired {
@@ -441,7 +441,7 @@ pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path, staged: &mut out
         let time = 1.0;
         let mut images = Vec::new();
         for method in [Method::DBS, Method::TYPICAL] {
-            let frame = Frame::still(run.renderer.scene(), method, time);
+            let frame = Frame::at(run.renderer.scene(), method, time);
             run.renderer.render(gpu, &frame)?;
             let colour = run.renderer.read_colour(gpu)?;
             colour.check_finite()?;

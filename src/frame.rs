@@ -49,9 +49,16 @@ pub struct Frame {
 }
 
 impl Frame {
-    /// The scene's own camera and placement at `time`, with `method`.
-    pub fn still(scene: &Scene, method: Method, time: f32) -> Frame {
-        Frame { camera: scene.camera, time, transforms: Vec::new(), lookup: Lookup::new(scene, method) }
+    /// The scene at `time`, with `method`: its camera and objects where
+    /// their paths have them then (the still camera and placement where
+    /// the scene has no paths).
+    pub fn at(scene: &Scene, method: Method, time: f32) -> Frame {
+        Frame {
+            camera: scene.camera_at(time as f64),
+            time,
+            transforms: scene.transforms_at(time as f64),
+            lookup: Lookup::new(scene, method),
+        }
     }
 
     pub fn with_shading(mut self, shading: Shading) -> Frame {

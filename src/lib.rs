@@ -9,6 +9,7 @@
 //! - [`passes`]: one file per render pass;
 //! - [`gpu`]: the Vulkan layer, one file per object kind.
 
+pub mod animation;
 pub mod bench;
 pub mod error;
 pub mod frame;
@@ -17,6 +18,7 @@ pub mod method;
 pub mod optics;
 pub mod output;
 pub mod passes;
+pub mod path;
 pub mod plot;
 pub mod raytrace;
 pub mod renderer;

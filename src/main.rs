@@ -48,22 +48,34 @@ fn method_long_help() -> String {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Render one frame headlessly and write it as a PNG.
+    /// Render one frame headlessly and write it as a PNG, or with --frames
+    /// an animation along the scene's paths into a folder.
     Render {
         /// Scene file (TOML), e.g. assets/scenes/harbor.toml.
         #[arg(long, value_name = "FILE")]
         scene: PathBuf,
         #[arg(long, default_value = "dbs", help = method_help(), long_help = method_long_help())]
         method: Method,
-        /// Output PNG.
-        #[arg(long, value_name = "FILE.png")]
+        /// Two methods side by side in each picture, left and right (e.g. typical,dbs).
+        #[arg(long, value_delimiter = ',', value_name = "M1,M2")]
+        compare: Vec<Method>,
+        /// Output PNG; with --frames, the folder for frame-0000.png... and animation.png.
+        #[arg(long, value_name = "FILE.png|DIR")]
         out: PathBuf,
         /// Output size, overriding the scene's (e.g. 1024x768).
         #[arg(long, value_name = "WxH", value_parser = parse_size)]
         size: Option<[u32; 2]>,
-        /// Time in seconds at which the waves are frozen.
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-        time: f32,
+        /// Time in seconds of the picture (of the first frame with --frames):
+        /// the waves' phase, and where the camera and objects are on their
+        /// paths. Default: where the scene's paths start, or 0.
+        #[arg(long, allow_negative_numbers = true)]
+        time: Option<f64>,
+        /// Render N frames along the scene's paths, --fps apart.
+        #[arg(long, value_name = "N")]
+        frames: Option<usize>,
+        /// Frames per second of scene time, and of the animation's playback.
+        #[arg(long, default_value_t = 30.0, value_name = "F")]
+        fps: f64,
         /// Also write the intermediate targets as PNGs into DIR.
         #[arg(long, value_name = "DIR")]
         layers: Option<PathBuf>,
@@ -161,8 +173,12 @@ fn one_line(message: &str) -> String {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Render { scene, method, out, size, time, layers, gpu } => {
-            render(&scene, method, &out, size, time, layers.as_deref(), &gpu)
+        Command::Render { scene, method, compare, out, size, time, frames, fps, layers, gpu } => {
+            let methods = if compare.is_empty() { vec![method] } else { compare };
+            match frames {
+                Some(frames) => animate(&scene, methods, &out, size, time, frames, fps, layers.as_deref(), &gpu),
+                None => render(&scene, methods, &out, size, time, layers.as_deref(), &gpu),
+            }
         }
         Command::Bench { scene, methods, frames, warmup, water_repeats, size, out, gpu } => {
             bench(&scene, methods, frames, warmup, water_repeats, size, &out, &gpu)
@@ -187,16 +203,90 @@ fn check_time(time: f32) -> Result<()> {
     Ok(())
 }
 
-fn render(
+/// The scene and the time of its first picture: `--time`, or where its
+/// paths start.
+fn load_scene(scene_path: &Path, size: Option<[u32; 2]>, time: Option<f64>) -> Result<(Scene, f64)> {
+    if let Some(time) = time {
+        check_time(time as f32)?;
+    }
+    let mut scene = Scene::load(scene_path)?;
+    if let Some(size) = size {
+        scene.set_size(size)?;
+    }
+    let time = time.unwrap_or_else(|| scene.time_span().map_or(0.0, |span| span.0));
+    Ok((scene, time))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn animate(
     scene_path: &Path,
-    method: Method,
+    methods: Vec<Method>,
     out: &Path,
     size: Option<[u32; 2]>,
-    time: f32,
+    time: Option<f64>,
+    frames: usize,
+    fps: f64,
     layers: Option<&Path>,
     gpu_args: &GpuArgs,
 ) -> Result<()> {
-    check_time(time)?;
+    use waterline::animation::{self, AnimationOptions};
+    if layers.is_some() {
+        return Err(Error::InvalidParameter("--layers writes one frame's targets: leave it out with --frames".into()));
+    }
+    if out.extension().and_then(|e| e.to_str()).map(|e| e.eq_ignore_ascii_case("png")) == Some(true) {
+        return Err(Error::InvalidParameter(format!(
+            "--out {}: with --frames the output is a folder, for frame-0000.png... and animation.png",
+            out.display()
+        )));
+    }
+    if out.exists() && !out.is_dir() {
+        return Err(Error::InvalidParameter(format!("--out {}: exists and is not a folder", out.display())));
+    }
+    // What needs no device is checked before one is opened.
+    animation::check(&AnimationOptions { methods: methods.clone(), frames, fps, start: time.unwrap_or(0.0) })?;
+    let (scene, start) = load_scene(scene_path, size, time)?;
+    let options = AnimationOptions { methods, frames, fps, start };
+    animation::check(&options)?;
+    let gpu = open_gpu(gpu_args)?;
+    let mut staged = output::Staged::protecting(&scene.inputs());
+    let began = std::time::Instant::now();
+    let every = frames.div_ceil(10).max(1);
+    animation::render(&gpu, &scene, &options, out, &mut staged, &mut |done, total| {
+        if done % every == 0 || done == total {
+            eprintln!("waterline: frame {done}/{total} ({:.1} s)", began.elapsed().as_secs_f64());
+        }
+    })?;
+    gpu.check_validation()?;
+    staged.commit()?;
+    let names: Vec<String> = options.methods.iter().map(|m| m.to_string()).collect();
+    eprintln!(
+        "waterline: {}/{{frame-0000..{:04}.png, {}}} ({}x{}, {}, t = {:.3} .. {:.3} s at {} fps) on {}",
+        out.display(),
+        frames - 1,
+        animation::ANIMATION_NAME,
+        scene.size[0],
+        scene.size[1],
+        names.join(" | "),
+        start,
+        animation::frame_time(&options, frames - 1),
+        fps,
+        gpu.info.name
+    );
+    Ok(())
+}
+
+fn render(
+    scene_path: &Path,
+    methods: Vec<Method>,
+    out: &Path,
+    size: Option<[u32; 2]>,
+    time: Option<f64>,
+    layers: Option<&Path>,
+    gpu_args: &GpuArgs,
+) -> Result<()> {
+    if methods.len() > 2 {
+        return Err(Error::InvalidParameter(format!("--compare takes two methods; {} given", methods.len())));
+    }
     if out.extension().and_then(|e| e.to_str()).map(|e| e.eq_ignore_ascii_case("png")) != Some(true) {
         return Err(Error::InvalidParameter(format!("--out {}: the output must be a .png file", out.display())));
     }
@@ -206,16 +296,24 @@ fn render(
             return Err(Error::InvalidParameter(format!("--out {}: that is the scene file", out.display())));
         }
     }
-    let mut scene = Scene::load(scene_path)?;
-    if let Some(size) = size {
-        scene.set_size(size)?;
-    }
+    let (scene, time) = load_scene(scene_path, size, time)?;
     let gpu = open_gpu(gpu_args)?;
-    // Only what this command uses is built: one water pipeline.
-    let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { methods: vec![method], ..Default::default() })?;
-    let stats = renderer.render(&gpu, &Frame::still(&scene, method, time))?;
-    let colour = renderer.read_colour(&gpu)?;
-    colour.check_finite()?;
+    // Only what this command uses is built: the water pipelines of its methods.
+    let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { methods: methods.clone(), ..Default::default() })?;
+    let mut pictures = Vec::new();
+    let mut stats = None;
+    for &method in &methods {
+        stats = Some(renderer.render(&gpu, &Frame::at(&scene, method, time as f32))?);
+        let colour = renderer.read_colour(&gpu)?;
+        colour.check_finite()?;
+        pictures.push(output::colour_image(&colour));
+    }
+    let stats = stats.expect("a method");
+    let picture = match pictures.as_slice() {
+        [left, right] => output::side_by_side(left, right),
+        _ => pictures.pop().expect("a method"),
+    };
+    let method = methods.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(" | ");
     let mut layer_images = Vec::new();
     if layers.is_some() {
         let sky = renderer.layout().sky_distance;
@@ -243,7 +341,7 @@ fn render(
             staged.png(&dir.join(name), image)?;
         }
     }
-    staged.png(out, &output::colour_image(&colour))?;
+    staged.png(out, &picture)?;
     gpu.check_validation()?;
     staged.commit()?;
     eprintln!(

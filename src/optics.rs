@@ -122,13 +122,21 @@ pub fn dbp_approx_point(
     mirror_distance: f32,
     sky: f32,
 ) -> Vec3 {
+    surface_point + dbp_distance(mirror_dir, reflect_dir, mirror_distance, sky) * reflect_dir
+}
+
+/// DBP's distance along R': `AP = P + t R'`.
+pub fn dbp_distance(mirror_dir: Vec3, reflect_dir: Vec3, mirror_distance: f32, sky: f32) -> f32 {
     let horizontal = Vec2::new(mirror_dir.x, mirror_dir.z).length();
     let n = Vec3::new(mirror_dir.x, 0.0, mirror_dir.z) / horizontal.max(1e-6);
     let along_mirror = mirror_dir.dot(n);
     let along_reflect = reflect_dir.dot(n);
     let t = (mirror_distance * along_mirror / along_reflect.max(1e-4)).min(sky);
-    let t = if horizontal > 1e-3 { t } else { mirror_distance };
-    surface_point + t * reflect_dir
+    if horizontal > 1e-3 {
+        t
+    } else {
+        mirror_distance
+    }
 }
 
 /// Typical: `uv = uv0 + k N'.xz`.

@@ -123,6 +123,14 @@ impl Staged {
         Ok(())
     }
 
+    /// Stages a file for `path` that the caller writes, and returns it open.
+    pub fn create(&mut self, path: &Path) -> Result<std::fs::File> {
+        let tmp = self.temporary(path)?;
+        let file = std::fs::File::create(&tmp).map_err(|source| Error::Io { path: tmp.clone(), source })?;
+        self.files.push((tmp, path.to_path_buf()));
+        Ok(file)
+    }
+
     /// Renames every staged file to its final name.
     pub fn commit(mut self) -> Result<()> {
         for (tmp, path) in std::mem::take(&mut self.files) {
@@ -170,9 +178,12 @@ impl Drop for Staged {
     }
 }
 
+/// The white gap between two images side by side, pixels.
+pub const SIDE_BY_SIDE_GAP: u32 = 8;
+
 /// Two images side by side with a small gap (the paper's Figure 7 layout).
 pub fn side_by_side(left: &image::RgbImage, right: &image::RgbImage) -> image::RgbImage {
-    let gap = 8;
+    let gap = SIDE_BY_SIDE_GAP;
     let w = left.width() + gap + right.width();
     let h = left.height().max(right.height());
     let mut out = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));

@@ -50,7 +50,8 @@ pub struct RendererOptions {
     /// is made on its first frame.
     pub methods: Vec<Method>,
     /// The widest vertical field of view (radians) frames will use: the
-    /// reflection map is sized for it. The scene camera's when None.
+    /// reflection map is sized for it. The scene's widest (along its
+    /// camera path) when None.
     pub max_fov_y: Option<f64>,
     /// How many times each frame draws the water (0 and 1: once). The
     /// benchmark repeats it on fast GPUs, where one draw is too short for
@@ -131,14 +132,21 @@ impl Renderer {
     /// time, placement and lookup each frame shows is the frame's
     /// (`render`, `submit`).
     pub fn new(gpu: &Gpu, scene: &Scene, options: RendererOptions) -> Result<Renderer> {
-        let max_fov_y = options.max_fov_y.unwrap_or(scene.camera.fov_y);
-        if !(1.0..=170.0).contains(&max_fov_y.to_degrees()) {
-            return Err(Error::input(
-                &scene.path,
-                format!("the renderer's widest field of view ({:.1} deg) is outside 1..170", max_fov_y.to_degrees()),
-            ));
-        }
-        let mut layout = MapLayout::new(scene, scene.size, max_fov_y)?;
+        let mut layout = match options.max_fov_y {
+            Some(max_fov_y) => {
+                if !(1.0..=170.0).contains(&max_fov_y.to_degrees()) {
+                    return Err(Error::input(
+                        &scene.path,
+                        format!(
+                            "the renderer's widest field of view ({:.1} deg) is outside 1..170",
+                            max_fov_y.to_degrees()
+                        ),
+                    ));
+                }
+                MapLayout::new(scene, scene.size, max_fov_y)?
+            }
+            None => MapLayout::for_scene(scene, scene.size)?,
+        };
         if options.f32_distances {
             layout.distance_format = vk::Format::R32G32B32A32_SFLOAT;
         }
@@ -242,18 +250,19 @@ impl Renderer {
         for p in &placements {
             bounds.union(&p.bounds);
         }
+        bounds.include(glam::DVec3::new(frame.camera.position.x, self.scene.water.height, frame.camera.position.z));
         let diagonal = (bounds.max - bounds.min).length();
         if diagonal > SKY_MARGIN * self.layout.sky_distance as f64 {
             return Err(Error::input(
                 &self.scene.path,
                 format!(
-                    "a frame moves objects so far apart ({diagonal:.1} m across) that reflections could reach the sky \
-                     distance the renderer was built with ({:.1} m, twice the scene's diagonal)",
+                    "a frame puts its camera and objects so far apart ({diagonal:.1} m across) that reflections could \
+                     reach the sky distance the renderer was built with ({:.1} m, twice the scene's diagonal)",
                     self.layout.sky_distance
                 ),
             ));
         }
-        let inputs = FrameInputs::new(&self.scene, &views, &placements, &self.geometry.water_chunks, frame);
+        let inputs = FrameInputs::new(&self.scene, &views, &placements, frame);
         if let Shading::Lookup(method) = frame.lookup.shading {
             self.water.prepare(gpu, method, inputs.moved)?;
         }
@@ -273,7 +282,7 @@ impl Renderer {
                 self.geometry.triangles(inputs.draws(ScenePass::Reflection)),
                 self.geometry.triangles(inputs.draws(ScenePass::Refraction)),
                 self.geometry.triangles(inputs.draws(ScenePass::Main)),
-                self.geometry.water_triangles(&inputs.water_chunks) * self.water_repeats as u64,
+                if inputs.water_visible { self.geometry.water_triangles() * self.water_repeats as u64 } else { 0 },
             ],
         };
         self.slots[slot].commands.submit(gpu)?;
@@ -408,7 +417,7 @@ impl Renderer {
             cmd,
             shared,
             geometry,
-            &frame.water_chunks,
+            frame.water_visible,
             shading,
             false,
             frame.moved,
@@ -424,7 +433,7 @@ impl Renderer {
         // Analysis: what each water pixel's lookup used, over the main depth.
         if let Some(analysis) = &self.analysis_view {
             analysis.begin(gpu, cmd, [0.0; 4]);
-            self.water.record(gpu, cmd, shared, geometry, &frame.water_chunks, shading, true, frame.moved, 1);
+            self.water.record(gpu, cmd, shared, geometry, frame.water_visible, shading, true, frame.moved, 1);
             analysis.end(gpu, cmd);
         }
         timestamps.write(gpu, cmd, 7);

@@ -10,6 +10,7 @@ use glam::{DMat4, DVec2, DVec3, Vec3};
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
+use crate::path::{self, CameraKey, CameraPath, ObjectKey, ObjectPath};
 
 // ---------------------------------------------------------------------------
 // The file format (see assets/scenes/*.toml and the README).
@@ -28,10 +29,34 @@ struct SceneFile {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CameraFile {
-    position: [f64; 3],
-    target: [f64; 3],
+    /// The still camera; absent when the camera follows `path`.
+    position: Option<[f64; 3]>,
+    target: Option<[f64; 3]>,
     fov_y_degrees: f64,
     size: [u32; 2],
+    #[serde(default)]
+    path: Vec<CameraKeyFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraKeyFile {
+    time: f64,
+    position: [f64; 3],
+    target: [f64; 3],
+    /// `camera.fov_y_degrees` unless given.
+    fov_y_degrees: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectKeyFile {
+    time: f64,
+    position: [f64; 3],
+    /// Degrees about x, y and z, applied as yaw (y), then pitch (x), then
+    /// roll (z) in the object's own frame.
+    #[serde(default)]
+    rotation_degrees: [f64; 3],
 }
 
 #[derive(Deserialize)]
@@ -53,8 +78,10 @@ struct SkyFile {
 #[serde(deny_unknown_fields)]
 struct WaterFile {
     height: f64,
-    centre: [f64; 2],
-    extent: [f64; 2],
+    /// Old files bounded the water by a rectangle; it now reaches the
+    /// horizon. Read only to say so.
+    centre: Option<toml::Value>,
+    extent: Option<toml::Value>,
     grid: [u32; 2],
     tile: f64,
     colour: [f64; 3],
@@ -78,12 +105,14 @@ struct WaveFile {
 struct ObjectFile {
     name: String,
     model: PathBuf,
-    position: [f64; 3],
-    #[serde(default)]
-    rotation_y_degrees: f64,
+    /// Where the object stands; absent when it follows `path`.
+    position: Option<[f64; 3]>,
+    rotation_y_degrees: Option<f64>,
     scale: [f64; 3],
     colour: [f64; 3],
     texture: Option<PathBuf>,
+    #[serde(default)]
+    path: Vec<ObjectKeyFile>,
 }
 
 // ---------------------------------------------------------------------------
@@ -162,9 +191,9 @@ pub struct Wave {
 
 #[derive(Clone, Debug)]
 pub struct Water {
+    /// The plane y = height, to the horizon every way.
     pub height: f64,
-    pub centre: DVec2,
-    pub extent: DVec2,
+    /// The projected grid's quads across and up the view.
     pub grid: [u32; 2],
     pub tile: f64,
     pub colour: Vec3,
@@ -183,10 +212,6 @@ impl Water {
     /// the height map's gradient. The reflection field of view follows from it.
     pub fn max_slope(&self) -> f64 {
         self.waves.iter().map(|w| w.amplitude * w.wave_vector.length()).sum()
-    }
-
-    pub fn min_corner(&self) -> DVec2 {
-        self.centre - self.extent * 0.5
     }
 }
 
@@ -323,6 +348,9 @@ pub struct Object {
     pub texture: Option<image::RgbaImage>,
     /// World-space bounds of the transformed mesh.
     pub bounds: Bounds,
+    /// Where the object moves over time; `transform` and `bounds` are then
+    /// its path's start.
+    pub path: Option<ObjectPath>,
 }
 
 #[derive(Clone, Debug)]
@@ -339,6 +367,12 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// The texture files the objects were given.
     pub texture_paths: Vec<PathBuf>,
+    /// The camera over time; `camera` is then its start.
+    pub camera_path: Option<CameraPath>,
+    /// Bounds of the water under the camera and of the moving objects,
+    /// over their paths (as sampled by the loader's check); empty when
+    /// nothing moves.
+    pub path_bounds: Bounds,
 }
 
 /// The largest scene file read, in bytes.
@@ -460,16 +494,30 @@ impl Scene {
         let base = path.parent().unwrap_or(Path::new("."));
         let bad = |message: String| Error::input(path, message);
 
-        let camera = Camera {
-            position: finite3(path, "camera.position", file.camera.position)?,
-            target: finite3(path, "camera.target", file.camera.target)?,
-            fov_y: finite(path, "camera.fov_y_degrees", file.camera.fov_y_degrees)?.to_radians(),
-        };
+        let fov_y = finite(path, "camera.fov_y_degrees", file.camera.fov_y_degrees)?.to_radians();
         let size = file.camera.size;
         if !(1.0..=170.0).contains(&file.camera.fov_y_degrees) {
             return Err(bad(format!("camera.fov_y_degrees = {} is outside 1..170", file.camera.fov_y_degrees)));
         }
         check_size(path, "camera.size", size)?;
+        let camera_path = camera_path(path, &file.camera, fov_y)?;
+        let camera = match (&camera_path, file.camera.position, file.camera.target) {
+            (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+                return Err(bad(
+                    "camera.position and camera.target are given beside camera.path: give the camera one or the other"
+                        .into(),
+                ))
+            }
+            (Some(camera_path), None, None) => camera_path.at(camera_path.span().0),
+            (None, Some(position), Some(target)) => Camera {
+                position: finite3(path, "camera.position", position)?,
+                target: finite3(path, "camera.target", target)?,
+                fov_y,
+            },
+            (None, _, _) => {
+                return Err(bad("camera: give position and target, or a path ([[camera.path]] keyframes)".into()))
+            }
+        };
         if (camera.target - camera.position).length() < 1e-9 {
             return Err(bad("camera.target is the camera position: the view has no direction".into()));
         }
@@ -494,9 +542,12 @@ impl Scene {
 
         let w = &file.water;
         let water_height = finite(path, "water.height", w.height)?;
-        let extent = finite2(path, "water.extent", w.extent)?;
-        if extent.x <= 0.0 || extent.y <= 0.0 {
-            return Err(bad(format!("water.extent = {:?} must be positive", w.extent)));
+        if w.centre.is_some() || w.extent.is_some() {
+            let key = if w.extent.is_some() { "water.extent" } else { "water.centre" };
+            return Err(bad(format!(
+                "{key}: the water has no rectangle any more, it reaches the horizon every way: remove water.centre \
+                 and water.extent"
+            )));
         }
         if w.grid[0] == 0 || w.grid[1] == 0 || w.grid[0] > 2048 || w.grid[1] > 2048 {
             return Err(bad(format!("water.grid = {:?} must be 1..2048 quads per side", w.grid)));
@@ -533,8 +584,6 @@ impl Scene {
         }
         let water = Water {
             height: water_height,
-            centre: finite2(path, "water.centre", w.centre)?,
-            extent,
             grid: w.grid,
             tile,
             colour: colour(path, "water.colour", w.colour)?,
@@ -555,11 +604,10 @@ impl Scene {
                 water.max_slope()
             )));
         }
-        let water_far = (water.centre.abs() + water.extent * 0.5).max_element().max(water.height.abs());
         for (what, magnitude) in [
             ("camera.position", camera.position.abs().max_element()),
             ("camera.target", camera.target.abs().max_element()),
-            ("water (centre, extent, height)", water_far),
+            ("water.height", water.height.abs()),
             ("water.tile", tile),
         ] {
             if magnitude > MAX_COORDINATE {
@@ -571,6 +619,18 @@ impl Scene {
         if let Some(problem) = camera.height_problem(water.height) {
             return Err(bad(problem));
         }
+        // The path as it will be sampled: every keyframe and points between.
+        let mut path_bounds = Bounds::empty();
+        if let Some(camera_path) = &camera_path {
+            let times: Vec<f64> = camera_path.keys.iter().map(|k| k.time).collect();
+            for (i, t) in path::sample_times(&times) {
+                let sampled = camera_path.at(t);
+                if let Some(problem) = sampled.problem(water.height) {
+                    return Err(bad(format!("{}: at t = {t:.3} s, {problem}", interval("camera.path", &times, i))));
+                }
+                path_bounds.include(DVec3::new(sampled.position.x, water.height, sampled.position.z));
+            }
+        }
 
         let mut meshes: Vec<Mesh> = Vec::new();
         let mut mesh_by_path: HashMap<PathBuf, usize> = HashMap::new();
@@ -578,12 +638,34 @@ impl Scene {
         let mut texture_paths = Vec::new();
         for (i, o) in file.objects.iter().enumerate() {
             let field = |f: &str| format!("objects[{i}] ('{}').{f}", o.name);
-            let position = finite3(path, &field("position"), o.position)?;
             let scale = finite3(path, &field("scale"), o.scale)?;
             if scale.abs().min_element() < 1e-9 {
                 return Err(bad(format!("{} = {:?} has a zero component", field("scale"), o.scale)));
             }
-            let rotation = finite(path, &field("rotation_y_degrees"), o.rotation_y_degrees)?.to_radians();
+            let object_path = object_path(path, &field("path"), &o.path, scale)?;
+            let (position, rotation) = match (&object_path, o.position, o.rotation_y_degrees) {
+                (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+                    return Err(bad(format!(
+                        "{} and {} are given beside {}: give the object one or the other",
+                        field("position"),
+                        field("rotation_y_degrees"),
+                        field("path")
+                    )))
+                }
+                (Some(p), None, None) => (p.keys[0].position, p.keys[0].rotation),
+                (None, Some(position), rotation) => (
+                    finite3(path, &field("position"), position)?,
+                    glam::DQuat::from_rotation_y(
+                        finite(path, &field("rotation_y_degrees"), rotation.unwrap_or(0.0))?.to_radians(),
+                    ),
+                ),
+                (None, None, _) => {
+                    return Err(bad(format!(
+                        "{}: give the object a position, or a path ([[objects.path]] keyframes)",
+                        field("position")
+                    )))
+                }
+            };
             let colour = colour(path, &field("colour"), o.colour)?;
             if o.model.as_os_str().is_empty() {
                 return Err(bad(format!("{} is empty: name an OBJ file", field("model"))));
@@ -610,8 +692,30 @@ impl Scene {
                     Some(image.to_rgba8())
                 }
             };
-            let transform =
-                DMat4::from_scale_rotation_translation(scale, glam::DQuat::from_rotation_y(rotation), position);
+            let transform = DMat4::from_scale_rotation_translation(scale, rotation, position);
+            if let Some(object_path) = &object_path {
+                // Over the path: the mesh's own bounds moved (conservative
+                // for a turning object), each sample within reach.
+                let mut local = Bounds::empty();
+                for v in &meshes[mesh].vertices {
+                    local.include(DVec3::from(v.position.map(f64::from)));
+                }
+                let times: Vec<f64> = object_path.keys.iter().map(|k| k.time).collect();
+                for (k, t) in path::sample_times(&times) {
+                    let moved = object_path.at(t);
+                    let mut sampled = Bounds::empty();
+                    local.corners().iter().for_each(|&c| sampled.include(moved.transform_point3(c)));
+                    let reach = sampled.min.abs().max(sampled.max.abs()).max_element();
+                    if reach.is_nan() || reach > MAX_COORDINATE {
+                        return Err(bad(format!(
+                            "{}: at t = {t:.3} s the object reaches {reach:.3e} m from the origin, beyond the \
+                             {MAX_COORDINATE:.0e} m waterline renders",
+                            interval(&field("path"), &times, k)
+                        )));
+                    }
+                    path_bounds.union(&sampled);
+                }
+            }
             let mut bounds = Bounds::empty();
             for v in &meshes[mesh].vertices {
                 bounds.include(transform.transform_point3(DVec3::from(v.position.map(f64::from))));
@@ -625,26 +729,76 @@ impl Scene {
                     bounds.min.abs().max(bounds.max.abs()).max_element()
                 )));
             }
-            objects.push(Object { name: o.name.clone(), mesh, transform, colour, texture, bounds });
+            objects.push(Object { name: o.name.clone(), mesh, transform, colour, texture, bounds, path: object_path });
         }
 
         let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
-        Ok(Scene { path: path.to_path_buf(), name, camera, size, sun, sky, water, meshes, objects, texture_paths })
+        Ok(Scene {
+            path: path.to_path_buf(),
+            name,
+            camera,
+            size,
+            sun,
+            sky,
+            water,
+            meshes,
+            objects,
+            texture_paths,
+            camera_path,
+            path_bounds,
+        })
     }
 
-    /// Bounds of what the water can show: the objects and the water
-    /// rectangle. Not the camera: d and s run from a point on the water to
-    /// a point on an object, both inside these, wherever the camera is.
+    /// Bounds of what the water can show: the objects, and the water under
+    /// the camera. The water reaches the horizon, but a reflection or a
+    /// refraction the water shows joins a point on the water to a point on
+    /// an object, and seen from above that water point lies between the
+    /// camera's foot and the object: d and s stay within these bounds'
+    /// diagonal. Past them the maps hold only the sky.
     pub fn bounds(&self) -> Bounds {
         let mut b = Bounds::empty();
         for o in &self.objects {
             b.union(&o.bounds);
         }
-        let lo = self.water.min_corner();
-        let hi = lo + self.water.extent;
-        b.include(DVec3::new(lo.x, self.water.height, lo.y));
-        b.include(DVec3::new(hi.x, self.water.height, hi.y));
+        let foot = |p: DVec3| DVec3::new(p.x, self.water.height, p.z);
+        b.include(foot(self.camera.position));
+        if !self.path_bounds.is_empty() {
+            b.union(&self.path_bounds);
+        }
         b
+    }
+
+    /// The camera at `time`: on its path, or the still camera.
+    pub fn camera_at(&self, time: f64) -> Camera {
+        self.camera_path.as_ref().map_or(self.camera, |p| p.at(time))
+    }
+
+    /// Each object's transform at `time`, in the scene's order; empty when
+    /// no object moves (the scene's own placement).
+    pub fn transforms_at(&self, time: f64) -> Vec<DMat4> {
+        if self.objects.iter().all(|o| o.path.is_none()) {
+            return Vec::new();
+        }
+        self.objects.iter().map(|o| o.path.as_ref().map_or(o.transform, |p| p.at(time))).collect()
+    }
+
+    /// The span of time the scene's paths cover, or None when nothing moves
+    /// but the waves.
+    pub fn time_span(&self) -> Option<(f64, f64)> {
+        let spans = self.camera_path.iter().map(|p| p.span()).chain(self.objects.iter().filter_map(|o| o.path.as_ref().map(|p| p.span())));
+        spans.reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
+    }
+
+    /// The widest field of view a frame of this scene uses, and the camera
+    /// keyframe that has it, if the camera follows a path.
+    pub fn widest_fov(&self) -> (f64, Option<usize>) {
+        match &self.camera_path {
+            Some(p) => {
+                let (fov, key) = p.widest();
+                (fov, Some(key))
+            }
+            None => (self.camera.fov_y, None),
+        }
     }
 
     /// Sets the output size, checking it as the scene file's size is checked.
@@ -719,6 +873,12 @@ fn value_line(text: &str, message: &str) -> Option<usize> {
         rest = &rest[end..];
         if let Some(after) = rest.strip_prefix('[') {
             let close = after.find(']')?;
+            // An array of tables inside one (`objects[2].path[1]`): its
+            // headers repeat for each parent, which this search does not
+            // tell apart.
+            if index.is_some() {
+                return None;
+            }
             index = Some(after[..close].parse::<usize>().ok()?);
             rest = &after[close + 1..];
             // `objects[i] ('name')`: the object's name is not part of the key.
@@ -775,6 +935,88 @@ fn key_line(text: &str, header: &str, index: Option<usize>, key: &str) -> Option
     None
 }
 
+/// `key`'s keyframe interval `i` over keyframes at `times`, for errors:
+/// `camera.path[1].time = 2 .. camera.path[2].time = 4` (its first key
+/// finds its line).
+fn interval(key: &str, times: &[f64], i: usize) -> String {
+    if i + 1 < times.len() {
+        format!("{key}[{i}].time = {} .. {key}[{}].time = {}", times[i], i + 1, times[i + 1])
+    } else {
+        format!("{key}[{i}].time = {}", times[i])
+    }
+}
+
+/// Keyframe times: finite and increasing.
+fn key_times(path: &Path, key: &str, times: &[f64]) -> Result<()> {
+    for (i, &t) in times.iter().enumerate() {
+        finite(path, &format!("{key}[{i}].time"), t)?;
+        if t.abs() > 1e9 {
+            return Err(Error::input(path, format!("{key}[{i}].time = {t} s is beyond the 1e9 s waterline takes")));
+        }
+        if i > 0 && t <= times[i - 1] {
+            return Err(Error::input(
+                path,
+                format!(
+                    "{key}[{i}].time = {t} is not after {key}[{}].time = {}: keyframe times must increase",
+                    i - 1,
+                    times[i - 1]
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The camera's keyframes, checked one by one (the path between them is
+/// checked where it is sampled, once the water is known).
+fn camera_path(path: &Path, camera: &CameraFile, fov_y: f64) -> Result<Option<CameraPath>> {
+    if camera.path.is_empty() {
+        return Ok(None);
+    }
+    let times: Vec<f64> = camera.path.iter().map(|k| k.time).collect();
+    key_times(path, "camera.path", &times)?;
+    let mut keys = Vec::new();
+    for (i, k) in camera.path.iter().enumerate() {
+        let key = |f: &str| format!("camera.path[{i}].{f}");
+        let fov = match k.fov_y_degrees {
+            Some(degrees) => {
+                let degrees = finite(path, &key("fov_y_degrees"), degrees)?;
+                if !(1.0..=170.0).contains(&degrees) {
+                    return Err(Error::input(path, format!("{} = {degrees} is outside 1..170", key("fov_y_degrees"))));
+                }
+                degrees.to_radians()
+            }
+            None => fov_y,
+        };
+        keys.push(CameraKey {
+            time: k.time,
+            position: finite3(path, &key("position"), k.position)?,
+            target: finite3(path, &key("target"), k.target)?,
+            fov_y: fov,
+        });
+    }
+    Ok(Some(CameraPath { keys }))
+}
+
+/// An object's keyframes, checked one by one.
+fn object_path(path: &Path, key: &str, file: &[ObjectKeyFile], scale: DVec3) -> Result<Option<ObjectPath>> {
+    if file.is_empty() {
+        return Ok(None);
+    }
+    let times: Vec<f64> = file.iter().map(|k| k.time).collect();
+    key_times(path, key, &times)?;
+    let mut keys = Vec::new();
+    for (i, k) in file.iter().enumerate() {
+        let field = |f: &str| format!("{key}[{i}].{f}");
+        let position = finite3(path, &field("position"), k.position)?;
+        let [x, y, z] = finite3(path, &field("rotation_degrees"), k.rotation_degrees)?.to_array();
+        let rotation =
+            glam::DQuat::from_euler(glam::EulerRot::YXZ, y.to_radians(), x.to_radians(), z.to_radians()).normalize();
+        keys.push(ObjectKey { time: k.time, position, rotation });
+    }
+    Ok(Some(ObjectPath { keys, scale }))
+}
+
 fn check_size(path: &Path, what: &str, size: [u32; 2]) -> Result<()> {
     if size[0] == 0 || size[1] == 0 || size[0] > MAX_OUTPUT_SIDE || size[1] > MAX_OUTPUT_SIDE {
         return Err(Error::input(
@@ -791,10 +1033,6 @@ fn finite(path: &Path, what: &str, v: f64) -> Result<f64> {
     } else {
         Err(Error::input(path, format!("{what} = {v} is not a finite number")))
     }
-}
-
-fn finite2(path: &Path, what: &str, v: [f64; 2]) -> Result<DVec2> {
-    Ok(DVec2::new(finite(path, what, v[0])?, finite(path, what, v[1])?))
 }
 
 fn finite3(path: &Path, what: &str, v: [f64; 3]) -> Result<DVec3> {
@@ -975,5 +1213,8 @@ mod tests {
         assert_eq!(value_line(text, "objects[1] ('b').colour = [1, 2, 3] has"), Some(14));
         assert_eq!(value_line(text, "water.density = 1 (a default)"), None);
         assert_eq!(value_line(text, "the camera (y = 0) is on the water"), None);
+        assert_eq!(value_line(text, "objects[1] ('b').path[0].time = nan"), None);
+        let path = "[camera]\nfov_y_degrees = 50\n[[camera.path]]\ntime = 0\n[[camera.path]]\ntime = 1\n";
+        assert_eq!(value_line(path, "camera.path[1].time = 1 .. camera.path[2].time = 2: dips"), Some(6));
     }
 }

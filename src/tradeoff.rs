@@ -149,7 +149,6 @@ struct MapFrame<'a> {
     normals: &'a FloatImage,
     inverse_reflection_view_proj: Mat4,
     wave_origin: Vec2,
-    water_centre_eye: Vec2,
     inverse_tile: f32,
 }
 
@@ -217,8 +216,7 @@ impl MapFrame<'_> {
         }
         let h = self.views.water_height as f64;
         let surface_point = dir * (h / dir.y);
-        let wave_uv = self.wave_origin
-            + (Vec2::new(surface_point.x as f32, surface_point.z as f32) - self.water_centre_eye) * self.inverse_tile;
+        let wave_uv = self.wave_origin + Vec2::new(surface_point.x as f32, surface_point.z as f32) * self.inverse_tile;
         let wave_normal = bilinear(self.normals, wave_uv, true).truncate().as_dvec3().normalize();
         let reflect_dir = dir - 2.0 * wave_normal.dot(dir) * wave_normal;
         if reflect_dir.y <= 0.0 {
@@ -322,7 +320,7 @@ pub fn run(
 
 /// The median d at uv0 over the water pixels whose mirror ray meets geometry.
 fn median_distance(gpu: &Gpu, scene: &Scene, renderer: &mut Renderer, time: f32) -> Result<f32> {
-    renderer.render(gpu, &Frame::still(scene, Method::DBS, time))?;
+    renderer.render(gpu, &Frame::at(scene, Method::DBS, time))?;
     let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
     let sky = renderer.views().sky_distance;
     let mut finite: Vec<f32> =
@@ -341,7 +339,7 @@ fn measure(
     cost: &dyn Fn(Method) -> (f64, Ratio),
 ) -> Result<TradeoffReport> {
     // The maps do not depend on the method: read them once.
-    let mut dbs = Frame::still(scene, Method::DBS, options.time);
+    let mut dbs = Frame::at(scene, Method::DBS, options.time);
     dbs.lookup.global_distance = global_distance;
     renderer.render(gpu, &dbs)?;
     let reflection = renderer.read_reflection_map(gpu)?;
@@ -351,7 +349,7 @@ fn measure(
     normals.check_finite()?;
     let views = renderer.views().clone();
     let placements = place_objects(scene, &[])?;
-    let frame_inputs = FrameInputs::new(scene, &views, &placements, &[], &dbs);
+    let frame_inputs = FrameInputs::new(scene, &views, &placements, &dbs);
     let u = frame_inputs.uniforms;
     let frame = MapFrame {
         views: &views,
@@ -359,7 +357,6 @@ fn measure(
         normals: &normals,
         inverse_reflection_view_proj: views.reflection_view_proj.inverse(),
         wave_origin: Vec2::new(u.water_grid[2], u.water_grid[3]),
-        water_centre_eye: Vec2::new(u.water_grid[0], u.water_grid[1]),
         inverse_tile: u.wave_params[0],
     };
     let (width, height) = (views.output_size.width, views.output_size.height);

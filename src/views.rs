@@ -45,6 +45,19 @@ pub struct MapLayout {
 }
 
 impl MapLayout {
+    /// The layout for `scene`'s own frames at `size`: for the widest field
+    /// of view along its camera path (an error names that keyframe).
+    pub fn for_scene(scene: &Scene, size: [u32; 2]) -> Result<MapLayout> {
+        let (widest, key) = scene.widest_fov();
+        MapLayout::new(scene, size, widest).map_err(|e| match (e, key) {
+            (Error::Input { path, message }, Some(key)) => Error::Input {
+                path,
+                message: format!("camera.path[{key}].fov_y_degrees = {:.1}: {message}", widest.to_degrees()),
+            },
+            (e, _) => e,
+        })
+    }
+
     /// The layout for `scene` at `size`, for frames whose field of view is
     /// at most `max_fov_y`; an error when the reflection map cannot cover
     /// what the perturbed rays can reach (a field of view or aspect ratio so
@@ -135,7 +148,7 @@ pub struct Views {
 impl Views {
     /// The views of `scene`'s own camera at its own size.
     pub fn new(scene: &Scene) -> Result<Views> {
-        let layout = MapLayout::new(scene, scene.size, scene.camera.fov_y)?;
+        let layout = MapLayout::for_scene(scene, scene.size)?;
         Views::for_camera(&layout, scene, &scene.camera)
     }
 
@@ -192,6 +205,32 @@ impl Views {
             sky_distance: layout.sky_distance,
             distance_format: layout.distance_format,
         })
+    }
+
+    /// Where the water lies on screen, as the projected grid spreads it:
+    /// the normalized-device y of the grid's first row (the screen edge
+    /// whose eye rays fall most steeply) and of its last (the horizon, or
+    /// the other edge when the horizon is off screen); None when the view
+    /// shows no water. The camera has no roll, so the horizon is a row: an
+    /// eye ray's y depends on the screen's y alone, linearly before the
+    /// perspective divide, whose w is the same for every point of the
+    /// near plane.
+    pub fn water_rows(&self) -> Option<[f32; 2]> {
+        let inverse = self.view_proj.as_dmat4().inverse();
+        let rise = |y: f64| {
+            let q = inverse * glam::DVec4::new(0.0, y, 1.0, 1.0);
+            q.y / q.w
+        };
+        let (top, bottom) = (rise(-1.0), rise(1.0));
+        match (top < 0.0, bottom < 0.0) {
+            (false, false) => None,
+            (true, true) => Some(if bottom <= top { [1.0, -1.0] } else { [-1.0, 1.0] }),
+            _ => {
+                let horizon = -1.0 + 2.0 * top / (top - bottom);
+                let first = if bottom < 0.0 { 1.0 } else { -1.0 };
+                Some([first, horizon as f32])
+            }
+        }
     }
 
     /// Object-to-eye-relative-world for an object's world transform (in f64,

@@ -203,7 +203,7 @@ fn inf_camera_position_is_not_finite() {
 #[test]
 fn inf_water_density_is_not_finite() {
     let run = render_scene("inf_water_density_is_not_finite", "inf_density.toml");
-    assert_error(&run, &["inf_density.toml", "line 24", "water.density", "not a finite number"]);
+    assert_error(&run, &["inf_density.toml", "line 22", "water.density", "not a finite number"]);
 }
 
 // 9. The camera must be above the water.
@@ -251,13 +251,13 @@ fn size_zero_in_scene_file() {
 #[test]
 fn negative_water_density() {
     let run = render_scene("negative_water_density", "negative_density.toml");
-    assert_error(&run, &["negative_density.toml", "line 24", "water.density", "negative"]);
+    assert_error(&run, &["negative_density.toml", "line 22", "water.density", "negative"]);
 }
 
 #[test]
 fn ior_below_one() {
     let run = render_scene("ior_below_one", "low_ior.toml");
-    assert_error(&run, &["low_ior.toml", "line 25", "water.ior", "0.5"]);
+    assert_error(&run, &["low_ior.toml", "line 23", "water.ior", "0.5"]);
 }
 
 #[test]
@@ -370,7 +370,7 @@ fn an_empty_model_path_names_the_field() {
 #[test]
 fn an_absurd_typical_constant_is_refused() {
     let run = render_scene("absurd_typical_k", "absurd_typical_k.toml");
-    assert_error(&run, &["absurd_typical_k.toml", "line 26", "water.typical_k", "outside"]);
+    assert_error(&run, &["absurd_typical_k.toml", "line 24", "water.typical_k", "outside"]);
 }
 
 #[test]
@@ -543,4 +543,70 @@ fn a_layer_never_replaces_an_input() {
     let mut left: Vec<_> = std::fs::read_dir(&dir).expect("read").map(|e| e.expect("entry").file_name()).collect();
     left.sort();
     assert_eq!(left, ["normal-map.png", "scene.toml"], "left behind: {left:?}");
+}
+
+// --- Camera and object paths, through the animation output (`--frames`):
+// each bad path is refused before any frame is written, and the output
+// folder is not made.
+
+/// `waterline render --scene tests/data/bad/<file> --frames 3 --fps 2 --out <fresh dir>/anim`.
+fn animate_scene(test: &str, file: &str) -> Run {
+    let scene = format!("tests/data/bad/{file}");
+    render_with(test, "anim", &["--scene", &scene, "--frames", "3", "--fps", "2"], |_| {})
+}
+
+#[test]
+fn a_path_that_dips_under_the_water_between_keyframes_is_refused() {
+    let run = animate_scene("path_dip", "path_dip.toml");
+    // Every keyframe is above the water; the spline between 1 and 2 is not.
+    let line = assert_error(
+        &run,
+        &["path_dip.toml", "line 12", "camera.path[1].time = 1 .. camera.path[2].time = 2", "under the water"],
+    );
+    assert!(line.contains("at t = 1."), "the error gives the sampled time: {line}");
+}
+
+#[test]
+fn camera_keyframes_out_of_order_are_refused() {
+    let run = animate_scene("path_order", "path_order.toml");
+    assert_error(&run, &["path_order.toml", "camera.path[2].time = 1.5 is not after camera.path[1].time = 2"]);
+}
+
+#[test]
+fn a_keyframe_wider_than_the_reflection_map_can_cover_is_refused() {
+    let run = animate_scene("path_fov", "path_fov.toml");
+    assert_error(&run, &["path_fov.toml", "camera.path[1].fov_y_degrees = 140.0", "beyond the 80 deg"]);
+}
+
+#[test]
+fn a_nan_in_a_camera_keyframe_is_refused() {
+    let run = animate_scene("path_nan", "path_nan.toml");
+    assert_error(&run, &["path_nan.toml", "line 14", "camera.path[1].target", "not a finite number"]);
+}
+
+#[test]
+fn object_keyframes_out_of_order_are_refused() {
+    let run = animate_scene("object_path_order", "object_path_order.toml");
+    assert_error(
+        &run,
+        &["object_path_order.toml", "objects[0] ('boat').path[1].time = 0 is not after", "must increase"],
+    );
+}
+
+#[test]
+fn bad_animation_arguments_are_refused_before_anything_is_written() {
+    for (test, args, fragment) in [
+        ("frames_zero", ["--frames", "0", "--fps", "30"], "--frames 0"),
+        ("fps_zero", ["--frames", "3", "--fps", "0"], "--fps 0"),
+        ("fps_nan", ["--frames", "3", "--fps", "NaN"], "--fps NaN"),
+    ] {
+        let run = render_with(test, "anim", &[&["--scene", VALID][..], &args[..]].concat(), |_| {});
+        assert_error(&run, &[fragment]);
+    }
+    // A .png --out is a file, not the folder an animation needs.
+    let run = render_with("frames_into_png", "anim.png", &["--scene", VALID, "--frames", "2"], |_| {});
+    assert_error(&run, &["anim.png", "folder"]);
+    // Three methods cannot stand side by side.
+    let run = render("compare_three", &["--scene", VALID, "--compare", "typical,dbs,dbp"]);
+    assert_error(&run, &["--compare takes two methods"]);
 }

@@ -1,7 +1,7 @@
 //! Any camera height the scene check accepts renders the water where it
 //! is: from the lowest accepted height up, the water each picture shows
-//! (its analysis output) covers the pixels whose eye ray meets the water
-//! rectangle, counted on the host.
+//! (its analysis output) covers the pixels whose eye ray meets the water,
+//! which reaches the horizon, counted on the host.
 
 mod common;
 
@@ -13,12 +13,10 @@ use waterline::views::Views;
 use waterline::Method;
 
 /// Water pixels on the host: the eye ray through the pixel's centre goes
-/// down and meets the water plane inside the water rectangle.
-fn expected_water(views: &Views, scene: &waterline::scene::Scene) -> usize {
+/// down, so it meets the water plane.
+fn expected_water(views: &Views) -> usize {
     let size = views.output_size;
     let inverse = views.view_proj.inverse();
-    let lo = scene.water.min_corner() - glam::DVec2::new(views.eye.x, views.eye.z);
-    let hi = lo + scene.water.extent;
     let mut count = 0;
     for y in 0..size.height {
         for x in 0..size.width {
@@ -28,12 +26,7 @@ fn expected_water(views: &Views, scene: &waterline::scene::Scene) -> usize {
             );
             let near = inverse * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
             let dir = (near.truncate() / near.w).as_dvec3().normalize();
-            if dir.y >= 0.0 {
-                continue;
-            }
-            let t = views.water_height as f64 / dir.y;
-            let p = dir * t;
-            if p.x >= lo.x && p.x <= hi.x && p.z >= lo.y && p.z <= hi.y {
+            if dir.y < 0.0 {
                 count += 1;
             }
         }
@@ -61,14 +54,14 @@ fn every_accepted_camera_height_shows_the_water_where_it_is() {
     for (h, forward) in heights.into_iter().flat_map(|h| forwards.map(|f| (h, f))) {
         let position = DVec3::new(0.0, base.water.height + h, 20.0);
         let camera = Camera { position, target: position + forward, ..base.camera };
-        renderer.render(&gpu, &Frame::still(&base, Method::DBS, 1.0).with_camera(camera)).expect("frame");
+        renderer.render(&gpu, &Frame::at(&base, Method::DBS, 1.0).with_camera(camera)).expect("frame");
         let analysis = renderer.read_analysis(&gpu).expect("analysis").expect("asked for");
         let shown = analysis.texels.iter().filter(|t| t.iter().any(|c| *c != 0.0)).count();
-        let expected = expected_water(renderer.views(), &base);
+        let expected = expected_water(renderer.views());
         let pixels = analysis.texels.len();
         println!("height {h:e} m, looking {forward}: {shown} water pixels shown, {expected} expected of {pixels}");
-        // Pixels on the horizon or the rectangle's edge may go either way.
-        let allowed = 2 * 128 + pixels / 200;
+        // Only pixels whose centre lies on the horizon line may go either way.
+        let allowed = 128;
         assert!(shown.abs_diff(expected) <= allowed, "height {h:e} m: {shown} water pixels, {expected} expected");
     }
     drop(renderer);

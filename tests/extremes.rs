@@ -21,7 +21,7 @@ fn render_checked(gpu: &waterline::gpu::Gpu, scene: &Scene, label: &str) -> imag
     let mut renderer = Renderer::new(gpu, scene, options).expect("renderer builds");
     let mut dbs_image = None;
     for method in [Method::TYPICAL, Method::DBP, Method::SECANT, Method::MARCH, Method::DBS] {
-        renderer.render(gpu, &Frame::still(scene, method, 3.0)).expect("frame renders");
+        renderer.render(gpu, &Frame::at(scene, method, 3.0)).expect("frame renders");
         let colour = renderer.read_colour(gpu).expect("colour");
         let analysis = renderer.read_analysis(gpu).expect("analysis").expect("asked for");
         for image in [&colour, &analysis] {
@@ -117,3 +117,4 @@ fn steep_waves() {
     );
     common::finish(&gpu);
 }
+

@@ -58,14 +58,14 @@ fn cameras_rendered_by_one_renderer_match_renderers_built_for_them() {
     let mut shared = Renderer::new(&gpu, &scene, options.clone()).expect("renderer");
     for method in [Method::DBS, Method::MARCH] {
         for (i, camera) in cameras.iter().enumerate() {
-            let frame = Frame::still(&scene, method, 1.25).with_camera(*camera);
+            let frame = Frame::at(&scene, method, 1.25).with_camera(*camera);
             let (colour, analysis) = shot(&gpu, &mut shared, &frame);
 
             // A renderer built for a scene whose own camera is this one.
             let mut own_scene = scene.clone();
             own_scene.camera = *camera;
             let mut own = Renderer::new(&gpu, &own_scene, options.clone()).expect("renderer");
-            let (own_colour, own_analysis) = shot(&gpu, &mut own, &Frame::still(&own_scene, method, 1.25));
+            let (own_colour, own_analysis) = shot(&gpu, &mut own, &Frame::at(&own_scene, method, 1.25));
             drop(own);
 
             let flip = flip_mean(&own_colour, &colour);
@@ -77,8 +77,8 @@ fn cameras_rendered_by_one_renderer_match_renderers_built_for_them() {
         }
     }
     // The frames really differ from one another: the cameras are not the same view.
-    let (a, _) = shot(&gpu, &mut shared, &Frame::still(&scene, Method::DBS, 1.25).with_camera(cameras[0]));
-    let (b, _) = shot(&gpu, &mut shared, &Frame::still(&scene, Method::DBS, 1.25).with_camera(cameras[1]));
+    let (a, _) = shot(&gpu, &mut shared, &Frame::at(&scene, Method::DBS, 1.25).with_camera(cameras[0]));
+    let (b, _) = shot(&gpu, &mut shared, &Frame::at(&scene, Method::DBS, 1.25).with_camera(cameras[1]));
     assert!(flip_mean(&a, &b) > 0.05, "two viewpoints gave nearly the same picture");
     drop(shared);
     common::finish(&gpu);
@@ -96,13 +96,13 @@ fn a_frame_camera_is_checked_like_the_scene_camera() {
         (Camera { target: cameras[0].position, ..cameras[0] }, "no direction"),
     ];
     for (camera, expected) in cases {
-        let frame = Frame::still(&scene, Method::DBS, 0.0).with_camera(camera);
+        let frame = Frame::at(&scene, Method::DBS, 0.0).with_camera(camera);
         let message = renderer.render(&gpu, &frame).expect_err("a bad camera is refused").to_string();
         assert!(message.contains(expected), "{message}");
         assert!(message.contains("harbor.toml"), "{message}");
     }
     // The frame's own numbers and placement.
-    let still = Frame::still(&scene, Method::DBS, 0.0);
+    let still = Frame::at(&scene, Method::DBS, 0.0);
     let mut singular: Vec<_> = scene.objects.iter().map(|o| o.transform).collect();
     singular[3] = glam::DMat4::from_scale(DVec3::new(1.0, 0.0, 1.0)) * singular[3];
     let far: Vec<_> =
@@ -145,8 +145,8 @@ fn frames_in_flight_do_not_mix() {
     let (scene, cameras) = harbor_and_cameras();
     let options = RendererOptions { analysis: true, ..Default::default() };
     let mut renderer = Renderer::new(&gpu, &scene, options.clone()).expect("renderer");
-    let first = Frame::still(&scene, Method::MARCH, 0.25).with_camera(cameras[1]);
-    let second = Frame::still(&scene, Method::DBS, 2.5).with_camera(cameras[2]);
+    let first = Frame::at(&scene, Method::MARCH, 0.25).with_camera(cameras[1]);
+    let second = Frame::at(&scene, Method::DBS, 2.5).with_camera(cameras[2]);
     let (a, none) = renderer.submit(&gpu, &first).expect("submitted");
     assert!(none.is_none(), "nothing was in flight before");
     let (b, none) = renderer.submit(&gpu, &second).expect("submitted");
@@ -182,7 +182,7 @@ fn moved_objects_move_in_every_pass() {
     let (scene, _) = harbor_and_cameras();
     let mut renderer =
         Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() }).expect("renderer");
-    let still = Frame::still(&scene, Method::MARCH, 0.5);
+    let still = Frame::at(&scene, Method::MARCH, 0.5);
     let (before, _) = shot(&gpu, &mut renderer, &still);
     // Every object 3 m to the side.
     let moved: Vec<_> =
@@ -220,7 +220,7 @@ fn moved_objects_are_marched_as_placed_objects_are() {
     let mut renderer = Renderer::new(&gpu, &scene, options.clone()).expect("renderer");
     let size = renderer.layout().reflection_size;
     let map = size.width.max(size.height) as f32;
-    let frame = Frame { transforms: moved.clone(), ..Frame::still(&scene, Method::MARCH, 0.5) };
+    let frame = Frame { transforms: moved.clone(), ..Frame::at(&scene, Method::MARCH, 0.5) };
     let (colour, analysis) = shot(&gpu, &mut renderer, &frame);
     drop(renderer);
 
@@ -232,7 +232,7 @@ fn moved_objects_are_marched_as_placed_objects_are() {
     }
     assert_eq!(placed.bounds(), scene.bounds(), "the same bounds, so the same d_sky");
     let mut own = Renderer::new(&gpu, &placed, options).expect("renderer");
-    let (own_colour, own_analysis) = shot(&gpu, &mut own, &Frame::still(&placed, Method::MARCH, 0.5));
+    let (own_colour, own_analysis) = shot(&gpu, &mut own, &Frame::at(&placed, Method::MARCH, 0.5));
     drop(own);
     let flip = flip_mean(&own_colour, &colour);
     // Lookups more than a map pixel apart (uv in the analysis' xy).

@@ -56,7 +56,7 @@ fn a_renderer_frees_everything_whichever_construction_step_fails() {
     let mut renderer = Renderer::new(&gpu, &scene, options()).expect("renderer builds");
     let steps = gpu.creations() - first;
     assert!(held(&gpu).0 > 0 && held(&gpu).1 > 0, "a renderer holds objects and memory");
-    renderer.render(&gpu, &Frame::still(&scene, Method::MARCH, 1.0)).expect("frame renders");
+    renderer.render(&gpu, &Frame::at(&scene, Method::MARCH, 1.0)).expect("frame renders");
     drop(renderer);
     assert_eq!(held(&gpu), empty, "a dropped renderer freed everything");
     println!("the renderer is built in {steps} steps");
@@ -79,7 +79,7 @@ fn a_renderer_frees_everything_whichever_construction_step_fails() {
     // (at least one, and as many as make BUILDS in all).
     for _ in 0..BUILDS.saturating_sub(builds).max(1) {
         let mut renderer = Renderer::new(&gpu, &scene, options()).expect("renderer builds");
-        renderer.render(&gpu, &Frame::still(&scene, Method::DBS, builds as f32)).expect("frame renders");
+        renderer.render(&gpu, &Frame::at(&scene, Method::DBS, builds as f32)).expect("frame renders");
         renderer.read_colour(&gpu).expect("colour reads back");
         drop(renderer);
         assert_eq!(held(&gpu), empty, "build {builds}: a dropped renderer freed everything");
@@ -96,19 +96,19 @@ fn a_pipeline_that_fails_on_first_use_leaves_the_renderer_usable() {
     let gpu = common::gpu();
     let scene = harbor();
     let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default()).expect("renderer builds");
-    renderer.render(&gpu, &Frame::still(&scene, Method::DBS, 1.0)).expect("frame renders");
+    renderer.render(&gpu, &Frame::at(&scene, Method::DBS, 1.0)).expect("frame renders");
     assert_eq!(renderer.prepared_methods(), [Method::DBS], "only the method used is built");
     let before = held(&gpu);
     for k in 0..3 {
         gpu.fail_after(Some(k));
-        let result = renderer.render(&gpu, &Frame::still(&scene, Method::MARCH, 1.0));
+        let result = renderer.render(&gpu, &Frame::at(&scene, Method::MARCH, 1.0));
         gpu.fail_after(None);
         assert!(matches!(result, Err(Error::Injected(_))), "step {k}: {:?}", result.map(|s| s.id));
         assert_eq!(held(&gpu), before, "step {k}: a failed pipeline left something behind");
     }
-    renderer.render(&gpu, &Frame::still(&scene, Method::MARCH, 1.0)).expect("the method builds once it can");
+    renderer.render(&gpu, &Frame::at(&scene, Method::MARCH, 1.0)).expect("the method builds once it can");
     assert_eq!(renderer.prepared_methods(), [Method::DBS, Method::MARCH]);
-    renderer.render(&gpu, &Frame::still(&scene, Method::DBS, 2.0)).expect("and the first still renders");
+    renderer.render(&gpu, &Frame::at(&scene, Method::DBS, 2.0)).expect("and the first still renders");
     drop(renderer);
     close(gpu);
 }
@@ -119,7 +119,7 @@ fn the_device_outlives_the_objects_made_from_it() {
     let log = gpu.validation_log();
     let scene = harbor();
     let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default()).expect("renderer builds");
-    renderer.render(&gpu, &Frame::still(&scene, Method::DBS, 1.0)).expect("frame renders");
+    renderer.render(&gpu, &Frame::at(&scene, Method::DBS, 1.0)).expect("frame renders");
     let colour = renderer.read_colour(&gpu).expect("colour reads back");
     common::assert_finite(&colour);
     // The context is dropped first; the renderer keeps it alive.

@@ -132,7 +132,7 @@ fn sixteen_and_thirty_two_bit_distances_across_scene_scales() {
         for f32_distances in [false, true] {
             let options = waterline::renderer::RendererOptions { f32_distances, ..Default::default() };
             let mut renderer = waterline::renderer::Renderer::new(&gpu, &scene, options).expect("renderer");
-            renderer.render(&gpu, &Frame::still(&scene, Method::DBS, 0.0)).expect("frame");
+            renderer.render(&gpu, &Frame::at(&scene, Method::DBS, 0.0)).expect("frame");
             let views = renderer.views().clone();
             let map = renderer.read_reflection_map(&gpu).expect("map");
             drop(renderer);

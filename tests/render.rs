@@ -16,7 +16,7 @@ fn every_bundled_scene_renders_with_every_method() {
         let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() })
             .expect("renderer builds");
         for method in Method::paper() {
-            let stats = renderer.render(&gpu, &Frame::still(&scene, method, 2.0)).expect("frame renders");
+            let stats = renderer.render(&gpu, &Frame::at(&scene, method, 2.0)).expect("frame renders");
             let colour = renderer.read_colour(&gpu).expect("colour reads back");
             common::assert_finite(&colour);
             // Not blank: the picture has many distinct grey levels and both

@@ -39,7 +39,7 @@ fn memory_stays_flat_over_many_frames() {
     let mut samples = Vec::new();
     for i in 0..frames {
         let t = i as f64 / frames as f64;
-        let mut frame = Frame::still(&scene, methods[i % methods.len()], i as f32 / 60.0);
+        let mut frame = Frame::at(&scene, methods[i % methods.len()], i as f32 / 60.0);
         frame.camera.position += DVec3::new(8.0 * (t * std::f64::consts::TAU).sin(), 0.5 * (t * 12.0).sin(), -6.0 * t);
         let mut transforms: Vec<DMat4> = scene.objects.iter().map(|o| o.transform).collect();
         transforms[boat] =

@@ -9,7 +9,7 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     mat4 inverse_view_proj;
     mat4 inverse_reflection_view_proj;
     vec4 water_colour;   // rgb: deep-water colour, a: density (attenuation per metre)
-    vec4 water_grid;     // xy: water centre (x, z) relative to the eye, zw: its wave-map coordinate
+    vec4 water_grid;     // xy: screen y (NDC) of the projected grid's first and last rows, zw: wave-map coordinate under the eye
     vec4 wave_params;    // x: 1 / tile size, y: ior, z: 1 / ior, w: unused
     vec4 sun_direction;  // xyz: towards the sun
     vec4 sun_colour;

@@ -43,20 +43,23 @@ vec3 dbs_approx_point(vec3 surface_point, vec3 reflect_dir, float mirror_distanc
 }
 
 // DBP: intersect R' with the vertical plane through RP = P + d R whose normal
-// is the horizontal part of R.  t = d (R.n) / (R'.n).  The denominator is held
-// at 1e-4 or more (R' parallel to the plane, or turning away from it), so t
-// grows large but stays continuous and finite, and t is held at the sky
-// distance. Looking straight down the plane is undefined and DBP falls back
-// to DBS.
-vec3 dbp_approx_point(vec3 surface_point, vec3 mirror_dir, vec3 reflect_dir, float mirror_distance, float sky) {
+// is the horizontal part of R: AP = P + t R' with t = d (R.n) / (R'.n)
+// (dbp_distance). The denominator is held at 1e-4 or more (R' parallel to
+// the plane, or turning away from it), so t grows large but stays
+// continuous and finite, and t is held at the sky distance. Looking
+// straight down the plane is undefined and DBP falls back to DBS.
+float dbp_distance(vec3 mirror_dir, vec3 reflect_dir, float mirror_distance, float sky) {
     float horizontal = length(mirror_dir.xz);
     vec3 n = vec3(mirror_dir.x, 0.0, mirror_dir.z) / max(horizontal, 1e-6);
     float along_mirror = dot(mirror_dir, n);
     float along_reflect = dot(reflect_dir, n);
     float t = mirror_distance * along_mirror / max(along_reflect, 1e-4);
     t = min(t, sky);
-    t = horizontal > 1e-3 ? t : mirror_distance;
-    return surface_point + t * reflect_dir;
+    return horizontal > 1e-3 ? t : mirror_distance;
+}
+
+vec3 dbp_approx_point(vec3 surface_point, vec3 mirror_dir, vec3 reflect_dir, float mirror_distance, float sky) {
+    return surface_point + dbp_distance(mirror_dir, reflect_dir, mirror_distance, sky) * reflect_dir;
 }
 
 // Typical (Lombard 2004): a constant shift of the projective coordinate.

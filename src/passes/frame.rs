@@ -3,7 +3,6 @@
 
 use glam::{DVec3, Mat3};
 
-use super::geometry::WaterChunk;
 use crate::frame::{Frame, Placement};
 use crate::scene::{cover, Bounds, Scene, Water};
 use crate::views::Views;
@@ -34,7 +33,7 @@ pub struct FrameUniforms {
     pub inverse_reflection_view_proj: [[f32; 4]; 4],
     /// rgb: deep-water colour, a: density.
     pub water_colour: [f32; 4],
-    /// xy: water centre relative to the eye (x, z), zw: its wave-map coordinate.
+    /// xy: the normalized-device y of the projected grid's first and last rows, zw: the wave-map coordinate under the eye.
     pub water_grid: [f32; 4],
     /// x: 1 / tile, y: ior, z: 1 / ior.
     pub wave_params: [f32; 4],
@@ -97,8 +96,8 @@ pub struct FrameInputs {
     /// under the water's surface (which hides them there; they show through
     /// the refraction map).
     pub main_draws: Vec<usize>,
-    /// Water chunks inside the main frustum.
-    pub water_chunks: Vec<usize>,
+    /// Whether the view shows any water (the projected grid is drawn).
+    pub water_visible: bool,
     /// Whether the frame moves an object its reflection map shows (the
     /// march then also reads `moved_box`).
     pub moved: bool,
@@ -115,7 +114,6 @@ impl FrameInputs {
         scene: &Scene,
         views: &Views,
         placements: &[Placement],
-        water_chunks: &[WaterChunk],
         frame: &Frame,
     ) -> FrameInputs {
         let water = &scene.water;
@@ -124,10 +122,12 @@ impl FrameInputs {
         // what is above it and mirrors it (M), the refraction pass keeps what
         // is below it.
         let water_height = views.water_height;
-        let centre_eye = glam::DVec2::new(water.centre.x - views.eye.x, water.centre.y - views.eye.z);
-        // The wave-map coordinate of the water's centre, reduced to one tile
-        // in f64 so it stays precise far from the origin.
-        let wave_origin = (water.centre / water.tile).fract_gl();
+        // The water's rows on screen, for the projected grid.
+        let water_rows = views.water_rows();
+        let [first_row, last_row] = water_rows.unwrap_or([1.0, 1.0]);
+        // The wave-map coordinate under the eye, reduced to one tile in f64
+        // so it stays precise far from the origin.
+        let wave_origin = (glam::DVec2::new(views.eye.x, views.eye.z) / water.tile).fract_gl();
         let (kx, kz) = views.typical_uv_scale();
         let k = frame.lookup.typical_k as f32;
         let mut moved_box = [[0.0; 4]; MOVED_BOXES];
@@ -143,7 +143,7 @@ impl FrameInputs {
             inverse_view_proj: views.view_proj.inverse().to_cols_array_2d(),
             inverse_reflection_view_proj: views.reflection_view_proj.inverse().to_cols_array_2d(),
             water_colour: v4(water.colour, water.density as f32),
-            water_grid: [centre_eye.x as f32, centre_eye.y as f32, wave_origin.x as f32, wave_origin.y as f32],
+            water_grid: [first_row, last_row, wave_origin.x as f32, wave_origin.y as f32],
             wave_params: [(1.0 / water.tile) as f32, water.ior as f32, (1.0 / water.ior) as f32, 0.0],
             sun_direction: v4(scene.sun.direction, 0.0),
             sun_colour: v4(scene.sun.colour, 0.0),
@@ -194,8 +194,6 @@ impl FrameInputs {
                 main_draws.push(i);
             }
         }
-        let water_chunks =
-            (0..water_chunks.len()).filter(|&c| views.may_see(&views.view_proj, &water_chunks[c].bounds)).collect();
         FrameInputs {
             uniforms,
             time: frame.time,
@@ -203,7 +201,7 @@ impl FrameInputs {
             reflection_draws,
             refraction_draws,
             main_draws,
-            water_chunks,
+            water_visible: water_rows.is_some(),
             moved: moved_count > 0,
         }
     }
@@ -322,16 +320,10 @@ fn padded(
     out
 }
 
-/// Whether `bounds` lies wholly under the water's surface, within its
-/// rectangle: the opaque surface hides it from the main view.
+/// Whether `bounds` lies wholly under the water's surface, which reaches
+/// the horizon: the opaque surface hides it from the main view.
 fn hidden_under_water(bounds: &Bounds, water: &Water) -> bool {
-    let lo = water.min_corner();
-    let hi = lo + water.extent;
     bounds.max.y < water.height
-        && bounds.min.x >= lo.x
-        && bounds.max.x <= hi.x
-        && bounds.min.z >= lo.y
-        && bounds.max.z <= hi.y
 }
 
 #[cfg(test)]

@@ -33,8 +33,7 @@ pub struct SceneGeometry {
     pub indices: Buffer,
     pub water_vertices: Buffer,
     pub water_indices: Buffer,
-    /// Pieces of the water grid, culled against the view each frame.
-    pub water_chunks: Vec<WaterChunk>,
+    water_index_count: u32,
 }
 
 impl SceneGeometry {
@@ -69,7 +68,7 @@ impl SceneGeometry {
             bytemuck::cast_slice(&indices),
         )?;
 
-        let (grid_vertices, grid_indices, water_chunks) = water_grid(scene);
+        let (grid_vertices, grid_indices) = projected_grid(scene.water.grid);
         let water_vertices = Buffer::with_data(
             gpu,
             "water grid vertices",
@@ -132,7 +131,7 @@ impl SceneGeometry {
             indices: index_buffer,
             water_vertices,
             water_indices,
-            water_chunks,
+            water_index_count: grid_indices.len() as u32,
         })
     }
 
@@ -177,90 +176,44 @@ impl SceneGeometry {
         objects.iter().map(|&i| self.mesh_ranges[self.object_meshes[i]].index_count as u64 / 3).sum()
     }
 
-    /// Records the draws of the water chunks `chunks` (ascending), merging
-    /// neighbouring ranges into one draw.
-    pub fn draw_water(&self, gpu: &Gpu, cmd: vk::CommandBuffer, chunks: &[usize]) {
+    /// Records the draw of the water's projected grid.
+    pub fn draw_water(&self, gpu: &Gpu, cmd: vk::CommandBuffer) {
         // SAFETY: recording inside a render pass with a water pipeline bound.
         unsafe {
             gpu.device.cmd_bind_vertex_buffers(cmd, 0, &[self.water_vertices.buffer], &[0]);
             gpu.device.cmd_bind_index_buffer(cmd, self.water_indices.buffer, 0, vk::IndexType::UINT32);
-            let mut pending: Option<(u32, u32)> = None;
-            for &c in chunks {
-                let chunk = &self.water_chunks[c];
-                pending = match pending {
-                    Some((first, count)) if first + count == chunk.first_index => {
-                        Some((first, count + chunk.index_count))
-                    }
-                    Some((first, count)) => {
-                        gpu.device.cmd_draw_indexed(cmd, count, 1, first, 0, 0);
-                        Some((chunk.first_index, chunk.index_count))
-                    }
-                    None => Some((chunk.first_index, chunk.index_count)),
-                };
-            }
-            if let Some((first, count)) = pending {
-                gpu.device.cmd_draw_indexed(cmd, count, 1, first, 0, 0);
-            }
+            gpu.device.cmd_draw_indexed(cmd, self.water_index_count, 1, 0, 0, 0);
         }
     }
 
-    /// Triangles that the water chunks `chunks` draw.
-    pub fn water_triangles(&self, chunks: &[usize]) -> u64 {
-        chunks.iter().map(|&c| self.water_chunks[c].index_count as u64 / 3).sum()
+    /// Triangles one draw of the water makes.
+    pub fn water_triangles(&self) -> u64 {
+        self.water_index_count as u64 / 3
     }
 }
 
-/// Quads per side of a water chunk, the unit of the water's view culling.
-const WATER_CHUNK_QUADS: u32 = 16;
-
-/// A piece of the water grid: its index range and world-space bounds.
-#[derive(Clone, Copy, Debug)]
-pub struct WaterChunk {
-    pub first_index: u32,
-    pub index_count: u32,
-    pub bounds: crate::scene::Bounds,
-}
-
-/// The water grid: (grid+1)^2 vertices at x, z relative to the water's
-/// centre, two counter-clockwise triangles (seen from above) per quad, the
-/// indices ordered chunk by chunk so that each chunk is one draw range.
-fn water_grid(scene: &Scene) -> (Vec<[f32; 2]>, Vec<u32>, Vec<WaterChunk>) {
-    let water = &scene.water;
-    let [nx, nz] = water.grid;
-    let extent = water.extent;
-    let position = |i: u32, j: u32| {
-        glam::DVec2::new((i as f64 / nx as f64 - 0.5) * extent.x, (j as f64 / nz as f64 - 0.5) * extent.y)
-    };
-    let mut vertices = Vec::with_capacity(((nx + 1) * (nz + 1)) as usize);
-    for j in 0..=nz {
+/// The water's projected grid (Johanson 2004): (grid+1)^2 vertices at
+/// (u, v) in [0, 1]^2, two triangles per quad. The vertex shader spreads u
+/// across the view and v from the bottom of the water in the view up to
+/// the horizon, and puts each vertex where its eye ray meets the water:
+/// the grid covers exactly the water the view shows, to the horizon, from
+/// any camera, with triangles of about one size on screen.
+pub fn projected_grid(grid: [u32; 2]) -> (Vec<[f32; 2]>, Vec<u32>) {
+    let [nx, nv] = grid;
+    let mut vertices = Vec::with_capacity(((nx + 1) * (nv + 1)) as usize);
+    for j in 0..=nv {
         for i in 0..=nx {
-            let p = position(i, j);
-            vertices.push([p.x as f32, p.y as f32]);
+            vertices.push([i as f32 / nx as f32, j as f32 / nv as f32]);
         }
     }
-    let mut indices = Vec::with_capacity((nx * nz * 6) as usize);
-    let mut chunks = Vec::new();
+    let mut indices = Vec::with_capacity((nx * nv * 6) as usize);
     let row = nx + 1;
-    for j0 in (0..nz).step_by(WATER_CHUNK_QUADS as usize) {
-        for i0 in (0..nx).step_by(WATER_CHUNK_QUADS as usize) {
-            let (i1, j1) = ((i0 + WATER_CHUNK_QUADS).min(nx), (j0 + WATER_CHUNK_QUADS).min(nz));
-            let first_index = indices.len() as u32;
-            for j in j0..j1 {
-                for i in i0..i1 {
-                    let a = j * row + i;
-                    let (b, c, d) = (a + 1, a + row, a + row + 1);
-                    // Seen from above (+y) with x right and z towards the
-                    // viewer, a -> c -> b is counter-clockwise.
-                    indices.extend_from_slice(&[a, c, b, b, c, d]);
-                }
-            }
-            let (lo, hi) = (water.centre + position(i0, j0), water.centre + position(i1, j1));
-            let bounds = crate::scene::Bounds {
-                min: glam::DVec3::new(lo.x, water.height, lo.y),
-                max: glam::DVec3::new(hi.x, water.height, hi.y),
-            };
-            chunks.push(WaterChunk { first_index, index_count: indices.len() as u32 - first_index, bounds });
+    for j in 0..nv {
+        for i in 0..nx {
+            let a = j * row + i;
+            let (b, c, d) = (a + 1, a + row, a + row + 1);
+            indices.extend_from_slice(&[a, c, b, b, c, d]);
         }
     }
-    (vertices, indices, chunks)
+    (vertices, indices)
 }

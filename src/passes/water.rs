@@ -208,7 +208,7 @@ impl WaterPass {
         cmd: vk::CommandBuffer,
         shared: &SharedResources,
         geometry: &SceneGeometry,
-        chunks: &[usize],
+        water_visible: bool,
         shading: Shading,
         analysis: bool,
         moved: bool,
@@ -222,7 +222,7 @@ impl WaterPass {
                 .map(|p| p.raw()),
             Shading::Floor => self.floor.as_ref().map(|p| p.raw()),
         };
-        let Some(pipeline) = pipeline else { return };
+        let Some(pipeline) = pipeline.filter(|_| water_visible) else { return };
         shared::bind(gpu, cmd, pipeline);
         shared.bind_frame(gpu, cmd, *self.layout);
         // SAFETY: the water layout has the water set at set 1.
@@ -230,7 +230,7 @@ impl WaterPass {
             gpu.device.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, *self.layout, 1, &[self.set], &[])
         };
         for _ in 0..repeats {
-            geometry.draw_water(gpu, cmd, chunks);
+            geometry.draw_water(gpu, cmd);
         }
     }
 }

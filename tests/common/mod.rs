@@ -62,8 +62,6 @@ pub fn water(waves: &str) -> String {
         r#"
 [water]
 height = 0.0
-centre = [0.0, -60.0]
-extent = [200.0, 200.0]
 grid = [64, 64]
 tile = 24.0
 colour = [0.02, 0.12, 0.14]
@@ -107,7 +105,7 @@ colour = {colour:?}
 pub fn render(gpu: &Gpu, scene: &Scene, method: Method, analysis: bool) -> Renderer {
     let mut renderer =
         Renderer::new(gpu, scene, RendererOptions { analysis, ..Default::default() }).expect("renderer builds");
-    renderer.render(gpu, &Frame::still(scene, method, 1.5)).expect("frame renders");
+    renderer.render(gpu, &Frame::at(scene, method, 1.5)).expect("frame renders");
     renderer
 }
 
@@ -121,8 +119,6 @@ pub fn transformed(scene: &Scene, scale: f64, offset: glam::DVec3) -> Scene {
     s.camera.position = map(s.camera.position);
     s.camera.target = map(s.camera.target);
     s.water.height = s.water.height * scale + offset.y;
-    s.water.centre = s.water.centre * scale + glam::DVec2::new(offset.x, offset.z);
-    s.water.extent *= scale;
     s.water.tile *= scale;
     s.water.density /= scale;
     for wave in &mut s.water.waves {
