@@ -39,6 +39,11 @@ pub struct BenchOptions {
     /// on a fast GPU one draw is too short for its timestamps to resolve.
     /// The water figures are per draw; the frame's include every draw.
     pub water_repeats: u32,
+    /// Measure along the scene's paths: the measured rounds spread evenly
+    /// from their start to their end, each round's methods at the same
+    /// path time. Otherwise the camera and objects stay at the paths' start
+    /// and only the waves move.
+    pub path: bool,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -89,6 +94,12 @@ pub struct Triangles {
 }
 
 #[derive(Clone, Debug, Serialize)]
+pub struct PathSpan {
+    pub start: f64,
+    pub end: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
 pub struct PaperFigure {
     pub device: String,
     pub dbs_fps: f64,
@@ -107,6 +118,9 @@ pub struct BenchReport {
     /// Measured frames per method (after the warm-up).
     pub frames: usize,
     pub warmup: usize,
+    /// The span of path time the measured rounds spread over (`--path`).
+    pub path: Option<PathSpan>,
+    /// Of the last frame measured.
     pub triangles_per_frame: Triangles,
     /// Each method's report; `floor` is one of them.
     pub methods: BTreeMap<String, MethodReport>,
@@ -137,6 +151,27 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
     if options.methods.is_empty() {
         return Err(Error::InvalidParameter("--methods names no method".into()));
     }
+    let span = scene.time_span();
+    if options.path && span.is_none() {
+        return Err(Error::InvalidParameter(format!(
+            "--path: {} has no camera or object path to measure along",
+            scene.path.display()
+        )));
+    }
+    let (start, end) = span.unwrap_or((0.0, 0.0));
+    // The frame of a round: with `path`, the warm-up at the start and the
+    // measured rounds spread along the path; otherwise the paths' start
+    // with the waves advancing as at 60 frames a second.
+    let still = Frame::at(scene, Method::DBS, start as f32);
+    let frame_of = |round: usize| {
+        if options.path {
+            let measured = round.saturating_sub(options.warmup);
+            let t = start + (end - start) * measured as f64 / (options.frames - 1) as f64;
+            Frame::at(scene, Method::DBS, t as f32)
+        } else {
+            Frame { time: start as f32 + round as f32 * SECONDS_PER_ROUND, ..still.clone() }
+        }
+    };
     let renderer_options = RendererOptions {
         floor: true,
         methods: options.methods.clone(),
@@ -178,10 +213,10 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
         progress.inc(1);
     };
     for round in 0..rounds {
-        let time = round as f32 * SECONDS_PER_ROUND;
+        let base = frame_of(round);
         for k in 0..shadings.len() {
             let shading = shadings[(round + k) % shadings.len()];
-            let frame = Frame { lookup: Lookup { shading, ..lookup }, ..Frame::at(scene, Method::DBS, time) };
+            let frame = Frame { lookup: Lookup { shading, ..lookup }, ..base.clone() };
             let (id, retired) = renderer.submit(gpu, &frame)?;
             rounds_by_id.insert(id, round);
             if let Some(stats) = retired {
@@ -212,6 +247,7 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
         reflection_map_size: [renderer.layout().reflection_size.width, renderer.layout().reflection_size.height],
         frames: options.frames,
         warmup: options.warmup,
+        path: options.path.then_some(PathSpan { start, end }),
         triangles_per_frame: Triangles {
             reflection: last.reflection_triangles,
             refraction: last.refraction_triangles,
@@ -339,6 +375,13 @@ impl BenchReport {
             self.frames,
             self.warmup
         );
+        if let Some(p) = &self.path {
+            s += &format!(
+                "along the path: round r at t = {:.3} + r x {:.4} s (every method of a round at the same time)\n",
+                p.start,
+                (p.end - p.start) / (self.frames.max(2) - 1) as f64
+            );
+        }
         s += &format!(
             "device: {} ({}), driver: {}, LP_NUM_THREADS: {threads}\n",
             self.device, self.device_kind, self.driver

@@ -102,6 +102,11 @@ enum Command {
         /// resolves microseconds on a fast GPU; the water figures are per draw.
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
         water_repeats: u32,
+        /// Time the methods along the scene's camera and object paths: the
+        /// measured rounds spread from the paths' start to their end, every
+        /// method of a round at the same path time.
+        #[arg(long)]
+        path: bool,
         /// Output size, overriding the scene's (e.g. 1024x768).
         #[arg(long, value_name = "WxH", value_parser = parse_size)]
         size: Option<[u32; 2]>,
@@ -137,6 +142,12 @@ enum Command {
         /// Time in seconds of the analysed frame.
         #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
         time: f32,
+        /// Measure the error at K viewpoints along the scene's paths, from
+        /// their start to their end (their images in viewpoint-NN/), and
+        /// report per method the mean and the worst viewpoint; the cost is
+        /// then timed along the path too.
+        #[arg(long, value_name = "K", default_value_t = 1)]
+        viewpoints: usize,
         #[command(flatten)]
         gpu: GpuArgs,
     },
@@ -180,11 +191,15 @@ fn run(cli: Cli) -> Result<()> {
                 None => render(&scene, methods, &out, size, time, layers.as_deref(), &gpu),
             }
         }
-        Command::Bench { scene, methods, frames, warmup, water_repeats, size, out, gpu } => {
-            bench(&scene, methods, frames, warmup, water_repeats, size, &out, &gpu)
+        Command::Bench { scene, methods, frames, warmup, water_repeats, path, size, out, gpu } => {
+            let options =
+                waterline::bench::BenchOptions { methods, frames, warmup, global_distance: None, water_repeats, path };
+            bench(&scene, &options, size, &out, &gpu)
         }
-        Command::Tradeoff { scene, out, methods, frames, warmup, size, time, gpu } => {
-            tradeoff(&scene, &out, methods, frames, warmup, size, time, &gpu)
+        Command::Tradeoff { scene, out, methods, frames, warmup, size, time, viewpoints, gpu } => {
+            let mut options = waterline::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
+            options.viewpoints = viewpoints;
+            tradeoff(&scene, &out, &options, size, &gpu)
         }
         Command::Info { gpu } => info(&gpu),
     }
@@ -359,13 +374,9 @@ fn render(
     Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
 fn bench(
     scene_path: &Path,
-    methods: Vec<Method>,
-    frames: usize,
-    warmup: usize,
-    water_repeats: u32,
+    options: &waterline::bench::BenchOptions,
     size: Option<[u32; 2]>,
     out: &Path,
     gpu_args: &GpuArgs,
@@ -375,8 +386,7 @@ fn bench(
         scene.set_size(size)?;
     }
     let gpu = open_gpu(gpu_args)?;
-    let options = waterline::bench::BenchOptions { methods, frames, warmup, global_distance: None, water_repeats };
-    let mut run = waterline::bench::run(&gpu, &scene, &options)?;
+    let mut run = waterline::bench::run(&gpu, &scene, options)?;
     for record in &run.records {
         if !record.stats.gpu_ms.is_finite() || !record.stats.wall_ms.is_finite() {
             return Err(Error::NonFinite { what: "a frame time".into(), count: 1 });
@@ -391,36 +401,36 @@ fn bench(
     Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
 fn tradeoff(
     scene_path: &Path,
     out: &Path,
-    methods: Vec<Method>,
-    frames: usize,
-    warmup: usize,
+    options: &waterline::tradeoff::TradeoffOptions,
     size: Option<[u32; 2]>,
-    time: f32,
     gpu_args: &GpuArgs,
 ) -> Result<()> {
-    check_time(time)?;
+    check_time(options.time)?;
+    if options.viewpoints == 0 || options.viewpoints > 1000 {
+        return Err(Error::InvalidParameter(format!("--viewpoints {}: give 1..1000", options.viewpoints)));
+    }
     let mut scene = Scene::load(scene_path)?;
     if let Some(size) = size {
         scene.set_size(size)?;
     }
     let gpu = open_gpu(gpu_args)?;
-    let options = waterline::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
     let mut staged = output::Staged::protecting(&scene.inputs());
-    let report = waterline::tradeoff::run(&gpu, &scene, &options, out, &mut staged)?;
+    let report = waterline::tradeoff::run(&gpu, &scene, options, out, &mut staged)?;
     waterline::tradeoff::write_report(&report, out, &mut staged)?;
     gpu.check_validation()?;
     staged.commit()?;
     print!("{}", report.table());
     println!("\nthe water variants against the ps_2_0 budget (32 texture, 64 arithmetic instructions, 4 dependent levels, no flow control):");
     print!("{}", waterline::sm2::report()?);
-    println!(
-        "\nwrote {}/{{tradeoff.json, pareto.svg, pareto.png, heat-<method>.png, truth-reflection.png}}",
-        out.display()
-    );
+    let images = if options.viewpoints > 1 {
+        "viewpoint-NN/{heat-<method>.png, truth-reflection.png}"
+    } else {
+        "heat-<method>.png, truth-reflection.png"
+    };
+    println!("\nwrote {}/{{tradeoff.json, pareto.svg, pareto.png, {images}}}", out.display());
     Ok(())
 }
 

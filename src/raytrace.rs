@@ -31,19 +31,20 @@ fn v(p: DVec3) -> Vector {
 }
 
 impl SceneTracer {
-    /// The scene's triangles, eye-relative to `eye`.
-    pub fn new(scene: &Scene, eye: DVec3) -> Result<SceneTracer> {
+    /// The scene's triangles with its objects at `placements` (one per
+    /// object, `frame::place_objects`), eye-relative to `eye`.
+    pub fn new(scene: &Scene, placements: &[crate::frame::Placement], eye: DVec3) -> Result<SceneTracer> {
         let mut vertices = Vec::new();
         let mut indices = Vec::new();
         let mut triangle_object = Vec::new();
         let mut normals = Vec::new();
-        for (object_index, object) in scene.objects.iter().enumerate() {
+        for (object_index, (object, placement)) in scene.objects.iter().zip(placements).enumerate() {
             let mesh = &scene.meshes[object.mesh];
             let base = vertices.len() as u32;
             let points: Vec<DVec3> = mesh
                 .vertices
                 .iter()
-                .map(|vertex| object.transform.transform_point3(DVec3::from(vertex.position.map(f64::from))) - eye)
+                .map(|vertex| placement.transform.transform_point3(DVec3::from(vertex.position.map(f64::from))) - eye)
                 .collect();
             vertices.extend(points.iter().map(|&p| v(p)));
             for t in mesh.indices.chunks_exact(3) {

@@ -501,23 +501,22 @@ impl Scene {
         }
         check_size(path, "camera.size", size)?;
         let camera_path = camera_path(path, &file.camera, fov_y)?;
-        let camera = match (&camera_path, file.camera.position, file.camera.target) {
-            (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
-                return Err(bad(
+        let camera =
+            match (&camera_path, file.camera.position, file.camera.target) {
+                (Some(_), Some(_), _) | (Some(_), _, Some(_)) => return Err(bad(
                     "camera.position and camera.target are given beside camera.path: give the camera one or the other"
                         .into(),
-                ))
-            }
-            (Some(camera_path), None, None) => camera_path.at(camera_path.span().0),
-            (None, Some(position), Some(target)) => Camera {
-                position: finite3(path, "camera.position", position)?,
-                target: finite3(path, "camera.target", target)?,
-                fov_y,
-            },
-            (None, _, _) => {
-                return Err(bad("camera: give position and target, or a path ([[camera.path]] keyframes)".into()))
-            }
-        };
+                )),
+                (Some(camera_path), None, None) => camera_path.at(camera_path.span().0),
+                (None, Some(position), Some(target)) => Camera {
+                    position: finite3(path, "camera.position", position)?,
+                    target: finite3(path, "camera.target", target)?,
+                    fov_y,
+                },
+                (None, _, _) => {
+                    return Err(bad("camera: give position and target, or a path ([[camera.path]] keyframes)".into()))
+                }
+            };
         if (camera.target - camera.position).length() < 1e-9 {
             return Err(bad("camera.target is the camera position: the view has no direction".into()));
         }
@@ -785,7 +784,11 @@ impl Scene {
     /// The span of time the scene's paths cover, or None when nothing moves
     /// but the waves.
     pub fn time_span(&self) -> Option<(f64, f64)> {
-        let spans = self.camera_path.iter().map(|p| p.span()).chain(self.objects.iter().filter_map(|o| o.path.as_ref().map(|p| p.span())));
+        let spans = self
+            .camera_path
+            .iter()
+            .map(|p| p.span())
+            .chain(self.objects.iter().filter_map(|o| o.path.as_ref().map(|p| p.span())));
         spans.reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
     }
 

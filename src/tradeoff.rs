@@ -50,8 +50,11 @@ pub struct TradeoffOptions {
     /// Frames per method for the water-pass timing.
     pub frames: usize,
     pub warmup: usize,
-    /// Time (s) of the analysed frame.
+    /// Time (s) of the analysed frame, with one viewpoint.
     pub time: f32,
+    /// How many viewpoints along the scene's paths the error is measured
+    /// at (from its start to its end); 1: the frame at `time` alone.
+    pub viewpoints: usize,
 }
 
 impl TradeoffOptions {
@@ -60,8 +63,57 @@ impl TradeoffOptions {
     pub fn new(methods: Vec<Method>, frames: usize, warmup: usize, time: f32) -> TradeoffOptions {
         let methods =
             Method::every().filter(|m| methods.is_empty() || methods.contains(m) || *m == Method::DBS).collect();
-        TradeoffOptions { methods, frames, warmup, time }
+        TradeoffOptions { methods, frames, warmup, time, viewpoints: 1 }
     }
+
+    /// The times of the measured viewpoints: `time` alone, or `viewpoints`
+    /// evenly from the start of the scene's paths to their end.
+    pub fn viewpoint_times(&self, scene: &Scene) -> Result<Vec<f32>> {
+        if self.viewpoints <= 1 {
+            return Ok(vec![self.time]);
+        }
+        let Some((start, end)) = scene.time_span() else {
+            return Err(Error::InvalidParameter(format!(
+                "--viewpoints {}: {} has no camera or object path to take viewpoints along",
+                self.viewpoints,
+                scene.path.display()
+            )));
+        };
+        let k = self.viewpoints;
+        Ok((0..k).map(|i| (start + (end - start) * i as f64 / (k - 1) as f64) as f32).collect())
+    }
+}
+
+/// One viewpoint of a measurement along a path: where it was and what
+/// each method's error was there.
+#[derive(Clone, Debug, Serialize)]
+pub struct Viewpoint {
+    pub time: f64,
+    pub camera: [f64; 3],
+    pub water_pixels: usize,
+    pub measured_pixels: usize,
+    pub methods: BTreeMap<String, ViewpointFigures>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ViewpointFigures {
+    pub lookup_error_px_mean: f64,
+    pub lookup_error_px_p95: f64,
+    pub gap_rate: f64,
+    pub contact_gap_rate: f64,
+    pub flip_mean: f64,
+}
+
+/// A method over the viewpoints of a path: the mean of its per-viewpoint
+/// figures and the viewpoint where it did worst.
+#[derive(Clone, Debug, Serialize)]
+pub struct PathFigures {
+    pub lookup_error_px_mean: f64,
+    pub worst_lookup_error_px_mean: f64,
+    pub worst_lookup_time: f64,
+    pub flip_mean: f64,
+    pub worst_flip_mean: f64,
+    pub worst_flip_time: f64,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -128,7 +180,12 @@ pub struct TradeoffReport {
     /// The distance `global` assumes: the median d over the water pixels.
     pub global_distance: f64,
     pub timing_frames: usize,
+    /// Over every measured viewpoint's pixels together.
     pub methods: BTreeMap<String, MethodFigures>,
+    /// Each viewpoint along the path (with `--viewpoints`); empty for one frame.
+    pub viewpoints: Vec<Viewpoint>,
+    /// Per method over the viewpoints: mean and worst.
+    pub path: BTreeMap<String, PathFigures>,
 }
 
 /// The truth for one water pixel.
@@ -277,7 +334,77 @@ struct MethodErrors {
     valid: usize,
 }
 
-/// Runs the trade-off measurement of every method on `scene`.
+/// One method's counts, over one viewpoint or pooled over several.
+#[derive(Clone, Debug, Default)]
+struct Tally {
+    errors_px: Vec<f64>,
+    band: usize,
+    band_sky: usize,
+    band_wrong: usize,
+    contact: usize,
+    contact_sky: usize,
+    outside: usize,
+    valid: usize,
+    /// FLIP summed over `flip_pixels` water pixels.
+    flip_sum: f64,
+    flip_pixels: usize,
+}
+
+impl Tally {
+    fn of(errors: &MethodErrors, flip_mean: f64, water_pixels: usize) -> Tally {
+        Tally {
+            errors_px: errors.errors_px.clone(),
+            band: errors.band,
+            band_sky: errors.band_sky,
+            band_wrong: errors.band_wrong,
+            contact: errors.contact,
+            contact_sky: errors.contact_sky,
+            outside: errors.outside,
+            valid: errors.valid,
+            flip_sum: flip_mean * water_pixels as f64,
+            flip_pixels: water_pixels,
+        }
+    }
+
+    fn add(&mut self, other: &Tally) {
+        self.errors_px.extend_from_slice(&other.errors_px);
+        self.band += other.band;
+        self.band_sky += other.band_sky;
+        self.band_wrong += other.band_wrong;
+        self.contact += other.contact;
+        self.contact_sky += other.contact_sky;
+        self.outside += other.outside;
+        self.valid += other.valid;
+        self.flip_sum += other.flip_sum;
+        self.flip_pixels += other.flip_pixels;
+    }
+
+    fn errors(&self) -> ErrorSummary {
+        let mut sorted = self.errors_px.clone();
+        sorted.sort_by(f64::total_cmp);
+        ErrorSummary {
+            mean: sorted.iter().sum::<f64>() / sorted.len().max(1) as f64,
+            p95: bench::quantile(&sorted, 0.95),
+            max: sorted.last().copied().unwrap_or(f64::NAN),
+        }
+    }
+
+    fn flip_mean(&self) -> f64 {
+        self.flip_sum / self.flip_pixels.max(1) as f64
+    }
+}
+
+/// A rate over no pixels (an empty band) is not a number.
+fn rate(n: usize, of: usize) -> f64 {
+    if of == 0 {
+        f64::NAN
+    } else {
+        n as f64 / of as f64
+    }
+}
+
+/// Runs the trade-off measurement of every method on `scene`: at one
+/// frame, or over viewpoints along its paths (`TradeoffOptions::viewpoints`).
 /// Its images are staged in `staged` under `out`: the caller commits them.
 pub fn run(
     gpu: &Gpu,
@@ -286,11 +413,13 @@ pub fn run(
     out: &Path,
     staged: &mut output::Staged,
 ) -> Result<TradeoffReport> {
+    let times = options.viewpoint_times(scene)?;
     let renderer_options = RendererOptions { analysis: true, methods: options.methods.clone(), ..Default::default() };
     let mut renderer = Renderer::new(gpu, scene, renderer_options)?;
-    // `global` and the adaptive probe use the scene's median d.
-    let global_distance = median_distance(gpu, scene, &mut renderer, options.time)?;
-    // Cost: the benchmark's water pass, every method interleaved.
+    // `global` and the adaptive probe use the scene's median d (over every viewpoint).
+    let global_distance = median_distance(gpu, scene, &mut renderer, &times)?;
+    // Cost: the benchmark's water pass, every method interleaved (along
+    // the path when the error is measured along it).
     let timing = bench::run(
         gpu,
         scene,
@@ -300,6 +429,7 @@ pub fn run(
             warmup: options.warmup,
             global_distance: Some(global_distance),
             water_repeats: 1,
+            path: times.len() > 1,
         },
     )?;
     // The benchmark's renderer is done with.
@@ -311,35 +441,171 @@ pub fn run(
         let ratio = bench::paired_pass_ratio(&timing.records, Shading::Lookup(method), dbs, water_pass);
         (median.unwrap_or(f64::NAN), ratio)
     };
-    let mut report = measure(gpu, scene, &mut renderer, options, global_distance, (out, staged), &cost)?;
-    report.device = gpu.info.name.clone();
-    report.driver = gpu.info.driver.clone();
-    report.timing_frames = options.frames;
-    Ok(report)
+
+    // Each variant's shader model, measured from its SPIR-V.
+    let budgets = crate::sm2::water_variants()?;
+    let shader_model = |method: Method| {
+        budgets
+            .iter()
+            .find(|b| b.module == method.fragment_shader(false))
+            .map(|b| b.verdict().to_string())
+            .unwrap_or_else(|| "unknown".into())
+    };
+
+    let mut measured: Vec<Measured> = Vec::new();
+    for (i, &time) in times.iter().enumerate() {
+        // One viewpoint's images in `out`; several in a folder each.
+        let dir = if times.len() == 1 { out.to_path_buf() } else { out.join(format!("viewpoint-{i:02}")) };
+        measured.push(measure(gpu, scene, &mut renderer, options, time, global_distance, (&dir, staged))?);
+    }
+
+    // The figures over every viewpoint's pixels together.
+    let first = &measured[0];
+    let mut methods = BTreeMap::new();
+    for (n, (name, method, k, _)) in first.tallies.iter().enumerate() {
+        let mut pooled = Tally::default();
+        measured.iter().for_each(|m| pooled.add(&m.tallies[n].3));
+        let (water_ms, water_ratio_to_dbs) = cost(*method);
+        methods.insert(
+            name.clone(),
+            MethodFigures {
+                water_ms,
+                water_ratio_to_dbs,
+                lookup_error_px: pooled.errors(),
+                gap_rate: rate(pooled.band_sky + pooled.band_wrong, pooled.band),
+                band_sky_rate: rate(pooled.band_sky, pooled.band),
+                band_wrong_object_rate: rate(pooled.band_wrong, pooled.band),
+                contact_gap_rate: rate(pooled.contact_sky, pooled.contact),
+                flip_mean: pooled.flip_mean(),
+                outside_map_rate: rate(pooled.outside, pooled.valid),
+                shader_model: shader_model(*method),
+                typical_k: *k,
+            },
+        );
+    }
+    let (viewpoints, path) = if measured.len() > 1 { along_path(&measured) } else { (Vec::new(), BTreeMap::new()) };
+    let sum = |f: &dyn Fn(&Measured) -> usize| measured.iter().map(f).sum::<usize>();
+    Ok(TradeoffReport {
+        scene: scene.name.clone(),
+        device: gpu.info.name.clone(),
+        driver: gpu.info.driver.clone(),
+        size: first.size,
+        reflection_map_size: first.reflection_map_size,
+        water_pixels: sum(&|m| m.water_pixels),
+        measured_pixels: sum(&|m| m.measured_pixels),
+        band_pixels: sum(&|m| m.band_pixels),
+        band_unreachable_pixels: sum(&|m| m.band_unreachable_pixels),
+        below_horizon_pixels: sum(&|m| m.below_horizon_pixels),
+        global_distance: global_distance as f64,
+        timing_frames: options.frames,
+        methods,
+        viewpoints,
+        path,
+    })
 }
 
-/// The median d at uv0 over the water pixels whose mirror ray meets geometry.
-fn median_distance(gpu: &Gpu, scene: &Scene, renderer: &mut Renderer, time: f32) -> Result<f32> {
-    renderer.render(gpu, &Frame::at(scene, Method::DBS, time))?;
-    let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
-    let sky = renderer.views().sky_distance;
-    let mut finite: Vec<f32> =
-        analysis.texels.iter().filter(|t| t.iter().any(|c| *c != 0.0) && t[3] < sky * 0.999).map(|t| t[3]).collect();
+/// Each viewpoint's figures, and per method the mean over the viewpoints
+/// and the worst of them.
+fn along_path(measured: &[Measured]) -> (Vec<Viewpoint>, BTreeMap<String, PathFigures>) {
+    let viewpoints: Vec<Viewpoint> = measured
+        .iter()
+        .map(|m| Viewpoint {
+            time: m.time,
+            camera: m.camera,
+            water_pixels: m.water_pixels,
+            measured_pixels: m.measured_pixels,
+            methods: m
+                .tallies
+                .iter()
+                .map(|(name, _, _, t)| {
+                    let errors = t.errors();
+                    let figures = ViewpointFigures {
+                        lookup_error_px_mean: errors.mean,
+                        lookup_error_px_p95: errors.p95,
+                        gap_rate: rate(t.band_sky + t.band_wrong, t.band),
+                        contact_gap_rate: rate(t.contact_sky, t.contact),
+                        flip_mean: t.flip_mean(),
+                    };
+                    (name.clone(), figures)
+                })
+                .collect(),
+        })
+        .collect();
+    let mut path = BTreeMap::new();
+    for name in viewpoints[0].methods.keys() {
+        let series: Vec<(f64, &ViewpointFigures)> = viewpoints.iter().map(|v| (v.time, &v.methods[name])).collect();
+        let mean = |f: &dyn Fn(&ViewpointFigures) -> f64| {
+            let finite: Vec<f64> = series.iter().map(|(_, v)| f(v)).filter(|x| x.is_finite()).collect();
+            finite.iter().sum::<f64>() / finite.len().max(1) as f64
+        };
+        let worst =
+            |f: &dyn Fn(&ViewpointFigures) -> f64| {
+                series
+                    .iter()
+                    .map(|(t, v)| (f(v), *t))
+                    .filter(|(x, _)| x.is_finite())
+                    .fold((f64::NAN, f64::NAN), |a, b| if a.0.is_nan() || b.0 > a.0 { b } else { a })
+            };
+        let (worst_lookup, worst_lookup_time) = worst(&|v| v.lookup_error_px_mean);
+        let (worst_flip, worst_flip_time) = worst(&|v| v.flip_mean);
+        path.insert(
+            name.clone(),
+            PathFigures {
+                lookup_error_px_mean: mean(&|v| v.lookup_error_px_mean),
+                worst_lookup_error_px_mean: worst_lookup,
+                worst_lookup_time,
+                flip_mean: mean(&|v| v.flip_mean),
+                worst_flip_mean: worst_flip,
+                worst_flip_time,
+            },
+        );
+    }
+    (viewpoints, path)
+}
+
+/// The median d at uv0 over the water pixels whose mirror ray meets
+/// geometry, over the frames at `times`.
+fn median_distance(gpu: &Gpu, scene: &Scene, renderer: &mut Renderer, times: &[f32]) -> Result<f32> {
+    let mut finite: Vec<f32> = Vec::new();
+    for &time in times {
+        renderer.render(gpu, &Frame::at(scene, Method::DBS, time))?;
+        let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
+        let sky = renderer.views().sky_distance;
+        finite
+            .extend(analysis.texels.iter().filter(|t| t.iter().any(|c| *c != 0.0) && t[3] < sky * 0.999).map(|t| t[3]));
+    }
     finite.sort_by(f32::total_cmp);
     Ok(finite.get(finite.len() / 2).copied().unwrap_or(DEFAULT_GLOBAL_DISTANCE))
 }
 
+/// What one viewpoint measured.
+struct Measured {
+    time: f64,
+    camera: [f64; 3],
+    size: [u32; 2],
+    reflection_map_size: [u32; 2],
+    water_pixels: usize,
+    measured_pixels: usize,
+    band_pixels: usize,
+    band_unreachable_pixels: usize,
+    below_horizon_pixels: usize,
+    /// Per measured variant: its name, method, typical constant, and counts.
+    tallies: Vec<(String, Method, Option<f64>, Tally)>,
+}
+
+/// Every variant's error at the frame at `time`, against the truth traced
+/// there; its heat maps and the truth's reflection staged in `out`.
 fn measure(
     gpu: &Gpu,
     scene: &Scene,
     renderer: &mut Renderer,
     options: &TradeoffOptions,
+    time: f32,
     global_distance: f32,
     (out, staged): (&Path, &mut output::Staged),
-    cost: &dyn Fn(Method) -> (f64, Ratio),
-) -> Result<TradeoffReport> {
+) -> Result<Measured> {
     // The maps do not depend on the method: read them once.
-    let mut dbs = Frame::at(scene, Method::DBS, options.time);
+    let mut dbs = Frame::at(scene, Method::DBS, time);
     dbs.lookup.global_distance = global_distance;
     renderer.render(gpu, &dbs)?;
     let reflection = renderer.read_reflection_map(gpu)?;
@@ -348,7 +614,7 @@ fn measure(
     reflection.check_finite()?;
     normals.check_finite()?;
     let views = renderer.views().clone();
-    let placements = place_objects(scene, &[])?;
+    let placements = place_objects(scene, &dbs.transforms)?;
     let frame_inputs = FrameInputs::new(scene, &views, &placements, &dbs);
     let u = frame_inputs.uniforms;
     let frame = MapFrame {
@@ -363,7 +629,7 @@ fn measure(
     let is_water = |t: [f32; 4]| t.iter().any(|c| *c != 0.0);
 
     // The truth, traced once per water pixel across the cores.
-    let tracer = SceneTracer::new(scene, views.eye)?;
+    let tracer = SceneTracer::new(scene, &placements, views.eye)?;
     let pixels: Vec<(u32, u32)> = (0..height)
         .flat_map(|y| (0..width).map(move |x| (x, y)))
         .filter(|&(x, y)| is_water(dbs_analysis.at(x, y)))
@@ -401,17 +667,7 @@ fn measure(
     }
     entries.sort_by_key(|(_, method, _)| !method.reads(LookupParameter::TypicalK));
 
-    // Each variant's shader model, measured from its SPIR-V.
-    let budgets = crate::sm2::water_variants()?;
-    let shader_model = |method: Method| {
-        budgets
-            .iter()
-            .find(|b| b.module == method.fragment_shader(false))
-            .map(|b| b.verdict().to_string())
-            .unwrap_or_else(|| "unknown".into())
-    };
-
-    let mut methods = BTreeMap::new();
+    let mut tallies = Vec::new();
     for (name, method, k) in entries {
         let lookup = Lookup { shading: Shading::Lookup(method), typical_k: k.unwrap_or(typical_k), global_distance };
         renderer.render(gpu, &Frame { lookup, ..dbs.clone() })?;
@@ -421,38 +677,12 @@ fn measure(
         let method_image = image::RgbImage::from_raw(width, height, errors.colour.concat()).expect("sized buffer");
         let flip_mean = flip_over(&truth_image, &method_image, &pixels);
         staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
-        let (water_ms, water_ratio_to_dbs) = cost(method);
-        let mut sorted = errors.errors_px.clone();
-        sorted.sort_by(f64::total_cmp);
-        let summary = ErrorSummary {
-            mean: sorted.iter().sum::<f64>() / sorted.len().max(1) as f64,
-            p95: bench::quantile(&sorted, 0.95),
-            max: sorted.last().copied().unwrap_or(f64::NAN),
-        };
-        let rate = |n: usize, of: usize| if of == 0 { f64::NAN } else { n as f64 / of as f64 };
-        methods.insert(
-            name.clone(),
-            MethodFigures {
-                water_ms,
-                water_ratio_to_dbs,
-                lookup_error_px: summary,
-                gap_rate: rate(errors.band_sky + errors.band_wrong, errors.band),
-                band_sky_rate: rate(errors.band_sky, errors.band),
-                band_wrong_object_rate: rate(errors.band_wrong, errors.band),
-                contact_gap_rate: rate(errors.contact_sky, errors.contact),
-                flip_mean,
-                outside_map_rate: rate(errors.outside, errors.valid),
-                shader_model: shader_model(method),
-                typical_k: k,
-            },
-        );
+        tallies.push((name, method, k, Tally::of(&errors, flip_mean, pixels.len())));
     }
     staged.png(&out.join("truth-reflection.png"), &truth_image)?;
-
-    let report = TradeoffReport {
-        scene: scene.name.clone(),
-        device: String::new(),
-        driver: String::new(),
+    Ok(Measured {
+        time: time as f64,
+        camera: dbs.camera.position.to_array(),
         size: [width, height],
         reflection_map_size: [views.reflection_size.width, views.reflection_size.height],
         water_pixels: pixels.len(),
@@ -460,11 +690,8 @@ fn measure(
         band_pixels: band,
         band_unreachable_pixels: band_unreachable,
         below_horizon_pixels: below_horizon,
-        global_distance: global_distance as f64,
-        timing_frames: 0,
-        methods,
-    };
-    Ok(report)
+        tallies,
+    })
 }
 
 fn method_errors(
@@ -624,6 +851,29 @@ impl TradeoffReport {
                 m.typical_k.map(|k| format!("{k:.2}")).unwrap_or_else(|| "-".into()),
                 m.shader_model
             );
+        }
+        if !self.path.is_empty() {
+            s += &format!(
+                "\nalong the path, {} viewpoints from t = {:.2} s to {:.2} s: per viewpoint, the mean lookup error (px) and FLIP; their mean and the worst viewpoint\n",
+                self.viewpoints.len(),
+                self.viewpoints.first().map_or(0.0, |v| v.time),
+                self.viewpoints.last().map_or(0.0, |v| v.time)
+            );
+            s += &format!(
+                "{:<16} {:>10} {:>18} {:>10} {:>18}\n",
+                "method", "px mean", "px worst (at t)", "FLIP mean", "FLIP worst (at t)"
+            );
+            for name in self.ordered() {
+                let p = &self.path[name];
+                s += &format!(
+                    "{:<16} {:>10.2} {:>18} {:>10.4} {:>18}\n",
+                    name,
+                    p.lookup_error_px_mean,
+                    format!("{:.2} ({:.2} s)", p.worst_lookup_error_px_mean, p.worst_lookup_time),
+                    p.flip_mean,
+                    format!("{:.4} ({:.2} s)", p.worst_flip_mean, p.worst_flip_time)
+                );
+            }
         }
         s
     }

@@ -166,3 +166,48 @@ fn repeated_water_is_reported_per_draw() {
         assert_eq!(status.code(), Some(2), "--water-repeats {bad} is a usage error");
     }
 }
+
+/// `--path` spreads the measured rounds along marina's paths: the report
+/// says over what span, the frames differ in what they draw as the camera
+/// and the boat move, and a scene without paths is refused.
+#[test]
+fn the_bench_along_a_path() {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bench-path");
+    let _ = std::fs::remove_dir_all(&out);
+    let run = |scene: &str, out: &std::path::Path| {
+        Command::new(env!("CARGO_BIN_EXE_waterline"))
+            .args(["bench", "--scene", scene, "--path", "--frames", "5", "--warmup", "1", "--size", "160x90"])
+            .args(["--methods", "typical,dbs", "--validate", "--out"])
+            .arg(out)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("run waterline bench")
+    };
+    let output = run("assets/scenes/marina.toml", &out);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "bench --path failed:\n{}", String::from_utf8_lossy(&output.stderr));
+    assert!(stdout.contains("along the path: round r at t = 0.000 + r x 2.5000 s"), "{stdout}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("bench.json")).expect("read")).expect("parses");
+    assert_eq!(field(&json, "path.start").as_f64(), Some(0.0));
+    assert_eq!(field(&json, "path.end").as_f64(), Some(10.0));
+    // Each round's methods ran at one path time: every method has a frame per round.
+    let csv = std::fs::read_to_string(out.join("frames.csv")).expect("frames.csv");
+    for method in ["floor", "typical", "dbs"] {
+        let rounds: Vec<&str> = csv
+            .lines()
+            .skip(1)
+            .filter(|l| l.split(',').nth(1) == Some(method))
+            .map(|l| l.split(',').next().unwrap())
+            .collect();
+        assert_eq!(rounds.len(), 5, "{method} has {} measured frames", rounds.len());
+    }
+
+    let still = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bench-path-still");
+    let _ = std::fs::remove_dir_all(&still);
+    let output = run("assets/scenes/harbor.toml", &still);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("--path") && stderr.contains("no camera or object path"), "{stderr}");
+    assert!(!still.exists(), "a refused bench wrote {}", still.display());
+}

@@ -117,4 +117,3 @@ fn steep_waves() {
     );
     common::finish(&gpu);
 }
-

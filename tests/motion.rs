@@ -205,8 +205,7 @@ fn a_dip_between_keyframes_is_refused_where_it_is_sampled() {
     let path = scene.camera_path.as_ref().expect("a path");
     let lowest = (0..=1000).map(|i| path.at(1.0 + i as f64 / 1000.0).position.y).fold(f64::INFINITY, f64::min);
     assert!(lowest < 0.0, "the path between keyframes 1 and 2 stays at {lowest} m or above");
-    let message = Scene::from_toml(&common::repo().join("tests/data/bad/path_dip.toml"), &text)
-        .expect_err("refused")
-        .to_string();
+    let message =
+        Scene::from_toml(&common::repo().join("tests/data/bad/path_dip.toml"), &text).expect_err("refused").to_string();
     assert!(message.contains("camera.path[1].time = 1 .. camera.path[2].time = 2"), "{message}");
 }

@@ -133,3 +133,51 @@ fn heat_map_has_water(path: &std::path::Path) -> bool {
     let image = image::open(path).expect("heat map opens").to_rgb8();
     image.pixels().filter(|p| p.0 != [0, 0, 0]).count() > 1000
 }
+
+/// `--viewpoints K` measures the error at K times along marina's paths:
+/// a viewpoint each in the report with its own camera, per method the mean
+/// over them and the worst, and each viewpoint's images in its own folder.
+#[test]
+fn tradeoff_over_viewpoints_along_a_path() {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-viewpoints");
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .args(["tradeoff", "--scene", "assets/scenes/marina.toml", "--viewpoints", "3", "--size", "128x72"])
+        .args(["--frames", "2", "--warmup", "1", "--methods", "typical,dbs", "--validate", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run waterline tradeoff");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "tradeoff failed:\n{}", String::from_utf8_lossy(&output.stderr));
+    assert!(stdout.contains("along the path, 3 viewpoints from t = 0.00 s to 10.00 s"), "{stdout}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("tradeoff.json")).expect("read")).expect("parses");
+    let viewpoints = json["viewpoints"].as_array().expect("viewpoints");
+    let times: Vec<f64> = viewpoints.iter().map(|v| v["time"].as_f64().expect("time")).collect();
+    assert_eq!(times, [0.0, 5.0, 10.0]);
+    let cameras: Vec<&serde_json::Value> = viewpoints.iter().map(|v| &v["camera"]).collect();
+    assert!(cameras[0] != cameras[1] && cameras[1] != cameras[2], "the camera moves: {cameras:?}");
+    // The pooled pixel count is the viewpoints' together.
+    let water: u64 = viewpoints.iter().map(|v| v["water_pixels"].as_u64().expect("count")).sum();
+    assert_eq!(json["water_pixels"].as_u64(), Some(water));
+    for method in ["typical", "dbs"] {
+        let path = &json["path"][method];
+        let per: Vec<f64> =
+            viewpoints.iter().map(|v| v["methods"][method]["lookup_error_px_mean"].as_f64().expect("px")).collect();
+        let mean = per.iter().sum::<f64>() / per.len() as f64;
+        let worst = per.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        assert!((path["lookup_error_px_mean"].as_f64().expect("mean") - mean).abs() < 1e-9, "{method}: {path}");
+        assert_eq!(path["worst_lookup_error_px_mean"].as_f64(), Some(worst), "{method}: {path}");
+        let at = path["worst_lookup_time"].as_f64().expect("time");
+        assert_eq!(per[times.iter().position(|&t| t == at).expect("a viewpoint's time")], worst);
+        for (i, _) in times.iter().enumerate() {
+            let dir = out.join(format!("viewpoint-{i:02}"));
+            assert!(heat_map_has_water(&dir.join(format!("heat-{method}.png"))), "{}", dir.display());
+        }
+    }
+    // The method that looks up at the distance does better than the constant
+    // shift over the path, as at one viewpoint.
+    let px = |m: &str| json["path"][m]["lookup_error_px_mean"].as_f64().expect("px");
+    assert!(px("dbs") < px("typical"), "dbs {} px against typical {} px", px("dbs"), px("typical"));
+}

@@ -110,12 +110,7 @@ fn v4(v: glam::Vec3, w: f32) -> [f32; 4] {
 impl FrameInputs {
     /// What the passes read for `frame`, whose camera gave `views` and
     /// whose objects stand at `placements`.
-    pub fn new(
-        scene: &Scene,
-        views: &Views,
-        placements: &[Placement],
-        frame: &Frame,
-    ) -> FrameInputs {
+    pub fn new(scene: &Scene, views: &Views, placements: &[Placement], frame: &Frame) -> FrameInputs {
         let water = &scene.water;
         // Section 4, step 1: the water clip plane. The passes share it as the
         // plane y = h, eye-relative (water_height); the reflection pass keeps
