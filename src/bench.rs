@@ -467,6 +467,41 @@ pub fn frames_csv(records: &[FrameRecord]) -> String {
     s
 }
 
+/// The cost along the path: each method's frame time over typical's (or,
+/// without typical, over the floor's) in the same round, against the
+/// round's path time.
+fn path_svg(report: &BenchReport, records: &[FrameRecord], path: &PathSpan) -> String {
+    let base_name = if report.methods.contains_key("typical") { "typical" } else { "floor" };
+    let base: BTreeMap<usize, f64> =
+        records.iter().filter(|r| r.shading.name() == base_name).map(|r| (r.round, r.stats.gpu_ms)).collect();
+    let time = |round: usize| path.start + (path.end - path.start) * round as f64 / (report.frames.max(2) - 1) as f64;
+    let series: Vec<(String, Vec<(f64, f64)>)> = report
+        .ordered_methods()
+        .into_iter()
+        .filter(|name| *name != base_name)
+        .map(|name| {
+            let points = records
+                .iter()
+                .filter(|r| r.shading.name() == name)
+                .filter_map(|r| base.get(&r.round).map(|b| (time(r.round), r.stats.gpu_ms / b)))
+                .collect();
+            (name.to_string(), points)
+        })
+        .collect();
+    crate::plot::line_chart_svg(
+        &format!(
+            "GPU frame time over {base_name}'s in the same round along the path: {} {}x{}, {}",
+            report.scene,
+            report.size[0],
+            report.size[1],
+            report.device.split(" (").next().unwrap_or(&report.device)
+        ),
+        "path time (s)",
+        &format!("x {base_name}"),
+        &series,
+    )
+}
+
 /// Stages bench.json, frames.csv, the frame-time plot (SVG and PNG) and the
 /// paper's Figure 7 made anew (DBS and typical of the same frame side by
 /// side) in `dir`; the caller commits them once the run has succeeded.
@@ -478,6 +513,11 @@ pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path, staged: &mut out
     let svg = crate::plot::frame_time_svg(&run.report, &run.records);
     staged.write(&dir.join("frames.svg"), svg.as_bytes())?;
     staged.png(&dir.join("frames.png"), &crate::plot::svg_to_png(&svg)?)?;
+    if let Some(path) = &run.report.path {
+        let svg = path_svg(&run.report, &run.records, path);
+        staged.write(&dir.join("path.svg"), svg.as_bytes())?;
+        staged.png(&dir.join("path.png"), &crate::plot::svg_to_png(&svg)?)?;
+    }
 
     let methods: Vec<&str> = run.report.methods.keys().map(|k| k.as_str()).collect();
     if methods.contains(&"dbs") && methods.contains(&"typical") {

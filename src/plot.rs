@@ -99,7 +99,109 @@ pub fn frame_time_svg(report: &BenchReport, records: &[FrameRecord]) -> String {
     s
 }
 
+/// A line chart: one line (with its points) per series against a shared x
+/// axis, a legend on the right. For quantities along a path.
+pub fn line_chart_svg(title: &str, x_label: &str, y_label: &str, series: &[(String, Vec<(f64, f64)>)]) -> String {
+    const HEIGHT: f64 = 380.0;
+    const LEGEND: f64 = 150.0;
+    let points: Vec<(f64, f64)> =
+        series.iter().flat_map(|(_, p)| p.iter().copied()).filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
+    let range = |values: Vec<f64>| {
+        let lo = values.iter().cloned().fold(f64::INFINITY, f64::min);
+        let hi = values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        if lo.is_finite() && hi > lo {
+            (lo, hi)
+        } else if lo.is_finite() {
+            (lo - 0.5, lo + 0.5)
+        } else {
+            (0.0, 1.0)
+        }
+    };
+    let (x_lo, x_hi) = range(points.iter().map(|p| p.0).collect());
+    let (y_lo, y_hi) = range(points.iter().map(|p| p.1).collect());
+    let pad = (y_hi - y_lo) * 0.08;
+    let (y_lo, y_hi) = (y_lo - pad, y_hi + pad);
+    let (left, right, top, bottom) = (LEFT, WIDTH - RIGHT - LEGEND, TOP, HEIGHT - 60.0);
+    let px = |x: f64| left + (x - x_lo) / (x_hi - x_lo) * (right - left);
+    let py = |y: f64| bottom - (y - y_lo) / (y_hi - y_lo) * (bottom - top);
+    let mut s = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="DejaVu Sans, sans-serif" font-size="13">
+<rect width="100%" height="100%" fill="white"/>
+<text x="{LEFT}" y="22" font-size="15">{}</text>
+"#,
+        xml_escape(title)
+    );
+    let x_step = nice_step(x_hi - x_lo);
+    let mut tick = (x_lo / x_step).ceil() * x_step;
+    while tick <= x_hi + 1e-9 * x_step {
+        let tx = px(tick);
+        s += &format!(
+            r##"<line x1="{tx:.1}" y1="{top}" x2="{tx:.1}" y2="{bottom}" stroke="#e4e4e4"/><text x="{tx:.1}" y="{:.1}" text-anchor="middle">{}</text>
+"##,
+            bottom + 18.0,
+            format_tick(tick, x_step)
+        );
+        tick += x_step;
+    }
+    let y_step = nice_step(y_hi - y_lo);
+    let mut tick = (y_lo / y_step).ceil() * y_step;
+    while tick <= y_hi {
+        let ty = py(tick);
+        s += &format!(
+            r##"<line x1="{left}" y1="{ty:.1}" x2="{right}" y2="{ty:.1}" stroke="#e4e4e4"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>
+"##,
+            left - 8.0,
+            ty + 4.0,
+            format_tick(tick, y_step)
+        );
+        tick += y_step;
+    }
+    s += &format!(
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text><text x="18" y="{:.1}" text-anchor="middle" transform="rotate(-90 18 {:.1})">{}</text>
+"#,
+        (left + right) / 2.0,
+        bottom + 40.0,
+        xml_escape(x_label),
+        (top + bottom) / 2.0,
+        (top + bottom) / 2.0,
+        xml_escape(y_label)
+    );
+    let colours = ["#d95f02", "#1b9e77", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#777777"];
+    for (i, (name, line)) in series.iter().enumerate() {
+        let colour = colours[i % colours.len()];
+        let finite: Vec<&(f64, f64)> = line.iter().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
+        let path: Vec<String> = finite.iter().map(|(x, y)| format!("{:.1},{:.1}", px(*x), py(*y))).collect();
+        s += &format!(
+            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.6"/>
+"#,
+            path.join(" ")
+        );
+        for (x, y) in &finite {
+            s += &format!(
+                r#"<circle cx="{:.1}" cy="{:.1}" r="2.4" fill="{colour}"/>
+"#,
+                px(*x),
+                py(*y)
+            );
+        }
+        let ly = top + 10.0 + 20.0 * i as f64;
+        s += &format!(
+            r#"<line x1="{:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="3"/><text x="{:.1}" y="{:.1}">{}</text>
+"#,
+            right + 20.0,
+            right + 42.0,
+            right + 48.0,
+            ly + 4.0,
+            xml_escape(name)
+        );
+    }
+    s += "</svg>\n";
+    s
+}
+
 fn format_tick(v: f64, step: f64) -> String {
+    // No "-0" where a tick falls on zero within rounding.
+    let v = if v.abs() < step * 1e-6 { 0.0 } else { v };
     if step >= 1.0 {
         format!("{v:.0}")
     } else if step >= 0.1 {

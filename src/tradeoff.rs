@@ -888,5 +888,30 @@ pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::St
     staged.write(&out.join("tradeoff.json"), json.as_bytes())?;
     let svg = crate::plot::pareto_svg(report);
     staged.write(&out.join("pareto.svg"), svg.as_bytes())?;
+    if !report.viewpoints.is_empty() {
+        // The paper's methods and the march along the path (the sweep's other
+        // constants would crowd it).
+        let shown = ["typical", "dbs", "dbp", "global", "direction", "secant", "adaptive", "march"];
+        let series: Vec<(String, Vec<(f64, f64)>)> = report
+            .ordered()
+            .into_iter()
+            .filter(|name| shown.contains(name))
+            .map(|name| {
+                let points = report.viewpoints.iter().map(|v| (v.time, v.methods[name].lookup_error_px_mean)).collect();
+                (name.to_string(), points)
+            })
+            .collect();
+        let svg = crate::plot::line_chart_svg(
+            &format!(
+                "Mean lookup error at each viewpoint along the path: {} {}x{}",
+                report.scene, report.size[0], report.size[1]
+            ),
+            "path time (s)",
+            "reflection-map pixels",
+            &series,
+        );
+        staged.write(&out.join("viewpoints.svg"), svg.as_bytes())?;
+        staged.png(&out.join("viewpoints.png"), &crate::plot::svg_to_png(&svg)?)?;
+    }
     staged.png(&out.join("pareto.png"), &crate::plot::svg_to_png(&svg)?)
 }
