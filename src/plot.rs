@@ -285,7 +285,10 @@ pub fn place_labels(marks: &[(f64, f64, usize)], area: (f64, f64, f64, f64)) -> 
             Label { x0, x1: x0 + width, baseline: y + dy, leader }
         };
         let cost = |label: &Label| {
+            // A little clear space around a label, so that two labels side
+            // by side do not read as one word.
             let b = label.bounds();
+            let b = (b.0 - 3.0, b.1 - 1.0, b.2 + 3.0, b.3 + 1.0);
             let outside =
                 (area.0 - b.0).max(0.0) + (b.2 - area.2).max(0.0) + (area.1 - b.1).max(0.0) + (b.3 - area.3).max(0.0);
             let labels: f64 = placed.iter().map(|p| overlap(b, p.bounds())).sum();

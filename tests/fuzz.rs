@@ -119,6 +119,40 @@ proptest! {
         }
     }
 
+    /// A scene with a camera path and a moving boat: mutated, it loads or
+    /// is refused naming the file; one that loads has its camera above the
+    /// water, finite, at every time the loader samples, and every moving
+    /// object's transform finite there.
+    #[test]
+    fn mutated_paths_give_a_scene_or_an_error(mutations in proptest::collection::vec(mutation(), 1..4)) {
+        let path = repo().join("tests/data/paths.toml");
+        let bytes = std::fs::read(&path).expect("read paths.toml");
+        let mutated = apply(&bytes, &mutations);
+        let text = String::from_utf8_lossy(&mutated);
+        match Scene::from_toml(&path, &text) {
+            Ok(scene) => {
+                if let Some(camera_path) = &scene.camera_path {
+                    let times: Vec<f64> = camera_path.keys.iter().map(|k| k.time).collect();
+                    for (_, t) in waterline::path::sample_times(&times) {
+                        let camera = scene.camera_at(t);
+                        prop_assert!(camera.problem(scene.water.height).is_none(), "t = {t}: {camera:?}");
+                    }
+                }
+                for object in scene.objects.iter().filter(|o| o.path.is_some()) {
+                    let object_path = object.path.as_ref().expect("a path");
+                    let times: Vec<f64> = object_path.keys.iter().map(|k| k.time).collect();
+                    for (_, t) in waterline::path::sample_times(&times) {
+                        prop_assert!(object_path.at(t).is_finite(), "{} at t = {t}", object.name);
+                    }
+                }
+            }
+            Err(e) => {
+                let message = e.to_string();
+                prop_assert!(message.contains("paths.toml") || message.contains("assets/models/"), "{message}");
+            }
+        }
+    }
+
     #[test]
     fn mutated_objs_give_a_mesh_or_an_error(
         model in prop_oneof![Just("post"), Just("sphere"), Just("hull"), Just("rock")],
