@@ -263,15 +263,21 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
     Ok(BenchRun { report, records, renderer })
 }
 
-fn progress_bar(len: u64) -> indicatif::ProgressBar {
+/// A progress bar on stderr for `len` steps of `what`, shown only on a terminal.
+pub(crate) fn progress_bar_of(len: u64, command: &str, what: &str) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(len);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("bench {bar:40} {pos}/{len} frames, {eta} left") {
+    let template = format!("{command} {{bar:40}} {{pos}}/{{len}} {what}, {{eta}} left");
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&template) {
         bar.set_style(style);
     }
     bar
+}
+
+fn progress_bar(len: u64) -> indicatif::ProgressBar {
+    progress_bar_of(len, "bench", "frames")
 }
 
 /// Frames of one shading in round order.

@@ -185,6 +185,12 @@ fn one_line(message: &str) -> String {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Render { scene, method, compare, out, size, time, frames, fps, layers, gpu } => {
+            if !compare.is_empty() && compare.len() != 2 {
+                return Err(Error::InvalidParameter(format!(
+                    "--compare takes two methods (left,right); {} given",
+                    compare.len()
+                )));
+            }
             let methods = if compare.is_empty() { vec![method] } else { compare };
             match frames {
                 Some(frames) => animate(&scene, methods, &out, size, time, frames, fps, layers.as_deref(), &gpu),

@@ -453,11 +453,14 @@ pub fn run(
     };
 
     let mut measured: Vec<Measured> = Vec::new();
+    let progress = bench::progress_bar_of(times.len() as u64, "tradeoff", "viewpoints traced and measured");
     for (i, &time) in times.iter().enumerate() {
         // One viewpoint's images in `out`; several in a folder each.
         let dir = if times.len() == 1 { out.to_path_buf() } else { out.join(format!("viewpoint-{i:02}")) };
         measured.push(measure(gpu, scene, &mut renderer, options, time, global_distance, (&dir, staged))?);
+        progress.inc(1);
     }
+    progress.finish_and_clear();
 
     // The figures over every viewpoint's pixels together.
     let first = &measured[0];

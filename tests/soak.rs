@@ -17,6 +17,9 @@ use waterline::frame::Frame;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::Method;
 
+/// The soaks measure the whole process's resident set: they run one at a time.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// The resident set of this process, bytes (Linux).
 fn resident_bytes() -> u64 {
     let statm = std::fs::read_to_string("/proc/self/statm").expect("read /proc/self/statm");
@@ -26,6 +29,7 @@ fn resident_bytes() -> u64 {
 
 #[test]
 fn memory_stays_flat_over_many_frames() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let frames: usize = std::env::var("WATERLINE_SOAK_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(300);
     let validate = std::env::var("WATERLINE_SOAK_VALIDATE").map(|v| v != "0").unwrap_or(true);
     let gpu = waterline::gpu::Gpu::new(&waterline::gpu::GpuOptions { validate, device_name: None })
@@ -67,5 +71,55 @@ fn memory_stays_flat_over_many_frames() {
     assert!(samples.windows(2).all(|w| w[0].2 == w[1].2 && w[0].3 == w[1].3), "the gpu layer's objects changed");
     drop(renderer);
     assert_eq!((gpu.live_objects(), gpu.live_allocations()), (0, 0), "objects left after the renderer");
+    common::finish(&gpu);
+}
+
+/// The animation output over marina's path, frame PNGs and the animated PNG
+/// streamed to disk: the resident set stays within 2 % of its first sample
+/// after a tenth of the run, and the gpu layer holds the same objects at
+/// every sample. `WATERLINE_SOAK_FRAMES` sets the length here too.
+#[test]
+fn the_animation_output_stays_flat_over_many_frames() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let frames: usize = std::env::var("WATERLINE_SOAK_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(300);
+    let validate = std::env::var("WATERLINE_SOAK_VALIDATE").map(|v| v != "0").unwrap_or(true);
+    let gpu = waterline::gpu::Gpu::new(&waterline::gpu::GpuOptions { validate, device_name: None })
+        .expect("a Vulkan device (with the validation layer unless WATERLINE_SOAK_VALIDATE=0)");
+    let mut scene = common::bundled("marina");
+    scene.set_size([96, 54]).expect("size");
+    let (start, end) = scene.time_span().expect("marina moves");
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("soak-animation");
+    let _ = std::fs::remove_dir_all(&dir);
+    // The whole path, whatever the frame count.
+    let options = waterline::animation::AnimationOptions {
+        methods: vec![Method::TYPICAL, Method::DBS],
+        frames,
+        fps: (frames - 1).max(1) as f64 / (end - start),
+        start,
+    };
+    let step = (frames / 10).max(1);
+    let mut samples = Vec::new();
+    let mut staged = waterline::output::Staged::protecting(&scene.inputs());
+    waterline::animation::render(&gpu, &scene, &options, &dir, &mut staged, &mut |done, _| {
+        if done > step && done % step == 0 {
+            samples.push((done, resident_bytes(), gpu.live_objects(), gpu.live_allocations()));
+        }
+    })
+    .expect("the animation renders");
+    staged.commit().expect("commit");
+    for (i, rss, objects, allocations) in &samples {
+        println!(
+            "frame {i}: resident {:.1} MiB, {objects} objects, {allocations} allocations",
+            *rss as f64 / 1048576.0
+        );
+    }
+    let first = samples[0].1;
+    for (i, rss, _, _) in &samples {
+        assert!(*rss as f64 <= first as f64 * 1.02, "frame {i}: resident memory grew from {first} to {rss} bytes");
+    }
+    assert!(samples.windows(2).all(|w| w[0].2 == w[1].2 && w[0].3 == w[1].3), "the gpu layer's objects changed");
+    assert!(dir.join(waterline::animation::frame_name(frames - 1)).is_file(), "the last frame was written");
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!((gpu.live_objects(), gpu.live_allocations()), (0, 0), "objects left after the animation");
     common::finish(&gpu);
 }
