@@ -440,6 +440,20 @@ impl Renderer {
     }
 
     /// The last frame's image (linear RGB in rgb).
+    /// The last frame's colour target, for a window to blit from once the
+    /// frame has finished (`render` or `finish`): linear RGB, left in the
+    /// layout given.
+    pub fn colour_source(&self, target: [u32; 4]) -> crate::gpu::swapchain::BlitSource {
+        let colour = &self.main_view.colour;
+        crate::gpu::swapchain::BlitSource {
+            image: colour.image,
+            format: colour.format,
+            layout: self.main_view.colour_layout,
+            extent: colour.extent,
+            target,
+        }
+    }
+
     pub fn read_colour(&self, gpu: &Gpu) -> Result<FloatImage> {
         read_float_image(gpu, &self.main_view.colour, self.main_view.colour_layout)
     }

@@ -630,8 +630,8 @@ fn glsl_optics_match_the_rust_optics() {
         assert!(bytemuck::cast_slice::<_, f32>(std::slice::from_ref(input)).iter().all(|x| x.is_finite()));
     }
 
-    let gpu =
-        Gpu::new(&GpuOptions { validate: true, device_name: None }).expect("a Vulkan device with the validation layer");
+    let gpu = Gpu::new(&GpuOptions { validate: true, ..Default::default() })
+        .expect("a Vulkan device with the validation layer");
     println!("device: {} ({})", gpu.info.name, gpu.info.driver);
     let outputs = run(&gpu, &inputs, &boxes);
     let errors = gpu.validation_errors();

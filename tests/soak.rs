@@ -32,7 +32,7 @@ fn memory_stays_flat_over_many_frames() {
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let frames: usize = std::env::var("WATERLINE_SOAK_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(300);
     let validate = std::env::var("WATERLINE_SOAK_VALIDATE").map(|v| v != "0").unwrap_or(true);
-    let gpu = waterline::gpu::Gpu::new(&waterline::gpu::GpuOptions { validate, device_name: None })
+    let gpu = waterline::gpu::Gpu::new(&waterline::gpu::GpuOptions { validate, ..Default::default() })
         .expect("a Vulkan device (with the validation layer unless WATERLINE_SOAK_VALIDATE=0)");
     let mut scene = common::bundled("harbor");
     scene.set_size([96, 72]).expect("size");
@@ -83,7 +83,7 @@ fn the_animation_output_stays_flat_over_many_frames() {
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let frames: usize = std::env::var("WATERLINE_SOAK_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(300);
     let validate = std::env::var("WATERLINE_SOAK_VALIDATE").map(|v| v != "0").unwrap_or(true);
-    let gpu = waterline::gpu::Gpu::new(&waterline::gpu::GpuOptions { validate, device_name: None })
+    let gpu = waterline::gpu::Gpu::new(&waterline::gpu::GpuOptions { validate, ..Default::default() })
         .expect("a Vulkan device (with the validation layer unless WATERLINE_SOAK_VALIDATE=0)");
     let mut scene = common::bundled("marina");
     scene.set_size([96, 54]).expect("size");
@@ -97,7 +97,8 @@ fn the_animation_output_stays_flat_over_many_frames() {
         fps: (frames - 1).max(1) as f64 / (end - start),
         start,
     };
-    let step = (frames / 10).max(1);
+    // Every tenth of the run, and at least every 500 frames.
+    let step = (frames / 10).clamp(1, 500);
     let mut samples = Vec::new();
     let mut staged = waterline::output::Staged::protecting(&scene.inputs());
     waterline::animation::render(&gpu, &scene, &options, &dir, &mut staged, &mut |done, _| {

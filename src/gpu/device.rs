@@ -26,6 +26,10 @@ pub struct GpuOptions {
     pub validate: bool,
     /// Pick the physical device whose name contains this text (case-insensitive).
     pub device_name: Option<String>,
+    /// The instance extensions a window surface needs
+    /// (`ash_window::enumerate_required_extensions`); when given, the device
+    /// is made with `VK_KHR_swapchain` too. Empty for headless work.
+    pub surface_extensions: Vec<&'static CStr>,
 }
 
 impl GpuOptions {
@@ -33,7 +37,7 @@ impl GpuOptions {
     /// anything but `0`.
     pub fn from_env(validate: bool, device_name: Option<String>) -> Self {
         let env = std::env::var("WATERLINE_VALIDATE").map(|v| v != "0").unwrap_or(false);
-        GpuOptions { validate: validate || env, device_name }
+        GpuOptions { validate: validate || env, device_name, surface_extensions: Vec::new() }
     }
 }
 
@@ -213,6 +217,16 @@ impl Gpu {
         if has_debug_utils {
             extension_names.push(ext::debug_utils::NAME.as_ptr());
         }
+        for name in &options.surface_extensions {
+            let present = extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(*name));
+            if !present {
+                return Err(Error::Unsupported(format!(
+                    "the Vulkan loader lacks {}, which a window needs",
+                    name.to_string_lossy()
+                )));
+            }
+            extension_names.push(name.as_ptr());
+        }
         // The validation layer of Debian 12 (1.3.239) takes its options through
         // VK_EXT_validation_features: turn synchronization validation on.
         let enabled_features = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
@@ -358,7 +372,13 @@ impl Context {
         let priorities = [1.0f32];
         let queue_infos =
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
-        let device_info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_infos).enabled_features(&features);
+        let device_extensions = [ash::khr::swapchain::NAME.as_ptr()];
+        let presents = !options.surface_extensions.is_empty();
+        let mut device_info =
+            vk::DeviceCreateInfo::default().queue_create_infos(&queue_infos).enabled_features(&features);
+        if presents {
+            device_info = device_info.enabled_extension_names(&device_extensions);
+        }
         // SAFETY: valid create info; the device is destroyed in Drop.
         let device = unsafe { instance.create_device(physical_device, &device_info, None) }.vk("vkCreateDevice")?;
         // SAFETY: the queue was requested at device creation.

@@ -10,6 +10,7 @@ pub mod pipeline;
 pub mod readback;
 pub mod shaders;
 pub mod spirv;
+pub mod swapchain;
 pub mod timestamps;
 
 pub use buffer::{Buffer, BufferDesc};

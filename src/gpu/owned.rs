@@ -47,6 +47,7 @@ device_object!(vk::RenderPass, "render pass", destroy_render_pass);
 device_object!(vk::Framebuffer, "framebuffer", destroy_framebuffer);
 device_object!(vk::ShaderModule, "shader module", destroy_shader_module);
 device_object!(vk::Fence, "fence", destroy_fence);
+device_object!(vk::Semaphore, "semaphore", destroy_semaphore);
 device_object!(vk::QueryPool, "query pool", destroy_query_pool);
 
 impl DeviceObject for vk::CommandBuffer {

@@ -17,7 +17,7 @@ pub fn repo() -> PathBuf {
 /// A context with the Khronos validation layer and synchronization
 /// validation on; `finish` fails the test on any validation error.
 pub fn gpu() -> Gpu {
-    Gpu::new(&GpuOptions { validate: true, device_name: None }).expect("a Vulkan device with the validation layer")
+    Gpu::new(&GpuOptions { validate: true, ..Default::default() }).expect("a Vulkan device with the validation layer")
 }
 
 pub fn finish(gpu: &Gpu) {

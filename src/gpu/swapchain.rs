@@ -1,0 +1,444 @@
+//! A window's surface and swapchain, and putting a rendered image on it.
+//! The renderer draws into its own float targets as it does headless; each
+//! frame, `Presenter::present` blits the finished colour target (or two of
+//! them, side by side) into a swapchain image, which converts it to the
+//! swapchain's 8-bit sRGB format as the PNG output does, and presents it.
+
+use ash::vk;
+use raw_window_handle::{RawDisplayHandle, RawWindowHandle};
+
+use super::commands::{image_barrier, CommandContext, ImageBarrier};
+use super::{Buffer, BufferDesc, Gpu, Owned};
+use crate::error::{Error, Result, VkResultExt};
+
+/// How frames are paced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PresentMode {
+    /// Wait for the display's vertical blank (always available).
+    Fifo,
+    /// Replace the queued image, without tearing, where the device offers it
+    /// (otherwise FIFO).
+    Mailbox,
+}
+
+/// One source of a presented frame: a colour image in `layout`, drawn into
+/// `target`, a rectangle of the swapchain image (x, y, width, height).
+#[derive(Clone, Copy, Debug)]
+pub struct BlitSource {
+    pub image: vk::Image,
+    pub format: vk::Format,
+    pub layout: vk::ImageLayout,
+    pub extent: vk::Extent2D,
+    pub target: [u32; 4],
+}
+
+/// What `present` did.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Presented {
+    /// Shown; `Some` with its pixels (RGB, 8-bit sRGB, rows top down) when asked for.
+    Shown(Option<image::RgbImage>),
+    /// The swapchain no longer matches the window: it was rebuilt, and
+    /// nothing was shown this time.
+    Rebuilt,
+}
+
+/// The surface, its swapchain, and what a present needs.
+/// Fields are declared in the order they are destroyed.
+pub struct Presenter {
+    commands: CommandContext,
+    acquired: Owned<vk::Semaphore>,
+    /// One per swapchain image: a semaphore a present waits on may be used
+    /// again only once that image is acquired again.
+    blitted: Vec<Owned<vk::Semaphore>>,
+    swapchain_loader: ash::khr::swapchain::Device,
+    swapchain: vk::SwapchainKHR,
+    images: Vec<vk::Image>,
+    pub extent: vk::Extent2D,
+    pub format: vk::Format,
+    pub present_mode: vk::PresentModeKHR,
+    wanted_mode: PresentMode,
+    surface_loader: ash::khr::surface::Instance,
+    surface: vk::SurfaceKHR,
+    gpu: Gpu,
+}
+
+impl Presenter {
+    /// A surface for the window and a swapchain of `size` (the window's
+    /// inner size in pixels).
+    ///
+    /// # Safety
+    ///
+    /// The handles are a live window's, and the window outlives the presenter.
+    pub unsafe fn new(
+        gpu: &Gpu,
+        display: RawDisplayHandle,
+        window: RawWindowHandle,
+        size: [u32; 2],
+        wanted_mode: PresentMode,
+    ) -> Result<Presenter> {
+        // SAFETY: the caller's promise on the handles; the instance has the
+        // surface extensions (`GpuOptions::surface_extensions`).
+        let surface = unsafe { ash_window::create_surface(&gpu.entry, &gpu.instance, display, window, None) }
+            .vk("vkCreateSurfaceKHR")?;
+        let surface_loader = ash::khr::surface::Instance::new(&gpu.entry, &gpu.instance);
+        // SAFETY: the surface was made on this instance.
+        let supported = unsafe {
+            surface_loader.get_physical_device_surface_support(gpu.physical_device, gpu.queue_family, surface)
+        };
+        if supported != Ok(true) {
+            // SAFETY: nothing uses the surface yet.
+            unsafe { surface_loader.destroy_surface(surface, None) };
+            return Err(Error::Unsupported(format!("device '{}' cannot present to this window", gpu.info.name)));
+        }
+        let swapchain_loader = ash::khr::swapchain::Device::new(&gpu.instance, &gpu.device);
+        let commands = CommandContext::new(gpu, "present commands");
+        let acquired = commands.as_ref().ok().map(|_| semaphore(gpu, "image acquired"));
+        let (commands, acquired) = match (commands, acquired) {
+            (Ok(c), Some(Ok(a))) => (c, a),
+            (Err(e), _) | (_, Some(Err(e))) => {
+                // SAFETY: nothing uses the surface yet.
+                unsafe { surface_loader.destroy_surface(surface, None) };
+                return Err(e);
+            }
+            (Ok(_), None) => unreachable!("a semaphore is made once the commands are"),
+        };
+        let mut presenter = Presenter {
+            commands,
+            acquired,
+            blitted: Vec::new(),
+            swapchain_loader,
+            swapchain: vk::SwapchainKHR::null(),
+            images: Vec::new(),
+            extent: vk::Extent2D { width: size[0], height: size[1] },
+            format: vk::Format::UNDEFINED,
+            present_mode: vk::PresentModeKHR::FIFO,
+            wanted_mode,
+            surface_loader,
+            surface,
+            gpu: gpu.clone(),
+        };
+        presenter.rebuild(size)?;
+        Ok(presenter)
+    }
+
+    /// Makes the swapchain anew for a window of `size` (after a resize, or
+    /// when the old one is out of date).
+    pub fn rebuild(&mut self, size: [u32; 2]) -> Result<()> {
+        let gpu = &self.gpu;
+        // SAFETY: waits for all work, so that no image of the old swapchain is in use.
+        unsafe { gpu.device.device_wait_idle() }.vk("vkDeviceWaitIdle")?;
+        // SAFETY: queries on this instance's surface.
+        let (capabilities, formats, modes) = unsafe {
+            (
+                self.surface_loader
+                    .get_physical_device_surface_capabilities(gpu.physical_device, self.surface)
+                    .vk("vkGetPhysicalDeviceSurfaceCapabilitiesKHR")?,
+                self.surface_loader
+                    .get_physical_device_surface_formats(gpu.physical_device, self.surface)
+                    .vk("vkGetPhysicalDeviceSurfaceFormatsKHR")?,
+                self.surface_loader
+                    .get_physical_device_surface_present_modes(gpu.physical_device, self.surface)
+                    .vk("vkGetPhysicalDeviceSurfacePresentModesKHR")?,
+            )
+        };
+        // 8-bit sRGB, so that the blit encodes the linear colour as the PNG output does.
+        let format = formats
+            .iter()
+            .find(|f| {
+                matches!(f.format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB)
+                    && f.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR
+            })
+            .copied()
+            .ok_or_else(|| Error::Unsupported("the window's surface offers no 8-bit sRGB format".into()))?;
+        let usage = vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC;
+        if !capabilities.supported_usage_flags.contains(usage) {
+            return Err(Error::Unsupported("the window's swapchain images cannot be blitted to and read".into()));
+        }
+        let extent = if capabilities.current_extent.width != u32::MAX {
+            capabilities.current_extent
+        } else {
+            vk::Extent2D {
+                width: size[0].clamp(capabilities.min_image_extent.width, capabilities.max_image_extent.width),
+                height: size[1].clamp(capabilities.min_image_extent.height, capabilities.max_image_extent.height),
+            }
+        };
+        let present_mode = if self.wanted_mode == PresentMode::Mailbox && modes.contains(&vk::PresentModeKHR::MAILBOX) {
+            vk::PresentModeKHR::MAILBOX
+        } else {
+            vk::PresentModeKHR::FIFO
+        };
+        let mut count = capabilities.min_image_count + 1;
+        if capabilities.max_image_count > 0 {
+            count = count.min(capabilities.max_image_count);
+        }
+        let old = self.swapchain;
+        let info = vk::SwapchainCreateInfoKHR::default()
+            .surface(self.surface)
+            .min_image_count(count)
+            .image_format(format.format)
+            .image_color_space(format.color_space)
+            .image_extent(extent)
+            .image_array_layers(1)
+            .image_usage(usage)
+            .image_sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .pre_transform(capabilities.current_transform)
+            .composite_alpha(vk::CompositeAlphaFlagsKHR::OPAQUE)
+            .present_mode(present_mode)
+            .clipped(true)
+            .old_swapchain(old);
+        // SAFETY: valid create info; the old swapchain is retired by it and destroyed below.
+        let swapchain = unsafe { self.swapchain_loader.create_swapchain(&info, None) }.vk("vkCreateSwapchainKHR")?;
+        if old != vk::SwapchainKHR::null() {
+            // SAFETY: the device is idle: nothing uses the old swapchain.
+            unsafe { self.swapchain_loader.destroy_swapchain(old, None) };
+        }
+        self.swapchain = swapchain;
+        // SAFETY: the swapchain was just made.
+        self.images = unsafe { self.swapchain_loader.get_swapchain_images(swapchain) }.vk("vkGetSwapchainImagesKHR")?;
+        self.blitted = (0..self.images.len())
+            .map(|i| semaphore(gpu, &format!("swapchain image {i} blitted")))
+            .collect::<Result<_>>()?;
+        self.extent = extent;
+        self.format = format.format;
+        self.present_mode = present_mode;
+        Ok(())
+    }
+
+    /// Acquires an image, blits `sources` into it (clearing what they leave
+    /// uncovered to black), presents it, and waits for the blit. With
+    /// `capture`, also reads the image back as shown. An out-of-date or
+    /// suboptimal swapchain is rebuilt for a window of `size`.
+    pub fn present(&mut self, sources: &[BlitSource], size: [u32; 2], capture: bool) -> Result<Presented> {
+        let gpu = self.gpu.clone();
+        // SAFETY: the semaphore is unsignalled: the last submission that
+        // waited on it has finished (its fence was waited for).
+        let acquired = unsafe {
+            self.swapchain_loader.acquire_next_image(self.swapchain, u64::MAX, *self.acquired, vk::Fence::null())
+        };
+        let index = match acquired {
+            Ok((index, _suboptimal)) => index,
+            Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => {
+                self.rebuild(size)?;
+                return Ok(Presented::Rebuilt);
+            }
+            Err(e) => return Err(Error::vulkan("vkAcquireNextImageKHR", e)),
+        };
+        let image = self.images[index as usize];
+        let readback = if capture {
+            Some(Buffer::new(
+                &gpu,
+                &BufferDesc {
+                    name: "screenshot readback",
+                    size: self.extent.width as u64 * self.extent.height as u64 * 4,
+                    usage: vk::BufferUsageFlags::TRANSFER_DST,
+                    location: gpu_allocator::MemoryLocation::GpuToCpu,
+                },
+            )?)
+        } else {
+            None
+        };
+        let cmd = self.commands.begin(&gpu)?;
+        self.record(cmd, image, sources, readback.as_ref());
+        gpu.submitting()?;
+        let waits = [*self.acquired];
+        let stages = [vk::PipelineStageFlags::TRANSFER];
+        let signals = [*self.blitted[index as usize]];
+        let cmds = [*self.commands.cmd];
+        let submit = [vk::SubmitInfo::default()
+            .wait_semaphores(&waits)
+            .wait_dst_stage_mask(&stages)
+            .command_buffers(&cmds)
+            .signal_semaphores(&signals)];
+        // SAFETY: the command buffer was recorded above; the fence is unsignalled.
+        unsafe {
+            gpu.device.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
+            gpu.device.queue_submit(gpu.queue, &submit, *self.commands.fence).vk("vkQueueSubmit")?;
+        }
+        let swapchains = [self.swapchain];
+        let indices = [index];
+        let present =
+            vk::PresentInfoKHR::default().wait_semaphores(&signals).swapchains(&swapchains).image_indices(&indices);
+        // SAFETY: the image was acquired and its blit submitted, signalling `signals`.
+        let presented = unsafe { self.swapchain_loader.queue_present(gpu.queue, &present) };
+        self.commands.wait(&gpu)?;
+        let shown = readback.map(|buffer| self.pixels(&buffer)).transpose()?;
+        match presented {
+            Ok(false) => Ok(Presented::Shown(shown)),
+            Ok(true) | Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => {
+                // Suboptimal or out of date: shown (or not), and rebuilt for the next frame.
+                self.rebuild(size)?;
+                Ok(Presented::Shown(shown))
+            }
+            Err(e) => Err(Error::vulkan("vkQueuePresentKHR", e)),
+        }
+    }
+
+    fn record(&self, cmd: vk::CommandBuffer, image: vk::Image, sources: &[BlitSource], readback: Option<&Buffer>) {
+        let gpu = &self.gpu;
+        image_barrier(
+            gpu,
+            cmd,
+            ImageBarrier {
+                image,
+                format: self.format,
+                old_layout: vk::ImageLayout::UNDEFINED,
+                new_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                src_stage: vk::PipelineStageFlags::TRANSFER,
+                src_access: vk::AccessFlags::empty(),
+                dst_stage: vk::PipelineStageFlags::TRANSFER,
+                dst_access: vk::AccessFlags::TRANSFER_WRITE,
+            },
+        );
+        let range = super::image::full_range(self.format);
+        // SAFETY: recording into this presenter's command buffer; the image is in TRANSFER_DST.
+        unsafe {
+            gpu.device.cmd_clear_color_image(
+                cmd,
+                image,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &vk::ClearColorValue { float32: [0.0, 0.0, 0.0, 1.0] },
+                &[range],
+            )
+        };
+        image_barrier(
+            gpu,
+            cmd,
+            ImageBarrier {
+                image,
+                format: self.format,
+                old_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                new_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                src_stage: vk::PipelineStageFlags::TRANSFER,
+                src_access: vk::AccessFlags::TRANSFER_WRITE,
+                dst_stage: vk::PipelineStageFlags::TRANSFER,
+                dst_access: vk::AccessFlags::TRANSFER_WRITE,
+            },
+        );
+        let layers = vk::ImageSubresourceLayers {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        };
+        for source in sources {
+            // The renderer's frame finished in an earlier submission that the
+            // host waited for; make its writes visible to the blit.
+            image_barrier(
+                gpu,
+                cmd,
+                ImageBarrier {
+                    image: source.image,
+                    format: source.format,
+                    old_layout: source.layout,
+                    new_layout: source.layout,
+                    src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
+                    src_access: vk::AccessFlags::MEMORY_WRITE,
+                    dst_stage: vk::PipelineStageFlags::TRANSFER,
+                    dst_access: vk::AccessFlags::TRANSFER_READ,
+                },
+            );
+            let [x, y, w, h] = source.target;
+            let (x1, y1) = ((x + w).min(self.extent.width), (y + h).min(self.extent.height));
+            if x1 <= x || y1 <= y {
+                continue;
+            }
+            let blit = vk::ImageBlit {
+                src_subresource: layers,
+                src_offsets: [
+                    vk::Offset3D { x: 0, y: 0, z: 0 },
+                    vk::Offset3D { x: source.extent.width as i32, y: source.extent.height as i32, z: 1 },
+                ],
+                dst_subresource: layers,
+                dst_offsets: [
+                    vk::Offset3D { x: x as i32, y: y as i32, z: 0 },
+                    vk::Offset3D { x: x1 as i32, y: y1 as i32, z: 1 },
+                ],
+            };
+            // SAFETY: both images are in the layouts named; the regions lie within them.
+            unsafe {
+                gpu.device.cmd_blit_image(
+                    cmd,
+                    source.image,
+                    source.layout,
+                    image,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[blit],
+                    vk::Filter::NEAREST,
+                )
+            };
+        }
+        let mut layout = vk::ImageLayout::TRANSFER_DST_OPTIMAL;
+        if let Some(buffer) = readback {
+            image_barrier(
+                gpu,
+                cmd,
+                ImageBarrier {
+                    image,
+                    format: self.format,
+                    old_layout: layout,
+                    new_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    src_stage: vk::PipelineStageFlags::TRANSFER,
+                    src_access: vk::AccessFlags::TRANSFER_WRITE,
+                    dst_stage: vk::PipelineStageFlags::TRANSFER,
+                    dst_access: vk::AccessFlags::TRANSFER_READ,
+                },
+            );
+            layout = vk::ImageLayout::TRANSFER_SRC_OPTIMAL;
+            let region = vk::BufferImageCopy::default().image_subresource(layers).image_extent(vk::Extent3D {
+                width: self.extent.width,
+                height: self.extent.height,
+                depth: 1,
+            });
+            // SAFETY: the buffer holds the whole image at 4 bytes a texel.
+            unsafe { gpu.device.cmd_copy_image_to_buffer(cmd, image, layout, buffer.buffer, &[region]) };
+        }
+        image_barrier(
+            gpu,
+            cmd,
+            ImageBarrier {
+                image,
+                format: self.format,
+                old_layout: layout,
+                new_layout: vk::ImageLayout::PRESENT_SRC_KHR,
+                src_stage: vk::PipelineStageFlags::TRANSFER,
+                src_access: vk::AccessFlags::TRANSFER_WRITE | vk::AccessFlags::TRANSFER_READ,
+                dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
+                dst_access: vk::AccessFlags::empty(),
+            },
+        );
+    }
+
+    /// The read-back swapchain image as RGB.
+    fn pixels(&self, buffer: &Buffer) -> Result<image::RgbImage> {
+        let bytes = buffer.read()?;
+        let bgra = self.format == vk::Format::B8G8R8A8_SRGB;
+        let rgb: Vec<u8> =
+            bytes.chunks_exact(4).flat_map(|t| if bgra { [t[2], t[1], t[0]] } else { [t[0], t[1], t[2]] }).collect();
+        image::RgbImage::from_raw(self.extent.width, self.extent.height, rgb)
+            .ok_or_else(|| Error::Unsupported("a screenshot of the wrong size".into()))
+    }
+}
+
+impl Drop for Presenter {
+    fn drop(&mut self) {
+        // SAFETY: waits for the device, then destroys what this presenter
+        // made, swapchain before surface; the semaphores and the command
+        // buffer drop after (they are fields, and the device is idle).
+        unsafe {
+            let _ = self.gpu.device.device_wait_idle();
+            if self.swapchain != vk::SwapchainKHR::null() {
+                self.swapchain_loader.destroy_swapchain(self.swapchain, None);
+            }
+            self.surface_loader.destroy_surface(self.surface, None);
+        }
+    }
+}
+
+fn semaphore(gpu: &Gpu, name: &str) -> Result<Owned<vk::Semaphore>> {
+    // SAFETY: valid create info; the semaphore is new.
+    unsafe {
+        Owned::create(gpu, name, "vkCreateSemaphore", |device| {
+            device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
+        })
+    }
+}
