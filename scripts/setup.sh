@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs what waterline needs on Debian 12 (bookworm) and is missing:
 # the Vulkan loader and headers, Mesa's lavapipe (a CPU Vulkan driver), the
-# Khronos validation layer, and the shaderc/glslang/SPIRV-Tools libraries that
-# build.rs links against. Safe to run again: it installs only what is absent.
+# Khronos validation layer, the shaderc/glslang/SPIRV-Tools libraries that
+# build.rs links against, the X11 libraries the window loads and Xvfb for
+# its tests. Safe to run again: it installs only what is absent.
 set -euo pipefail
 
 packages=(
@@ -14,6 +15,14 @@ packages=(
   spirv-tools
   pkg-config
   fonts-dejavu-core      # text in the benchmark's PNG plots
+  libx11-6               # the X11 libraries winit loads for `waterline view`
+  libx11-xcb1
+  libxcursor1
+  libxrandr2
+  libxi6
+  libxkbcommon-x11-0
+  xvfb                   # an X server without a screen, for the window's tests (xvfb-run)
+  xauth                  # which xvfb-run uses
 )
 
 missing=()

@@ -15,6 +15,8 @@ pub enum Error {
     NoLoader(String),
     #[error("no Vulkan device found{0}; on a machine without a GPU install lavapipe (Debian: apt-get install mesa-vulkan-drivers)")]
     NoDevice(String),
+    #[error("cannot open a window: {0} (is DISPLAY set to a running X server? `xvfb-run` provides one)")]
+    NoDisplay(String),
     #[error("the Khronos validation layer was asked for but is not installed (Debian: apt-get install vulkan-validationlayers)")]
     NoValidationLayer,
     #[error("Vulkan device lost in {call}")]
@@ -69,6 +71,7 @@ impl Error {
         match self {
             Error::NoLoader(_)
             | Error::NoDevice(_)
+            | Error::NoDisplay(_)
             | Error::NoValidationLayer
             | Error::DeviceLost { .. }
             | Error::Vulkan { .. }

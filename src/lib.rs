@@ -12,6 +12,7 @@
 pub mod animation;
 pub mod bench;
 pub mod error;
+pub mod fly;
 pub mod frame;
 pub mod gpu;
 pub mod method;
@@ -25,6 +26,7 @@ pub mod renderer;
 pub mod scene;
 pub mod sm2;
 pub mod tradeoff;
+pub mod view;
 pub mod views;
 
 pub use error::{Error, Result};

@@ -151,6 +151,41 @@ enum Command {
         #[command(flatten)]
         gpu: GpuArgs,
     },
+    /// Open a window and fly over the water, switching methods while it
+    /// moves (mouse look with a button held; WASD, Q/E down and up, Shift
+    /// faster; P plays the camera path; Space pauses the waves and objects;
+    /// Tab or 1-9, 0 switch the method; C compares two side by side; F12
+    /// saves a screenshot; Escape closes).
+    View {
+        /// Scene file (TOML), e.g. assets/scenes/harbor.toml.
+        #[arg(long, value_name = "FILE")]
+        scene: PathBuf,
+        #[arg(long, default_value = "dbs", help = method_help(), long_help = method_long_help())]
+        method: Method,
+        /// The two methods C shows side by side, left and right; given, the
+        /// window starts with them shown.
+        #[arg(long, value_delimiter = ',', value_name = "M1,M2")]
+        compare: Vec<Method>,
+        /// The window's size, overriding the scene's (e.g. 1024x768).
+        #[arg(long, value_name = "WxH", value_parser = parse_size)]
+        size: Option<[u32; 2]>,
+        /// Present with MAILBOX where the device offers it (FIFO otherwise, and by default).
+        #[arg(long)]
+        mailbox: bool,
+        /// Follow the scene's camera path for N frames (1/60 s of scene time
+        /// apart) and exit.
+        #[arg(long, value_name = "N")]
+        frames: Option<usize>,
+        /// Save frame K (from 0) as shown in the window to FILE.png.
+        #[arg(long, num_args = 2, value_names = ["K", "FILE.png"])]
+        screenshot_at: Vec<String>,
+        /// Feed events from FILE at given frames: lines `FRAME key NAME [down|up]`,
+        /// `FRAME resize WxH`, `FRAME look DX DY` (for scripts and tests).
+        #[arg(long, value_name = "FILE")]
+        script: Option<PathBuf>,
+        #[command(flatten)]
+        gpu: GpuArgs,
+    },
     /// Print the Vulkan device, driver and limits waterline would use.
     Info {
         #[command(flatten)]
@@ -206,6 +241,9 @@ fn run(cli: Cli) -> Result<()> {
             let mut options = waterline::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
             options.viewpoints = viewpoints;
             tradeoff(&scene, &out, &options, size, &gpu)
+        }
+        Command::View { scene, method, compare, size, mailbox, frames, screenshot_at, script, gpu } => {
+            view(&scene, method, compare, size, mailbox, frames, screenshot_at, script.as_deref(), &gpu)
         }
         Command::Info { gpu } => info(&gpu),
     }
@@ -437,6 +475,87 @@ fn tradeoff(
         "heat-<method>.png, truth-reflection.png"
     };
     println!("\nwrote {}/{{tradeoff.json, pareto.svg, pareto.png, {images}}}", out.display());
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn view(
+    scene_path: &Path,
+    method: Method,
+    compare: Vec<Method>,
+    size: Option<[u32; 2]>,
+    mailbox: bool,
+    frames: Option<usize>,
+    screenshot_at: Vec<String>,
+    script: Option<&Path>,
+    gpu_args: &GpuArgs,
+) -> Result<()> {
+    use waterline::view::{self, ViewOptions};
+    let compare_pair = match compare.as_slice() {
+        [] => [Method::TYPICAL, if method == Method::TYPICAL { Method::DBS } else { method }],
+        [a, b] => [*a, *b],
+        _ => {
+            return Err(Error::InvalidParameter(format!(
+                "--compare takes two methods (left,right); {} given",
+                compare.len()
+            )))
+        }
+    };
+    if frames == Some(0) {
+        return Err(Error::InvalidParameter("--frames 0: give at least 1 frame".into()));
+    }
+    let screenshot_at = match screenshot_at.as_slice() {
+        [] => None,
+        [k, file] => {
+            let k: usize = k
+                .parse()
+                .map_err(|_| Error::InvalidParameter(format!("--screenshot-at {k} {file}: K is a frame number")))?;
+            if !file.to_ascii_lowercase().ends_with(".png") {
+                return Err(Error::InvalidParameter(format!("--screenshot-at {k} {file}: the file must be a .png")));
+            }
+            if frames.is_some_and(|n| k >= n) {
+                return Err(Error::InvalidParameter(format!(
+                    "--screenshot-at {k}: the run has {} frames (0..{})",
+                    frames.unwrap_or(0),
+                    frames.unwrap_or(1) - 1
+                )));
+            }
+            Some((k, PathBuf::from(file)))
+        }
+        _ => unreachable!("clap takes two values"),
+    };
+    let script = match script {
+        Some(path) => {
+            let bytes = waterline::scene::read_bounded(path, "script", 1 << 20)?;
+            let text = String::from_utf8(bytes).map_err(|_| Error::input(path, "the script is not UTF-8 text"))?;
+            view::parse_script(path, &text)?
+        }
+        None => Vec::new(),
+    };
+    let (mut scene, _) = load_scene(scene_path, size, None)?;
+    if let Some(size) = size {
+        scene.set_size(size)?;
+    }
+    let options = ViewOptions {
+        method,
+        compare: compare_pair,
+        comparing: !compare.is_empty(),
+        present_mode: if mailbox {
+            waterline::gpu::swapchain::PresentMode::Mailbox
+        } else {
+            waterline::gpu::swapchain::PresentMode::Fifo
+        },
+        gpu: GpuOptions::from_env(gpu_args.validate, gpu_args.device.clone()),
+        frames,
+        screenshot_at,
+        script,
+    };
+    let report = view::run(scene, options, &mut |line| eprintln!("waterline: {}", one_line(line)))?;
+    let c = report.camera.position;
+    eprintln!(
+        "waterline: viewed {} frames on {}: {:.2} ms GPU a frame (smoothed), {:.1} fps; ended with {} at ({:.3}, {:.3}, {:.3})",
+        report.frames, report.device, report.gpu_ms, report.fps, report.method, c.x, c.y, c.z
+    );
     Ok(())
 }
 

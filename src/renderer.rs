@@ -443,13 +443,14 @@ impl Renderer {
     /// The last frame's colour target, for a window to blit from once the
     /// frame has finished (`render` or `finish`): linear RGB, left in the
     /// layout given.
-    pub fn colour_source(&self, target: [u32; 4]) -> crate::gpu::swapchain::BlitSource {
+    pub fn colour_source(&self, source: [u32; 4], target: [u32; 4]) -> crate::gpu::swapchain::BlitSource {
         let colour = &self.main_view.colour;
         crate::gpu::swapchain::BlitSource {
             image: colour.image,
             format: colour.format,
             layout: self.main_view.colour_layout,
             extent: colour.extent,
+            source,
             target,
         }
     }

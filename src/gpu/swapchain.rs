@@ -7,8 +7,8 @@
 use ash::vk;
 use raw_window_handle::{RawDisplayHandle, RawWindowHandle};
 
-use super::commands::{image_barrier, CommandContext, ImageBarrier};
-use super::{Buffer, BufferDesc, Gpu, Owned};
+use super::commands::{image_barrier, submit_once, CommandContext, ImageBarrier};
+use super::{Buffer, BufferDesc, Gpu, Image, ImageDesc, Owned};
 use crate::error::{Error, Result, VkResultExt};
 
 /// How frames are paced.
@@ -21,14 +21,16 @@ pub enum PresentMode {
     Mailbox,
 }
 
-/// One source of a presented frame: a colour image in `layout`, drawn into
-/// `target`, a rectangle of the swapchain image (x, y, width, height).
+/// One source of a presented frame: the rectangle `source` (x, y, width,
+/// height) of a colour image in `layout`, drawn into `target`, a rectangle
+/// of the swapchain image.
 #[derive(Clone, Copy, Debug)]
 pub struct BlitSource {
     pub image: vk::Image,
     pub format: vk::Format,
     pub layout: vk::ImageLayout,
     pub extent: vk::Extent2D,
+    pub source: [u32; 4],
     pub target: [u32; 4],
 }
 
@@ -45,6 +47,9 @@ pub enum Presented {
 /// The surface, its swapchain, and what a present needs.
 /// Fields are declared in the order they are destroyed.
 pub struct Presenter {
+    /// A copy of one frame's colour, for a present that shows two frames
+    /// side by side (`keep`).
+    kept: Option<Image>,
     commands: CommandContext,
     acquired: Owned<vk::Semaphore>,
     /// One per swapchain image: a semaphore a present waits on may be used
@@ -103,6 +108,7 @@ impl Presenter {
             (Ok(_), None) => unreachable!("a semaphore is made once the commands are"),
         };
         let mut presenter = Presenter {
+            kept: None,
             commands,
             acquired,
             blitted: Vec::new(),
@@ -339,14 +345,16 @@ impl Presenter {
             );
             let [x, y, w, h] = source.target;
             let (x1, y1) = ((x + w).min(self.extent.width), (y + h).min(self.extent.height));
-            if x1 <= x || y1 <= y {
+            let [sx, sy, sw, sh] = source.source;
+            let (sx1, sy1) = ((sx + sw).min(source.extent.width), (sy + sh).min(source.extent.height));
+            if x1 <= x || y1 <= y || sx1 <= sx || sy1 <= sy {
                 continue;
             }
             let blit = vk::ImageBlit {
                 src_subresource: layers,
                 src_offsets: [
-                    vk::Offset3D { x: 0, y: 0, z: 0 },
-                    vk::Offset3D { x: source.extent.width as i32, y: source.extent.height as i32, z: 1 },
+                    vk::Offset3D { x: sx as i32, y: sy as i32, z: 0 },
+                    vk::Offset3D { x: sx1 as i32, y: sy1 as i32, z: 1 },
                 ],
                 dst_subresource: layers,
                 dst_offsets: [
@@ -406,6 +414,114 @@ impl Presenter {
                 dst_access: vk::AccessFlags::empty(),
             },
         );
+    }
+
+    /// Copies `source`'s whole image into an image of the presenter's own
+    /// (made, or made anew, to its size and format), so that a renderer may
+    /// draw its next frame while this one waits to be shown beside it.
+    pub fn keep(&mut self, source: &BlitSource) -> Result<()> {
+        let gpu = self.gpu.clone();
+        let fits = self.kept.as_ref().is_some_and(|k| k.extent == source.extent && k.format == source.format);
+        if !fits {
+            self.kept = None;
+            self.kept = Some(Image::new(
+                &gpu,
+                &ImageDesc {
+                    name: "kept frame",
+                    extent: source.extent,
+                    format: source.format,
+                    // Sampled only because every image of the gpu layer has a view.
+                    usage: vk::ImageUsageFlags::TRANSFER_DST
+                        | vk::ImageUsageFlags::TRANSFER_SRC
+                        | vk::ImageUsageFlags::SAMPLED,
+                },
+            )?);
+        }
+        let kept = self.kept.as_ref().expect("made above");
+        let (image, format, extent) = (kept.image, kept.format, kept.extent);
+        submit_once(&gpu, |cmd| {
+            image_barrier(
+                &gpu,
+                cmd,
+                ImageBarrier {
+                    image: source.image,
+                    format: source.format,
+                    old_layout: source.layout,
+                    new_layout: source.layout,
+                    src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
+                    src_access: vk::AccessFlags::MEMORY_WRITE,
+                    dst_stage: vk::PipelineStageFlags::TRANSFER,
+                    dst_access: vk::AccessFlags::TRANSFER_READ,
+                },
+            );
+            // Whatever the last present read from it finished (its fence was waited for).
+            image_barrier(
+                &gpu,
+                cmd,
+                ImageBarrier {
+                    image,
+                    format,
+                    old_layout: vk::ImageLayout::UNDEFINED,
+                    new_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    src_stage: vk::PipelineStageFlags::TRANSFER,
+                    src_access: vk::AccessFlags::empty(),
+                    dst_stage: vk::PipelineStageFlags::TRANSFER,
+                    dst_access: vk::AccessFlags::TRANSFER_WRITE,
+                },
+            );
+            let layers = vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            };
+            let region = vk::ImageCopy {
+                src_subresource: layers,
+                src_offset: vk::Offset3D::default(),
+                dst_subresource: layers,
+                dst_offset: vk::Offset3D::default(),
+                extent: vk::Extent3D { width: extent.width, height: extent.height, depth: 1 },
+            };
+            // SAFETY: both images are of `extent` and `format`, in the layouts named.
+            unsafe {
+                gpu.device.cmd_copy_image(
+                    cmd,
+                    source.image,
+                    source.layout,
+                    image,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[region],
+                )
+            };
+            image_barrier(
+                &gpu,
+                cmd,
+                ImageBarrier {
+                    image,
+                    format,
+                    old_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    new_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    src_stage: vk::PipelineStageFlags::TRANSFER,
+                    src_access: vk::AccessFlags::TRANSFER_WRITE,
+                    dst_stage: vk::PipelineStageFlags::TRANSFER,
+                    dst_access: vk::AccessFlags::TRANSFER_READ,
+                },
+            );
+            Ok(())
+        })
+    }
+
+    /// The image `keep` copied into, as a source: its rectangle `source`
+    /// into `target`.
+    pub fn kept(&self, source: [u32; 4], target: [u32; 4]) -> Option<BlitSource> {
+        self.kept.as_ref().map(|k| BlitSource {
+            image: k.image,
+            format: k.format,
+            layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            extent: k.extent,
+            source,
+            target,
+        })
     }
 
     /// The read-back swapchain image as RGB.
