@@ -23,6 +23,7 @@ const MODULES: &[(&str, &str, &[&str])] = &[
     ("waves_height.comp", "waves_height.comp", &[]),
     ("waves_normal.comp", "waves_normal.comp", &[]),
     ("fresnel.comp", "fresnel.comp", &[]),
+    ("present_encode.comp", "present_encode.comp", &[]),
     ("optics_test.comp", "optics_test.comp", &[]),
 ];
 

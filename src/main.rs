@@ -553,8 +553,16 @@ fn view(
     let report = view::run(scene, options, &mut |line| eprintln!("waterline: {}", one_line(line)))?;
     let c = report.camera.position;
     eprintln!(
-        "waterline: viewed {} frames on {}: {:.2} ms GPU a frame (smoothed), {:.1} fps; ended with {} at ({:.3}, {:.3}, {:.3})",
-        report.frames, report.device, report.gpu_ms, report.fps, report.method, c.x, c.y, c.z
+        "waterline: viewed {} frames on {}: median {:.2} ms GPU a frame, {:.2} ms from frame to frame ({:.1} fps); ended with {} at ({:.3}, {:.3}, {:.3})",
+        report.frames,
+        report.device,
+        report.gpu_ms,
+        report.frame_ms,
+        1000.0 / report.frame_ms,
+        report.method,
+        c.x,
+        c.y,
+        c.z
     );
     Ok(())
 }

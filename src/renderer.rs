@@ -440,18 +440,18 @@ impl Renderer {
     }
 
     /// The last frame's image (linear RGB in rgb).
-    /// The last frame's colour target, for a window to blit from once the
-    /// frame has finished (`render` or `finish`): linear RGB, left in the
-    /// layout given.
-    pub fn colour_source(&self, source: [u32; 4], target: [u32; 4]) -> crate::gpu::swapchain::BlitSource {
+    /// The last frame's colour target, for a window to show once the frame
+    /// has finished (`render` or `finish`): linear RGB, left in the layout
+    /// given; `rect` (x, y, width, height) is the part to show.
+    pub fn colour_source(&self, rect: [u32; 4]) -> crate::gpu::swapchain::BlitSource {
         let colour = &self.main_view.colour;
         crate::gpu::swapchain::BlitSource {
             image: colour.image,
+            view: colour.view,
             format: colour.format,
             layout: self.main_view.colour_layout,
             extent: colour.extent,
-            source,
-            target,
+            rect,
         }
     }
 

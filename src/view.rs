@@ -156,9 +156,11 @@ fn key_code(name: &str) -> Option<KeyCode> {
 pub struct ViewReport {
     pub frames: usize,
     pub device: String,
-    /// The smoothed GPU frame time and frames a second at the end.
+    /// The median GPU time of a frame's rendering (timestamps: the
+    /// renderer's passes, both methods' when side by side), and the median
+    /// wall time from one frame to the next (rendering, encoding, present).
     pub gpu_ms: f64,
-    pub fps: f64,
+    pub frame_ms: f64,
     pub camera: crate::scene::Camera,
     pub method: Method,
 }
@@ -205,6 +207,8 @@ struct App<'a> {
     last_frame: Option<Instant>,
     gpu_ms: f64,
     fps: f64,
+    gpu_samples: Vec<f64>,
+    frame_samples: Vec<f64>,
     last_title: Option<Instant>,
     minimised: bool,
     size: [u32; 2],
@@ -237,6 +241,8 @@ impl<'a> App<'a> {
             last_frame: None,
             gpu_ms: 0.0,
             fps: 0.0,
+            gpu_samples: Vec::new(),
+            frame_samples: Vec::new(),
             last_title: None,
             minimised: false,
         }
@@ -252,11 +258,15 @@ impl<'a> App<'a> {
         drop(live);
         gpu.check_validation()?;
         std::mem::take(&mut self.staged).commit()?;
+        let median = |v: &mut Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            crate::bench::quantile(v, 0.5)
+        };
         Ok(ViewReport {
             frames: self.frame,
             device,
-            gpu_ms: self.gpu_ms,
-            fps: self.fps,
+            gpu_ms: median(&mut self.gpu_samples),
+            frame_ms: median(&mut self.frame_samples),
             camera: self.camera(),
             method: self.method,
         })
@@ -450,8 +460,6 @@ impl<'a> App<'a> {
         let time = self.scene_time as f32;
         let scene = &self.scene;
         let Some(live) = self.live.as_mut() else { return Ok(None) };
-        // The first camera of the frame whose size is the window's.
-        let mut sources = Vec::new();
         let mut gpu_ms = 0.0;
         let half = size[0] / 2;
         let mut frame = Frame::at(scene, methods[0], time);
@@ -460,26 +468,19 @@ impl<'a> App<'a> {
             frame.lookup.shading = crate::method::Shading::Lookup(method);
             let stats = live.renderer.render(&live.gpu, &frame)?;
             gpu_ms += stats.gpu_ms;
-            let target = match (methods.len(), i) {
+            // Side by side, each half of the picture is that half of its own method's frame.
+            let rect = match (methods.len(), i) {
                 (1, _) => [0, 0, size[0], size[1]],
                 (_, 0) => [0, 0, half, size[1]],
                 _ => [half, 0, size[0] - half, size[1]],
             };
-            // Each half of the picture is that half of its own method's frame.
-            let source = live.renderer.colour_source(target, target);
-            if methods.len() == 2 && i == 0 {
-                // The present shows both halves at once: the first is kept
-                // in a copy before the renderer draws the second.
-                live.presenter.keep(&source)?;
-                sources.extend(live.presenter.kept(target, target));
-            } else {
-                sources.push(source);
-            }
+            live.presenter.encode(&live.renderer.colour_source(rect))?;
         }
-        let shown = match live.presenter.present(&sources, size, capture)? {
+        let shown = match live.presenter.present(size, capture)? {
             Presented::Shown(image) => image,
             Presented::Rebuilt => None,
         };
+        self.gpu_samples.push(gpu_ms);
         let alpha = 0.1;
         self.gpu_ms = if self.gpu_ms == 0.0 { gpu_ms } else { self.gpu_ms + alpha * (gpu_ms - self.gpu_ms) };
         Ok(shown)
@@ -501,6 +502,7 @@ impl<'a> App<'a> {
         };
         if let Some(t) = self.last_frame {
             let dt = (now - t).as_secs_f64().max(1e-6);
+            self.frame_samples.push(dt * 1000.0);
             self.fps = if self.fps == 0.0 { 1.0 / dt } else { self.fps + 0.1 * (1.0 / dt - self.fps) };
         }
         self.last_frame = Some(now);

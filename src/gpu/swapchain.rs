@@ -1,13 +1,15 @@
 //! A window's surface and swapchain, and putting a rendered image on it.
-//! The renderer draws into its own float targets as it does headless; each
-//! frame, `Presenter::present` blits the finished colour target (or two of
-//! them, side by side) into a swapchain image, which converts it to the
-//! swapchain's 8-bit sRGB format as the PNG output does, and presents it.
+//! The renderer draws into its own float targets as it does headless; after
+//! each frame, `Presenter::encode` turns the finished colour target (or a
+//! rectangle of it: two methods side by side are two rectangles) into 8-bit
+//! sRGB exactly as the PNG output does, and `Presenter::present` blits that
+//! into a swapchain image and presents it.
 
 use ash::vk;
 use raw_window_handle::{RawDisplayHandle, RawWindowHandle};
 
 use super::commands::{image_barrier, submit_once, CommandContext, ImageBarrier};
+use super::descriptors::Resource;
 use super::{Buffer, BufferDesc, Gpu, Image, ImageDesc, Owned};
 use crate::error::{Error, Result, VkResultExt};
 
@@ -21,17 +23,17 @@ pub enum PresentMode {
     Mailbox,
 }
 
-/// One source of a presented frame: the rectangle `source` (x, y, width,
-/// height) of a colour image in `layout`, drawn into `target`, a rectangle
-/// of the swapchain image.
+/// A rendered colour target (linear RGB, in `layout`, sampled through
+/// `view`) and the rectangle of it (x, y, width, height) that goes to the
+/// same place in the window.
 #[derive(Clone, Copy, Debug)]
 pub struct BlitSource {
     pub image: vk::Image,
+    pub view: vk::ImageView,
     pub format: vk::Format,
     pub layout: vk::ImageLayout,
     pub extent: vk::Extent2D,
-    pub source: [u32; 4],
-    pub target: [u32; 4],
+    pub rect: [u32; 4],
 }
 
 /// What `present` did.
@@ -47,9 +49,16 @@ pub enum Presented {
 /// The surface, its swapchain, and what a present needs.
 /// Fields are declared in the order they are destroyed.
 pub struct Presenter {
-    /// A copy of one frame's colour, for a present that shows two frames
-    /// side by side (`keep`).
-    kept: Option<Image>,
+    /// What `encode` made of the renderer's frames, what `present` shows.
+    encoded: Option<Image>,
+    /// Whether `encoded` was written since it was made (its layout is GENERAL).
+    encoded_ready: bool,
+    encode_pipeline: Owned<vk::Pipeline>,
+    encode_layout: Owned<vk::PipelineLayout>,
+    encode_set: vk::DescriptorSet,
+    _encode_pool: Owned<vk::DescriptorPool>,
+    _encode_set_layout: Owned<vk::DescriptorSetLayout>,
+    sampler: Owned<vk::Sampler>,
     commands: CommandContext,
     acquired: Owned<vk::Semaphore>,
     /// One per swapchain image: a semaphore a present waits on may be used
@@ -107,8 +116,24 @@ impl Presenter {
             }
             (Ok(_), None) => unreachable!("a semaphore is made once the commands are"),
         };
+        let made = encode_pass(gpu);
+        let (encode_pipeline, encode_layout, encode_set, encode_pool, encode_set_layout, sampler) = match made {
+            Ok(parts) => parts,
+            Err(e) => {
+                // SAFETY: nothing uses the surface yet.
+                unsafe { surface_loader.destroy_surface(surface, None) };
+                return Err(e);
+            }
+        };
         let mut presenter = Presenter {
-            kept: None,
+            encoded: None,
+            encoded_ready: false,
+            encode_pipeline,
+            encode_layout,
+            encode_set,
+            _encode_pool: encode_pool,
+            _encode_set_layout: encode_set_layout,
+            sampler,
             commands,
             acquired,
             blitted: Vec::new(),
@@ -147,15 +172,16 @@ impl Presenter {
                     .vk("vkGetPhysicalDeviceSurfacePresentModesKHR")?,
             )
         };
-        // 8-bit sRGB, so that the blit encodes the linear colour as the PNG output does.
+        // 8-bit UNORM on an sRGB display: `encode` has written the sRGB
+        // levels, which the blit copies unchanged.
         let format = formats
             .iter()
             .find(|f| {
-                matches!(f.format, vk::Format::B8G8R8A8_SRGB | vk::Format::R8G8B8A8_SRGB)
+                matches!(f.format, vk::Format::B8G8R8A8_UNORM | vk::Format::R8G8B8A8_UNORM)
                     && f.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR
             })
             .copied()
-            .ok_or_else(|| Error::Unsupported("the window's surface offers no 8-bit sRGB format".into()))?;
+            .ok_or_else(|| Error::Unsupported("the window's surface offers no 8-bit UNORM format".into()))?;
         let usage = vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC;
         if !capabilities.supported_usage_flags.contains(usage) {
             return Err(Error::Unsupported("the window's swapchain images cannot be blitted to and read".into()));
@@ -210,11 +236,11 @@ impl Presenter {
         Ok(())
     }
 
-    /// Acquires an image, blits `sources` into it (clearing what they leave
-    /// uncovered to black), presents it, and waits for the blit. With
+    /// Acquires an image, blits what `encode` made into it (clearing what it
+    /// leaves uncovered to black), presents it, and waits for the blit. With
     /// `capture`, also reads the image back as shown. An out-of-date or
     /// suboptimal swapchain is rebuilt for a window of `size`.
-    pub fn present(&mut self, sources: &[BlitSource], size: [u32; 2], capture: bool) -> Result<Presented> {
+    pub fn present(&mut self, size: [u32; 2], capture: bool) -> Result<Presented> {
         let gpu = self.gpu.clone();
         // SAFETY: the semaphore is unsignalled: the last submission that
         // waited on it has finished (its fence was waited for).
@@ -244,7 +270,7 @@ impl Presenter {
             None
         };
         let cmd = self.commands.begin(&gpu)?;
-        self.record(cmd, image, sources, readback.as_ref());
+        self.record(cmd, image, readback.as_ref());
         gpu.submitting()?;
         let waits = [*self.acquired];
         let stages = [vk::PipelineStageFlags::TRANSFER];
@@ -279,7 +305,7 @@ impl Presenter {
         }
     }
 
-    fn record(&self, cmd: vk::CommandBuffer, image: vk::Image, sources: &[BlitSource], readback: Option<&Buffer>) {
+    fn record(&self, cmd: vk::CommandBuffer, image: vk::Image, readback: Option<&Buffer>) {
         let gpu = &self.gpu;
         image_barrier(
             gpu,
@@ -326,48 +352,37 @@ impl Presenter {
             base_array_layer: 0,
             layer_count: 1,
         };
-        for source in sources {
-            // The renderer's frame finished in an earlier submission that the
-            // host waited for; make its writes visible to the blit.
+        if let Some(encoded) = self.encoded.as_ref().filter(|_| self.encoded_ready) {
+            // `encode` finished in an earlier submission the host waited for;
+            // make its writes visible to the blit.
             image_barrier(
                 gpu,
                 cmd,
                 ImageBarrier {
-                    image: source.image,
-                    format: source.format,
-                    old_layout: source.layout,
-                    new_layout: source.layout,
-                    src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-                    src_access: vk::AccessFlags::MEMORY_WRITE,
+                    image: encoded.image,
+                    format: encoded.format,
+                    old_layout: vk::ImageLayout::GENERAL,
+                    new_layout: vk::ImageLayout::GENERAL,
+                    src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                    src_access: vk::AccessFlags::SHADER_WRITE,
                     dst_stage: vk::PipelineStageFlags::TRANSFER,
                     dst_access: vk::AccessFlags::TRANSFER_READ,
                 },
             );
-            let [x, y, w, h] = source.target;
-            let (x1, y1) = ((x + w).min(self.extent.width), (y + h).min(self.extent.height));
-            let [sx, sy, sw, sh] = source.source;
-            let (sx1, sy1) = ((sx + sw).min(source.extent.width), (sy + sh).min(source.extent.height));
-            if x1 <= x || y1 <= y || sx1 <= sx || sy1 <= sy {
-                continue;
-            }
+            let (w, h) = (encoded.extent.width.min(self.extent.width), encoded.extent.height.min(self.extent.height));
+            let corner = vk::Offset3D { x: w as i32, y: h as i32, z: 1 };
             let blit = vk::ImageBlit {
                 src_subresource: layers,
-                src_offsets: [
-                    vk::Offset3D { x: sx as i32, y: sy as i32, z: 0 },
-                    vk::Offset3D { x: sx1 as i32, y: sy1 as i32, z: 1 },
-                ],
+                src_offsets: [vk::Offset3D::default(), corner],
                 dst_subresource: layers,
-                dst_offsets: [
-                    vk::Offset3D { x: x as i32, y: y as i32, z: 0 },
-                    vk::Offset3D { x: x1 as i32, y: y1 as i32, z: 1 },
-                ],
+                dst_offsets: [vk::Offset3D::default(), corner],
             };
-            // SAFETY: both images are in the layouts named; the regions lie within them.
+            // SAFETY: both images are in the layouts named; the region lies within both.
             unsafe {
                 gpu.device.cmd_blit_image(
                     cmd,
-                    source.image,
-                    source.layout,
+                    encoded.image,
+                    vk::ImageLayout::GENERAL,
                     image,
                     vk::ImageLayout::TRANSFER_DST_OPTIMAL,
                     &[blit],
@@ -416,30 +431,39 @@ impl Presenter {
         );
     }
 
-    /// Copies `source`'s whole image into an image of the presenter's own
-    /// (made, or made anew, to its size and format), so that a renderer may
-    /// draw its next frame while this one waits to be shown beside it.
-    pub fn keep(&mut self, source: &BlitSource) -> Result<()> {
+    /// Encodes `source.rect` of a finished frame to 8-bit sRGB, into the
+    /// same rectangle of what the next `present` shows (an image of the
+    /// frame's size, made anew when the size changes), and waits for it.
+    pub fn encode(&mut self, source: &BlitSource) -> Result<()> {
         let gpu = self.gpu.clone();
-        let fits = self.kept.as_ref().is_some_and(|k| k.extent == source.extent && k.format == source.format);
-        if !fits {
-            self.kept = None;
-            self.kept = Some(Image::new(
+        if self.encoded.as_ref().is_none_or(|e| e.extent != source.extent) {
+            self.encoded = None;
+            self.encoded_ready = false;
+            self.encoded = Some(Image::new(
                 &gpu,
                 &ImageDesc {
-                    name: "kept frame",
+                    name: "window picture",
                     extent: source.extent,
-                    format: source.format,
-                    // Sampled only because every image of the gpu layer has a view.
-                    usage: vk::ImageUsageFlags::TRANSFER_DST
-                        | vk::ImageUsageFlags::TRANSFER_SRC
-                        | vk::ImageUsageFlags::SAMPLED,
+                    format: vk::Format::R8G8B8A8_UNORM,
+                    usage: vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC,
                 },
             )?);
         }
-        let kept = self.kept.as_ref().expect("made above");
-        let (image, format, extent) = (kept.image, kept.format, kept.extent);
+        let encoded = self.encoded.as_ref().expect("made above");
+        super::descriptors::write(
+            &gpu,
+            self.encode_set,
+            &[
+                (0, Resource::Sampled(source.view, *self.sampler, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)),
+                (1, Resource::Storage(encoded.view)),
+            ],
+        );
+        let (image, format) = (encoded.image, encoded.format);
+        let first = !self.encoded_ready;
+        let [x, y, w, h] = source.rect;
+        let push: [i32; 4] = [x as i32, y as i32, w as i32, h as i32];
         submit_once(&gpu, |cmd| {
+            // The frame finished in a submission the host waited for.
             image_barrier(
                 &gpu,
                 cmd,
@@ -447,87 +471,63 @@ impl Presenter {
                     image: source.image,
                     format: source.format,
                     old_layout: source.layout,
-                    new_layout: source.layout,
+                    new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
                     src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
                     src_access: vk::AccessFlags::MEMORY_WRITE,
-                    dst_stage: vk::PipelineStageFlags::TRANSFER,
-                    dst_access: vk::AccessFlags::TRANSFER_READ,
+                    dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                    dst_access: vk::AccessFlags::SHADER_READ,
                 },
             );
-            // Whatever the last present read from it finished (its fence was waited for).
+            // The last present's blit read it (and was waited for).
             image_barrier(
                 &gpu,
                 cmd,
                 ImageBarrier {
                     image,
                     format,
-                    old_layout: vk::ImageLayout::UNDEFINED,
-                    new_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    old_layout: if first { vk::ImageLayout::UNDEFINED } else { vk::ImageLayout::GENERAL },
+                    new_layout: vk::ImageLayout::GENERAL,
                     src_stage: vk::PipelineStageFlags::TRANSFER,
-                    src_access: vk::AccessFlags::empty(),
-                    dst_stage: vk::PipelineStageFlags::TRANSFER,
-                    dst_access: vk::AccessFlags::TRANSFER_WRITE,
+                    src_access: vk::AccessFlags::TRANSFER_READ,
+                    dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                    dst_access: vk::AccessFlags::SHADER_WRITE,
                 },
             );
-            let layers = vk::ImageSubresourceLayers {
-                aspect_mask: vk::ImageAspectFlags::COLOR,
-                mip_level: 0,
-                base_array_layer: 0,
-                layer_count: 1,
-            };
-            let region = vk::ImageCopy {
-                src_subresource: layers,
-                src_offset: vk::Offset3D::default(),
-                dst_subresource: layers,
-                dst_offset: vk::Offset3D::default(),
-                extent: vk::Extent3D { width: extent.width, height: extent.height, depth: 1 },
-            };
-            // SAFETY: both images are of `extent` and `format`, in the layouts named.
-            unsafe {
-                gpu.device.cmd_copy_image(
-                    cmd,
-                    source.image,
-                    source.layout,
-                    image,
-                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    &[region],
-                )
-            };
+            let groups = [w.div_ceil(8), h.div_ceil(8), 1];
+            super::pipeline::dispatch(
+                &gpu,
+                cmd,
+                *self.encode_pipeline,
+                *self.encode_layout,
+                self.encode_set,
+                bytemuck::bytes_of(&push),
+                groups,
+            );
+            // Back to where the renderer leaves it, for its readbacks.
             image_barrier(
                 &gpu,
                 cmd,
                 ImageBarrier {
-                    image,
-                    format,
-                    old_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    new_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    src_stage: vk::PipelineStageFlags::TRANSFER,
-                    src_access: vk::AccessFlags::TRANSFER_WRITE,
+                    image: source.image,
+                    format: source.format,
+                    old_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                    new_layout: source.layout,
+                    src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                    src_access: vk::AccessFlags::SHADER_READ,
                     dst_stage: vk::PipelineStageFlags::TRANSFER,
                     dst_access: vk::AccessFlags::TRANSFER_READ,
                 },
             );
             Ok(())
-        })
-    }
-
-    /// The image `keep` copied into, as a source: its rectangle `source`
-    /// into `target`.
-    pub fn kept(&self, source: [u32; 4], target: [u32; 4]) -> Option<BlitSource> {
-        self.kept.as_ref().map(|k| BlitSource {
-            image: k.image,
-            format: k.format,
-            layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            extent: k.extent,
-            source,
-            target,
-        })
+        })?;
+        self.encoded_ready = true;
+        Ok(())
     }
 
     /// The read-back swapchain image as RGB.
     fn pixels(&self, buffer: &Buffer) -> Result<image::RgbImage> {
         let bytes = buffer.read()?;
-        let bgra = self.format == vk::Format::B8G8R8A8_SRGB;
+        let bgra = self.format == vk::Format::B8G8R8A8_UNORM;
         let rgb: Vec<u8> =
             bytes.chunks_exact(4).flat_map(|t| if bgra { [t[2], t[1], t[0]] } else { [t[0], t[1], t[2]] }).collect();
         image::RgbImage::from_raw(self.extent.width, self.extent.height, rgb)
@@ -548,6 +548,36 @@ impl Drop for Presenter {
             self.surface_loader.destroy_surface(self.surface, None);
         }
     }
+}
+
+/// The encode pass's pipeline, its layout, one descriptor set with its pool
+/// and layout, and the sampler it reads the frame through.
+#[allow(clippy::type_complexity)]
+fn encode_pass(
+    gpu: &Gpu,
+) -> Result<(
+    Owned<vk::Pipeline>,
+    Owned<vk::PipelineLayout>,
+    vk::DescriptorSet,
+    Owned<vk::DescriptorPool>,
+    Owned<vk::DescriptorSetLayout>,
+    Owned<vk::Sampler>,
+)> {
+    let stage = vk::ShaderStageFlags::COMPUTE;
+    let bindings =
+        [(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, stage), (1, vk::DescriptorType::STORAGE_IMAGE, stage)];
+    let set_layout = super::descriptors::set_layout(gpu, "window picture set layout", &bindings)?;
+    let pool = super::descriptors::pool(gpu, "window picture descriptor pool", 1, &bindings)?;
+    let set = super::descriptors::allocate(gpu, *pool, *set_layout, "window picture set")?;
+    let layout = super::pipeline::pipeline_layout(gpu, "window picture layout", &[*set_layout], 16, stage)?;
+    let pipeline = super::pipeline::compute_pipeline(gpu, "window picture pipeline", "present_encode.comp", *layout)?;
+    let sampler = super::image::create_sampler(
+        gpu,
+        "window picture sampler",
+        vk::Filter::NEAREST,
+        vk::SamplerAddressMode::CLAMP_TO_EDGE,
+    )?;
+    Ok((pipeline, layout, set, pool, set_layout, sampler))
 }
 
 fn semaphore(gpu: &Gpu, name: &str) -> Result<Owned<vk::Semaphore>> {

@@ -1,0 +1,25 @@
+#version 450
+// The window's picture: a rectangle of the renderer's linear colour target,
+// clamped and encoded to 8-bit sRGB exactly as the PNG output encodes it
+// (src/output.rs `srgb8`: the sRGB curve, then the nearest of the 256
+// levels), into an RGBA8 image that is blitted to the swapchain unchanged.
+// A blit to an sRGB swapchain would encode too, but with the driver's own
+// approximation: lavapipe's left 8 % of a frame's values one level off.
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform sampler2D colour;
+layout(set = 0, binding = 1, rgba8) uniform writeonly image2D encoded;
+layout(push_constant) uniform Rect { ivec4 rect; } p;  // x, y, width, height
+
+float srgb8(float linear) {
+    float c = clamp(linear, 0.0, 1.0);
+    float s = c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+    return floor(s * 255.0 + 0.5) / 255.0;
+}
+
+void main() {
+    ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+    if (q.x >= p.rect.z || q.y >= p.rect.w) return;
+    ivec2 at = p.rect.xy + q;
+    vec3 c = texelFetch(colour, at, 0).rgb;
+    imageStore(encoded, at, vec4(srgb8(c.r), srgb8(c.g), srgb8(c.b), 1.0));
+}
