@@ -592,7 +592,10 @@ impl ApplicationHandler for App<'_> {
         }
     }
 
-    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        // Minimised, the window is not drawn and the loop waits for events
+        // instead of spinning.
+        event_loop.set_control_flow(if self.minimised { ControlFlow::Wait } else { ControlFlow::Poll });
         if let Some(live) = &self.live {
             if !self.minimised {
                 live.window.request_redraw();

@@ -49,12 +49,27 @@ impl MapLayout {
     /// of view along its camera path (an error names that keyframe).
     pub fn for_scene(scene: &Scene, size: [u32; 2]) -> Result<MapLayout> {
         let (widest, key) = scene.widest_fov();
-        MapLayout::new(scene, size, widest).map_err(|e| match (e, key) {
-            (Error::Input { path, message }, Some(key)) => Error::Input {
-                path,
-                message: format!("camera.path[{key}].fov_y_degrees = {:.1}: {message}", widest.to_degrees()),
-            },
-            (e, _) => e,
+        MapLayout::new(scene, size, widest).map_err(|e| match (e, key, &scene.camera_path) {
+            // The field of view is linear between keyframes: the widest is
+            // at a keyframe, named with the interval that reaches it.
+            (Error::Input { path, message }, Some(key), Some(camera_path)) => {
+                let time = |k: usize| camera_path.keys[k].time;
+                let interval = match key {
+                    0 if camera_path.keys.len() > 1 => {
+                        format!("camera.path[0].time = {} .. camera.path[1].time = {}", time(0), time(1))
+                    }
+                    0 => format!("camera.path[0].time = {}", time(0)),
+                    k => format!("camera.path[{}].time = {} .. camera.path[{k}].time = {}", k - 1, time(k - 1), time(k)),
+                };
+                Error::Input {
+                    path,
+                    message: format!(
+                        "{interval} widens to camera.path[{key}].fov_y_degrees = {:.1}: {message}",
+                        widest.to_degrees()
+                    ),
+                }
+            }
+            (e, _, _) => e,
         })
     }
 

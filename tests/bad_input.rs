@@ -575,7 +575,14 @@ fn camera_keyframes_out_of_order_are_refused() {
 #[test]
 fn a_keyframe_wider_than_the_reflection_map_can_cover_is_refused() {
     let run = animate_scene("path_fov", "path_fov.toml");
-    assert_error(&run, &["path_fov.toml", "camera.path[1].fov_y_degrees = 140.0", "beyond the 80 deg"]);
+    assert_error(
+        &run,
+        &[
+            "path_fov.toml",
+            "camera.path[0].time = 0 .. camera.path[1].time = 2 widens to camera.path[1].fov_y_degrees = 140.0",
+            "beyond the 80 deg",
+        ],
+    );
 }
 
 #[test]
