@@ -105,7 +105,7 @@ pub fn render(
             [left, right] => output::side_by_side(left, right),
             _ => images.pop().expect("one method"),
         };
-        staged.png(&dir.join(frame_name(i)), &image)?;
+        staged.series_png(dir, frame_name, i, &image)?;
         apng.frame(&image).map_err(|e| apng_error(&apng_path, e))?;
         progress(i + 1, options.frames);
     }

@@ -233,12 +233,18 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Command::Bench { scene, methods, frames, warmup, water_repeats, path, size, out, gpu } => {
-            let options =
-                waterline::bench::BenchOptions { methods, frames, warmup, global_distance: None, water_repeats, path };
+            let options = waterline::lab::bench::BenchOptions {
+                methods,
+                frames,
+                warmup,
+                global_distance: None,
+                water_repeats,
+                path,
+            };
             bench(&scene, &options, size, &out, &gpu)
         }
         Command::Tradeoff { scene, out, methods, frames, warmup, size, time, viewpoints, gpu } => {
-            let mut options = waterline::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
+            let mut options = waterline::lab::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
             options.viewpoints = viewpoints;
             tradeoff(&scene, &out, &options, size, &gpu)
         }
@@ -420,7 +426,7 @@ fn render(
 
 fn bench(
     scene_path: &Path,
-    options: &waterline::bench::BenchOptions,
+    options: &waterline::lab::bench::BenchOptions,
     size: Option<[u32; 2]>,
     out: &Path,
     gpu_args: &GpuArgs,
@@ -430,14 +436,14 @@ fn bench(
         scene.set_size(size)?;
     }
     let gpu = open_gpu(gpu_args)?;
-    let mut run = waterline::bench::run(&gpu, &scene, options)?;
+    let mut run = waterline::lab::bench::run(&gpu, &scene, options)?;
     for record in &run.records {
         if !record.stats.gpu_ms.is_finite() || !record.stats.wall_ms.is_finite() {
             return Err(Error::NonFinite { what: "a frame time".into(), count: 1 });
         }
     }
     let mut staged = output::Staged::protecting(&scene.inputs());
-    waterline::bench::write_outputs(&gpu, &mut run, out, &mut staged)?;
+    waterline::lab::bench::write_outputs(&gpu, &mut run, out, &mut staged)?;
     gpu.check_validation()?;
     staged.commit()?;
     print!("{}", run.report.table());
@@ -448,7 +454,7 @@ fn bench(
 fn tradeoff(
     scene_path: &Path,
     out: &Path,
-    options: &waterline::tradeoff::TradeoffOptions,
+    options: &waterline::lab::tradeoff::TradeoffOptions,
     size: Option<[u32; 2]>,
     gpu_args: &GpuArgs,
 ) -> Result<()> {
@@ -462,13 +468,13 @@ fn tradeoff(
     }
     let gpu = open_gpu(gpu_args)?;
     let mut staged = output::Staged::protecting(&scene.inputs());
-    let report = waterline::tradeoff::run(&gpu, &scene, options, out, &mut staged)?;
-    waterline::tradeoff::write_report(&report, out, &mut staged)?;
+    let report = waterline::lab::tradeoff::run(&gpu, &scene, options, out, &mut staged)?;
+    waterline::lab::tradeoff::write_report(&report, out, &mut staged)?;
     gpu.check_validation()?;
     staged.commit()?;
     print!("{}", report.table());
     println!("\nthe water variants against the ps_2_0 budget (32 texture, 64 arithmetic instructions, 4 dependent levels, no flow control):");
-    print!("{}", waterline::sm2::report()?);
+    print!("{}", waterline::shader_analysis::sm2::report()?);
     let images = if options.viewpoints > 1 {
         "viewpoint-NN/{heat-<method>.png, truth-reflection.png}"
     } else {

@@ -86,6 +86,10 @@ pub fn write_png(path: &Path, image: &image::RgbImage) -> Result<()> {
 pub struct Staged {
     /// (temporary, final) paths.
     files: Vec<(PathBuf, PathBuf)>,
+    /// Numbered files in one folder (an animation's frames), kept as their
+    /// folder, their naming and their count, so that a run of any length
+    /// holds the same few bytes for them.
+    series: Vec<Series>,
     /// Folders it made, outermost first.
     made_dirs: Vec<PathBuf>,
     /// Inputs no output may replace, canonical.
@@ -131,10 +135,51 @@ impl Staged {
         Ok(file)
     }
 
+    /// Stages a PNG of `image` as file `index` of the numbered series
+    /// `name(0)`, `name(1)`, ... in `dir`; files are staged in order, from 0.
+    pub fn series_png(
+        &mut self,
+        dir: &Path,
+        name: fn(usize) -> String,
+        index: usize,
+        image: &image::RgbImage,
+    ) -> Result<()> {
+        // A series is known by its folder and its first name.
+        let first = name(0);
+        let known = self.series.iter().position(|s| s.dir == dir && (s.name)(0) == first);
+        let expected = known.map_or(0, |k| self.series[k].count);
+        if index != expected {
+            return Err(Error::InvalidParameter(format!(
+                "{}: series file {index} staged out of order (next is {expected})",
+                dir.join(name(index)).display()
+            )));
+        }
+        let path = dir.join(name(index));
+        let tmp = self.temporary(&path)?;
+        let k = match known {
+            Some(k) => k,
+            None => {
+                self.series.push(Series { dir: dir.to_path_buf(), name, count: 0 });
+                self.series.len() - 1
+            }
+        };
+        // Counted before the write, so that a failed write is cleaned up too.
+        self.series[k].count += 1;
+        image
+            .save_with_format(&tmp, image::ImageFormat::Png)
+            .map_err(|e| Error::input(&tmp, format!("cannot write PNG: {e}")))
+    }
+
     /// Renames every staged file to its final name.
     pub fn commit(mut self) -> Result<()> {
         for (tmp, path) in std::mem::take(&mut self.files) {
             std::fs::rename(&tmp, &path).map_err(|source| Error::Io { path: path.clone(), source })?;
+        }
+        for series in std::mem::take(&mut self.series) {
+            for i in 0..series.count {
+                let (tmp, path) = series.paths(i);
+                std::fs::rename(&tmp, &path).map_err(|source| Error::Io { path: path.clone(), source })?;
+            }
         }
         self.committed = true;
         Ok(())
@@ -164,6 +209,20 @@ impl Staged {
     }
 }
 
+struct Series {
+    dir: PathBuf,
+    name: fn(usize) -> String,
+    count: usize,
+}
+
+impl Series {
+    /// File `i`'s (temporary, final) paths, named as `Staged::temporary` names them.
+    fn paths(&self, i: usize) -> (PathBuf, PathBuf) {
+        let name = (self.name)(i);
+        (self.dir.join(format!(".{name}.{}.partial", std::process::id())), self.dir.join(name))
+    }
+}
+
 impl Drop for Staged {
     fn drop(&mut self) {
         if self.committed {
@@ -171,6 +230,11 @@ impl Drop for Staged {
         }
         for (tmp, _) in &self.files {
             let _ = std::fs::remove_file(tmp);
+        }
+        for series in &self.series {
+            for i in 0..series.count {
+                let _ = std::fs::remove_file(series.paths(i).0);
+            }
         }
         for dir in self.made_dirs.iter().rev() {
             let _ = std::fs::remove_dir(dir);

@@ -8,8 +8,8 @@ use ash::vk;
 use crate::error::{Error, Result};
 use crate::frame::{place_objects, Frame};
 use crate::gpu::commands::CommandContext;
-use crate::gpu::image::texel_size;
-use crate::gpu::readback::{read_float_image, FloatImage};
+use crate::gpu::format::texel_size;
+use crate::gpu::readback::{read_float_image, FloatImage, Readback};
 use crate::gpu::timestamps::Timestamps;
 use crate::gpu::Gpu;
 use crate::method::{Method, Shading};
@@ -103,6 +103,8 @@ struct Pending {
 /// GPU fields are declared in the order they are destroyed: each before
 /// what it was made from or refers to. `Drop` first waits for the device.
 pub struct Renderer {
+    /// Kept for `read_colour`, made on its first call.
+    colour_readback: std::cell::RefCell<Option<Readback>>,
     layout: MapLayout,
     /// Whether the benchmark's floor pipelines were built.
     floor: bool,
@@ -204,6 +206,7 @@ impl Renderer {
             });
         }
         Ok(Renderer {
+            colour_readback: std::cell::RefCell::new(None),
             layout,
             floor: options.floor,
             views,
@@ -456,7 +459,13 @@ impl Renderer {
     }
 
     pub fn read_colour(&self, gpu: &Gpu) -> Result<FloatImage> {
-        read_float_image(gpu, &self.main_view.colour, self.main_view.colour_layout)
+        let colour = &self.main_view.colour;
+        let mut readback = self.colour_readback.borrow_mut();
+        if readback.is_none() {
+            *readback = Some(Readback::new(gpu, colour)?);
+        }
+        let bytes = readback.as_ref().expect("made above").read(gpu, colour, self.main_view.colour_layout)?;
+        FloatImage::from_bytes(&colour.name, colour.extent.width, colour.extent.height, colour.format, &bytes)
     }
 
     /// The last frame's analysis image: per water pixel (uv.x, uv.y, d at

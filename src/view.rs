@@ -260,7 +260,7 @@ impl<'a> App<'a> {
         std::mem::take(&mut self.staged).commit()?;
         let median = |v: &mut Vec<f64>| {
             v.sort_by(f64::total_cmp);
-            crate::bench::quantile(v, 0.5)
+            crate::lab::stats::quantile(v, 0.5)
         };
         Ok(ViewReport {
             frames: self.frame,

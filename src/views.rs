@@ -59,7 +59,9 @@ impl MapLayout {
                         format!("camera.path[0].time = {} .. camera.path[1].time = {}", time(0), time(1))
                     }
                     0 => format!("camera.path[0].time = {}", time(0)),
-                    k => format!("camera.path[{}].time = {} .. camera.path[{k}].time = {}", k - 1, time(k - 1), time(k)),
+                    k => {
+                        format!("camera.path[{}].time = {} .. camera.path[{k}].time = {}", k - 1, time(k - 1), time(k))
+                    }
                 };
                 Error::Input {
                     path,

@@ -617,3 +617,21 @@ fn bad_animation_arguments_are_refused_before_anything_is_written() {
     let run = render("compare_three", &["--scene", VALID, "--compare", "typical,dbs,dbp"]);
     assert_error(&run, &["--compare takes two methods"]);
 }
+
+/// The device lost partway through an animation: one line, status 3, and
+/// neither the frames written so far nor the animated PNG are left.
+#[test]
+fn a_device_lost_mid_animation_leaves_nothing() {
+    let run = render_with("device_lost_mid_animation", "anim", &["--scene", VALID, "--frames", "6"], |command| {
+        // A frame makes two submissions or so: this falls in the middle of the run.
+        command.env("WATERLINE_FAULT", "device-lost-after:12");
+    });
+    // Progress lines come before it; the error is the last line.
+    assert_no_panic_no_output(&run);
+    let context = run.context();
+    assert_eq!(run.output.status.code(), Some(3), "wrong exit code\n{context}");
+    let stderr = run.stderr();
+    let last = stderr.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("");
+    assert!(last.starts_with("waterline: error:") && last.contains("device lost"), "{context}");
+    assert!(stderr.contains("waterline: frame 1/6"), "the run was not under way when the device went\n{context}");
+}

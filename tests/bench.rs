@@ -93,7 +93,7 @@ fn short_bench_writes_the_documented_report() {
 
 #[test]
 fn paired_ratio_interval_brackets_the_median() {
-    use waterline::bench::{paired_ratio, summary};
+    use waterline::lab::stats::{paired_ratio, summary};
     let ratios: Vec<f64> = (0..101).map(|i| 1.0 + (i as f64 - 50.0) * 0.001).collect();
     let r = paired_ratio(&ratios);
     assert!((r.median - 1.0).abs() < 1e-12);

@@ -133,7 +133,7 @@ proptest! {
             Ok(scene) => {
                 if let Some(camera_path) = &scene.camera_path {
                     let times: Vec<f64> = camera_path.keys.iter().map(|k| k.time).collect();
-                    for (_, t) in waterline::path::sample_times(&times) {
+                    for (_, t) in waterline::scene::path::sample_times(&times) {
                         let camera = scene.camera_at(t);
                         prop_assert!(camera.problem(scene.water.height).is_none(), "t = {t}: {camera:?}");
                     }
@@ -141,7 +141,7 @@ proptest! {
                 for object in scene.objects.iter().filter(|o| o.path.is_some()) {
                     let object_path = object.path.as_ref().expect("a path");
                     let times: Vec<f64> = object_path.keys.iter().map(|k| k.time).collect();
-                    for (_, t) in waterline::path::sample_times(&times) {
+                    for (_, t) in waterline::scene::path::sample_times(&times) {
                         prop_assert!(object_path.at(t).is_finite(), "{} at t = {t}", object.name);
                     }
                 }

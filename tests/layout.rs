@@ -4,9 +4,9 @@
 //! size, the names agree, and the block's size is the struct's size.
 
 use waterline::gpu::shaders::SHADERS;
-use waterline::gpu::spirv::{self, BlockLayout};
 use waterline::passes::frame::{DrawPush, FrameUniforms};
 use waterline::scene::MAX_WAVES;
+use waterline::shader_analysis::spirv::{self, BlockLayout};
 
 /// One field of a host struct, from `offset_of!` and `size_of`.
 struct HostField {

@@ -36,11 +36,11 @@ use gpu_allocator::MemoryLocation;
 use waterline::gpu::commands::submit_once;
 use waterline::gpu::descriptors::{allocate, set_layout};
 use waterline::gpu::pipeline::{compute_pipeline_with, pipeline_layout};
-use waterline::gpu::spirv;
 use waterline::gpu::{Buffer, BufferDesc, Gpu, GpuOptions, Owned};
 use waterline::optics::{self, AIR_IOR, WATER_IOR};
 use waterline::passes::frame::{march_fixed_constants, MARCH_CONSTANTS};
 use waterline::scene::Scene;
+use waterline::shader_analysis::spirv;
 use waterline::views::Views;
 
 const SHADER: &str = "optics_test.comp";

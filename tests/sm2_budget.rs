@@ -5,9 +5,9 @@
 //! loop of waves_height.comp.
 
 use waterline::gpu::shaders;
-use waterline::gpu::spirv::{self, ShaderStats};
 use waterline::method::Method;
-use waterline::sm2::{self, PS_2_0};
+use waterline::shader_analysis::sm2::{self, PS_2_0};
+use waterline::shader_analysis::spirv::{self, ShaderStats};
 
 fn stats(module: &str) -> ShaderStats {
     let bytes = shaders::spirv(module).unwrap_or_else(|| panic!("build.rs compiles no module named {module}"));

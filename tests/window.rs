@@ -22,8 +22,12 @@ fn dir(test: &str) -> PathBuf {
     dir
 }
 
+/// `xvfb-run -a` picks a free display number racily: one server at a time.
+static ONE_SERVER_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// `waterline view ARGS --validate` under a fresh Xvfb server.
 fn view(args: &[&str]) -> Output {
+    let _alone = ONE_SERVER_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let xvfb = Path::new("/usr/bin/xvfb-run");
     assert!(xvfb.exists(), "xvfb-run is missing: run scripts/setup.sh (it installs xvfb)");
     Command::new(xvfb)

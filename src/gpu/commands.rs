@@ -2,7 +2,7 @@
 
 use ash::vk;
 
-use super::image::full_range;
+use super::format::full_range;
 use super::{Gpu, Owned};
 use crate::error::{Result, VkResultExt};
 

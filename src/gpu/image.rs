@@ -4,6 +4,7 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
+use super::format::{full_range, texel_size};
 use super::{Gpu, Owned};
 use crate::error::{Error, Result, VkResultExt};
 
@@ -28,25 +29,6 @@ pub struct Image {
     /// Null until bound.
     allocation: Allocation,
     gpu: Gpu,
-}
-
-pub fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
-    match format {
-        vk::Format::D32_SFLOAT | vk::Format::D16_UNORM => vk::ImageAspectFlags::DEPTH,
-        _ => vk::ImageAspectFlags::COLOR,
-    }
-}
-
-/// Bytes per texel of the formats waterline uses.
-pub fn texel_size(format: vk::Format) -> usize {
-    match format {
-        vk::Format::R32G32B32A32_SFLOAT => 16,
-        vk::Format::R16G16B16A16_SFLOAT => 8,
-        vk::Format::R32G32_SFLOAT => 8,
-        vk::Format::R32_SFLOAT | vk::Format::D32_SFLOAT | vk::Format::R8G8B8A8_UNORM | vk::Format::R8G8B8A8_SRGB => 4,
-        vk::Format::R16G16_SFLOAT => 4,
-        _ => 0,
-    }
 }
 
 impl Image {
@@ -133,16 +115,6 @@ impl Drop for Image {
         }
         self.gpu.object_freed();
         self.gpu.free(std::mem::take(&mut self.allocation));
-    }
-}
-
-pub fn full_range(format: vk::Format) -> vk::ImageSubresourceRange {
-    vk::ImageSubresourceRange {
-        aspect_mask: aspect_of(format),
-        base_mip_level: 0,
-        level_count: 1,
-        base_array_layer: 0,
-        layer_count: 1,
     }
 }
 

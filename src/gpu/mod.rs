@@ -4,12 +4,12 @@ pub mod buffer;
 pub mod commands;
 pub mod descriptors;
 pub mod device;
+pub mod format;
 pub mod image;
 pub mod owned;
 pub mod pipeline;
 pub mod readback;
 pub mod shaders;
-pub mod spirv;
 pub mod swapchain;
 pub mod timestamps;
 

@@ -3,19 +3,54 @@
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use super::commands::{image_barrier, submit_once, ImageBarrier};
-use super::image::texel_size;
+use super::commands::{image_barrier, submit_once, CommandContext, ImageBarrier};
+use super::format::texel_size;
 use super::{Buffer, BufferDesc, Gpu, Image};
 use crate::error::{Error, Result};
 
 /// Copies `image`, now in `layout`, to the host; the image is left in `layout`.
-/// Waits for the copy.
+/// Waits for the copy. Each call makes its own buffer and commands; a
+/// `Readback` reuses them, for an image read every frame.
 pub fn read_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<Vec<u8>> {
+    let buffer = readback_buffer(gpu, image)?;
+    submit_once(gpu, |cmd| {
+        record_copy(gpu, cmd, image, layout, &buffer);
+        Ok(())
+    })?;
+    host_copy(image, &buffer)
+}
+
+/// A buffer and commands kept for reading one image back again and again
+/// (the colour of every frame of an animation), so that a long run makes
+/// no object per frame.
+pub struct Readback {
+    buffer: Buffer,
+    commands: CommandContext,
+}
+
+impl Readback {
+    pub fn new(gpu: &Gpu, image: &Image) -> Result<Readback> {
+        Ok(Readback {
+            buffer: readback_buffer(gpu, image)?,
+            commands: CommandContext::new(gpu, &format!("{} readback commands", image.name))?,
+        })
+    }
+
+    /// As `read_image`, for the image this was made for.
+    pub fn read(&self, gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<Vec<u8>> {
+        let cmd = self.commands.begin(gpu)?;
+        record_copy(gpu, cmd, image, layout, &self.buffer);
+        self.commands.submit_and_wait(gpu)?;
+        host_copy(image, &self.buffer)
+    }
+}
+
+fn readback_buffer(gpu: &Gpu, image: &Image) -> Result<Buffer> {
     let size = image.byte_size();
     if size == 0 {
         return Err(Error::Unsupported(format!("readback of '{}' in format {:?}", image.name, image.format)));
     }
-    let buffer = Buffer::new(
+    Buffer::new(
         gpu,
         &BufferDesc {
             name: &format!("{} readback", image.name),
@@ -23,58 +58,63 @@ pub fn read_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<V
             usage: vk::BufferUsageFlags::TRANSFER_DST,
             location: MemoryLocation::GpuToCpu,
         },
-    )?;
-    submit_once(gpu, |cmd| {
-        // Whatever wrote the image last (a render pass, a compute dispatch)
-        // finished in an earlier submission; make its writes visible to the copy.
-        image_barrier(
-            gpu,
+    )
+}
+
+/// Records the copy of `image` (in `layout`, and left in it) into `buffer`.
+fn record_copy(gpu: &Gpu, cmd: vk::CommandBuffer, image: &Image, layout: vk::ImageLayout, buffer: &Buffer) {
+    // Whatever wrote the image last (a render pass, a compute dispatch)
+    // finished in an earlier submission; make its writes visible to the copy.
+    image_barrier(
+        gpu,
+        cmd,
+        ImageBarrier {
+            image: image.image,
+            format: image.format,
+            old_layout: layout,
+            new_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
+            src_access: vk::AccessFlags::MEMORY_WRITE,
+            dst_stage: vk::PipelineStageFlags::TRANSFER,
+            dst_access: vk::AccessFlags::TRANSFER_READ,
+        },
+    );
+    let region = vk::BufferImageCopy::default()
+        .image_subresource(vk::ImageSubresourceLayers {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        })
+        .image_extent(vk::Extent3D { width: image.extent.width, height: image.extent.height, depth: 1 });
+    // SAFETY: the buffer holds the whole image.
+    unsafe {
+        gpu.device.cmd_copy_image_to_buffer(
             cmd,
-            ImageBarrier {
-                image: image.image,
-                format: image.format,
-                old_layout: layout,
-                new_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-                src_access: vk::AccessFlags::MEMORY_WRITE,
-                dst_stage: vk::PipelineStageFlags::TRANSFER,
-                dst_access: vk::AccessFlags::TRANSFER_READ,
-            },
-        );
-        let region = vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers {
-                aspect_mask: vk::ImageAspectFlags::COLOR,
-                mip_level: 0,
-                base_array_layer: 0,
-                layer_count: 1,
-            })
-            .image_extent(vk::Extent3D { width: image.extent.width, height: image.extent.height, depth: 1 });
-        // SAFETY: the buffer holds the whole image.
-        unsafe {
-            gpu.device.cmd_copy_image_to_buffer(
-                cmd,
-                image.image,
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                buffer.buffer,
-                &[region],
-            )
-        };
-        image_barrier(
-            gpu,
-            cmd,
-            ImageBarrier {
-                image: image.image,
-                format: image.format,
-                old_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                new_layout: layout,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::empty(),
-                dst_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-                dst_access: vk::AccessFlags::empty(),
-            },
-        );
-        Ok(())
-    })?;
+            image.image,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            buffer.buffer,
+            &[region],
+        )
+    };
+    image_barrier(
+        gpu,
+        cmd,
+        ImageBarrier {
+            image: image.image,
+            format: image.format,
+            old_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            new_layout: layout,
+            src_stage: vk::PipelineStageFlags::TRANSFER,
+            src_access: vk::AccessFlags::empty(),
+            dst_stage: vk::PipelineStageFlags::ALL_COMMANDS,
+            dst_access: vk::AccessFlags::empty(),
+        },
+    );
+}
+
+/// The buffer's bytes, copied to host memory that is checked for first.
+fn host_copy(image: &Image, buffer: &Buffer) -> Result<Vec<u8>> {
     let bytes = buffer.read()?;
     let mut copy = Vec::new();
     copy.try_reserve_exact(bytes.len()).map_err(|_| host_memory(&image.name, bytes.len()))?;

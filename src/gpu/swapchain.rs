@@ -321,7 +321,7 @@ impl Presenter {
                 dst_access: vk::AccessFlags::TRANSFER_WRITE,
             },
         );
-        let range = super::image::full_range(self.format);
+        let range = super::format::full_range(self.format);
         // SAFETY: recording into this presenter's command buffer; the image is in TRANSFER_DST.
         unsafe {
             gpu.device.cmd_clear_color_image(

@@ -13,9 +13,10 @@ use super::shared::{self, SharedResources};
 use crate::error::{Error, Result};
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
-use crate::gpu::{image, shaders, spirv, Gpu, Image, Owned};
+use crate::gpu::{image, shaders, Gpu, Image, Owned};
 use crate::method::{Method, Shading};
 use crate::passes::frame::MARCH_CONSTANTS;
+use crate::shader_analysis::spirv;
 
 /// The images the water shader samples.
 pub struct WaterInputs<'a> {

@@ -2,7 +2,7 @@
 //! dot, a box from the 25th to the 75th percentile, the median as a line and
 //! whiskers at the 5th and 95th. Written as SVG, rasterised to PNG by resvg.
 
-use crate::bench::{quantile, BenchReport, FrameRecord};
+use super::stats::quantile;
 use crate::error::{Error, Result};
 
 const WIDTH: f64 = 900.0;
@@ -17,31 +17,27 @@ fn nice_step(range: f64) -> f64 {
     [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * magnitude).find(|s| *s >= raw).unwrap_or(10.0 * magnitude)
 }
 
-pub fn frame_time_svg(report: &BenchReport, records: &[FrameRecord]) -> String {
-    let names = report.ordered_methods();
-    let all: Vec<f64> = records.iter().map(|r| r.stats.gpu_ms).filter(|v| v.is_finite()).collect();
+/// The benchmark's frame times: one row per method, `(name, frame times in ms)`.
+pub fn frame_time_svg(title: &str, rows: &[(String, Vec<f64>)]) -> String {
+    let all: Vec<f64> = rows.iter().flat_map(|(_, v)| v.iter().copied()).filter(|v| v.is_finite()).collect();
     let lo = all.iter().cloned().fold(f64::INFINITY, f64::min);
     let hi = all.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (0.0, 1.0) };
     let pad = (hi - lo) * 0.05;
     let (lo, hi) = ((lo - pad).max(0.0), hi + pad);
-    let height = TOP + ROW * names.len() as f64 + 50.0;
+    let height = TOP + ROW * rows.len() as f64 + 50.0;
     let x = |ms: f64| LEFT + (ms - lo) / (hi - lo) * (WIDTH - LEFT - RIGHT);
 
     let mut s = format!(
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{height}" viewBox="0 0 {WIDTH} {height}" font-family="DejaVu Sans, sans-serif" font-size="13">
 <rect width="100%" height="100%" fill="white"/>
-<text x="{LEFT}" y="22" font-size="15">GPU frame time per method: {} {}x{}, {} ({} frames each)</text>
+<text x="{LEFT}" y="22" font-size="15">{}</text>
 "#,
-        report.scene,
-        report.size[0],
-        report.size[1],
-        xml_escape(&report.device),
-        report.frames
+        xml_escape(title)
     );
     let step = nice_step(hi - lo);
     let mut tick = (lo / step).ceil() * step;
-    let axis_y = TOP + ROW * names.len() as f64 + 5.0;
+    let axis_y = TOP + ROW * rows.len() as f64 + 5.0;
     while tick <= hi {
         let tx = x(tick);
         s += &format!(
@@ -59,11 +55,10 @@ pub fn frame_time_svg(report: &BenchReport, records: &[FrameRecord]) -> String {
         axis_y + 38.0
     );
     let colours = ["#777777", "#d95f02", "#1b9e77", "#7570b3", "#e7298a"];
-    for (row, name) in names.iter().enumerate() {
+    for (row, (name, values)) in rows.iter().enumerate() {
         let cy = TOP + ROW * row as f64 + ROW / 2.0;
         let colour = colours[row % colours.len()];
-        let mut values: Vec<f64> =
-            records.iter().filter(|r| r.shading.name() == *name).map(|r| r.stats.gpu_ms).collect();
+        let mut values = values.clone();
         s += &format!(
             r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{name}</text>
 "#,
@@ -315,14 +310,11 @@ pub fn place_labels(marks: &[(f64, f64, usize)], area: (f64, f64, f64, f64)) -> 
 /// The trade-off's Pareto plot: water-pass time (x) against mean lookup
 /// error in reflection-map pixels (y, log scale), one labelled point per
 /// method, the Pareto front joined by a line.
-pub fn pareto_svg(report: &crate::tradeoff::TradeoffReport) -> String {
-    let names = report.ordered();
-    let points: Vec<(&str, f64, f64, bool)> = names
+/// `points` are `(name, water-pass ms, mean lookup error in px, fits ps_2_0)`.
+pub fn pareto_svg(title: &str, points: &[(String, f64, f64, bool)]) -> String {
+    let points: Vec<(&str, f64, f64, bool)> = points
         .iter()
-        .map(|n| {
-            let m = &report.methods[*n];
-            (*n, m.water_ms, m.lookup_error_px.mean.max(1e-3), m.shader_model == "ps_2_0")
-        })
+        .map(|(n, ms, px, ps2)| (n.as_str(), *ms, px.max(1e-3), *ps2))
         .filter(|p| p.1.is_finite() && p.2.is_finite())
         .collect();
     let (w, h) = (WIDTH, 520.0);
@@ -340,12 +332,9 @@ pub fn pareto_svg(report: &crate::tradeoff::TradeoffReport) -> String {
     let mut s = format!(
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, sans-serif" font-size="12">
 <rect width="100%" height="100%" fill="white"/>
-<text x="{left}" y="24" font-size="15">Cost against accuracy: {} {}x{}, {}</text>
+<text x="{left}" y="24" font-size="15">{}</text>
 "#,
-        report.scene,
-        report.size[0],
-        report.size[1],
-        xml_escape(&report.device)
+        xml_escape(title)
     );
     let step = nice_step(x_hi - x_lo);
     let mut tick = (x_lo / step).ceil() * step;

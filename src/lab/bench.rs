@@ -9,6 +9,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use super::stats::{paired_ratio, summary, Ratio, Summary};
 use crate::error::{Error, Result};
 use crate::frame::{Frame, Lookup};
 use crate::gpu::Gpu;
@@ -47,27 +48,10 @@ pub struct BenchOptions {
 }
 
 #[derive(Clone, Debug, Serialize)]
-pub struct Summary {
-    pub median: f64,
-    pub p5: f64,
-    pub p95: f64,
-    pub mean: f64,
-}
-
-#[derive(Clone, Debug, Serialize)]
 pub struct PassSummary {
     pub median_ms: f64,
     pub p5_ms: f64,
     pub p95_ms: f64,
-}
-
-/// The median of per-round ratios with a distribution-free 95 % confidence
-/// interval (order statistics of the paired ratios).
-#[derive(Clone, Debug, Serialize)]
-pub struct Ratio {
-    pub median: f64,
-    pub ci95_low: f64,
-    pub ci95_high: f64,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -315,27 +299,6 @@ fn method_report(records: &[FrameRecord], shading: Shading, frames: usize) -> Me
     }
 }
 
-/// The value at quantile `q` of sorted `values` (linear interpolation).
-pub fn quantile(sorted: &[f64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let position = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
-    let (lo, hi) = (position.floor() as usize, position.ceil() as usize);
-    sorted[lo] + (sorted[hi] - sorted[lo]) * (position - lo as f64)
-}
-
-pub fn summary(values: &[f64]) -> Summary {
-    let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    Summary {
-        median: quantile(&sorted, 0.5),
-        p5: quantile(&sorted, 0.05),
-        p95: quantile(&sorted, 0.95),
-        mean: sorted.iter().sum::<f64>() / sorted.len().max(1) as f64,
-    }
-}
-
 /// One pass's time under `shading` over its time under `base`, paired by
 /// round (the frames of a round ran back to back): the median of the
 /// per-round ratios with their 95 % interval. `pass` indexes `PASS_NAMES`.
@@ -348,22 +311,6 @@ pub fn paired_pass_ratio(records: &[FrameRecord], shading: Shading, base: Shadin
         .filter_map(|r| base_by_round.get(&r.round).map(|b| r.stats.pass_ms[pass] / b))
         .collect();
     paired_ratio(&ratios)
-}
-
-/// Median of paired ratios with the order-statistic 95 % interval: the
-/// j-th and (n-j+1)-th smallest of n values (counting from 1),
-/// j = floor(n/2 - 1.96 sqrt(n)/2), at least 1.
-pub fn paired_ratio(ratios: &[f64]) -> Ratio {
-    let mut sorted = ratios.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let n = sorted.len();
-    if n == 0 {
-        return Ratio { median: f64::NAN, ci95_low: f64::NAN, ci95_high: f64::NAN };
-    }
-    let half_width = 1.96 * (n as f64).sqrt() / 2.0;
-    let j = ((n as f64 / 2.0 - half_width).floor() as usize).max(1);
-    let (low, high) = (j - 1, (n - j).min(n - 1));
-    Ratio { median: quantile(&sorted, 0.5), ci95_low: sorted[low], ci95_high: sorted[high] }
 }
 
 impl BenchReport {
@@ -494,7 +441,7 @@ fn path_svg(report: &BenchReport, records: &[FrameRecord], path: &PathSpan) -> S
             (name.to_string(), points)
         })
         .collect();
-    crate::plot::line_chart_svg(
+    crate::lab::plot::line_chart_svg(
         &format!(
             "GPU frame time over {base_name}'s in the same round along the path: {} {}x{}, {}",
             report.scene,
@@ -516,13 +463,26 @@ pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path, staged: &mut out
         serde_json::to_string_pretty(&run.report).map_err(|e| Error::InvalidParameter(format!("bench.json: {e}")))?;
     staged.write(&dir.join("bench.json"), json.as_bytes())?;
     staged.write(&dir.join("frames.csv"), frames_csv(&run.records).as_bytes())?;
-    let svg = crate::plot::frame_time_svg(&run.report, &run.records);
+    let report = &run.report;
+    let rows: Vec<(String, Vec<f64>)> = report
+        .ordered_methods()
+        .into_iter()
+        .map(|name| {
+            let times = run.records.iter().filter(|r| r.shading.name() == name).map(|r| r.stats.gpu_ms).collect();
+            (name.to_string(), times)
+        })
+        .collect();
+    let title = format!(
+        "GPU frame time per method: {} {}x{}, {} ({} frames each)",
+        report.scene, report.size[0], report.size[1], report.device, report.frames
+    );
+    let svg = crate::lab::plot::frame_time_svg(&title, &rows);
     staged.write(&dir.join("frames.svg"), svg.as_bytes())?;
-    staged.png(&dir.join("frames.png"), &crate::plot::svg_to_png(&svg)?)?;
+    staged.png(&dir.join("frames.png"), &crate::lab::plot::svg_to_png(&svg)?)?;
     if let Some(path) = &run.report.path {
         let svg = path_svg(&run.report, &run.records, path);
         staged.write(&dir.join("path.svg"), svg.as_bytes())?;
-        staged.png(&dir.join("path.png"), &crate::plot::svg_to_png(&svg)?)?;
+        staged.png(&dir.join("path.png"), &crate::lab::plot::svg_to_png(&svg)?)?;
     }
 
     let methods: Vec<&str> = run.report.methods.keys().map(|k| k.as_str()).collect();

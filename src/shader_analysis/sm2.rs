@@ -10,7 +10,7 @@ use std::fmt;
 
 use crate::error::{Error, Result};
 use crate::gpu::shaders::SHADERS;
-use crate::gpu::spirv::{self, ShaderStats};
+use crate::shader_analysis::spirv::{self, ShaderStats};
 
 /// What a pixel shader model allows one shader.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -17,7 +17,9 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::bench::{self, BenchOptions, Ratio};
+use super::bench::{self, BenchOptions};
+use super::raytrace::{Hit, SceneTracer};
+use super::stats::{self, Ratio};
 use crate::error::{Error, Result};
 use crate::frame::{place_objects, Frame, Lookup, DEFAULT_GLOBAL_DISTANCE};
 use crate::gpu::readback::FloatImage;
@@ -26,7 +28,6 @@ use crate::method::{LookupParameter, Method, Shading};
 use crate::optics;
 use crate::output;
 use crate::passes::FrameInputs;
-use crate::raytrace::{Hit, SceneTracer};
 use crate::renderer::{Renderer, RendererOptions};
 use crate::scene::Scene;
 use crate::views::Views;
@@ -384,7 +385,7 @@ impl Tally {
         sorted.sort_by(f64::total_cmp);
         ErrorSummary {
             mean: sorted.iter().sum::<f64>() / sorted.len().max(1) as f64,
-            p95: bench::quantile(&sorted, 0.95),
+            p95: stats::quantile(&sorted, 0.95),
             max: sorted.last().copied().unwrap_or(f64::NAN),
         }
     }
@@ -443,7 +444,7 @@ pub fn run(
     };
 
     // Each variant's shader model, measured from its SPIR-V.
-    let budgets = crate::sm2::water_variants()?;
+    let budgets = crate::shader_analysis::sm2::water_variants()?;
     let shader_model = |method: Method| {
         budgets
             .iter()
@@ -889,7 +890,17 @@ pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::St
     let json =
         serde_json::to_string_pretty(report).map_err(|e| Error::InvalidParameter(format!("tradeoff.json: {e}")))?;
     staged.write(&out.join("tradeoff.json"), json.as_bytes())?;
-    let svg = crate::plot::pareto_svg(report);
+    let points: Vec<(String, f64, f64, bool)> = report
+        .ordered()
+        .into_iter()
+        .map(|n| {
+            let m = &report.methods[n];
+            (n.to_string(), m.water_ms, m.lookup_error_px.mean, m.shader_model == "ps_2_0")
+        })
+        .collect();
+    let title =
+        format!("Cost against accuracy: {} {}x{}, {}", report.scene, report.size[0], report.size[1], report.device);
+    let svg = crate::lab::plot::pareto_svg(&title, &points);
     staged.write(&out.join("pareto.svg"), svg.as_bytes())?;
     if !report.viewpoints.is_empty() {
         // The paper's methods and the march along the path (the sweep's other
@@ -904,7 +915,7 @@ pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::St
                 (name.to_string(), points)
             })
             .collect();
-        let svg = crate::plot::line_chart_svg(
+        let svg = crate::lab::plot::line_chart_svg(
             &format!(
                 "Mean lookup error at each viewpoint along the path: {} {}x{}",
                 report.scene, report.size[0], report.size[1]
@@ -914,7 +925,7 @@ pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::St
             &series,
         );
         staged.write(&out.join("viewpoints.svg"), svg.as_bytes())?;
-        staged.png(&out.join("viewpoints.png"), &crate::plot::svg_to_png(&svg)?)?;
+        staged.png(&out.join("viewpoints.png"), &crate::lab::plot::svg_to_png(&svg)?)?;
     }
-    staged.png(&out.join("pareto.png"), &crate::plot::svg_to_png(&svg)?)
+    staged.png(&out.join("pareto.png"), &crate::lab::plot::svg_to_png(&svg)?)
 }
