@@ -39,11 +39,6 @@ fn render_checked(gpu: &waterline::gpu::Gpu, scene: &Scene, label: &str) -> imag
     dbs_image.expect("rendered")
 }
 
-fn mean_abs_difference(a: &image::RgbImage, b: &image::RgbImage) -> f64 {
-    let sum: u64 = a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| (*x as i64 - *y as i64).unsigned_abs()).sum();
-    sum as f64 / a.as_raw().len() as f64
-}
-
 fn harbor() -> Scene {
     let mut scene = common::bundled("harbor");
     scene.set_size(SIZE).expect("size");
@@ -70,7 +65,7 @@ fn the_scene_moved_100_km_from_the_origin_looks_the_same() {
     let offset = DVec3::new((100_000.0 / tile).round() * tile, 0.0, -(100_000.0 / tile).round() * tile);
     let far = render_checked(&gpu, &common::transformed(&harbor(), 1.0, offset), "100 km");
     common::finish(&gpu);
-    let difference = mean_abs_difference(&base, &far);
+    let difference = common::mean_abs_difference(&base, &far);
     println!("100 km from the origin: mean difference {difference:.3} of 255");
     assert!(difference < 0.05, "moving the scene 100 km changed the picture by {difference:.3} of 255 on average");
 }
@@ -82,7 +77,7 @@ fn scenes_from_ten_centimetres_to_ten_kilometres_across() {
     // harbor's water is 400 m across: 0.00025 makes it 10 cm, 25 makes it 10 km.
     for scale in [0.00025, 25.0] {
         let image = render_checked(&gpu, &common::transformed(&harbor(), scale, DVec3::ZERO), &format!("x{scale}"));
-        let difference = mean_abs_difference(&base, &image);
+        let difference = common::mean_abs_difference(&base, &image);
         println!("harbor scaled by {scale}: mean difference {difference:.3} of 255");
         assert!(difference < 1.0, "scaling the scene by {scale} changed the picture by {difference:.3} of 255");
     }

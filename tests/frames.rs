@@ -7,20 +7,10 @@ mod common;
 use glam::DVec3;
 use waterline::frame::Frame;
 use waterline::gpu::Gpu;
+use waterline::lab::stats::flip_mean;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::scene::{Camera, Scene};
 use waterline::Method;
-
-/// FLIP mean between two linear-RGB readbacks.
-fn flip_mean(a: &image::RgbImage, b: &image::RgbImage) -> f32 {
-    let (w, h) = a.dimensions();
-    let error = nv_flip::flip(
-        nv_flip::FlipImageRgb8::with_data(w, h, a.as_raw()),
-        nv_flip::FlipImageRgb8::with_data(w, h, b.as_raw()),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    );
-    nv_flip::FlipPool::from_image(&error).mean()
-}
 
 /// The colour and analysis images of `frame`.
 fn shot(gpu: &Gpu, renderer: &mut Renderer, frame: &Frame) -> (image::RgbImage, Vec<[f32; 4]>) {

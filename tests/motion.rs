@@ -9,6 +9,7 @@ use std::path::Path;
 use glam::Vec4;
 use waterline::animation::{self, AnimationOptions};
 use waterline::frame::Frame;
+use waterline::lab::stats::flip_mean;
 use waterline::output::{self, Staged};
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::scene::Scene;
@@ -19,22 +20,6 @@ fn marina(size: [u32; 2]) -> Scene {
     let mut scene = common::bundled("marina");
     scene.set_size(size).expect("size");
     scene
-}
-
-fn flip_mean(reference: &image::RgbImage, test: &image::RgbImage) -> f64 {
-    let (w, h) = reference.dimensions();
-    let error = nv_flip::flip(
-        nv_flip::FlipImageRgb8::with_data(w, h, reference.as_raw()),
-        nv_flip::FlipImageRgb8::with_data(w, h, test.as_raw()),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    )
-    .to_vec();
-    error.iter().map(|&e| e as f64).sum::<f64>() / error.len() as f64
-}
-
-fn mean_abs_difference(a: &image::RgbImage, b: &image::RgbImage) -> f64 {
-    let sum: u64 = a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| (*x as i64 - *y as i64).unsigned_abs()).sum();
-    sum as f64 / a.as_raw().len() as f64
 }
 
 #[test]
@@ -69,7 +54,7 @@ fn the_animation_is_the_still_renderer_frame_by_frame() {
     // And the frames along the path differ from each other.
     for i in 0..frames.len() {
         for j in i + 1..frames.len() {
-            let difference = mean_abs_difference(&frames[i], &frames[j]);
+            let difference = common::mean_abs_difference(&frames[i], &frames[j]);
             assert!(difference > 2.0, "frames {i} and {j} are nearly the same ({difference:.2} of 255)");
         }
     }

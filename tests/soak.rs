@@ -27,6 +27,24 @@ fn resident_bytes() -> u64 {
     pages * 4096
 }
 
+/// Prints the samples `(frame, resident bytes, gpu objects, gpu
+/// allocations)` and checks them flat: no sample more than 2 % above the
+/// first after the warm-up (falling is fine: the allocator gives memory
+/// back), and the same objects and allocations at every sample.
+fn assert_flat(samples: &[(usize, u64, usize, usize)]) {
+    for (i, rss, objects, allocations) in samples {
+        println!(
+            "frame {i}: resident {:.1} MiB, {objects} objects, {allocations} allocations",
+            *rss as f64 / 1048576.0
+        );
+    }
+    let first = samples[0].1;
+    for (i, rss, _, _) in samples {
+        assert!(*rss as f64 <= first as f64 * 1.02, "frame {i}: resident memory grew from {first} to {rss} bytes");
+    }
+    assert!(samples.windows(2).all(|w| w[0].2 == w[1].2 && w[0].3 == w[1].3), "the gpu layer's objects changed");
+}
+
 #[test]
 fn memory_stays_flat_over_many_frames() {
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
@@ -56,19 +74,7 @@ fn memory_stays_flat_over_many_frames() {
         }
     }
     renderer.finish(&gpu).expect("frames finished");
-    for (i, rss, objects, allocations) in &samples {
-        println!(
-            "frame {i}: resident {:.1} MiB, {objects} objects, {allocations} allocations",
-            *rss as f64 / 1048576.0
-        );
-    }
-    // Flat: no sample more than 2 % above the first after the warm-up
-    // (falling is fine: the allocator gives memory back).
-    let first = samples[0].1;
-    for (i, rss, _, _) in &samples {
-        assert!(*rss as f64 <= first as f64 * 1.02, "frame {i}: resident memory grew from {first} to {rss} bytes");
-    }
-    assert!(samples.windows(2).all(|w| w[0].2 == w[1].2 && w[0].3 == w[1].3), "the gpu layer's objects changed");
+    assert_flat(&samples);
     drop(renderer);
     assert_eq!((gpu.live_objects(), gpu.live_allocations()), (0, 0), "objects left after the renderer");
     common::finish(&gpu);
@@ -108,17 +114,7 @@ fn the_animation_output_stays_flat_over_many_frames() {
     })
     .expect("the animation renders");
     staged.commit().expect("commit");
-    for (i, rss, objects, allocations) in &samples {
-        println!(
-            "frame {i}: resident {:.1} MiB, {objects} objects, {allocations} allocations",
-            *rss as f64 / 1048576.0
-        );
-    }
-    let first = samples[0].1;
-    for (i, rss, _, _) in &samples {
-        assert!(*rss as f64 <= first as f64 * 1.02, "frame {i}: resident memory grew from {first} to {rss} bytes");
-    }
-    assert!(samples.windows(2).all(|w| w[0].2 == w[1].2 && w[0].3 == w[1].3), "the gpu layer's objects changed");
+    assert_flat(&samples);
     assert!(dir.join(waterline::animation::frame_name(frames - 1)).is_file(), "the last frame was written");
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!((gpu.live_objects(), gpu.live_allocations()), (0, 0), "objects left after the animation");

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use waterline::frame::Frame;
+use waterline::lab::stats::flip_mean;
 use waterline::output::colour_image;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::view::SCRIPTED_FRAME_SECONDS;
@@ -50,24 +51,24 @@ fn assert_clean(output: &Output) -> String {
     text
 }
 
-fn flip_mean(reference: &image::RgbImage, test: &image::RgbImage) -> f64 {
-    let (w, h) = reference.dimensions();
-    let error = nv_flip::flip(
-        nv_flip::FlipImageRgb8::with_data(w, h, reference.as_raw()),
-        nv_flip::FlipImageRgb8::with_data(w, h, test.as_raw()),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    )
-    .to_vec();
-    error.iter().map(|&e| e as f64).sum::<f64>() / error.len() as f64
-}
-
-/// The headless picture of `scene` at `time` with `method` (its camera on its path).
-fn headless(scene_name: &str, size: [u32; 2], method: Method, time: f64) -> image::RgbImage {
+/// The headless picture of `scene` at `time` with `method`, from `camera`
+/// or, without one, from where its path has the camera.
+fn headless(
+    scene_name: &str,
+    size: [u32; 2],
+    method: Method,
+    time: f64,
+    camera: Option<waterline::scene::Camera>,
+) -> image::RgbImage {
     let gpu = common::gpu();
     let mut scene = common::bundled(scene_name);
     scene.set_size(size).expect("size");
     let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default()).expect("renderer");
-    renderer.render(&gpu, &Frame::at(&scene, method, time as f32)).expect("frame");
+    let mut frame = Frame::at(&scene, method, time as f32);
+    if let Some(camera) = camera {
+        frame.camera = camera;
+    }
+    renderer.render(&gpu, &frame).expect("frame");
     let image = colour_image(&renderer.read_colour(&gpu).expect("colour"));
     drop(renderer);
     common::finish(&gpu);
@@ -106,7 +107,7 @@ fn the_window_shows_the_headless_picture() {
     let shown = image::open(&shot).expect("the screenshot").to_rgb8();
     assert_eq!(shown.dimensions(), (256, 144));
     let time = 12.0 * SCRIPTED_FRAME_SECONDS;
-    let expected = headless("marina", [256, 144], Method::DBS, time);
+    let expected = headless("marina", [256, 144], Method::DBS, time, None);
     let flip = flip_mean(&expected, &shown);
     println!("window frame 12 against headless render at t = {time:.4} s: FLIP mean {flip:.5}");
     assert!(flip <= 0.01, "FLIP mean {flip:.5} between the window and the headless render");
@@ -176,24 +177,16 @@ fn keys_switch_methods_fly_and_compare() {
     // of the camera where W left it at the scene time of frame 12.
     let shown = image::open(&shot).expect("the screenshot").to_rgb8();
     assert_eq!(shown.dimensions(), (256, 144));
-    let gpu = common::gpu();
-    let mut scene = common::bundled("marina");
-    scene.set_size([256, 144]).expect("size");
-    let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default()).expect("renderer");
     let time = 12.0 * SCRIPTED_FRAME_SECONDS;
     let mut camera = paused;
     let forward = (camera.target - camera.position).normalize();
     let heading = glam::DVec3::new(forward.x, 0.0, forward.z).normalize();
     camera.position += heading * expected;
     camera.target = camera.position + forward;
-    let mut halves = Vec::new();
-    for method in [Method::TYPICAL, Method::DBS] {
-        let frame = Frame::at(&scene, method, time as f32).with_camera(camera);
-        renderer.render(&gpu, &frame).expect("frame");
-        halves.push(colour_image(&renderer.read_colour(&gpu).expect("colour")));
-    }
-    drop(renderer);
-    common::finish(&gpu);
+    let halves: Vec<image::RgbImage> = [Method::TYPICAL, Method::DBS]
+        .into_iter()
+        .map(|method| headless("marina", [256, 144], method, time, Some(camera)))
+        .collect();
     let expected_image = image::RgbImage::from_fn(256, 144, |x, y| *halves[usize::from(x >= 128)].get_pixel(x, y));
     let flip = flip_mean(&expected_image, &shown);
     println!("side by side against typical | DBS rendered headless: FLIP mean {flip:.5}");

@@ -56,3 +56,21 @@ pub fn paired_ratio(ratios: &[f64]) -> Ratio {
     let (low, high) = (j - 1, (n - j).min(n - 1));
     Ratio { median: quantile(&sorted, 0.5), ci95_low: sorted[low], ci95_high: sorted[high] }
 }
+
+/// NVIDIA's FLIP error of `test` against `reference` (8-bit sRGB images of
+/// one size), per pixel, row by row from the top.
+pub fn flip_error(reference: &image::RgbImage, test: &image::RgbImage) -> Vec<f32> {
+    let (w, h) = reference.dimensions();
+    nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(w, h, reference.as_raw()),
+        nv_flip::FlipImageRgb8::with_data(w, h, test.as_raw()),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    )
+    .to_vec()
+}
+
+/// The mean FLIP error of `test` against `reference` over the whole image.
+pub fn flip_mean(reference: &image::RgbImage, test: &image::RgbImage) -> f64 {
+    let error = flip_error(reference, test);
+    error.iter().map(|&e| e as f64).sum::<f64>() / error.len().max(1) as f64
+}

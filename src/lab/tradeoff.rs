@@ -771,14 +771,9 @@ fn method_errors(
 
 /// Mean FLIP error between two images over the listed pixels.
 fn flip_over(reference: &image::RgbImage, test: &image::RgbImage, pixels: &[(u32, u32)]) -> f64 {
-    let (w, h) = reference.dimensions();
-    let error = nv_flip::flip(
-        nv_flip::FlipImageRgb8::with_data(w, h, reference.as_raw()),
-        nv_flip::FlipImageRgb8::with_data(w, h, test.as_raw()),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    )
-    .to_vec();
-    let sum: f64 = pixels.iter().map(|&(x, y)| error[(y * w + x) as usize] as f64).sum();
+    let width = reference.width();
+    let error = stats::flip_error(reference, test);
+    let sum: f64 = pixels.iter().map(|&(x, y)| error[(y * width + x) as usize] as f64).sum();
     sum / pixels.len().max(1) as f64
 }
 

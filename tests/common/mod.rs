@@ -148,3 +148,9 @@ pub fn write_debug_png(path: &Path, image: &image::RgbImage) {
     }
     image.save(path).expect("write test output PNG");
 }
+
+/// The mean absolute difference of two 8-bit images' channels, in levels of 255.
+pub fn mean_abs_difference(a: &image::RgbImage, b: &image::RgbImage) -> f64 {
+    let sum: u64 = a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| (*x as i64 - *y as i64).unsigned_abs()).sum();
+    sum as f64 / a.as_raw().len() as f64
+}
