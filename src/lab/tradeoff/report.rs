@@ -1,0 +1,156 @@
+//! The trade-off's report: the table it prints and the files it writes.
+
+use std::path::Path;
+
+use super::{TradeoffReport, BAND_DISTANCE, CONTACT_DISTANCE};
+use crate::error::{Error, Result};
+use crate::method::Method;
+use crate::output;
+
+impl TradeoffReport {
+    /// Methods in the order of the table: the typical sweep, then the rest.
+    pub fn ordered(&self) -> Vec<&str> {
+        let mut names: Vec<&str> =
+            self.methods.keys().map(|k| k.as_str()).filter(|k| k.starts_with("typical")).collect();
+        names.sort_by(|a, b| {
+            let k = |n: &str| self.methods[n].typical_k.unwrap_or(0.0);
+            k(a).total_cmp(&k(b))
+        });
+        for m in Method::every() {
+            if m != Method::TYPICAL && self.methods.contains_key(m.name()) {
+                names.push(m.name());
+            }
+        }
+        names
+    }
+
+    pub fn table(&self) -> String {
+        let mut s = format!(
+            "waterline tradeoff: {} at {}x{} (reflection map {}x{}) on {}\n",
+            self.scene,
+            self.size[0],
+            self.size[1],
+            self.reflection_map_size[0],
+            self.reflection_map_size[1],
+            self.device
+        );
+        s += &format!(
+            "{} water pixels; {} with a true hit shown in the reflection map; {} in the band (true hit within {BAND_DISTANCE} m and shown in the map; {} more that near are not in the map); {} perturbed rays below the horizon\n",
+            self.water_pixels, self.measured_pixels, self.band_pixels, self.band_unreachable_pixels, self.below_horizon_pixels
+        );
+        s += &format!("global distance: {:.2} m (the median d)\n", self.global_distance);
+        s += &format!(
+            "gap: in the band, lookups that sample sky or another object; contact: of the pixels whose unperturbed lookup sees geometry within {CONTACT_DISTANCE} m of the water, lookups that sample sky\n\n"
+        );
+        s += &format!(
+            "{:<16} {:>9} {:>21} {:>22} {:>8} {:>8} {:>7} {:>8} {:>8}  {}\n",
+            "method",
+            "water ms",
+            "x dbs [95% CI]",
+            "lookup px mean/p95/max",
+            "gap",
+            "contact",
+            "FLIP",
+            "outside",
+            "k",
+            "shader"
+        );
+        for name in self.ordered() {
+            let m = &self.methods[name];
+            let e = &m.lookup_error_px;
+            let r = &m.water_ratio_to_dbs;
+            // A rate over no pixels (an empty band) is not a number: "-".
+            let percent = |rate: f64, decimals: usize| {
+                if rate.is_finite() {
+                    format!("{:.*}%", decimals, 100.0 * rate)
+                } else {
+                    "-".to_string()
+                }
+            };
+            s += &format!(
+                "{:<16} {:>9.2} {:>21} {:>22} {:>8} {:>8} {:>7.4} {:>8} {:>8}  {}\n",
+                name,
+                m.water_ms,
+                format!("{:.3} [{:.3}, {:.3}]", r.median, r.ci95_low, r.ci95_high),
+                format!("{:.2} / {:.1} / {:.0}", e.mean, e.p95, e.max),
+                percent(m.gap_rate, 1),
+                percent(m.contact_gap_rate, 1),
+                m.flip_mean,
+                percent(m.outside_map_rate, 2),
+                m.typical_k.map(|k| format!("{k:.2}")).unwrap_or_else(|| "-".into()),
+                m.shader_model
+            );
+        }
+        if !self.path.is_empty() {
+            s += &format!(
+                "\nalong the path, {} viewpoints from t = {:.2} s to {:.2} s: per viewpoint, the mean lookup error (px) and FLIP; their mean and the worst viewpoint\n",
+                self.viewpoints.len(),
+                self.viewpoints.first().map_or(0.0, |v| v.time),
+                self.viewpoints.last().map_or(0.0, |v| v.time)
+            );
+            s += &format!(
+                "{:<16} {:>10} {:>18} {:>10} {:>18}\n",
+                "method", "px mean", "px worst (at t)", "FLIP mean", "FLIP worst (at t)"
+            );
+            for name in self.ordered() {
+                let p = &self.path[name];
+                s += &format!(
+                    "{:<16} {:>10.2} {:>18} {:>10.4} {:>18}\n",
+                    name,
+                    p.lookup_error_px_mean,
+                    format!("{:.2} ({:.2} s)", p.worst_lookup_error_px_mean, p.worst_lookup_time),
+                    p.flip_mean,
+                    format!("{:.4} ({:.2} s)", p.worst_flip_mean, p.worst_flip_time)
+                );
+            }
+        }
+        s
+    }
+}
+
+/// Writes tradeoff.json and the Pareto plot (SVG and PNG) of water-pass cost
+/// against mean lookup error.
+/// (Staged: the caller commits them with the rest of the run's outputs.)
+pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::Staged) -> Result<()> {
+    let json =
+        serde_json::to_string_pretty(report).map_err(|e| Error::InvalidParameter(format!("tradeoff.json: {e}")))?;
+    staged.write(&out.join("tradeoff.json"), json.as_bytes())?;
+    let points: Vec<(String, f64, f64, bool)> = report
+        .ordered()
+        .into_iter()
+        .map(|n| {
+            let m = &report.methods[n];
+            (n.to_string(), m.water_ms, m.lookup_error_px.mean, m.shader_model == "ps_2_0")
+        })
+        .collect();
+    let title =
+        format!("Cost against accuracy: {} {}x{}, {}", report.scene, report.size[0], report.size[1], report.device);
+    let svg = crate::lab::plot::pareto_svg(&title, &points);
+    staged.write(&out.join("pareto.svg"), svg.as_bytes())?;
+    if !report.viewpoints.is_empty() {
+        // The paper's methods and the march along the path (the sweep's other
+        // constants would crowd it).
+        let shown = ["typical", "dbs", "dbp", "global", "direction", "secant", "adaptive", "march"];
+        let series: Vec<(String, Vec<(f64, f64)>)> = report
+            .ordered()
+            .into_iter()
+            .filter(|name| shown.contains(name))
+            .map(|name| {
+                let points = report.viewpoints.iter().map(|v| (v.time, v.methods[name].lookup_error_px_mean)).collect();
+                (name.to_string(), points)
+            })
+            .collect();
+        let svg = crate::lab::plot::line_chart_svg(
+            &format!(
+                "Mean lookup error at each viewpoint along the path: {} {}x{}",
+                report.scene, report.size[0], report.size[1]
+            ),
+            "path time (s)",
+            "reflection-map pixels",
+            &series,
+        );
+        staged.write(&out.join("viewpoints.svg"), svg.as_bytes())?;
+        staged.png(&out.join("viewpoints.png"), &crate::lab::plot::svg_to_png(&svg)?)?;
+    }
+    staged.png(&out.join("pareto.png"), &crate::lab::plot::svg_to_png(&svg)?)
+}
