@@ -52,13 +52,9 @@ vec2 reflection_uv_along(vec3 dir, float t) {
 // move nothing and with them for frames that do.
 layout(constant_id = 120) const float READ_MOVED_BOXES = 0.0;
 
-// The span of R' over the fixed boxes, and over the boxes around what this
-// frame moved (lib/frame.glsl; unused ones stand under the water, where no
-// rising ray enters). Specialization constants rather than uniforms for
-// the fixed ones, and the moved ones read only where a frame moved
-// something: lavapipe reads a uniform per pixel, and 24 boxes read from the
-// uniforms made the march's water pass half as long again, 4 a tenth of
-// DBS's water pass (README).
+// The span of R' over the fixed boxes (specialization constants) and, in
+// the variant for frames that move something, the boxes around what moved
+// (uniforms; unused ones stand under the water, where no rising ray enters).
 vec2 march_span(vec3 surface_point, vec3 dir) {
     vec2 span = reflected_span(surface_point + frame.eye_from_origin.xyz, dir, sky_distance());
     if (READ_MOVED_BOXES > 0.5) {
@@ -146,49 +142,15 @@ const int BEHIND = 2;    // marching behind a nearer surface whose edge the ray 
 const int HIT = 3;       // the crossing is found
 const int MISSED = 4;    // the segment ended without one
 
-// The first crossing of g along R', found from DBS's guess. g(0) = d > 0.
-// Where the ray is already behind a surface at the DBS point (g < 0: the
-// paper's error estimate, the surface there is nearer than assumed), the
-// crossing is inside [0, s(d)]. Otherwise the ray is still in front there
-// and the march goes on from it to the end of the segment in steps that
-// start at one map pixel and double up to MARCH_STEP_PX: a crossing is
-// likeliest just past the guess, where a surface consistent with DBS is,
-// and may be only a pixel or two long there. Where R sees the sky there is
-// no guess and the march starts where R' enters the first box around the
-// reflected geometry (at P if P is inside one).
-//
-// The segment ends a pixel past where R' leaves the last box: beyond it
-// there is nothing to meet. A ray that enters no box meets nothing and
-// sees the sky: its lookup is the segment's end, where R' shows at the sky
-// distance (DBS's lookup where R sees the sky), or where its w has halved
-// for a ray turning towards the mirrored eye's back plane. The boxes are
-// what keep the march affordable: most of the water sees the sky, and
-// without them its rays marched until the segment left the map (the README
-// has the measurements).
-//
-// A bracketed crossing is halved down to MARCH_BRACKET_PX map pixels. It
-// is a hit when the surface at its far end lies no nearer than the ray's
-// near end (the ray went through that surface; MARCH_DEPTH_TOLERANCE of
-// slack for surfaces seen edge-on, such as a shore rising at a shallow
-// slope); a surface nearer than that is the edge of an object the ray
-// passed behind, and the march goes on behind it until the ray is in front
-// of the map again. The hit is closed with a secant step. Returns s along
-// the segment. Without a hit where R' does meet a box, DBS's d stands (its
-// s; where DBS's point would lie behind the mirrored eye, the segment's
-// end): where R sees the sky that is the sky (the ray passed in front of
-// everything the map shows), elsewhere the ray may have slipped past a
-// surface thinner than a step. So it does where the reads run out (about
-// 110 map pixels from the start), and where the ray comes out from behind
-// a nearer object already behind the next surface (it stays BEHIND). A
-// thin object between P and a guess that is in front of the map is not
-// searched for. (Looking up the sky wherever the march ends without a hit
-// measured worse on harbor: 2.02 map pixels against 1.04.)
-//
-// One loop does both the march and the halving, one residual per
-// iteration, MARCH_MAX_ITERATIONS at most, with as little state as it can
-// carry: a SIMD rasteriser such as lavapipe runs a loop's body at least
-// once for every pixel, then as long as any pixel of a group still needs
-// it, and stores every variable the body writes under a mask.
+// The first crossing of g along R' (docs/DESIGN.md, "The march"), as s
+// along the segment: from DBS's guess, or where R sees the sky from where
+// R' enters the first box, in steps of one map pixel doubling up to
+// MARCH_STEP_PX, until a pixel past the last box. A bracket is halved to
+// MARCH_BRACKET_PX; it is a hit only if the surface behind it is no nearer
+// than the ray before it, else the ray passed an object's edge and marches
+// on behind it. A secant step closes a hit; without one, DBS's d stands.
+// One loop does the marching and the halving, with little state: a SIMD
+// rasteriser runs its body for a whole group of pixels at once.
 float march(MapRay ray, float mirror_distance) {
     float px = ray.px;
     bool sky_assumed = mirror_distance >= 0.999 * sky_distance();
