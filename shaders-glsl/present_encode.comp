@@ -4,7 +4,8 @@
 // (src/output.rs `srgb8`: the sRGB curve, then the nearest of the 256
 // levels), into an RGBA8 image that is blitted to the swapchain unchanged.
 // A blit to an sRGB swapchain would encode too, but with the driver's own
-// approximation: lavapipe's left 8 % of a frame's values one level off.
+// approximation, which on lavapipe left values one level off (measured:
+// docs/measurements-2026-12-16.md, "The window").
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform sampler2D colour;
 layout(set = 0, binding = 1, rgba8) uniform writeonly image2D encoded;

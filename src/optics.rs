@@ -1,4 +1,4 @@
-//! The optics of the README ("What is computed, and where") in plain Rust,
+//! The optics of docs/DESIGN.md in plain Rust,
 //! with no Vulkan in it: the same functions as `shaders-glsl/lib/optics.glsl`, used by the host (Fresnel
 //! facts, the reflection projection, reference computations) and by tests
 //! that hold the GLSL to them.
@@ -8,7 +8,7 @@
 
 use glam::{Vec2, Vec3, Vec4};
 
-/// Air's and water's refractive indices (the README, "What is computed, and where").
+/// Air's and water's refractive indices (docs/DESIGN.md, "Refraction, Fresnel and the mix").
 pub const AIR_IOR: f32 = 1.0;
 pub const WATER_IOR: f32 = 1.333;
 

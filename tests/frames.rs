@@ -234,8 +234,8 @@ fn moved_objects_are_marched_as_placed_objects_are() {
     let water = analysis.iter().filter(|t| t.iter().any(|c| *c != 0.0)).count();
     println!("moved against placed: FLIP {flip:.5}, {far} of {water} lookups more than a map pixel apart");
     // Not the same to the bit: the boxes around where the scene placed the
-    // movers stay, empty now, and a march that passes one starts earlier
-    // (54 of 26 058 lookups when measured).
+    // movers stay, empty now, and a march that passes one starts earlier,
+    // so a few lookups may land elsewhere.
     assert!(flip <= 0.002, "FLIP {flip}");
     assert!((far as f64) < 0.005 * water as f64, "{far} of {water} lookups differ by more than a map pixel");
     common::finish(&gpu);

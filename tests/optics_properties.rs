@@ -561,7 +561,7 @@ fn fresnel_terms_conserve_energy_near_grazing_in_water() {
     assert!(error <= 1e-4, "cos(alpha) = {cos_alpha:e}, n = {WATER_IOR}: R = {r}, T = {t}, |R + T - 1| = {error:e}");
 }
 
-/// The physical facts at the ends of the Fresnel range (the README, "What is computed, and where").
+/// The physical facts at the ends of the Fresnel range (the README, "Tests").
 #[test]
 fn fresnel_at_the_ends() {
     assert!((optics::fresnel_reflectance(1.0, AIR_IOR, WATER_IOR) - 0.0204).abs() < 1e-4);

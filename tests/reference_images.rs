@@ -12,7 +12,8 @@ use waterline::Method;
 
 /// Mean FLIP error allowed. Lavapipe renders the same image bit for bit from
 /// run to run; the margin admits small driver differences (another LLVM) but
-/// not a changed lookup: harbor with typical against DBS scores 0.053.
+/// not a changed lookup: harbor's typical and DBS references must differ by
+/// more than three times it (`the_metric_tells_dbs_from_typical`).
 const TOLERANCE: f32 = 0.01;
 const SIZE: [u32; 2] = [256, 192];
 

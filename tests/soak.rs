@@ -5,10 +5,9 @@
 //! objects throughout. CI runs 300 frames with validation on.
 //!
 //! The long run is `WATERLINE_SOAK_FRAMES=10000 WATERLINE_SOAK_VALIDATE=0`:
-//! over 10 000 frames the validation layer's own bookkeeping grew the
-//! resident set by one step of 4.5 MiB (3.6 %) near frame 4 000 and then
-//! stayed flat, while without the layer it stayed within 1.2 % throughout
-//! (README).
+//! over that many frames the validation layer's own bookkeeping grows the
+//! process's resident set, so the long run leaves the layer out to measure
+//! the renderer alone (its figures: docs/measurements-2026-12-16.md, "Soaks").
 
 mod common;
 

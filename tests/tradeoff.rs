@@ -97,8 +97,8 @@ fn tradeoff_reports_every_method() {
         error("dbs"),
         error("typical")
     );
-    // The bar on harbor, here on the test scene (measured: 0.05
-    // against 1.14 map pixels).
+    // The bar on harbor, here on the test scene (what it measured:
+    // docs/measurements-2026-12-16.md, "Figures the tests print").
     assert!(
         error("march") < 0.25 * error("dbs"),
         "the march ({}) is not four times as accurate as DBS ({})",

@@ -1,4 +1,4 @@
-// The optics of the README ("What is computed, and where"), once in GLSL. The same functions are in
+// The optics of docs/DESIGN.md, once in GLSL. The same functions are in
 // src/optics.rs; tests run these on the GPU and compare.
 
 // Distance from the water plane to `point` along the eye ray through it

@@ -10,8 +10,9 @@ use crate::views::Views;
 /// How many boxes around where the scene places its objects the march's
 /// pipeline bakes in (`BOX(0)` to `BOX(23)` in
 /// `shaders-glsl/lib/reflected_bounds.glsl`; `tests/layout.rs` holds the
-/// two to each other). The choice is measured in the README ("The march's
-/// bounds are what make it affordable").
+/// two to each other). The choice is measured in
+/// docs/measurements-2026-12-16.md ("The march's bounds are what make it
+/// affordable").
 pub const MARCH_BOXES: usize = 24;
 /// How many boxes around the objects a frame moves it reads from the
 /// frame's uniforms (`moved_box` in `shaders-glsl/lib/frame.glsl`).
