@@ -91,26 +91,63 @@ pub fn submit_once(gpu: &Gpu, record: impl FnOnce(vk::CommandBuffer) -> Result<(
     result
 }
 
-/// One image layout transition with the stages and accesses on both sides.
+/// One side of an image barrier: the layout the image is in, and the stage
+/// and access that use it there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Use {
+    pub layout: vk::ImageLayout,
+    pub stage: vk::PipelineStageFlags,
+    pub access: vk::AccessFlags,
+}
+
+impl Use {
+    pub const fn new(layout: vk::ImageLayout, stage: vk::PipelineStageFlags, access: vk::AccessFlags) -> Use {
+        Use { layout, stage, access }
+    }
+
+    /// Before anything: the contents are discarded.
+    pub const NOTHING: Use =
+        Use::new(vk::ImageLayout::UNDEFINED, vk::PipelineStageFlags::TOP_OF_PIPE, vk::AccessFlags::empty());
+    pub const TRANSFER_WRITE: Use = Use::new(
+        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+        vk::PipelineStageFlags::TRANSFER,
+        vk::AccessFlags::TRANSFER_WRITE,
+    );
+    pub const TRANSFER_READ: Use = Use::new(
+        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+        vk::PipelineStageFlags::TRANSFER,
+        vk::AccessFlags::TRANSFER_READ,
+    );
+    /// Sampled by a fragment shader.
+    pub const FRAGMENT_READ: Use = Use::new(
+        vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        vk::PipelineStageFlags::FRAGMENT_SHADER,
+        vk::AccessFlags::SHADER_READ,
+    );
+    /// Written as a storage image by a compute shader.
+    pub const COMPUTE_WRITE: Use =
+        Use::new(vk::ImageLayout::GENERAL, vk::PipelineStageFlags::COMPUTE_SHADER, vk::AccessFlags::SHADER_WRITE);
+    /// Read as a storage image by a compute shader.
+    pub const COMPUTE_READ: Use =
+        Use::new(vk::ImageLayout::GENERAL, vk::PipelineStageFlags::COMPUTE_SHADER, vk::AccessFlags::SHADER_READ);
+}
+
+/// One image layout transition, from one use to the next.
 #[derive(Clone, Copy, Debug)]
 pub struct ImageBarrier {
     pub image: vk::Image,
     pub format: vk::Format,
-    pub old_layout: vk::ImageLayout,
-    pub new_layout: vk::ImageLayout,
-    pub src_stage: vk::PipelineStageFlags,
-    pub src_access: vk::AccessFlags,
-    pub dst_stage: vk::PipelineStageFlags,
-    pub dst_access: vk::AccessFlags,
+    pub from: Use,
+    pub to: Use,
 }
 
 pub fn image_barrier(gpu: &Gpu, cmd: vk::CommandBuffer, b: ImageBarrier) {
     let barrier = vk::ImageMemoryBarrier::default()
         .image(b.image)
-        .old_layout(b.old_layout)
-        .new_layout(b.new_layout)
-        .src_access_mask(b.src_access)
-        .dst_access_mask(b.dst_access)
+        .old_layout(b.from.layout)
+        .new_layout(b.to.layout)
+        .src_access_mask(b.from.access)
+        .dst_access_mask(b.to.access)
         .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
         .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
         .subresource_range(full_range(b.format));
@@ -118,8 +155,8 @@ pub fn image_barrier(gpu: &Gpu, cmd: vk::CommandBuffer, b: ImageBarrier) {
     unsafe {
         gpu.device.cmd_pipeline_barrier(
             cmd,
-            b.src_stage,
-            b.dst_stage,
+            b.from.stage,
+            b.to.stage,
             vk::DependencyFlags::empty(),
             &[],
             &[],

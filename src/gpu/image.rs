@@ -4,6 +4,7 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
+use super::commands::{ImageBarrier, Use};
 use super::format::{full_range, texel_size};
 use super::{Gpu, Owned};
 use crate::error::{Error, Result, VkResultExt};
@@ -32,6 +33,11 @@ pub struct Image {
 }
 
 impl Image {
+    /// The barrier that moves this image from one use to the next.
+    pub fn barrier(&self, from: Use, to: Use) -> ImageBarrier {
+        ImageBarrier { image: self.image, format: self.format, from, to }
+    }
+
     pub fn new(gpu: &Gpu, desc: &ImageDesc) -> Result<Image> {
         if desc.extent.width == 0
             || desc.extent.height == 0
@@ -160,21 +166,8 @@ pub fn upload_rgba8(gpu: &Gpu, name: &str, width: u32, height: u32, pixels: &[u8
     )?;
     staging.write(0, pixels)?;
     super::commands::submit_once(gpu, |cmd| {
-        use super::commands::{image_barrier, ImageBarrier};
-        image_barrier(
-            gpu,
-            cmd,
-            ImageBarrier {
-                image: image.image,
-                format: image.format,
-                old_layout: vk::ImageLayout::UNDEFINED,
-                new_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
-                src_access: vk::AccessFlags::empty(),
-                dst_stage: vk::PipelineStageFlags::TRANSFER,
-                dst_access: vk::AccessFlags::TRANSFER_WRITE,
-            },
-        );
+        use super::commands::image_barrier;
+        image_barrier(gpu, cmd, image.barrier(Use::NOTHING, Use::TRANSFER_WRITE));
         let region = vk::BufferImageCopy::default()
             .image_subresource(vk::ImageSubresourceLayers {
                 aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -193,20 +186,7 @@ pub fn upload_rgba8(gpu: &Gpu, name: &str, width: u32, height: u32, pixels: &[u8
                 &[region],
             )
         };
-        image_barrier(
-            gpu,
-            cmd,
-            ImageBarrier {
-                image: image.image,
-                format: image.format,
-                old_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::TRANSFER_WRITE,
-                dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
-                dst_access: vk::AccessFlags::SHADER_READ,
-            },
-        );
+        image_barrier(gpu, cmd, image.barrier(Use::TRANSFER_WRITE, Use::FRAGMENT_READ));
         Ok(())
     })?;
     Ok(image)

@@ -3,7 +3,7 @@
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use super::commands::{image_barrier, submit_once, CommandContext, ImageBarrier};
+use super::commands::{image_barrier, submit_once, CommandContext, Use};
 use super::format::texel_size;
 use super::{Buffer, BufferDesc, Gpu, Image};
 use crate::error::{Error, Result};
@@ -68,16 +68,10 @@ fn record_copy(gpu: &Gpu, cmd: vk::CommandBuffer, image: &Image, layout: vk::Ima
     image_barrier(
         gpu,
         cmd,
-        ImageBarrier {
-            image: image.image,
-            format: image.format,
-            old_layout: layout,
-            new_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-            src_access: vk::AccessFlags::MEMORY_WRITE,
-            dst_stage: vk::PipelineStageFlags::TRANSFER,
-            dst_access: vk::AccessFlags::TRANSFER_READ,
-        },
+        image.barrier(
+            Use::new(layout, vk::PipelineStageFlags::ALL_COMMANDS, vk::AccessFlags::MEMORY_WRITE),
+            Use::TRANSFER_READ,
+        ),
     );
     let region = vk::BufferImageCopy::default()
         .image_subresource(vk::ImageSubresourceLayers {
@@ -100,16 +94,10 @@ fn record_copy(gpu: &Gpu, cmd: vk::CommandBuffer, image: &Image, layout: vk::Ima
     image_barrier(
         gpu,
         cmd,
-        ImageBarrier {
-            image: image.image,
-            format: image.format,
-            old_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            new_layout: layout,
-            src_stage: vk::PipelineStageFlags::TRANSFER,
-            src_access: vk::AccessFlags::empty(),
-            dst_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-            dst_access: vk::AccessFlags::empty(),
-        },
+        image.barrier(
+            Use::new(vk::ImageLayout::TRANSFER_SRC_OPTIMAL, vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::empty()),
+            Use::new(layout, vk::PipelineStageFlags::ALL_COMMANDS, vk::AccessFlags::empty()),
+        ),
     );
 }
 

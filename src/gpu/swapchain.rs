@@ -8,7 +8,7 @@
 use ash::vk;
 use raw_window_handle::{RawDisplayHandle, RawWindowHandle};
 
-use super::commands::{image_barrier, submit_once, CommandContext, ImageBarrier};
+use super::commands::{image_barrier, submit_once, CommandContext, ImageBarrier, Use};
 use super::descriptors::Resource;
 use super::{Buffer, BufferDesc, Gpu, Image, ImageDesc, Owned};
 use crate::error::{Error, Result, VkResultExt};
@@ -34,6 +34,12 @@ pub struct BlitSource {
     pub layout: vk::ImageLayout,
     pub extent: vk::Extent2D,
     pub rect: [u32; 4],
+}
+
+impl BlitSource {
+    fn barrier(&self, from: Use, to: Use) -> ImageBarrier {
+        ImageBarrier { image: self.image, format: self.format, from, to }
+    }
 }
 
 /// What `present` did.
@@ -313,12 +319,8 @@ impl Presenter {
             ImageBarrier {
                 image,
                 format: self.format,
-                old_layout: vk::ImageLayout::UNDEFINED,
-                new_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::empty(),
-                dst_stage: vk::PipelineStageFlags::TRANSFER,
-                dst_access: vk::AccessFlags::TRANSFER_WRITE,
+                from: Use::new(vk::ImageLayout::UNDEFINED, vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::empty()),
+                to: Use::TRANSFER_WRITE,
             },
         );
         let range = super::format::full_range(self.format);
@@ -335,16 +337,7 @@ impl Presenter {
         image_barrier(
             gpu,
             cmd,
-            ImageBarrier {
-                image,
-                format: self.format,
-                old_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                new_layout: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::TRANSFER_WRITE,
-                dst_stage: vk::PipelineStageFlags::TRANSFER,
-                dst_access: vk::AccessFlags::TRANSFER_WRITE,
-            },
+            ImageBarrier { image, format: self.format, from: Use::TRANSFER_WRITE, to: Use::TRANSFER_WRITE },
         );
         let layers = vk::ImageSubresourceLayers {
             aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -358,16 +351,14 @@ impl Presenter {
             image_barrier(
                 gpu,
                 cmd,
-                ImageBarrier {
-                    image: encoded.image,
-                    format: encoded.format,
-                    old_layout: vk::ImageLayout::GENERAL,
-                    new_layout: vk::ImageLayout::GENERAL,
-                    src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                    src_access: vk::AccessFlags::SHADER_WRITE,
-                    dst_stage: vk::PipelineStageFlags::TRANSFER,
-                    dst_access: vk::AccessFlags::TRANSFER_READ,
-                },
+                encoded.barrier(
+                    Use::COMPUTE_WRITE,
+                    Use::new(
+                        vk::ImageLayout::GENERAL,
+                        vk::PipelineStageFlags::TRANSFER,
+                        vk::AccessFlags::TRANSFER_READ,
+                    ),
+                ),
             );
             let (w, h) = (encoded.extent.width.min(self.extent.width), encoded.extent.height.min(self.extent.height));
             let corner = vk::Offset3D { x: w as i32, y: h as i32, z: 1 };
@@ -398,12 +389,8 @@ impl Presenter {
                 ImageBarrier {
                     image,
                     format: self.format,
-                    old_layout: layout,
-                    new_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    src_stage: vk::PipelineStageFlags::TRANSFER,
-                    src_access: vk::AccessFlags::TRANSFER_WRITE,
-                    dst_stage: vk::PipelineStageFlags::TRANSFER,
-                    dst_access: vk::AccessFlags::TRANSFER_READ,
+                    from: Use::new(layout, vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_WRITE),
+                    to: Use::TRANSFER_READ,
                 },
             );
             layout = vk::ImageLayout::TRANSFER_SRC_OPTIMAL;
@@ -421,12 +408,16 @@ impl Presenter {
             ImageBarrier {
                 image,
                 format: self.format,
-                old_layout: layout,
-                new_layout: vk::ImageLayout::PRESENT_SRC_KHR,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::TRANSFER_WRITE | vk::AccessFlags::TRANSFER_READ,
-                dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-                dst_access: vk::AccessFlags::empty(),
+                from: Use::new(
+                    layout,
+                    vk::PipelineStageFlags::TRANSFER,
+                    vk::AccessFlags::TRANSFER_WRITE | vk::AccessFlags::TRANSFER_READ,
+                ),
+                to: Use::new(
+                    vk::ImageLayout::PRESENT_SRC_KHR,
+                    vk::PipelineStageFlags::BOTTOM_OF_PIPE,
+                    vk::AccessFlags::empty(),
+                ),
             },
         );
     }
@@ -467,16 +458,14 @@ impl Presenter {
             image_barrier(
                 &gpu,
                 cmd,
-                ImageBarrier {
-                    image: source.image,
-                    format: source.format,
-                    old_layout: source.layout,
-                    new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                    src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-                    src_access: vk::AccessFlags::MEMORY_WRITE,
-                    dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                    dst_access: vk::AccessFlags::SHADER_READ,
-                },
+                source.barrier(
+                    Use::new(source.layout, vk::PipelineStageFlags::ALL_COMMANDS, vk::AccessFlags::MEMORY_WRITE),
+                    Use::new(
+                        vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                        vk::PipelineStageFlags::COMPUTE_SHADER,
+                        vk::AccessFlags::SHADER_READ,
+                    ),
+                ),
             );
             // The last present's blit read it (and was waited for).
             image_barrier(
@@ -485,12 +474,12 @@ impl Presenter {
                 ImageBarrier {
                     image,
                     format,
-                    old_layout: if first { vk::ImageLayout::UNDEFINED } else { vk::ImageLayout::GENERAL },
-                    new_layout: vk::ImageLayout::GENERAL,
-                    src_stage: vk::PipelineStageFlags::TRANSFER,
-                    src_access: vk::AccessFlags::TRANSFER_READ,
-                    dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                    dst_access: vk::AccessFlags::SHADER_WRITE,
+                    from: Use::new(
+                        if first { vk::ImageLayout::UNDEFINED } else { vk::ImageLayout::GENERAL },
+                        vk::PipelineStageFlags::TRANSFER,
+                        vk::AccessFlags::TRANSFER_READ,
+                    ),
+                    to: Use::COMPUTE_WRITE,
                 },
             );
             let groups = [w.div_ceil(8), h.div_ceil(8), 1];
@@ -507,16 +496,14 @@ impl Presenter {
             image_barrier(
                 &gpu,
                 cmd,
-                ImageBarrier {
-                    image: source.image,
-                    format: source.format,
-                    old_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                    new_layout: source.layout,
-                    src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                    src_access: vk::AccessFlags::SHADER_READ,
-                    dst_stage: vk::PipelineStageFlags::TRANSFER,
-                    dst_access: vk::AccessFlags::TRANSFER_READ,
-                },
+                source.barrier(
+                    Use::new(
+                        vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                        vk::PipelineStageFlags::COMPUTE_SHADER,
+                        vk::AccessFlags::SHADER_READ,
+                    ),
+                    Use::new(source.layout, vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_READ),
+                ),
             );
             Ok(())
         })?;

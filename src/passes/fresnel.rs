@@ -5,7 +5,7 @@
 use ash::vk;
 
 use crate::error::Result;
-use crate::gpu::commands::{image_barrier, submit_once, ImageBarrier};
+use crate::gpu::commands::{image_barrier, submit_once, Use};
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::{pipeline, Gpu, Image, ImageDesc};
 
@@ -39,37 +39,11 @@ impl FresnelTable {
         let layout = pipeline::pipeline_layout(gpu, "fresnel layout", &[*set_layout], 16, stage)?;
         let pipeline = pipeline::compute_pipeline(gpu, "fresnel pipeline", "fresnel.comp", *layout)?;
         submit_once(gpu, |cmd| {
-            image_barrier(
-                gpu,
-                cmd,
-                ImageBarrier {
-                    image: image.image,
-                    format: image.format,
-                    old_layout: vk::ImageLayout::UNDEFINED,
-                    new_layout: vk::ImageLayout::GENERAL,
-                    src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
-                    src_access: vk::AccessFlags::empty(),
-                    dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                    dst_access: vk::AccessFlags::SHADER_WRITE,
-                },
-            );
+            image_barrier(gpu, cmd, image.barrier(Use::NOTHING, Use::COMPUTE_WRITE));
             let params = [ior, 0.0f32, 0.0, 0.0];
             let groups = [FRESNEL_TABLE_SIZE.div_ceil(64), 1, 1];
             pipeline::dispatch(gpu, cmd, *pipeline, *layout, set, bytemuck::bytes_of(&params), groups);
-            image_barrier(
-                gpu,
-                cmd,
-                ImageBarrier {
-                    image: image.image,
-                    format: image.format,
-                    old_layout: vk::ImageLayout::GENERAL,
-                    new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                    src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                    src_access: vk::AccessFlags::SHADER_WRITE,
-                    dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
-                    dst_access: vk::AccessFlags::SHADER_READ,
-                },
-            );
+            image_barrier(gpu, cmd, image.barrier(Use::COMPUTE_WRITE, Use::FRAGMENT_READ));
             Ok(())
         })?;
         Ok(FresnelTable { image })

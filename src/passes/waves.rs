@@ -5,7 +5,7 @@
 use ash::vk;
 
 use crate::error::Result;
-use crate::gpu::commands::{image_barrier, ImageBarrier};
+use crate::gpu::commands::{image_barrier, Use};
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::{pipeline, Gpu, Image, ImageDesc, Owned};
 use crate::scene::{Water, MAX_WAVES};
@@ -118,16 +118,14 @@ impl WavesPass {
         image_barrier(
             gpu,
             cmd,
-            ImageBarrier {
-                image: self.height_map.image,
-                format: self.height_map.format,
-                old_layout: vk::ImageLayout::UNDEFINED,
-                new_layout: vk::ImageLayout::GENERAL,
-                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::empty(),
-                dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                dst_access: vk::AccessFlags::SHADER_WRITE,
-            },
+            self.height_map.barrier(
+                Use::new(
+                    vk::ImageLayout::UNDEFINED,
+                    vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::TRANSFER,
+                    vk::AccessFlags::empty(),
+                ),
+                Use::COMPUTE_WRITE,
+            ),
         );
         pipeline::dispatch(
             gpu,
@@ -138,34 +136,19 @@ impl WavesPass {
             bytemuck::bytes_of(&push),
             [groups, groups, 1],
         );
-        image_barrier(
-            gpu,
-            cmd,
-            ImageBarrier {
-                image: self.height_map.image,
-                format: self.height_map.format,
-                old_layout: vk::ImageLayout::GENERAL,
-                new_layout: vk::ImageLayout::GENERAL,
-                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                src_access: vk::AccessFlags::SHADER_WRITE,
-                dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                dst_access: vk::AccessFlags::SHADER_READ,
-            },
-        );
+        image_barrier(gpu, cmd, self.height_map.barrier(Use::COMPUTE_WRITE, Use::COMPUTE_READ));
         // The normal map: last frame's water pass (and any readback) has read it.
         image_barrier(
             gpu,
             cmd,
-            ImageBarrier {
-                image: self.normal_map.image,
-                format: self.normal_map.format,
-                old_layout: vk::ImageLayout::UNDEFINED,
-                new_layout: vk::ImageLayout::GENERAL,
-                src_stage: vk::PipelineStageFlags::FRAGMENT_SHADER | vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::empty(),
-                dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                dst_access: vk::AccessFlags::SHADER_WRITE,
-            },
+            self.normal_map.barrier(
+                Use::new(
+                    vk::ImageLayout::UNDEFINED,
+                    vk::PipelineStageFlags::FRAGMENT_SHADER | vk::PipelineStageFlags::TRANSFER,
+                    vk::AccessFlags::empty(),
+                ),
+                Use::COMPUTE_WRITE,
+            ),
         );
         let params = [self.texel_size, 0.0f32, 0.0, 0.0];
         pipeline::dispatch(
@@ -177,19 +160,6 @@ impl WavesPass {
             bytemuck::bytes_of(&params),
             [groups, groups, 1],
         );
-        image_barrier(
-            gpu,
-            cmd,
-            ImageBarrier {
-                image: self.normal_map.image,
-                format: self.normal_map.format,
-                old_layout: vk::ImageLayout::GENERAL,
-                new_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                src_access: vk::AccessFlags::SHADER_WRITE,
-                dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
-                dst_access: vk::AccessFlags::SHADER_READ,
-            },
-        );
+        image_barrier(gpu, cmd, self.normal_map.barrier(Use::COMPUTE_WRITE, Use::FRAGMENT_READ));
     }
 }
