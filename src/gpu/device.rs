@@ -14,6 +14,7 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use ash::{ext, vk};
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, Allocator, AllocatorCreateDesc};
 
+use super::validation::{debug_callback, ValidationLog};
 use crate::error::{Error, Result, VkResultExt};
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
@@ -38,28 +39,6 @@ impl GpuOptions {
     pub fn from_env(validate: bool, device_name: Option<String>) -> Self {
         let env = std::env::var("WATERLINE_VALIDATE").map(|v| v != "0").unwrap_or(false);
         GpuOptions { validate: validate || env, device_name, surface_extensions: Vec::new() }
-    }
-}
-
-/// What the validation layer said, shared with the debug messenger callback.
-/// It can outlive the context, to read what the layer said while the device
-/// was destroyed.
-#[derive(Default)]
-pub struct ValidationLog {
-    errors: Mutex<Vec<String>>,
-    closed: AtomicBool,
-}
-
-impl ValidationLog {
-    /// The errors reported so far.
-    pub fn errors(&self) -> Vec<String> {
-        self.errors.lock().map(|e| e.clone()).unwrap_or_default()
-    }
-
-    /// Whether the context that writes this log is gone (device and
-    /// messenger destroyed), so that nothing more will be added.
-    pub fn closed(&self) -> bool {
-        self.closed.load(Ordering::Acquire)
     }
 }
 
@@ -115,48 +94,21 @@ pub struct Context {
     debug_utils_instance: Option<ext::debug_utils::Instance>,
     debug_utils_device: Option<ext::debug_utils::Device>,
     messenger: vk::DebugUtilsMessengerEXT,
-    log: Arc<ValidationLog>,
+    pub(super) log: Arc<ValidationLog>,
     /// Vulkan objects and allocations made through the gpu layer and not
     /// yet dropped.
-    live: AtomicUsize,
+    pub(super) live: AtomicUsize,
     /// Creations through the gpu layer so far.
-    creations: AtomicUsize,
+    pub(super) creations: AtomicUsize,
     /// Fault injection: 0 when off, else one more than the creations that
     /// still succeed before one fails.
-    fail_countdown: AtomicUsize,
+    pub(super) fail_countdown: AtomicUsize,
     /// Fault injection: 0 when off, else one more than the submissions that
     /// still succeed before the device is taken as lost.
-    lose_countdown: AtomicUsize,
+    pub(super) lose_countdown: AtomicUsize,
     /// Whether an injected creation failure is an out-of-device-memory
     /// error rather than `Error::Injected`.
-    fail_as_out_of_memory: AtomicBool,
-}
-
-unsafe extern "system" fn debug_callback(
-    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
-    _types: vk::DebugUtilsMessageTypeFlagsEXT,
-    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
-    user_data: *mut c_void,
-) -> vk::Bool32 {
-    // SAFETY: the layer passes valid callback data; user_data is the
-    // `ValidationLog` that the context keeps alive until the messenger is destroyed.
-    let (message, log) = unsafe {
-        let message = if data.is_null() || (*data).p_message.is_null() {
-            String::from("(no message)")
-        } else {
-            CStr::from_ptr((*data).p_message).to_string_lossy().into_owned()
-        };
-        (message, &*(user_data as *const ValidationLog))
-    };
-    if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
-        eprintln!("validation error: {message}");
-        if let Ok(mut errors) = log.errors.lock() {
-            errors.push(message);
-        }
-    } else if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::WARNING) {
-        eprintln!("validation warning: {message}");
-    }
-    vk::FALSE
+    pub(super) fail_as_out_of_memory: AtomicBool,
 }
 
 fn device_kind_rank(kind: vk::PhysicalDeviceType) -> u32 {
@@ -508,96 +460,9 @@ impl Context {
         unsafe { self.device.device_wait_idle() }.vk("vkDeviceWaitIdle")
     }
 
-    /// Every creation through the gpu layer passes here before calling
-    /// Vulkan: it counts the creation, or fails it when a fault is injected.
-    pub(crate) fn creating(&self, kind: &'static str, name: &str) -> Result<()> {
-        if self.fail_countdown.load(Ordering::Relaxed) != 0 {
-            let left = self.fail_countdown.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |n| n.checked_sub(1));
-            if left == Ok(1) {
-                if self.fail_as_out_of_memory.load(Ordering::Relaxed) {
-                    return Err(Error::OutOfMemory { call: "an allocation (injected)", kind: "device" });
-                }
-                return Err(Error::Injected(format!("{kind} '{name}'")));
-            }
-        }
-        self.creations.fetch_add(1, Ordering::Relaxed);
-        Ok(())
-    }
-
-    /// Counts an object or allocation made (after `creating` and a successful call).
-    pub(crate) fn object_made(&self) {
-        self.live.fetch_add(1, Ordering::Relaxed);
-    }
-
-    /// Counts an object or allocation freed.
-    pub(crate) fn object_freed(&self) {
-        self.live.fetch_sub(1, Ordering::Relaxed);
-    }
-
-    /// Vulkan objects and allocations made through the gpu layer that are
-    /// still alive (descriptor sets, freed with their pool, are not counted).
-    pub fn live_objects(&self) -> usize {
-        self.live.load(Ordering::Relaxed)
-    }
-
     /// Allocations that gpu-allocator holds.
     pub fn live_allocations(&self) -> usize {
         self.allocator().generate_report().allocations.len()
-    }
-
-    /// Creations through the gpu layer since the context was made.
-    #[doc(hidden)]
-    pub fn creations(&self) -> usize {
-        self.creations.load(Ordering::Relaxed)
-    }
-
-    /// Test hook: after `n` more creations through the gpu layer, the next
-    /// one fails with `Error::Injected` (once; later ones succeed). `None`
-    /// turns it off.
-    #[doc(hidden)]
-    pub fn fail_after(&self, n: Option<usize>) {
-        self.fail_as_out_of_memory.store(false, Ordering::Relaxed);
-        self.fail_countdown.store(n.map_or(0, |n| n.saturating_add(1)), Ordering::Relaxed);
-    }
-
-    /// Test hook: as `fail_after`, but the failure is the device running
-    /// out of memory (`Error::OutOfMemory`).
-    #[doc(hidden)]
-    pub fn out_of_memory_after(&self, n: Option<usize>) {
-        self.fail_after(n);
-        self.fail_as_out_of_memory.store(n.is_some(), Ordering::Relaxed);
-    }
-
-    /// Test hook: after `n` more queue submissions, the next one finds the
-    /// device lost (`Error::DeviceLost`); `None` turns it off.
-    #[doc(hidden)]
-    pub fn lose_device_after(&self, n: Option<usize>) {
-        self.lose_countdown.store(n.map_or(0, |n| n.saturating_add(1)), Ordering::Relaxed);
-    }
-
-    /// The check every queue submission makes first (`lose_device_after`).
-    pub(crate) fn submitting(&self) -> Result<()> {
-        if self.lose_countdown.load(Ordering::Relaxed) != 0 {
-            let left = self.lose_countdown.fetch_update(Ordering::Relaxed, Ordering::Relaxed, |n| n.checked_sub(1));
-            if left == Ok(1) {
-                return Err(Error::DeviceLost { call: "vkQueueSubmit (injected)" });
-            }
-        }
-        Ok(())
-    }
-
-    /// Arms the fault hooks from `WATERLINE_FAULT` (for tests of the
-    /// command line): `device-lost-after:N` submissions or
-    /// `out-of-memory-after:N` creations.
-    pub fn arm_faults_from_env(&self) {
-        let Ok(fault) = std::env::var("WATERLINE_FAULT") else { return };
-        let Some((kind, n)) = fault.split_once(':') else { return };
-        let Ok(n) = n.parse::<usize>() else { return };
-        match kind {
-            "device-lost-after" => self.lose_device_after(Some(n)),
-            "out-of-memory-after" => self.out_of_memory_after(Some(n)),
-            _ => {}
-        }
     }
 
     /// The allocator; a poisoned lock is taken over (its state is only a

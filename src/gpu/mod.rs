@@ -1,5 +1,6 @@
 //! The Vulkan layer: one file per object kind.
 
+pub mod accounting;
 pub mod buffer;
 pub mod commands;
 pub mod descriptors;
@@ -12,8 +13,10 @@ pub mod readback;
 pub mod shaders;
 pub mod swapchain;
 pub mod timestamps;
+pub mod validation;
 
 pub use buffer::{Buffer, BufferDesc};
-pub use device::{Context, DeviceInfo, Gpu, GpuOptions, ValidationLog};
+pub use device::{Context, DeviceInfo, Gpu, GpuOptions};
 pub use image::{Image, ImageDesc};
 pub use owned::{DeviceObject, Owned};
+pub use validation::ValidationLog;
