@@ -11,18 +11,12 @@ use crate::lab::raytrace::SceneTracer;
 use crate::lab::stats;
 use crate::output;
 
-/// Per-method results of the analysis frame.
+/// Per-method results of the analysis frame: the heat map, the colour each
+/// water pixel's lookup read, and the counts (with no FLIP yet).
 pub(super) struct MethodErrors {
-    pub(super) errors_px: Vec<f64>,
     pub(super) heat: image::RgbImage,
     pub(super) colour: Vec<[u8; 3]>,
-    pub(super) band: usize,
-    pub(super) band_sky: usize,
-    pub(super) band_wrong: usize,
-    pub(super) contact: usize,
-    pub(super) contact_sky: usize,
-    pub(super) outside: usize,
-    pub(super) valid: usize,
+    pub(super) counts: Tally,
 }
 
 /// One method's counts, over one viewpoint or pooled over several.
@@ -42,19 +36,9 @@ pub(super) struct Tally {
 }
 
 impl Tally {
+    /// The counts of `errors`, with its FLIP mean over its water pixels.
     pub(super) fn of(errors: &MethodErrors, flip_mean: f64, water_pixels: usize) -> Tally {
-        Tally {
-            errors_px: errors.errors_px.clone(),
-            band: errors.band,
-            band_sky: errors.band_sky,
-            band_wrong: errors.band_wrong,
-            contact: errors.contact,
-            contact_sky: errors.contact_sky,
-            outside: errors.outside,
-            valid: errors.valid,
-            flip_sum: flip_mean * water_pixels as f64,
-            flip_pixels: water_pixels,
-        }
+        Tally { flip_sum: flip_mean * water_pixels as f64, flip_pixels: water_pixels, ..errors.counts.clone() }
     }
 
     pub(super) fn add(&mut self, other: &Tally) {
@@ -107,18 +91,7 @@ pub(super) fn method_errors(
     let lut = nv_flip::magma_lut().to_vec();
     let mut heat = image::RgbImage::new(width, height);
     let mut colour = vec![[0u8; 3]; (width * height) as usize];
-    let mut errors = MethodErrors {
-        errors_px: Vec::new(),
-        heat: image::RgbImage::new(1, 1),
-        colour: Vec::new(),
-        band: 0,
-        band_sky: 0,
-        band_wrong: 0,
-        contact: 0,
-        contact_sky: 0,
-        outside: 0,
-        valid: 0,
-    };
+    let mut errors = Tally::default();
     for (&(x, y), truth) in pixels.iter().zip(truths) {
         let Some(truth) = truth else {
             heat.put_pixel(x, y, image::Rgb([40, 40, 60]));
@@ -160,9 +133,7 @@ pub(super) fn method_errors(
             }
         }
     }
-    errors.heat = heat;
-    errors.colour = colour;
-    errors
+    MethodErrors { heat, colour, counts: errors }
 }
 
 /// Mean FLIP error between two images over the listed pixels.
