@@ -28,13 +28,7 @@ pub fn frame_time_svg(title: &str, rows: &[(String, Vec<f64>)]) -> String {
     let height = TOP + ROW * rows.len() as f64 + 50.0;
     let x = |ms: f64| LEFT + (ms - lo) / (hi - lo) * (WIDTH - LEFT - RIGHT);
 
-    let mut s = format!(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{height}" viewBox="0 0 {WIDTH} {height}" font-family="DejaVu Sans, sans-serif" font-size="13">
-<rect width="100%" height="100%" fill="white"/>
-<text x="{LEFT}" y="22" font-size="15">{}</text>
-"#,
-        xml_escape(title)
-    );
+    let mut s = svg_start([WIDTH, height], 13, [LEFT, 22.0], title);
     let step = nice_step(hi - lo);
     let mut tick = (lo / step).ceil() * step;
     let axis_y = TOP + ROW * rows.len() as f64 + 5.0;
@@ -119,13 +113,7 @@ pub fn line_chart_svg(title: &str, x_label: &str, y_label: &str, series: &[(Stri
     let (left, right, top, bottom) = (LEFT, WIDTH - RIGHT - LEGEND, TOP, HEIGHT - 60.0);
     let px = |x: f64| left + (x - x_lo) / (x_hi - x_lo) * (right - left);
     let py = |y: f64| bottom - (y - y_lo) / (y_hi - y_lo) * (bottom - top);
-    let mut s = format!(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="DejaVu Sans, sans-serif" font-size="13">
-<rect width="100%" height="100%" fill="white"/>
-<text x="{LEFT}" y="22" font-size="15">{}</text>
-"#,
-        xml_escape(title)
-    );
+    let mut s = svg_start([WIDTH, HEIGHT], 13, [LEFT, 22.0], title);
     let x_step = nice_step(x_hi - x_lo);
     let mut tick = (x_lo / x_step).ceil() * x_step;
     while tick <= x_hi + 1e-9 * x_step {
@@ -204,6 +192,17 @@ fn format_tick(v: f64, step: f64) -> String {
     } else {
         format!("{v:.2}")
     }
+}
+
+/// An SVG's opening: its size, a white ground and its title at `at`.
+fn svg_start(size: [f64; 2], font_size: u32, at: [f64; 2], title: &str) -> String {
+    let ([w, h], [x, y], title) = (size, at, xml_escape(title));
+    format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, sans-serif" font-size="{font_size}">
+<rect width="100%" height="100%" fill="white"/>
+<text x="{x}" y="{y}" font-size="15">{title}</text>
+"#
+    )
 }
 
 fn xml_escape(s: &str) -> String {
@@ -329,13 +328,7 @@ pub fn pareto_svg(title: &str, points: &[(String, f64, f64, bool)]) -> String {
     let (y_lo, y_hi) = if y_hi > y_lo { (y_lo, y_hi) } else { (y_lo - 1.0, y_hi + 1.0) };
     let px = |x: f64| left + (x - x_lo) / (x_hi - x_lo) * (w - left - right);
     let py = |y: f64| top + (y_hi - y.log10()) / (y_hi - y_lo) * (h - top - bottom);
-    let mut s = format!(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, sans-serif" font-size="12">
-<rect width="100%" height="100%" fill="white"/>
-<text x="{left}" y="24" font-size="15">{}</text>
-"#,
-        xml_escape(title)
-    );
+    let mut s = svg_start([w, h], 12, [left, 24.0], title);
     let step = nice_step(x_hi - x_lo);
     let mut tick = (x_lo / step).ceil() * step;
     while tick <= x_hi {
