@@ -367,6 +367,14 @@ fn an_empty_model_path_names_the_field() {
     assert_error(&run, &["empty_model.toml", "objects[0] ('post').model is empty"]);
 }
 
+/// The water reaches the horizon: a scene that still gives it a rectangle
+/// is told to remove the key, not silently drawn without it.
+#[test]
+fn the_water_rectangle_keys_are_refused() {
+    let run = render_scene("water_extent", "water_extent.toml");
+    assert_error(&run, &["water_extent.toml", "water.extent", "reaches the horizon", "remove water.centre"]);
+}
+
 #[test]
 fn an_absurd_typical_constant_is_refused() {
     let run = render_scene("absurd_typical_k", "absurd_typical_k.toml");
