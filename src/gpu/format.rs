@@ -1,5 +1,5 @@
 //! What the gpu layer knows of image formats: a format's aspect, its texel
-//! size, and the subresource range of a whole single-level image.
+//! size, and the subresources of a whole single-level colour image.
 
 use ash::vk;
 
@@ -30,4 +30,21 @@ pub fn full_range(format: vk::Format) -> vk::ImageSubresourceRange {
         base_array_layer: 0,
         layer_count: 1,
     }
+}
+
+/// The one layer of a single-level colour image, for copies and blits.
+pub const COLOUR_LAYER: vk::ImageSubresourceLayers = vk::ImageSubresourceLayers {
+    aspect_mask: vk::ImageAspectFlags::COLOR,
+    mip_level: 0,
+    base_array_layer: 0,
+    layer_count: 1,
+};
+
+/// A copy between a tightly packed buffer and a whole colour image of `extent`.
+pub fn whole_image_copy(extent: vk::Extent2D) -> vk::BufferImageCopy {
+    vk::BufferImageCopy::default().image_subresource(COLOUR_LAYER).image_extent(vk::Extent3D {
+        width: extent.width,
+        height: extent.height,
+        depth: 1,
+    })
 }

@@ -168,14 +168,7 @@ pub fn upload_rgba8(gpu: &Gpu, name: &str, width: u32, height: u32, pixels: &[u8
     super::commands::submit_once(gpu, |cmd| {
         use super::commands::image_barrier;
         image_barrier(gpu, cmd, image.barrier(Use::NOTHING, Use::TRANSFER_WRITE));
-        let region = vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers {
-                aspect_mask: vk::ImageAspectFlags::COLOR,
-                mip_level: 0,
-                base_array_layer: 0,
-                layer_count: 1,
-            })
-            .image_extent(vk::Extent3D { width, height, depth: 1 });
+        let region = super::format::whole_image_copy(vk::Extent2D { width, height });
         // SAFETY: the staging buffer holds width*height RGBA8 texels.
         unsafe {
             gpu.device.cmd_copy_buffer_to_image(

@@ -73,14 +73,7 @@ fn record_copy(gpu: &Gpu, cmd: vk::CommandBuffer, image: &Image, layout: vk::Ima
             Use::TRANSFER_READ,
         ),
     );
-    let region = vk::BufferImageCopy::default()
-        .image_subresource(vk::ImageSubresourceLayers {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
-            mip_level: 0,
-            base_array_layer: 0,
-            layer_count: 1,
-        })
-        .image_extent(vk::Extent3D { width: image.extent.width, height: image.extent.height, depth: 1 });
+    let region = super::format::whole_image_copy(image.extent);
     // SAFETY: the buffer holds the whole image.
     unsafe {
         gpu.device.cmd_copy_image_to_buffer(

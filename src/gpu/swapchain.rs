@@ -339,12 +339,7 @@ impl Presenter {
             cmd,
             ImageBarrier { image, format: self.format, from: Use::TRANSFER_WRITE, to: Use::TRANSFER_WRITE },
         );
-        let layers = vk::ImageSubresourceLayers {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
-            mip_level: 0,
-            base_array_layer: 0,
-            layer_count: 1,
-        };
+        let layers = super::format::COLOUR_LAYER;
         if let Some(encoded) = self.encoded.as_ref().filter(|_| self.encoded_ready) {
             // `encode` finished in an earlier submission the host waited for;
             // make its writes visible to the blit.
