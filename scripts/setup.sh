@@ -48,3 +48,4 @@ if ! command -v cargo >/dev/null 2>&1; then
   exit 1
 fi
 echo "setup: system packages present"
+bash scripts/fetch-gltf-samples.sh

@@ -9,16 +9,18 @@
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in vec2 texcoord;
+layout(location = 3) in vec3 vertex_colour;  // linear; white without vertex colours
 
 layout(push_constant) uniform Draw {
     mat4 model;          // object to eye-relative world
     mat3 normal_matrix;  // inverse transpose of the model's linear part
-    vec4 colour;         // rgb: albedo, a: 1 when the material has a texture
+    vec4 colour;         // rgb: albedo, a: 1 when textured + 2 when unlit
 } draw;
 
 layout(location = 0) out vec3 out_position;  // eye-relative; mirrored in the reflection pass
 layout(location = 1) out vec3 out_normal;    // world normal (of the real, unmirrored surface)
 layout(location = 2) out vec2 out_texcoord;
+layout(location = 3) out vec3 out_vertex_colour;
 
 #if defined(PASS_REFLECTION) || defined(PASS_REFRACTION)
 out gl_PerVertex { vec4 gl_Position; float gl_ClipDistance[1]; };
@@ -28,6 +30,7 @@ void main() {
     vec3 world = (draw.model * vec4(position, 1.0)).xyz;
     out_normal = draw.normal_matrix * normal;
     out_texcoord = texcoord;
+    out_vertex_colour = vertex_colour;
 #if defined(PASS_REFLECTION)
     // The clip plane keeps what stands above the water; M mirrors it below.
     gl_ClipDistance[0] = world.y - water_height();

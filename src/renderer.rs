@@ -521,8 +521,17 @@ fn check_memory(gpu: &Gpu, scene: &Scene, layout: &MapLayout, options: &Renderer
         .iter()
         .map(|m| (m.vertices.len() * std::mem::size_of::<crate::scene::MeshVertex>() + m.indices.len() * 4) as u64)
         .sum();
-    let textures: u64 =
-        scene.objects.iter().filter_map(|o| o.texture.as_ref()).map(|t| t.width() as u64 * t.height() as u64 * 4).sum();
+    let textures: u64 = {
+        // Each shared texture once, as the geometry uploads it.
+        let mut seen = std::collections::HashSet::new();
+        scene
+            .objects
+            .iter()
+            .filter_map(|o| o.texture.as_ref())
+            .filter(|t| seen.insert(std::sync::Arc::as_ptr(t)))
+            .map(|t| t.width() as u64 * t.height() as u64 * 4)
+            .sum()
+    };
     let device = output * (8 + depth + if options.analysis { 16 } else { 0 } + distance + depth)
         + reflection * (distance + depth)
         + meshes

@@ -12,6 +12,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+#[path = "bad_input/gltf.rs"]
+mod gltf;
 #[path = "bad_input/paths.rs"]
 mod paths;
 

@@ -4,28 +4,7 @@
 
 mod common;
 
-use waterline::gpu::readback::FloatImage;
 use waterline::Method;
-
-/// The band along the waterline: water pixels whose unperturbed lookup sees
-/// geometry within this distance (d at uv0), i.e. close to the base.
-const BAND_DISTANCE: f32 = 0.6;
-
-/// (pixels in the band, of which the lookup sampled sky).
-fn gap_count(analysis: &FloatImage, sky: f32) -> (usize, usize) {
-    let mut band = 0;
-    let mut gaps = 0;
-    for t in &analysis.texels {
-        let (looked_up, unperturbed) = (t[2], t[3]);
-        if unperturbed > 0.0 && unperturbed < BAND_DISTANCE {
-            band += 1;
-            if looked_up >= sky * 0.999 {
-                gaps += 1;
-            }
-        }
-    }
-    (band, gaps)
-}
 
 #[test]
 fn dbs_closes_the_gap_that_typical_leaves_at_the_base_of_a_post() {
@@ -39,7 +18,7 @@ fn dbs_closes_the_gap_that_typical_leaves_at_the_base_of_a_post() {
         let renderer = common::render(&gpu, &scene, method, true);
         let analysis = renderer.read_analysis(&gpu).expect("analysis").expect("analysis was asked for");
         common::assert_finite(&analysis);
-        let (band, gaps) = gap_count(&analysis, renderer.views().sky_distance);
+        let (band, gaps) = common::gap_count(&analysis, renderer.views().sky_distance);
         println!("{method}: {gaps} of {band} pixels along the post's waterline sample sky");
         counts.push((band, gaps));
     }

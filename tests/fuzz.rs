@@ -1,4 +1,4 @@
-//! Fuzzing on stable Rust: the scene and OBJ loaders are fed inputs made by
+//! Fuzzing on stable Rust: the scene, OBJ and glTF loaders are fed inputs made by
 //! mutating the bundled files (lines dropped, repeated or swapped, numbers
 //! replaced by extremes, bytes flipped, the text cut short). Every input
 //! must give a scene or an error whose message names the file, never a
@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
-use waterline::scene::{obj_from_bytes, Scene};
+use waterline::scene::{gltf_from_bytes, obj_from_bytes, Scene};
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -167,6 +167,31 @@ proptest! {
                 prop_assert!(mesh.vertices.iter().all(|v| v.position.iter().all(|c| c.is_finite())));
             }
             Err(e) => prop_assert!(e.to_string().contains(&format!("{model}.obj")), "{e}"),
+        }
+    }
+
+    /// Real glTF files (`scripts/fetch-gltf-samples.sh`), their JSON and
+    /// GLB chunks mutated: a model or an error naming the file, never a
+    /// panic; a model's indices stay within its vertices.
+    #[test]
+    fn mutated_gltf_files_give_a_model_or_an_error(
+        file in prop_oneof![Just("easy-gltf/cube_classic.gltf"), Just("kiss3d/BoxTextured.glb"), Just("easy-gltf/cube.glb")],
+        mutations in proptest::collection::vec(mutation(), 1..4),
+    ) {
+        let path = repo().join("tests/data/gltf").join(file);
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e} (scripts/setup.sh fetches it)", path.display()));
+        let mutated = apply(&bytes, &mutations);
+        match gltf_from_bytes(&path, &mutated) {
+            Ok(model) => {
+                for part in &model.parts {
+                    prop_assert!(part.mesh.indices.iter().all(|&i| (i as usize) < part.mesh.vertices.len()));
+                    prop_assert!(part.mesh.vertices.iter().all(|v| v.position.iter().all(|c| c.is_finite())));
+                }
+            }
+            Err(e) => {
+                let name = Path::new(file).file_name().unwrap().to_string_lossy().into_owned();
+                prop_assert!(e.to_string().contains(&name), "{e}");
+            }
         }
     }
 }

@@ -200,7 +200,7 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<Owned
             }],
         ),
         VertexLayout::Mesh => (
-            vec![vk::VertexInputBindingDescription { binding: 0, stride: 32, input_rate: vk::VertexInputRate::VERTEX }],
+            vec![vk::VertexInputBindingDescription { binding: 0, stride: 44, input_rate: vk::VertexInputRate::VERTEX }],
             vec![
                 vk::VertexInputAttributeDescription {
                     location: 0,
@@ -219,6 +219,12 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<Owned
                     binding: 0,
                     format: vk::Format::R32G32_SFLOAT,
                     offset: 24,
+                },
+                vk::VertexInputAttributeDescription {
+                    location: 3,
+                    binding: 0,
+                    format: vk::Format::R32G32B32_SFLOAT,
+                    offset: 32,
                 },
             ],
         ),

@@ -69,7 +69,8 @@ pub struct DrawPush {
     pub model: [[f32; 4]; 4],
     /// mat3 in std430: three columns padded to vec4.
     pub normal_matrix: [[f32; 4]; 3],
-    /// rgb: albedo, a: 1 when textured.
+    /// rgb: albedo; a: the material's flags, 1 when textured plus 2 when
+    /// unlit (`scene.frag`; the 128 bytes leave no room for another member).
     pub colour: [f32; 4],
 }
 
@@ -170,7 +171,7 @@ impl FrameInputs {
                         normal.y_axis.extend(0.0).into(),
                         normal.z_axis.extend(0.0).into(),
                     ],
-                    colour: v4(o.colour, if o.texture.is_some() { 1.0 } else { 0.0 }),
+                    colour: v4(o.colour, o.texture.is_some() as u32 as f32 + 2.0 * o.unlit as u32 as f32),
                 }
             })
             .collect();

@@ -2,6 +2,9 @@
 //! buffer, the water grid, and each object's material (its texture, or a
 //! white texel) as a descriptor set.
 
+use std::collections::HashMap;
+use std::sync::Arc;
+
 use ash::vk;
 
 use crate::error::Result;
@@ -52,7 +55,12 @@ impl SceneGeometry {
         }
         if vertices.is_empty() {
             // A scene of water alone still binds valid buffers.
-            vertices.push(crate::scene::MeshVertex { position: [0.0; 3], normal: [0.0, 1.0, 0.0], texcoord: [0.0; 2] });
+            vertices.push(crate::scene::MeshVertex {
+                position: [0.0; 3],
+                normal: [0.0, 1.0, 0.0],
+                texcoord: [0.0; 2],
+                colour: [1.0; 3],
+            });
             indices.extend_from_slice(&[0, 0, 0]);
         }
         let vertex_buffer = Buffer::with_data(
@@ -97,18 +105,26 @@ impl SceneGeometry {
             &[(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)],
         )?;
         let mut material_sets = Vec::new();
+        // A texture several objects share (a model's parts, or one file named
+        // twice) is uploaded once.
+        let mut uploaded: HashMap<*const ::image::RgbaImage, vk::ImageView> = HashMap::new();
         for object in &scene.objects {
             let view = match &object.texture {
-                Some(t) => {
-                    textures.push(image::upload_rgba8(
-                        gpu,
-                        &format!("{} texture", object.name),
-                        t.width(),
-                        t.height(),
-                        t.as_raw(),
-                    )?);
-                    textures[textures.len() - 1].view
-                }
+                Some(t) => match uploaded.get(&Arc::as_ptr(t)) {
+                    Some(&view) => view,
+                    None => {
+                        textures.push(image::upload_rgba8(
+                            gpu,
+                            &format!("{} texture", object.name),
+                            t.width(),
+                            t.height(),
+                            t.as_raw(),
+                        )?);
+                        let view = textures[textures.len() - 1].view;
+                        uploaded.insert(Arc::as_ptr(t), view);
+                        view
+                    }
+                },
                 None => textures[0].view,
             };
             let set = descriptors::allocate(gpu, *pool, *material_layout, &format!("{} material", object.name))?;

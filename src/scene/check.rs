@@ -85,12 +85,20 @@ pub(super) fn object_path(path: &Path, key: &str, file: &[ObjectKeyFile], scale:
     for (i, k) in file.iter().enumerate() {
         let field = |f: &str| format!("{key}[{i}].{f}");
         let position = finite3(path, &field("position"), k.position)?;
-        let [x, y, z] = finite3(path, &field("rotation_degrees"), k.rotation_degrees)?.to_array();
-        let rotation =
-            glam::DQuat::from_euler(glam::EulerRot::YXZ, y.to_radians(), x.to_radians(), z.to_radians()).normalize();
+        let rotation = rotation(path, &field("rotation_degrees"), k.rotation_degrees)?;
         keys.push(ObjectKey { time: k.time, position, rotation });
     }
     Ok(Some(ObjectPath { keys, scale }))
+}
+
+/// Degrees about x, y and z as a rotation: yaw (y), then pitch (x), then
+/// roll (z) in the object's own frame.
+pub(super) fn rotation(path: &Path, what: &str, degrees: [f64; 3]) -> Result<glam::DQuat> {
+    let [x, y, z] = finite3(path, what, degrees)?.to_array();
+    if [x, y, z].iter().any(|a| a.abs() > 1e6) {
+        return Err(Error::input(path, format!("{what} = {degrees:?} is beyond 1e6 degrees")));
+    }
+    Ok(glam::DQuat::from_euler(glam::EulerRot::YXZ, y.to_radians(), x.to_radians(), z.to_radians()).normalize())
 }
 
 pub(super) fn check_size(path: &Path, what: &str, size: [u32; 2]) -> Result<()> {

@@ -17,8 +17,29 @@ pub(super) struct SceneFile {
     pub(super) sun: SunFile,
     pub(super) sky: SkyFile,
     pub(super) water: WaterFile,
+    /// A glTF file whose whole scene is geometry, beside or instead of
+    /// `objects`.
+    pub(super) geometry: Option<GeometryFile>,
     #[serde(default)]
     pub(super) objects: Vec<ObjectFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct GeometryFile {
+    pub(super) model: PathBuf,
+    pub(super) position: Option<[f64; 3]>,
+    pub(super) rotation_degrees: Option<[f64; 3]>,
+    pub(super) scale: Option<[f64; 3]>,
+}
+
+/// Which of the geometry file's cameras: its index in the file's
+/// `cameras`, or its name.
+#[derive(Deserialize, Clone, Debug)]
+#[serde(untagged)]
+pub(super) enum CameraChoice {
+    Index(usize),
+    Name(String),
 }
 
 #[derive(Deserialize)]
@@ -27,7 +48,10 @@ pub(super) struct CameraFile {
     /// The still camera; absent when the camera follows `path`.
     pub(super) position: Option<[f64; 3]>,
     pub(super) target: Option<[f64; 3]>,
-    pub(super) fov_y_degrees: f64,
+    /// The geometry file's camera, instead of position and target.
+    pub(super) from_geometry: Option<CameraChoice>,
+    /// Required unless the camera comes from the geometry file.
+    pub(super) fov_y_degrees: Option<f64>,
     pub(super) size: [u32; 2],
     #[serde(default)]
     pub(super) path: Vec<CameraKeyFile>,
@@ -103,8 +127,11 @@ pub(super) struct ObjectFile {
     /// Where the object stands; absent when it follows `path`.
     pub(super) position: Option<[f64; 3]>,
     pub(super) rotation_y_degrees: Option<f64>,
+    /// Degrees about x, y and z, applied as the keyframes' are.
+    pub(super) rotation_degrees: Option<[f64; 3]>,
     pub(super) scale: [f64; 3],
-    pub(super) colour: [f64; 3],
+    /// Multiplies the model's own colours (white when it has none).
+    pub(super) colour: Option<[f64; 3]>,
     pub(super) texture: Option<PathBuf>,
     #[serde(default)]
     pub(super) path: Vec<ObjectKeyFile>,

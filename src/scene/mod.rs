@@ -1,26 +1,34 @@
-//! Scenes: a TOML file naming OBJ models (loaded with tobj) with transforms
-//! and materials, the water, the camera, the sun and the sky. Everything a
+//! Scenes: a TOML file naming OBJ models (loaded with tobj) and glTF models
+//! (with gltf) with transforms and materials, the water, the camera, the sun
+//! and the sky. Everything a
 //! file says is checked here, so that the renderer only sees sane numbers:
 //! each problem is an error naming the file (and the line, for TOML).
 
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use glam::{DMat4, DVec2, DVec3, Vec3};
 
 use crate::error::{Error, Result};
 
 mod bounds;
+mod builder;
 mod check;
 mod file;
+mod gltf;
 mod models;
+mod objects;
 pub mod path;
 
 pub use bounds::{cover, Bounds};
-use check::{camera_path, check_size, colour, finite, finite3, interval, object_path};
+pub use builder::{CameraKeyframe, SceneBuilder, WaterSettings};
+use check::{camera_path, check_size, colour, finite, finite3, interval};
 use file::{parse_scene_file, value_line};
-use models::decode_texture;
-pub use models::{load_obj, obj_from_bytes, read_bounded};
+pub use gltf::{gltf_from_bytes, load_gltf};
+pub use models::{
+    is_gltf, load_model, load_obj, obj_from_bytes, obj_model_from_bytes, read_bounded, Material, Model, ModelCamera,
+    Part,
+};
 use path::{CameraPath, ObjectPath};
 
 // ---------------------------------------------------------------------------
@@ -130,9 +138,13 @@ pub struct MeshVertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
     pub texcoord: [f32; 2],
+    /// Linear RGB multiplying the material's colour (glTF's COLOR_0; white
+    /// for models without vertex colours).
+    pub colour: [f32; 3],
 }
 
-/// A loaded OBJ model (all its shapes merged).
+/// One mesh: an OBJ (its shapes of one material merged) or a glTF
+/// primitive, in its model's frame.
 #[derive(Clone, Debug)]
 pub struct Mesh {
     pub path: PathBuf,
@@ -152,8 +164,12 @@ pub struct Object {
     pub mesh: usize,
     /// Object to world.
     pub transform: DMat4,
+    /// Linear RGB: the scene file's colour times the model's base colour.
     pub colour: Vec3,
-    pub texture: Option<image::RgbaImage>,
+    /// Shared by the objects that use it (a model's parts), uploaded once.
+    pub texture: Option<Arc<image::RgbaImage>>,
+    /// Drawn with its colour as it is, without the sun (KHR_materials_unlit).
+    pub unlit: bool,
     /// World-space bounds of the transformed mesh.
     pub bounds: Bounds,
     /// Where the object moves over time; `transform` and `bounds` are then
@@ -173,8 +189,9 @@ pub struct Scene {
     pub water: Water,
     pub meshes: Vec<Mesh>,
     pub objects: Vec<Object>,
-    /// The texture files the objects were given.
-    pub texture_paths: Vec<PathBuf>,
+    /// The other files the scene was read from: textures, material
+    /// libraries, glTF buffers and images.
+    pub files: Vec<PathBuf>,
     /// The camera over time; `camera` is then its start.
     pub camera_path: Option<CameraPath>,
     /// Bounds of the water under the camera and of the moving objects,
@@ -220,7 +237,7 @@ impl Scene {
     pub fn inputs(&self) -> Vec<PathBuf> {
         let mut paths = vec![self.path.clone()];
         paths.extend(self.meshes.iter().map(|m| m.path.clone()));
-        paths.extend(self.texture_paths.iter().cloned());
+        paths.extend(self.files.iter().cloned());
         paths
     }
 
@@ -248,18 +265,43 @@ impl Scene {
 
     fn from_checked_toml(path: &Path, text: &str) -> Result<Scene> {
         let file = parse_scene_file(path, text)?;
-        let base = path.parent().unwrap_or(Path::new("."));
+        Scene::from_file(path, file, objects::Models::default())
+    }
+
+    /// The scene `file` describes, every value checked; `models` holds the
+    /// models given in code (`SceneBuilder`), the rest are read from files.
+    fn from_file(path: &Path, file: file::SceneFile, mut models: objects::Models) -> Result<Scene> {
         let bad = |message: String| Error::input(path, message);
 
-        let fov_y = finite(path, "camera.fov_y_degrees", file.camera.fov_y_degrees)?.to_radians();
-        let size = file.camera.size;
-        if !(1.0..=170.0).contains(&file.camera.fov_y_degrees) {
-            return Err(bad(format!("camera.fov_y_degrees = {} is outside 1..170", file.camera.fov_y_degrees)));
+        let fov_degrees = match file.camera.fov_y_degrees {
+            Some(degrees) => Some(finite(path, "camera.fov_y_degrees", degrees)?),
+            None if file.camera.from_geometry.is_some() => None,
+            None => {
+                return Err(bad("camera.fov_y_degrees is missing: give the camera's vertical field of view".into()))
+            }
+        };
+        if let Some(degrees) = fov_degrees.filter(|d| !(1.0..=170.0).contains(d)) {
+            return Err(bad(format!("camera.fov_y_degrees = {degrees} is outside 1..170")));
         }
+        let fov_y = fov_degrees.map(f64::to_radians);
+        let size = file.camera.size;
         check_size(path, "camera.size", size)?;
-        let camera_path = camera_path(path, &file.camera, fov_y)?;
-        let camera =
-            match (&camera_path, file.camera.position, file.camera.target) {
+        let camera_path = match fov_y {
+            Some(fov_y) => camera_path(path, &file.camera, fov_y)?,
+            None => None,
+        };
+        let camera = match &file.camera.from_geometry {
+            Some(_)
+                if file.camera.position.is_some() || file.camera.target.is_some() || !file.camera.path.is_empty() =>
+            {
+                return Err(bad(
+                    "camera.from_geometry is given beside camera.position, camera.target or camera.path: give the \
+                     camera one of them"
+                        .into(),
+                ))
+            }
+            Some(choice) => models.geometry_camera(path, file.geometry.as_ref(), choice, fov_y)?,
+            None => match (&camera_path, file.camera.position, file.camera.target) {
                 (Some(_), Some(_), _) | (Some(_), _, Some(_)) => return Err(bad(
                     "camera.position and camera.target are given beside camera.path: give the camera one or the other"
                         .into(),
@@ -268,12 +310,15 @@ impl Scene {
                 (None, Some(position), Some(target)) => Camera {
                     position: finite3(path, "camera.position", position)?,
                     target: finite3(path, "camera.target", target)?,
-                    fov_y,
+                    fov_y: fov_y.expect("the field of view is required without from_geometry"),
                 },
                 (None, _, _) => {
-                    return Err(bad("camera: give position and target, or a path ([[camera.path]] keyframes)".into()))
+                    return Err(bad(
+                        "camera: give position and target, a path ([[camera.path]] keyframes), or from_geometry".into(),
+                    ))
                 }
-            };
+            },
+        };
         if (camera.target - camera.position).length() < 1e-9 {
             return Err(bad("camera.target is the camera position: the view has no direction".into()));
         }
@@ -388,105 +433,13 @@ impl Scene {
             }
         }
 
-        let mut meshes: Vec<Mesh> = Vec::new();
-        let mut mesh_by_path: HashMap<PathBuf, usize> = HashMap::new();
-        let mut objects = Vec::new();
-        let mut texture_paths = Vec::new();
-        for (i, o) in file.objects.iter().enumerate() {
-            let field = |f: &str| format!("objects[{i}] ('{}').{f}", o.name);
-            let scale = finite3(path, &field("scale"), o.scale)?;
-            if scale.abs().min_element() < 1e-9 {
-                return Err(bad(format!("{} = {:?} has a zero component", field("scale"), o.scale)));
-            }
-            let object_path = object_path(path, &field("path"), &o.path, scale)?;
-            let (position, rotation) = match (&object_path, o.position, o.rotation_y_degrees) {
-                (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
-                    return Err(bad(format!(
-                        "{} and {} are given beside {}: give the object one or the other",
-                        field("position"),
-                        field("rotation_y_degrees"),
-                        field("path")
-                    )))
-                }
-                (Some(p), None, None) => (p.keys[0].position, p.keys[0].rotation),
-                (None, Some(position), rotation) => (
-                    finite3(path, &field("position"), position)?,
-                    glam::DQuat::from_rotation_y(
-                        finite(path, &field("rotation_y_degrees"), rotation.unwrap_or(0.0))?.to_radians(),
-                    ),
-                ),
-                (None, None, _) => {
-                    return Err(bad(format!(
-                        "{}: give the object a position, or a path ([[objects.path]] keyframes)",
-                        field("position")
-                    )))
-                }
-            };
-            let colour = colour(path, &field("colour"), o.colour)?;
-            if o.model.as_os_str().is_empty() {
-                return Err(bad(format!("{} is empty: name an OBJ file", field("model"))));
-            }
-            let model_path = base.join(&o.model);
-            if !model_path.exists() {
-                return Err(bad(format!("{} = {}: model file not found", field("model"), model_path.display())));
-            }
-            let mesh = match mesh_by_path.get(&model_path) {
-                Some(&m) => m,
-                None => {
-                    meshes.push(load_obj(&model_path)?);
-                    mesh_by_path.insert(model_path.clone(), meshes.len() - 1);
-                    meshes.len() - 1
-                }
-            };
-            let texture = match &o.texture {
-                None => None,
-                Some(t) => {
-                    let texture_path = base.join(t);
-                    texture_paths.push(texture_path.clone());
-                    let bytes = read_bounded(&texture_path, "texture", MAX_TEXTURE_BYTES)?;
-                    let image = decode_texture(&texture_path, bytes)?;
-                    Some(image.to_rgba8())
-                }
-            };
-            let transform = DMat4::from_scale_rotation_translation(scale, rotation, position);
-            if let Some(object_path) = &object_path {
-                // Over the path: the mesh's own bounds moved (conservative
-                // for a turning object), each sample within reach.
-                let mut local = Bounds::empty();
-                for v in &meshes[mesh].vertices {
-                    local.include(DVec3::from(v.position.map(f64::from)));
-                }
-                let times: Vec<f64> = object_path.keys.iter().map(|k| k.time).collect();
-                for (k, t) in path::sample_times(&times) {
-                    let moved = object_path.at(t);
-                    let mut sampled = Bounds::empty();
-                    local.corners().iter().for_each(|&c| sampled.include(moved.transform_point3(c)));
-                    let reach = sampled.min.abs().max(sampled.max.abs()).max_element();
-                    if reach.is_nan() || reach > MAX_COORDINATE {
-                        return Err(bad(format!(
-                            "{}: at t = {t:.3} s the object reaches {reach:.3e} m from the origin, beyond the \
-                             {MAX_COORDINATE:.0e} m waterline renders",
-                            interval(&field("path"), &times, k)
-                        )));
-                    }
-                    path_bounds.union(&sampled);
-                }
-            }
-            let mut bounds = Bounds::empty();
-            for v in &meshes[mesh].vertices {
-                bounds.include(transform.transform_point3(DVec3::from(v.position.map(f64::from))));
-            }
-            // Written as "not within" so that a NaN reach is refused too.
-            let reach = bounds.min.abs().max(bounds.max.abs()).max_element();
-            if reach.is_nan() || reach > MAX_COORDINATE {
-                return Err(bad(format!(
-                    "{} reaches {:.3e} m from the origin, beyond the {MAX_COORDINATE:.0e} m waterline renders",
-                    field("position/scale"),
-                    bounds.min.abs().max(bounds.max.abs()).max_element()
-                )));
-            }
-            objects.push(Object { name: o.name.clone(), mesh, transform, colour, texture, bounds, path: object_path });
+        if let Some(geometry) = &file.geometry {
+            models.place_geometry(path, geometry)?;
         }
+        for (i, o) in file.objects.iter().enumerate() {
+            models.place_object(path, i, o, &mut path_bounds)?;
+        }
+        let objects::Placed { meshes, objects, files } = models.finish();
 
         let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
         Ok(Scene {
@@ -499,7 +452,7 @@ impl Scene {
             water,
             meshes,
             objects,
-            texture_paths,
+            files,
             camera_path,
             path_bounds,
         })

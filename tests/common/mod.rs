@@ -154,3 +154,24 @@ pub fn mean_abs_difference(a: &image::RgbImage, b: &image::RgbImage) -> f64 {
     let sum: u64 = a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| (*x as i64 - *y as i64).unsigned_abs()).sum();
     sum as f64 / a.as_raw().len() as f64
 }
+
+/// The band along a waterline: water pixels whose unperturbed lookup sees
+/// geometry within this distance (d at uv0), i.e. close to an object's base.
+pub const BAND_DISTANCE: f32 = 0.6;
+
+/// From an analysis readback: (pixels in the band, of which the lookup
+/// sampled sky), the gap between an object and its reflection.
+pub fn gap_count(analysis: &FloatImage, sky: f32) -> (usize, usize) {
+    let mut band = 0;
+    let mut gaps = 0;
+    for t in &analysis.texels {
+        let (looked_up, unperturbed) = (t[2], t[3]);
+        if unperturbed > 0.0 && unperturbed < BAND_DISTANCE {
+            band += 1;
+            if looked_up >= sky * 0.999 {
+                gaps += 1;
+            }
+        }
+    }
+    (band, gaps)
+}

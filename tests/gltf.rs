@@ -1,0 +1,281 @@
+//! glTF and OBJ models as users bring them. Real files written by others
+//! (`scripts/fetch-gltf-samples.sh` puts them in `tests/data/gltf/`; see
+//! `tests/data/gltf-licences.md`) each stand half in the water, rendered
+//! with DBS under validation and compared with committed references (FLIP);
+//! at the base of one, DBS's contact-line gap is at most a tenth of
+//! typical's. Negative scales, cameras, OBJ materials and full rotations
+//! are checked where the answer is known.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use glam::DVec3;
+use waterline::output::colour_image;
+use waterline::scene::{load_model, Scene};
+use waterline::Method;
+
+const SIZE: [u32; 2] = [256, 192];
+/// As for the bundled scenes' references (tests/reference_images.rs).
+const TOLERANCE: f32 = 0.01;
+
+fn sample(file: &str) -> PathBuf {
+    let path = common::repo().join("tests/data/gltf").join(file);
+    assert!(
+        path.is_file(),
+        "{} is missing: scripts/setup.sh fetches it (scripts/fetch-gltf-samples.sh)",
+        path.display()
+    );
+    path
+}
+
+/// The model's bounds in its own frame.
+fn model_bounds(path: &Path) -> (DVec3, DVec3) {
+    let model = load_model(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut min = DVec3::splat(f64::INFINITY);
+    let mut max = DVec3::splat(f64::NEG_INFINITY);
+    for v in model.parts.iter().flat_map(|p| &p.mesh.vertices) {
+        let p = DVec3::from(v.position.map(f64::from));
+        min = min.min(p);
+        max = max.max(p);
+    }
+    (min, max)
+}
+
+/// A scene with `model` scaled to `height` metres and standing with its
+/// middle at the water line, 8 m in front of a camera 1.5 m up; `extra` is
+/// appended to the object's table.
+fn standing_in_water(name: &str, model: &Path, height: f64, extra: &str) -> Scene {
+    let (min, max) = model_bounds(model);
+    let scale = height / (max.y - min.y);
+    let centre = (min + max) * 0.5 * scale;
+    let position = [-centre.x, -centre.y, -8.0 - centre.z];
+    let text = common::scene_header([0.0, 1.5, 0.0], [0.0, 0.2, -8.0], SIZE)
+        + &common::water(common::HARBOR_WAVES)
+        + &format!(
+            "[[objects]]\nname = \"{name}\"\nmodel = {:?}\nposition = {position:?}\nscale = [{scale}, {scale}, {scale}]\n{extra}",
+            model.display().to_string()
+        );
+    common::inline_scene(name, &text)
+}
+
+fn flip_mean(reference: &image::RgbImage, actual: &image::RgbImage) -> f32 {
+    let (w, h) = reference.dimensions();
+    let reference = nv_flip::FlipImageRgb8::with_data(w, h, reference.as_raw());
+    let test = nv_flip::FlipImageRgb8::with_data(w, h, actual.as_raw());
+    let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    nv_flip::FlipPool::from_image(&error).mean()
+}
+
+/// Each real file, at a height that suits it, turned so its front shows.
+const SAMPLES: &[(&str, &str, f64, &str)] = &[
+    ("cube-classic", "easy-gltf/cube_classic.gltf", 2.0, "rotation_degrees = [0.0, 30.0, 0.0]\n"),
+    ("cube-glb", "easy-gltf/cube.glb", 2.0, "rotation_degrees = [0.0, 20.0, 0.0]\n"),
+    ("head", "easy-gltf/head.glb", 2.5, ""),
+    ("box-textured", "kiss3d/BoxTextured.glb", 2.0, "rotation_degrees = [0.0, 35.0, 0.0]\n"),
+    ("box-animated", "kiss3d/BoxAnimated.glb", 2.0, "rotation_degrees = [0.0, 25.0, 0.0]\n"),
+    ("fox", "kiss3d/Fox.glb", 2.0, "rotation_degrees = [0.0, 60.0, 0.0]\n"),
+    ("morph-cube", "kiss3d/AnimatedMorphCube.glb", 2.0, "rotation_degrees = [10.0, 30.0, 0.0]\n"),
+];
+
+#[test]
+fn real_gltf_files_stand_in_the_water_as_their_references_show() {
+    let bless = std::env::var("WATERLINE_BLESS").map(|v| v == "1").unwrap_or(false);
+    let reference_dir = common::repo().join("tests/reference");
+    let output_dir = common::repo().join("tests/output");
+    let gpu = common::gpu();
+    let mut failures = Vec::new();
+    for &(name, file, height, extra) in SAMPLES {
+        let scene = standing_in_water(name, &sample(file), height, extra);
+        let renderer = common::render(&gpu, &scene, Method::DBS, false);
+        let colour = renderer.read_colour(&gpu).expect("colour");
+        drop(renderer);
+        common::assert_finite(&colour);
+        let actual = colour_image(&colour);
+        let reference_path = reference_dir.join(format!("gltf-{name}-dbs.png"));
+        if bless {
+            actual.save(&reference_path).expect("write reference");
+            continue;
+        }
+        let Ok(reference) = image::open(&reference_path) else {
+            common::write_debug_png(&output_dir.join(format!("gltf-{name}-actual.png")), &actual);
+            failures
+                .push(format!("{name}: no reference at {} (WATERLINE_BLESS=1 writes it)", reference_path.display()));
+            continue;
+        };
+        let mean = flip_mean(&reference.to_rgb8(), &actual);
+        println!("{name} ({file}): mean FLIP error {mean:.5} against its reference");
+        if mean > TOLERANCE {
+            common::write_debug_png(&output_dir.join(format!("gltf-{name}-actual.png")), &actual);
+            failures.push(format!("{name}: mean FLIP error {mean:.4} > {TOLERANCE}"));
+        }
+    }
+    common::finish(&gpu);
+    assert!(failures.is_empty(), "glTF renders differ from their references:\n{}", failures.join("\n"));
+}
+
+#[test]
+fn dbs_closes_the_gap_at_the_base_of_a_gltf_model() {
+    let scene =
+        standing_in_water("box-gap", &sample("kiss3d/BoxTextured.glb"), 2.0, "rotation_degrees = [0.0, 35.0, 0.0]\n");
+    let gpu = common::gpu();
+    let mut counts = Vec::new();
+    for method in [Method::TYPICAL, Method::DBS] {
+        let renderer = common::render(&gpu, &scene, method, true);
+        let analysis = renderer.read_analysis(&gpu).expect("analysis").expect("analysis was asked for");
+        common::assert_finite(&analysis);
+        let (band, gaps) = common::gap_count(&analysis, renderer.views().sky_distance);
+        println!("{method}: {gaps} of {band} pixels along the box's waterline sample sky");
+        counts.push((band, gaps));
+    }
+    common::finish(&gpu);
+    let ((band, typical), (_, dbs)) = (counts[0], counts[1]);
+    assert!(band > 100, "the band along the waterline has only {band} pixels");
+    assert!(typical > 50, "typical leaves only {typical} gap pixels: the scene does not show the artefact");
+    assert!(dbs * 10 <= typical, "DBS samples sky at {dbs} pixels, typical at {typical}: more than a tenth");
+}
+
+#[test]
+fn a_real_file_with_lines_and_points_is_refused_naming_the_primitive() {
+    let path = sample("easy-gltf/complete.glb");
+    let e = load_model(&path).expect_err("complete.glb has line and point primitives").to_string();
+    assert!(e.contains("complete.glb") && e.contains("meshes[0].primitives[0]: mode Lines"), "{e}");
+}
+
+#[test]
+fn skins_and_morph_targets_load_in_the_bind_pose() {
+    for file in ["kiss3d/Fox.glb", "kiss3d/AnimatedMorphCube.glb"] {
+        let model = load_model(&sample(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let triangles: usize = model.parts.iter().map(|p| p.mesh.triangle_count()).sum();
+        assert!(triangles > 10, "{file}: {triangles} triangles");
+    }
+}
+
+#[test]
+fn a_gltf_camera_is_the_scene_camera() {
+    // Blender's camera: the node 'Camera' at (7.36, 4.96, 6.93), turned to
+    // look at the cube at the origin, its lens under a -90 degree child.
+    let model = sample("easy-gltf/cube_classic.gltf");
+    let text = common::scene_header([0.0, 1.0, 0.0], [0.0, 0.0, -1.0], SIZE).replace(
+        "position = [0.0, 1.0, 0.0]\ntarget = [0.0, 0.0, -1.0]\nfov_y_degrees = 50.0\n",
+        "from_geometry = 0\n",
+    ) + &common::water("")
+        + &format!("[geometry]\nmodel = {:?}\nposition = [0.0, 0.0, 0.0]\n", model.display().to_string());
+    assert!(text.contains("from_geometry"), "the header's camera lines changed: {text}");
+    let scene = common::inline_scene("gltf-camera", &text);
+    let c = scene.camera;
+    assert!((c.position - DVec3::new(7.3589, 4.9583, 6.9258)).length() < 1e-3, "{:?}", c.position);
+    let forward = (c.target - c.position).normalize();
+    let to_cube = (-c.position).normalize();
+    assert!(forward.dot(to_cube) > 0.99, "the camera looks along {forward}, the cube is along {to_cube}");
+    // Blender's default 50 mm lens on a 36 mm sensor, 16:9: yfov 0.3985 rad.
+    assert!((c.fov_y - 0.3985).abs() < 0.01, "yfov {}", c.fov_y);
+}
+
+/// Writes a glTF of one asymmetric wedge under a node with `node_scale`,
+/// its positions multiplied by `vertex_scale`, and returns its path.
+fn wedge(dir: &Path, name: &str, node_scale: [f32; 3], vertex_scale: [f32; 3]) -> PathBuf {
+    let corners: [[f32; 3]; 4] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.5, 0.0], [0.2, 0.3, 0.8]];
+    let mut bytes = Vec::new();
+    for c in corners {
+        for k in 0..3 {
+            bytes.extend((c[k] * vertex_scale[k]).to_le_bytes());
+        }
+    }
+    // Counter-clockwise seen from outside, for the unmirrored wedge; a
+    // mirrored copy of the vertices gets the opposite order.
+    let mut faces = [[0u16, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
+    if vertex_scale.iter().product::<f32>() < 0.0 {
+        faces.iter_mut().for_each(|f| f.swap(1, 2));
+    }
+    faces.iter().flatten().for_each(|i| bytes.extend(i.to_le_bytes()));
+    let min: Vec<f32> =
+        (0..3).map(|k| corners.iter().map(|c| c[k] * vertex_scale[k]).fold(f32::MAX, f32::min)).collect();
+    let max: Vec<f32> =
+        (0..3).map(|k| corners.iter().map(|c| c[k] * vertex_scale[k]).fold(f32::MIN, f32::max)).collect();
+    let json = serde_json::json!({
+        "asset": { "version": "2.0" },
+        "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "children": [1], "scale": node_scale }, { "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0 }, "indices": 1 }] }],
+        "buffers": [{ "byteLength": bytes.len(), "uri": format!("data:application/octet-stream;base64,{}",
+            base64::Engine::encode(&base64::engine::general_purpose::STANDARD, &bytes)) }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 0, "byteLength": 48 },
+            { "buffer": 0, "byteOffset": 48, "byteLength": 24 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": min, "max": max },
+            { "bufferView": 1, "componentType": 5123, "count": 12, "type": "SCALAR" }
+        ]
+    });
+    let path = dir.join(format!("{name}.gltf"));
+    std::fs::write(&path, serde_json::to_vec(&json).unwrap()).unwrap();
+    path
+}
+
+#[test]
+fn a_negative_node_scale_draws_the_mirror_image_outside_in() {
+    // The same mirrored wedge twice: once by a node scale of -1 in x, once
+    // with its vertices mirrored in the file. With back faces culled, a
+    // winding left unflipped would show the wedge's inside.
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("gltf-negative-scale");
+    std::fs::create_dir_all(&dir).unwrap();
+    let by_node = wedge(&dir, "by-node", [-1.0, 1.0, 1.0], [1.0, 1.0, 1.0]);
+    let by_vertices = wedge(&dir, "by-vertices", [1.0, 1.0, 1.0], [-1.0, 1.0, 1.0]);
+    let unmirrored = wedge(&dir, "unmirrored", [1.0, 1.0, 1.0], [1.0, 1.0, 1.0]);
+    let gpu = common::gpu();
+    let mut images = Vec::new();
+    for path in [&by_node, &by_vertices, &unmirrored] {
+        let text = common::scene_header([0.0, 1.5, 3.0], [0.0, 0.5, 0.0], SIZE)
+            + &common::water("")
+            + &format!(
+                "[[objects]]\nname = \"wedge\"\nmodel = {:?}\nposition = [0.0, -0.4, 0.0]\nscale = [1.5, 1.5, 1.5]\n\
+                 rotation_degrees = [0.0, 200.0, 0.0]\n",
+                path.display().to_string()
+            );
+        let scene = common::inline_scene("wedge", &text);
+        let renderer = common::render(&gpu, &scene, Method::DBS, false);
+        images.push(colour_image(&renderer.read_colour(&gpu).expect("colour")));
+    }
+    common::finish(&gpu);
+    let same = common::mean_abs_difference(&images[0], &images[1]);
+    let other = common::mean_abs_difference(&images[0], &images[2]);
+    println!("mirrored by the node against mirrored in the file: {same:.4}; against unmirrored: {other:.4}");
+    assert!(same < 0.01, "the node-mirrored wedge differs from the file-mirrored one by {same}");
+    assert!(
+        other > 10.0 * same.max(0.01),
+        "the mirrored and unmirrored wedges look alike ({other}): the test sees nothing"
+    );
+}
+
+#[test]
+fn obj_materials_and_full_rotations_are_read() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("obj-materials");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("two.obj"),
+        "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nusemtl red\nf 1 2 3\nusemtl blue\nf 1 3 4\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("two.mtl"), "newmtl red\nKd 0.8 0.1 0.1\nnewmtl blue\nKd 0.1 0.2 0.9\n").unwrap();
+    let model = load_model(&dir.join("two.obj")).expect("two.obj");
+    let colours: Vec<[f32; 3]> = model.parts.iter().map(|p| p.material.colour.to_array()).collect();
+    assert_eq!(colours, vec![[0.8, 0.1, 0.1], [0.1, 0.2, 0.9]]);
+    assert_eq!(model.files, vec![dir.join("two.mtl")]);
+
+    // Turned 90 degrees about x (pitch): the triangle's +y corner goes to +z.
+    let text = common::scene_header([0.0, 3.0, 10.0], [0.0, 0.0, 0.0], SIZE)
+        + &common::water("")
+        + &format!(
+            "[[objects]]\nname = \"two\"\nmodel = {:?}\nposition = [0.0, 1.0, 0.0]\nscale = [1.0, 1.0, 1.0]\n\
+             rotation_degrees = [90.0, 0.0, 0.0]\ncolour = [0.5, 1.0, 1.0]\n",
+            dir.join("two.obj").display().to_string()
+        );
+    let scene = common::inline_scene("two", &text);
+    assert_eq!(scene.objects.len(), 2, "one object per material");
+    assert_eq!(scene.objects[0].colour.to_array(), [0.4, 0.1, 0.1], "the scene's colour tints the material's");
+    let b = &scene.objects[0].bounds;
+    let flat_at_one = (b.min.y - 1.0).abs() < 1e-6 && (b.max.y - 1.0).abs() < 1e-6;
+    assert!((b.max.z - 1.0).abs() < 1e-6 && flat_at_one, "the turned triangle's bounds: {b:?}");
+}
