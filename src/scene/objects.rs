@@ -58,7 +58,7 @@ impl Models {
         for part in &model.parts {
             let at = format!("{} part '{}'", model_path.display(), part.name);
             let m = &part.mesh;
-            if m.indices.is_empty() || m.indices.len() % 3 != 0 {
+            if m.indices.is_empty() || !m.indices.len().is_multiple_of(3) {
                 return Err(bad(format!("{at}: {} indices do not make whole triangles", m.indices.len())));
             }
             if let Some(&i) = m.indices.iter().find(|&&i| i as usize >= m.vertices.len()) {
