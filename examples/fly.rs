@@ -9,6 +9,8 @@ use waterline::scene::Scene;
 use waterline::Method;
 
 fn main() -> waterline::Result<()> {
+    // RUST_LOG=debug shows what the validation layer and the allocator say.
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let gpu = Gpu::new(&GpuOptions::from_env(false, None))?;
     let scene = Scene::load("assets/scenes/harbor.toml".as_ref())?;
     let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default())?;

@@ -200,6 +200,7 @@ fn parse_size(s: &str) -> std::result::Result<[u32; 2], String> {
 }
 
 fn main() -> ExitCode {
+    init_logging();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
@@ -208,6 +209,16 @@ fn main() -> ExitCode {
             ExitCode::from(e.exit_code())
         }
     }
+}
+
+/// Diagnostics go through `log`: what the validation layer says, and
+/// gpu-allocator's report of memory not freed. `RUST_LOG` sets what is
+/// printed on stderr (`RUST_LOG=debug`, `RUST_LOG=waterline=trace`); by
+/// default warnings and errors, so a normal run prints only what it
+/// reports. Errors the user must act on and progress are printed apart
+/// (`main`, `animate`), whatever `RUST_LOG` says.
+fn init_logging() {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
 }
 
 /// `message` on one line, with nothing a terminal acts on: control

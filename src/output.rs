@@ -65,6 +65,27 @@ pub fn fresnel_plot(table: &FloatImage) -> image::RgbImage {
     img
 }
 
+/// The version of waterline that wrote a file (`waterline_version` in its JSON).
+pub const WATERLINE_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// A JSON document as waterline writes it: `schema_version` (the version of
+/// the file's layout, see README "The JSON files") and `waterline_version`
+/// first, then the report's own keys.
+#[derive(serde::Serialize)]
+struct Versioned<'a, T: serde::Serialize> {
+    schema_version: u32,
+    waterline_version: &'static str,
+    #[serde(flatten)]
+    report: &'a T,
+}
+
+/// `report` as a JSON document (pretty-printed) whose top level begins
+/// with `schema_version` and `waterline_version`. `file` names it in an error.
+pub fn versioned_json<T: serde::Serialize>(file: &str, schema_version: u32, report: &T) -> Result<String> {
+    let document = Versioned { schema_version, waterline_version: WATERLINE_VERSION, report };
+    serde_json::to_string_pretty(&document).map_err(|e| Error::InvalidParameter(format!("{file}: {e}")))
+}
+
 /// Writes a PNG through a temporary file, so that a failed write never
 /// leaves a partial image under the final name.
 pub fn write_png(path: &Path, image: &image::RgbImage) -> Result<()> {
@@ -254,4 +275,31 @@ pub fn side_by_side(left: &image::RgbImage, right: &image::RgbImage) -> image::R
     image::imageops::overlay(&mut out, left, 0, 0);
     image::imageops::overlay(&mut out, right, (left.width() + gap) as i64, 0);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(serde::Serialize)]
+    struct Report {
+        scene: &'static str,
+        frames: usize,
+        methods: std::collections::BTreeMap<&'static str, f64>,
+    }
+
+    #[test]
+    fn versioned_json_puts_the_versions_first_and_keeps_the_report() {
+        let report = Report { scene: "harbor", frames: 4, methods: [("dbs", 1.5)].into_iter().collect() };
+        let text = versioned_json("report.json", 3, &report).expect("serialises");
+        let head =
+            format!("{{\n  \"schema_version\": 3,\n  \"waterline_version\": \"{WATERLINE_VERSION}\",\n  \"scene\"");
+        assert!(text.starts_with(&head), "{text}");
+        let value: serde_json::Value = serde_json::from_str(&text).expect("parses back");
+        assert_eq!(value["schema_version"], 3);
+        assert_eq!(value["waterline_version"], env!("CARGO_PKG_VERSION"));
+        assert_eq!(value["frames"], 4);
+        assert_eq!(value["methods"]["dbs"], 1.5);
+        assert_eq!(value.as_object().map(|o| o.len()), Some(5));
+    }
 }

@@ -7,7 +7,7 @@ use ash::vk;
 
 use crate::error::{Error, Result};
 use crate::frame::{place_objects, Frame};
-use crate::gpu::commands::CommandContext;
+use crate::gpu::commands::{label, CommandContext, Label};
 use crate::gpu::format::texel_size;
 use crate::gpu::readback::{read_float_image, FloatImage, Readback};
 use crate::gpu::timestamps::Timestamps;
@@ -384,7 +384,9 @@ impl Renderer {
         self.water.prepared()
     }
 
-    /// One frame, as section 4 of the paper lists it.
+    /// One frame, as section 4 of the paper lists it. Each step is recorded
+    /// inside a debug label of its name, which a capture shows (`frame
+    /// (dbs)` > `reflection map`, ..., `main view` > `water surface (dbs)`).
     fn record_frame(
         &self,
         gpu: &Gpu,
@@ -395,6 +397,7 @@ impl Renderer {
     ) {
         let (shared, geometry) = (&self.shared, &self.geometry);
         let floor = shading == Shading::Floor;
+        let _frame = Label::begin(gpu, cmd, format_args!("frame ({shading})"));
         timestamps.reset(gpu, cmd);
         timestamps.write(gpu, cmd, 0);
 
@@ -402,19 +405,25 @@ impl Renderer {
         //    shared by the passes below.
         // 2. The reflection map: mirrored scene above the water, wider field
         //    of view, the distance d in alpha.
-        self.reflection.record(gpu, cmd, frame, shared, geometry, floor);
+        label(gpu, cmd, "reflection map", || self.reflection.record(gpu, cmd, frame, shared, geometry, floor));
         timestamps.write(gpu, cmd, 1);
         // 3. The refraction map: the scene below the water, s in alpha.
-        self.refraction.record(gpu, cmd, frame, shared, geometry, floor);
+        label(gpu, cmd, "refraction map", || self.refraction.record(gpu, cmd, frame, shared, geometry, floor));
         timestamps.write(gpu, cmd, 2);
-        // 4. The normal map, from the height map animated at this time.
+        // 4. The normal map, from the height map animated at this time
+        //    (labelled `waves: height map` and `waves: normal map`).
         self.waves.record(gpu, cmd, frame.time);
         timestamps.write(gpu, cmd, 3);
 
         // 5. The water surface with the chosen lookup, then 6. the rest of the
         //    scene and the sky around it, in the main view.
         let sky = frame.uniforms.sky_horizon;
+        let main_view = Label::begin(gpu, cmd, "main view");
         self.main_view.begin(gpu, cmd, [sky[0], sky[1], sky[2], 1.0]);
+        let water = match self.water_repeats {
+            1 => Label::begin(gpu, cmd, format_args!("water surface ({shading})")),
+            n => Label::begin(gpu, cmd, format_args!("water surface ({shading}) x{n}")),
+        };
         self.water.record(
             gpu,
             cmd,
@@ -426,15 +435,18 @@ impl Renderer {
             frame.moved,
             self.water_repeats,
         );
+        drop(water);
         timestamps.write(gpu, cmd, 4);
-        self.objects.record(gpu, cmd, frame, shared, geometry, floor);
+        label(gpu, cmd, "main view: objects", || self.objects.record(gpu, cmd, frame, shared, geometry, floor));
         timestamps.write(gpu, cmd, 5);
-        self.sky.record(gpu, cmd, shared, floor);
+        label(gpu, cmd, "main view: sky", || self.sky.record(gpu, cmd, shared, floor));
         self.main_view.end(gpu, cmd);
+        drop(main_view);
         timestamps.write(gpu, cmd, 6);
 
         // Analysis: what each water pixel's lookup used, over the main depth.
         if let Some(analysis) = &self.analysis_view {
+            let _analysis = Label::begin(gpu, cmd, format_args!("analysis output ({shading})"));
             analysis.begin(gpu, cmd, [0.0; 4]);
             self.water.record(gpu, cmd, shared, geometry, frame.water_visible, shading, true, frame.moved, 1);
             analysis.end(gpu, cmd);

@@ -44,9 +44,13 @@ fn short_bench_writes_the_documented_report() {
         assert!(out.join(file).is_file(), "bench did not write {file}");
     }
 
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("bench.json")).expect("read bench.json"))
-            .expect("bench.json parses");
+    let text = std::fs::read_to_string(out.join("bench.json")).expect("read bench.json");
+    let json: serde_json::Value = serde_json::from_str(&text).expect("bench.json parses");
+    // The file says which layout it has and what wrote it, first.
+    assert_eq!(field(&json, "schema_version").as_u64(), Some(1));
+    assert_eq!(field(&json, "waterline_version").as_str(), Some(env!("CARGO_PKG_VERSION")));
+    let head = format!("{{\n  \"schema_version\": 1,\n  \"waterline_version\": \"{}\",", env!("CARGO_PKG_VERSION"));
+    assert!(text.starts_with(&head), "bench.json does not begin with its versions:\n{}", &text[..200.min(text.len())]);
     for key in ["device", "driver", "size", "frames", "warmup", "triangles_per_frame.water", "paper_table_1"] {
         field(&json, key);
     }

@@ -34,8 +34,17 @@ fn tradeoff_reports_every_method() {
     {
         assert!(out.join(file).is_file(), "tradeoff did not write {file}");
     }
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("tradeoff.json")).expect("read")).expect("parses");
+    let text = std::fs::read_to_string(out.join("tradeoff.json")).expect("read");
+    let json: serde_json::Value = serde_json::from_str(&text).expect("parses");
+    // The file says which layout it has and what wrote it, first.
+    assert_eq!(json["schema_version"].as_u64(), Some(1));
+    assert_eq!(json["waterline_version"].as_str(), Some(env!("CARGO_PKG_VERSION")));
+    let head = format!("{{\n  \"schema_version\": 1,\n  \"waterline_version\": \"{}\",", env!("CARGO_PKG_VERSION"));
+    assert!(
+        text.starts_with(&head),
+        "tradeoff.json does not begin with its versions:\n{}",
+        &text[..200.min(text.len())]
+    );
     let methods = json["methods"].as_object().expect("methods");
     for name in [
         "typical",

@@ -21,6 +21,10 @@ impl Context {
             }
         }
         self.creations.fetch_add(1, Ordering::Relaxed);
+        if kind != "allocation" {
+            // Named once made (`set_name`): `naming_counts` compares the two.
+            self.objects_created.fetch_add(1, Ordering::Relaxed);
+        }
         Ok(())
     }
 

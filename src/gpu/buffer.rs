@@ -85,6 +85,7 @@ impl Buffer {
         )?;
         staging.write(0, bytes)?;
         super::commands::submit_once(gpu, |cmd| {
+            let _label = super::labels::Label::begin(gpu, cmd, format_args!("upload: {name}"));
             let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size: bytes.len() as u64 };
             // The copy's writes are made visible to the stages that read
             // vertex, index and uniform data in later submissions.

@@ -1,8 +1,12 @@
-//! Command recording helpers: one-shot submission and image barriers.
+//! Command recording helpers: one-shot submission, debug labels and image
+//! barriers.
+
+use std::fmt::Display;
 
 use ash::vk;
 
 use super::format::full_range;
+pub use super::labels::Label;
 use super::{Gpu, Owned};
 use crate::error::{Result, VkResultExt};
 
@@ -38,6 +42,7 @@ impl CommandContext {
 
     pub fn begin(&self, gpu: &Gpu) -> Result<vk::CommandBuffer> {
         let info = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        gpu.labels_reset(*self.cmd);
         // SAFETY: the previous submission finished (`submit_and_wait` waits).
         unsafe {
             gpu.device
@@ -51,6 +56,7 @@ impl CommandContext {
     /// Ends and submits the commands, signalling the fence when they finish.
     pub fn submit(&self, gpu: &Gpu) -> Result<()> {
         gpu.submitting()?;
+        gpu.labels_closed(*self.cmd);
         // SAFETY: the command buffer is in the recording state; the fence is
         // unsignalled (`wait` resets it).
         unsafe {
@@ -89,6 +95,17 @@ pub fn submit_once(gpu: &Gpu, record: impl FnOnce(vk::CommandBuffer) -> Result<(
         let _ = gpu.wait_idle();
     }
     result
+}
+
+/// Records what `record` records inside a debug label named `name`, which
+/// a capture (RenderDoc, Nsight) shows as a group: the frame's passes are
+/// labelled as the paper's section 4 names them. The label ends when
+/// `record` returns, or unwinds. Without VK_EXT_debug_utils nothing is
+/// recorded and `name` is not formatted: pass `format_args!` for a name
+/// made of parts.
+pub fn label<R>(gpu: &Gpu, cmd: vk::CommandBuffer, name: impl Display, record: impl FnOnce() -> R) -> R {
+    let _label = Label::begin(gpu, cmd, name);
+    record()
 }
 
 /// One side of an image barrier: the layout the image is in, and the stage

@@ -13,8 +13,10 @@ use std::sync::{Arc, Mutex, MutexGuard};
 
 use ash::{ext, vk};
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, Allocator, AllocatorCreateDesc};
+use gpu_allocator::AllocatorDebugSettings;
 
-use super::validation::{debug_callback, ValidationLog};
+use super::labels::LabelLog;
+use super::validation::{self, debug_callback, ValidationLog};
 use crate::error::{Error, Result, VkResultExt};
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
@@ -95,6 +97,12 @@ pub struct Context {
     debug_utils_device: Option<ext::debug_utils::Device>,
     messenger: vk::DebugUtilsMessengerEXT,
     pub(super) log: Arc<ValidationLog>,
+    /// The debug labels open and recorded (`labels.rs`).
+    pub(super) labels: Mutex<LabelLog>,
+    /// Vulkan objects made through the gpu layer (allocations aside), and
+    /// names given to objects, so far (`naming_counts`).
+    pub(super) objects_created: AtomicUsize,
+    pub(super) objects_named: AtomicUsize,
     /// Vulkan objects and allocations made through the gpu layer and not
     /// yet dropped.
     pub(super) live: AtomicUsize,
@@ -140,7 +148,9 @@ impl Gpu {
         // SAFETY: loading the system's Vulkan loader library.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::NoLoader(e.to_string()))?;
 
-        // Instance: validation layer and debug utils when asked for.
+        // Instance: the validation layer when asked for; debug utils whenever
+        // the instance offers it (the loader does, and so do RenderDoc and
+        // Nsight, which inject it), so that a capture shows names and labels.
         // SAFETY: plain enumeration calls on a loaded entry.
         let layers = unsafe { entry.enumerate_instance_layer_properties() }.vk("vkEnumerateInstanceLayerProperties")?;
         let has_layer = layers.iter().any(|l| l.layer_name_as_c_str().map(|n| n == VALIDATION_LAYER).unwrap_or(false));
@@ -185,11 +195,10 @@ impl Gpu {
         let mut validation_features =
             vk::ValidationFeaturesEXT::default().enabled_validation_features(&enabled_features);
         let log = Arc::new(ValidationLog::default());
-        let severity = vk::DebugUtilsMessageSeverityFlagsEXT::ERROR | vk::DebugUtilsMessageSeverityFlagsEXT::WARNING;
-        // Performance hints (such as a vertex output a fragment shader does
-        // not read) are not correctness problems; general and validation
-        // messages are.
-        let message_types = vk::DebugUtilsMessageTypeFlagsEXT::GENERAL | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION;
+        // What the layer says goes to `log`; info and verbose messages, and
+        // performance hints, are asked for only when they would be logged.
+        let severity = validation::severities();
+        let message_types = validation::message_types();
         let mut messenger_info = vk::DebugUtilsMessengerCreateInfoEXT::default()
             .message_severity(severity)
             .message_type(message_types)
@@ -209,6 +218,11 @@ impl Gpu {
             vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::NoDevice(" (the Vulkan loader found no driver)".into()),
             e => Error::vulkan("vkCreateInstance", e),
         })?;
+        log::debug!(
+            "Vulkan instance made: validation {}, VK_EXT_debug_utils {}",
+            if options.validate { "on" } else { "off" },
+            if has_debug_utils { "on (objects named, passes labelled)" } else { "not offered" }
+        );
 
         let debug_utils_instance = has_debug_utils.then(|| ext::debug_utils::Instance::new(&entry, &instance));
         let mut messenger = vk::DebugUtilsMessengerEXT::null();
@@ -340,7 +354,11 @@ impl Context {
             instance: instance.clone(),
             device: device.clone(),
             physical_device,
-            debug_settings: Default::default(),
+            // Leaks (allocations not freed when the allocator drops) are
+            // logged at warn, which the binary prints by default; with
+            // gpu_allocator at debug, the heaps too and each allocation's
+            // backtrace in the leak report; at trace, every allocation and free.
+            debug_settings: allocator_debug_settings(),
             buffer_device_address: false,
             allocation_sizes: Default::default(),
         });
@@ -406,7 +424,8 @@ impl Context {
         };
         let debug_utils_device =
             debug_utils_instance.as_ref().map(|_| ext::debug_utils::Device::new(&instance, &device));
-        Ok(Context {
+        log::info!("using '{}' ({}, {}), Vulkan {}", info.name, info.kind, info.driver, info.api_version);
+        let context = Context {
             entry,
             instance,
             physical_device,
@@ -421,23 +440,47 @@ impl Context {
             debug_utils_device,
             messenger,
             log,
+            labels: Mutex::new(LabelLog::default()),
+            objects_created: AtomicUsize::new(0),
+            objects_named: AtomicUsize::new(0),
             live: AtomicUsize::new(0),
             creations: AtomicUsize::new(0),
             fail_countdown: AtomicUsize::new(0),
             lose_countdown: AtomicUsize::new(0),
             fail_as_out_of_memory: AtomicBool::new(false),
-        })
+        };
+        // The objects made here, outside the gpu layer's creation helpers.
+        context.set_name(context.device.handle(), "waterline device");
+        context.set_name(context.queue, "graphics queue");
+        context.set_name(context.command_pool, "command pool");
+        context.set_name(context.pipeline_cache, "pipeline cache");
+        Ok(context)
+    }
+
+    /// The device's debug utils functions, when the instance has the extension.
+    pub(super) fn debug_utils_device(&self) -> Option<&ext::debug_utils::Device> {
+        self.debug_utils_device.as_ref()
     }
 
     /// Sets the Vulkan debug name of an object, so that validation messages
     /// and captures say which image or buffer they are about.
+    ///
+    /// Every object the gpu layer makes is named here, and counted
+    /// (`naming_counts`), with or without the extension.
     pub fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        if name.is_empty() {
+            log::warn!("a {:?} was given an empty debug name", H::TYPE);
+        } else {
+            self.objects_named.fetch_add(1, Ordering::Relaxed);
+        }
         if let Some(utils) = &self.debug_utils_device {
-            let Ok(name) = CString::new(name) else { return };
+            let name = CString::new(name.replace('\0', " ")).unwrap_or_default();
             let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
             // SAFETY: the handle belongs to this device. Naming is advisory: a
             // failure is not an error of the renderer.
-            let _ = unsafe { utils.set_debug_utils_object_name(&info) };
+            if let Err(e) = unsafe { utils.set_debug_utils_object_name(&info) } {
+                log::debug!("vkSetDebugUtilsObjectNameEXT for '{}' failed: {e}", name.to_string_lossy());
+            }
         }
     }
 
@@ -490,6 +533,22 @@ impl Context {
         let _ = self.allocator().free(allocation);
         self.object_freed();
     }
+}
+
+/// gpu-allocator's debug settings: leaks are always reported (at warn, when
+/// the allocator drops with the context); the rest only when its log level
+/// would show it, as it costs time (a backtrace per allocation).
+fn allocator_debug_settings() -> AllocatorDebugSettings {
+    let debug = log::log_enabled!(target: "gpu_allocator", log::Level::Debug);
+    let trace = log::log_enabled!(target: "gpu_allocator", log::Level::Trace);
+    let mut settings = AllocatorDebugSettings::default();
+    settings.log_memory_information = debug;
+    settings.log_leaks_on_shutdown = true;
+    settings.store_stack_traces = debug;
+    settings.log_allocations = trace;
+    settings.log_frees = trace;
+    settings.log_stack_traces = false;
+    settings
 }
 
 fn driver_string(

@@ -167,6 +167,7 @@ pub fn upload_rgba8(gpu: &Gpu, name: &str, width: u32, height: u32, pixels: &[u8
     staging.write(0, pixels)?;
     super::commands::submit_once(gpu, |cmd| {
         use super::commands::image_barrier;
+        let _label = super::labels::Label::begin(gpu, cmd, format_args!("upload: {name}"));
         image_barrier(gpu, cmd, image.barrier(Use::NOTHING, Use::TRANSFER_WRITE));
         let region = super::format::whole_image_copy(vk::Extent2D { width, height });
         // SAFETY: the staging buffer holds width*height RGBA8 texels.

@@ -63,6 +63,7 @@ fn readback_buffer(gpu: &Gpu, image: &Image) -> Result<Buffer> {
 
 /// Records the copy of `image` (in `layout`, and left in it) into `buffer`.
 fn record_copy(gpu: &Gpu, cmd: vk::CommandBuffer, image: &Image, layout: vk::ImageLayout, buffer: &Buffer) {
+    let _label = super::labels::Label::begin(gpu, cmd, format_args!("readback: {}", image.name));
     // Whatever wrote the image last (a render pass, a compute dispatch)
     // finished in an earlier submission; make its writes visible to the copy.
     image_barrier(

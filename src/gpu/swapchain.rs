@@ -231,8 +231,12 @@ impl Presenter {
             unsafe { self.swapchain_loader.destroy_swapchain(old, None) };
         }
         self.swapchain = swapchain;
+        gpu.set_name(swapchain, "window swapchain");
         // SAFETY: the swapchain was just made.
         self.images = unsafe { self.swapchain_loader.get_swapchain_images(swapchain) }.vk("vkGetSwapchainImagesKHR")?;
+        for (i, &image) in self.images.iter().enumerate() {
+            gpu.set_name(image, &format!("swapchain image {i}"));
+        }
         self.blitted = (0..self.images.len())
             .map(|i| semaphore(gpu, &format!("swapchain image {i} blitted")))
             .collect::<Result<_>>()?;
@@ -276,8 +280,9 @@ impl Presenter {
             None
         };
         let cmd = self.commands.begin(&gpu)?;
-        self.record(cmd, image, readback.as_ref());
+        super::commands::label(&gpu, cmd, "window: present", || self.record(cmd, image, readback.as_ref()));
         gpu.submitting()?;
+        gpu.labels_closed(cmd);
         let waits = [*self.acquired];
         let stages = [vk::PipelineStageFlags::TRANSFER];
         let signals = [*self.blitted[index as usize]];
@@ -449,6 +454,7 @@ impl Presenter {
         let [x, y, w, h] = source.rect;
         let push: [i32; 4] = [x as i32, y as i32, w as i32, h as i32];
         submit_once(&gpu, |cmd| {
+            let _label = super::labels::Label::begin(&gpu, cmd, "window: sRGB encode");
             // The frame finished in a submission the host waited for.
             image_barrier(
                 &gpu,

@@ -90,6 +90,11 @@ pub struct PaperFigure {
     pub typical_fps: f64,
 }
 
+/// The layout of bench.json (its `schema_version`): raised whenever a key
+/// is renamed, removed or changes meaning (README, "The JSON files").
+pub const BENCH_SCHEMA_VERSION: u32 = 1;
+
+/// bench.json, after `schema_version` and `waterline_version`.
 #[derive(Clone, Debug, Serialize)]
 pub struct BenchReport {
     pub scene: String,
@@ -459,8 +464,7 @@ fn path_svg(report: &BenchReport, records: &[FrameRecord], path: &PathSpan) -> S
 /// paper's Figure 7 made anew (DBS and typical of the same frame side by
 /// side) in `dir`; the caller commits them once the run has succeeded.
 pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path, staged: &mut output::Staged) -> Result<()> {
-    let json =
-        serde_json::to_string_pretty(&run.report).map_err(|e| Error::InvalidParameter(format!("bench.json: {e}")))?;
+    let json = output::versioned_json("bench.json", BENCH_SCHEMA_VERSION, &run.report)?;
     staged.write(&dir.join("bench.json"), json.as_bytes())?;
     staged.write(&dir.join("frames.csv"), frames_csv(&run.records).as_bytes())?;
     let report = &run.report;

@@ -5,7 +5,7 @@
 use ash::vk;
 
 use crate::error::Result;
-use crate::gpu::commands::{image_barrier, submit_once, Use};
+use crate::gpu::commands::{image_barrier, submit_once, Label, Use};
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::{pipeline, Gpu, Image, ImageDesc};
 
@@ -39,6 +39,7 @@ impl FresnelTable {
         let layout = pipeline::pipeline_layout(gpu, "fresnel layout", &[*set_layout], 16, stage)?;
         let pipeline = pipeline::compute_pipeline(gpu, "fresnel pipeline", "fresnel.comp", *layout)?;
         submit_once(gpu, |cmd| {
+            let _label = Label::begin(gpu, cmd, "fresnel table");
             image_barrier(gpu, cmd, image.barrier(Use::NOTHING, Use::COMPUTE_WRITE));
             let params = [ior, 0.0f32, 0.0, 0.0];
             let groups = [FRESNEL_TABLE_SIZE.div_ceil(64), 1, 1];

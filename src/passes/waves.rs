@@ -5,7 +5,7 @@
 use ash::vk;
 
 use crate::error::Result;
-use crate::gpu::commands::{image_barrier, Use};
+use crate::gpu::commands::{image_barrier, Label, Use};
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::{pipeline, Gpu, Image, ImageDesc, Owned};
 use crate::scene::{Water, MAX_WAVES};
@@ -110,10 +110,13 @@ impl WavesPass {
         })
     }
 
+    /// Records the two dispatches, each inside its debug label (`waves:
+    /// height map`, `waves: normal map`).
     pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, time: f32) {
         let groups = WAVE_MAP_SIZE.div_ceil(8);
         let mut push = self.height_push;
         push.params[1] = time;
+        let height = Label::begin(gpu, cmd, "waves: height map");
         // The height map: last frame's normal pass has read it.
         image_barrier(
             gpu,
@@ -137,6 +140,8 @@ impl WavesPass {
             [groups, groups, 1],
         );
         image_barrier(gpu, cmd, self.height_map.barrier(Use::COMPUTE_WRITE, Use::COMPUTE_READ));
+        drop(height);
+        let _normal = Label::begin(gpu, cmd, "waves: normal map");
         // The normal map: last frame's water pass (and any readback) has read it.
         image_barrier(
             gpu,

@@ -17,12 +17,23 @@ pub fn repo() -> PathBuf {
 /// A context with the Khronos validation layer and synchronization
 /// validation on; `finish` fails the test on any validation error.
 pub fn gpu() -> Gpu {
+    init_logging();
     Gpu::new(&GpuOptions { validate: true, ..Default::default() }).expect("a Vulkan device with the validation layer")
 }
 
 pub fn finish(gpu: &Gpu) {
     let errors = gpu.validation_errors();
     assert!(errors.is_empty(), "{} validation error(s), the first: {}", errors.len(), errors[0]);
+    let labels = gpu.label_stats();
+    assert_eq!(labels.left_open, 0, "command buffers submitted with a debug label left open: {labels:?}");
+}
+
+/// What the library logs (validation messages, gpu-allocator's leak
+/// report) printed as the test's output: warnings and errors unless
+/// `RUST_LOG` says otherwise. Once per test binary; later calls do nothing.
+pub fn init_logging() {
+    let _ =
+        env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).is_test(true).try_init();
 }
 
 pub fn bundled(name: &str) -> Scene {

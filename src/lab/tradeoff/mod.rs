@@ -163,6 +163,11 @@ pub struct MethodFigures {
     pub typical_k: Option<f64>,
 }
 
+/// The layout of tradeoff.json (its `schema_version`): raised whenever a
+/// key is renamed, removed or changes meaning (README, "The JSON files").
+pub const TRADEOFF_SCHEMA_VERSION: u32 = 1;
+
+/// tradeoff.json, after `schema_version` and `waterline_version`.
 #[derive(Clone, Debug, Serialize)]
 pub struct TradeoffReport {
     pub scene: String,

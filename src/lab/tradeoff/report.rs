@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use super::{TradeoffReport, BAND_DISTANCE, CONTACT_DISTANCE};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::method::Method;
 use crate::output;
 
@@ -112,8 +112,7 @@ impl TradeoffReport {
 /// against mean lookup error.
 /// (Staged: the caller commits them with the rest of the run's outputs.)
 pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::Staged) -> Result<()> {
-    let json =
-        serde_json::to_string_pretty(report).map_err(|e| Error::InvalidParameter(format!("tradeoff.json: {e}")))?;
+    let json = output::versioned_json("tradeoff.json", super::TRADEOFF_SCHEMA_VERSION, report)?;
     staged.write(&out.join("tradeoff.json"), json.as_bytes())?;
     let points: Vec<(String, f64, f64, bool)> = report
         .ordered()
