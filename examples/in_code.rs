@@ -73,6 +73,7 @@ fn coloured(colour: Vec3) -> Material {
 
 #[cfg_attr(test, allow(dead_code))]
 fn main() -> waterline::Result<()> {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let out = std::path::PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "out/in-code".into()));
     run(&out)
 }
