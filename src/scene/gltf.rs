@@ -57,6 +57,24 @@ pub fn gltf_from_bytes(path: &Path, bytes: &[u8]) -> Result<Model> {
             )));
         }
     }
+    // gltf-json 1.4.1's validation reads a primitive's POSITION accessor
+    // before it checks that the index is in range (and panics when it is
+    // not, as fuzzing found): the indices are checked here first.
+    let root = unchecked.document.as_json();
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            for (semantic, index) in &primitive.attributes {
+                if index.value() >= root.accessors.len() {
+                    return Err(bad(format!(
+                        "invalid glTF: meshes[{m}].primitives[{p}].attributes[{semantic:?}] = {} names an accessor \
+                         past the file's {}",
+                        index.value(),
+                        root.accessors.len()
+                    )));
+                }
+            }
+        }
+    }
     let blob = unchecked.blob;
     let document = gltf::Document::from_json(unchecked.document.into_json()).map_err(|e| bad(describe(&e)))?;
     let mut reader = Reader { path, base: path.parent().unwrap_or(Path::new(".")), files: Vec::new(), buffers: vec![] };
