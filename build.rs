@@ -2,6 +2,9 @@
 //! warnings as errors, so that a broken shader fails the build rather than a
 //! run. Variants are the same source compiled with different macro
 //! definitions (the water lookup methods, the pass a scene shader serves).
+//! It also compiles the example of `docs/ADOPTING.md` against the portable
+//! include alone (`PORTABLE_INCLUDE`), so that the include stays
+//! self-contained and the example stays true.
 
 use std::path::{Path, PathBuf};
 
@@ -26,6 +29,12 @@ const MODULES: &[(&str, &str, &[&str])] = &[
     ("present_encode.comp", "present_encode.comp", &[]),
     ("optics_test.comp", "optics_test.comp", &[]),
 ];
+
+/// The portable lookups (`#include "waterline_lookup.glsl"`, in
+/// `shaders-glsl/lib/`) and the standalone shader that includes them
+/// (`docs/ADOPTING.md`'s example), compiled with that one file visible.
+const PORTABLE_INCLUDE: (&str, &str) = ("waterline_lookup.glsl", "shaders-glsl/lib/waterline_lookup.glsl");
+const PORTABLE_EXAMPLE: &str = "docs/adopting/example.frag";
 
 // The water lookups: one row each, shared with the host (src/method.rs),
 // which reads the fields the build does not.
@@ -59,12 +68,62 @@ fn stage_of(source: &str) -> shaderc::ShaderKind {
     }
 }
 
+/// The options every module is compiled with, its macro definitions added.
+fn compile_options<'a>(defines: &[&str]) -> shaderc::CompileOptions<'a> {
+    let mut options = shaderc::CompileOptions::new().expect("shaderc options");
+    options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_0 as u32);
+    options.set_source_language(shaderc::SourceLanguage::GLSL);
+    options.set_optimization_level(shaderc::OptimizationLevel::Performance);
+    options.set_warnings_as_errors();
+    options.set_generate_debug_info();
+    for define in defines {
+        let (name, value) = define.split_once('=').unwrap_or((define, "1"));
+        options.add_macro_definition(name, Some(value));
+    }
+    options
+}
+
+/// Compiles `path` (a `stage` shader) with `options`; warnings are errors.
+fn compile(
+    compiler: &shaderc::Compiler,
+    path: &Path,
+    stage: shaderc::ShaderKind,
+    options: &shaderc::CompileOptions,
+) -> Result<shaderc::CompilationArtifact, String> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let artifact = compiler
+        .compile_into_spirv(&text, stage, &path.display().to_string(), "main", Some(options))
+        .map_err(|e| e.to_string())?;
+    if artifact.get_num_warnings() > 0 {
+        return Err(artifact.get_warning_messages());
+    }
+    Ok(artifact)
+}
+
+/// The standalone example against the portable include, with an include
+/// resolver that sees that one file and nothing else of the project.
+fn check_portable_include(compiler: &shaderc::Compiler, root: &Path) -> Result<(), String> {
+    let (name, file) = PORTABLE_INCLUDE;
+    let include = root.join(file);
+    let mut options = compile_options(&[]);
+    options.set_include_callback(move |requested, _kind, _from, _depth| {
+        if requested != name {
+            return Err(format!("{requested}: the portable include may include nothing, and only {name} is visible"));
+        }
+        std::fs::read_to_string(&include)
+            .map(|content| shaderc::ResolvedInclude { resolved_name: include.display().to_string(), content })
+            .map_err(|e| format!("{}: {e}", include.display()))
+    });
+    compile(compiler, &root.join(PORTABLE_EXAMPLE), shaderc::ShaderKind::Fragment, &options).map(|_| ())
+}
+
 fn main() {
     let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"));
     let shader_dir = root.join("shaders-glsl");
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
     println!("cargo:rerun-if-changed=shaders-glsl");
     println!("cargo:rerun-if-changed=src/method_table.rs");
+    println!("cargo:rerun-if-changed={PORTABLE_EXAMPLE}");
     for entry in walk(&shader_dir) {
         println!("cargo:rerun-if-changed={}", entry.display());
     }
@@ -76,17 +135,7 @@ fn main() {
     let mut failures = Vec::new();
     for (name, source, defines) in modules() {
         let path = shader_dir.join(source);
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let mut options = shaderc::CompileOptions::new().expect("shaderc options");
-        options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_0 as u32);
-        options.set_source_language(shaderc::SourceLanguage::GLSL);
-        options.set_optimization_level(shaderc::OptimizationLevel::Performance);
-        options.set_warnings_as_errors();
-        options.set_generate_debug_info();
-        for define in &defines {
-            let (name, value) = define.split_once('=').unwrap_or((define, "1"));
-            options.add_macro_definition(name, Some(value));
-        }
+        let mut options = compile_options(&defines);
         let lib = shader_dir.clone();
         options.set_include_callback(move |requested, _kind, _from, _depth| {
             let path = lib.join(requested);
@@ -94,19 +143,17 @@ fn main() {
                 .map(|content| shaderc::ResolvedInclude { resolved_name: path.display().to_string(), content })
                 .map_err(|e| format!("{}: {e}", path.display()))
         });
-        match compiler.compile_into_spirv(&text, stage_of(source), &path.display().to_string(), "main", Some(&options))
-        {
+        match compile(&compiler, &path, stage_of(source), &options) {
             Ok(artifact) => {
-                if artifact.get_num_warnings() > 0 {
-                    failures.push(format!("{name}: {}", artifact.get_warning_messages()));
-                    continue;
-                }
                 let file = out_dir.join(format!("{name}.spv"));
                 std::fs::write(&file, artifact.as_binary_u8()).expect("write SPIR-V");
                 table.push_str(&format!("    ({name:?}, include_bytes!({:?})),\n", file.display().to_string()));
             }
             Err(e) => failures.push(format!("{name} (from {source} with {defines:?}):\n{e}")),
         }
+    }
+    if let Err(e) = check_portable_include(&compiler, &root) {
+        failures.push(format!("{PORTABLE_EXAMPLE} (with {} alone):\n{e}", PORTABLE_INCLUDE.1));
     }
     if !failures.is_empty() {
         panic!("shader compilation failed:\n{}", failures.join("\n"));

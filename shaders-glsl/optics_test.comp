@@ -1,5 +1,6 @@
 #version 450
-// Runs the functions of lib/optics.glsl, and the GLSL reflect and refract
+// Runs the functions of lib/optics.glsl (most of them those of the portable
+// lib/waterline_lookup.glsl it includes), and the GLSL reflect and refract
 // that src/optics.rs copies, on a list of input records: one output record
 // per input record, so that tests/optics_gpu.rs can hold the GLSL to the Rust.
 #include "lib/optics.glsl"
@@ -30,12 +31,12 @@ struct OpticsOutput {
     vec4 dbs;             // xyz: dbs_approx_point
     vec4 dbp;             // xyz: dbp_approx_point
     vec4 uv;              // xy: typical_uv, zw: clip_to_uv
-    vec4 mirrored_point;  // xyz: mirror_point(beyond, h)
-    vec4 mirrored_dir;    // xyz: mirror_direction(E)
+    vec4 mirrored_point;  // xyz: wl_mirror_point(beyond, h)
+    vec4 mirrored_dir;    // xyz: wl_mirror_direction(E)
     vec4 reflected;       // xyz: reflect(E, N')
     vec4 refracted;       // xyz: refract(E, N', eta)
     vec4 segment;         // x: segment_t, y: segment_s
-    vec4 inverse;         // xyz: safe_inverse_direction(R')
+    vec4 inverse;         // xyz: wl_safe_inverse_direction(R')
     vec4 stand;           // xy: standing_box_interval, zw: reflected_span of P along R'
 };
 
@@ -58,20 +59,20 @@ void main() {
     float clamped = clamp(cos_alpha, 0.0, 1.0);
 
     OpticsOutput o;
-    o.scalars = vec4(distance_beyond_plane(r.beyond.xyz, h), fresnel_reflectance(cos_alpha, n1, n2),
+    o.scalars = vec4(wl_distance_beyond_plane(r.beyond.xyz, h), fresnel_reflectance(cos_alpha, n1, n2),
                      fresnel_reflectance(cos_alpha, n2, n1), 1.0 - fresnel_reflectance(clamped, 1.0, n2));
     o.dbs = vec4(dbs_approx_point(r.surface.xyz, r.perturbed.xyz, d), 0.0);
     o.dbp = vec4(dbp_approx_point(r.surface.xyz, r.mirror.xyz, r.perturbed.xyz, d, sky), 0.0);
-    o.uv = vec4(typical_uv(r.typical.xy, r.wave_normal.xyz, r.typical.zw), clip_to_uv(r.clip));
-    o.mirrored_point = vec4(mirror_point(r.beyond.xyz, h), 0.0);
-    o.mirrored_dir = vec4(mirror_direction(r.eye.xyz), 0.0);
+    o.uv = vec4(wl_typical_uv(r.typical.xy, r.wave_normal.xyz, r.typical.zw), wl_clip_to_uv(r.clip));
+    o.mirrored_point = vec4(wl_mirror_point(r.beyond.xyz, h), 0.0);
+    o.mirrored_dir = vec4(wl_mirror_direction(r.eye.xyz), 0.0);
     o.reflected = vec4(reflect(r.eye.xyz, r.wave_normal.xyz), 0.0);
     o.refracted = vec4(refract(r.eye.xyz, r.wave_normal.xyz, eta), 0.0);
     vec4 g = r.segment;
-    o.segment = vec4(segment_t(g.x, g.y, g.z, g.w), segment_s(d, g.y, g.z, g.w), 0.0, 0.0);
-    vec3 inv = safe_inverse_direction(r.perturbed.xyz);
+    o.segment = vec4(wl_segment_t(g.x, g.y, g.z, g.w), wl_segment_s(d, g.y, g.z, g.w), 0.0, 0.0);
+    vec3 inv = wl_safe_inverse_direction(r.perturbed.xyz);
     o.inverse = vec4(inv, 0.0);
-    o.stand = vec4(standing_box_interval(r.surface.xyz, inv, r.stand, r.stand_top.x),
+    o.stand = vec4(wl_standing_box_interval(r.surface.xyz, inv, r.stand, r.stand_top.x),
                    reflected_span(r.surface.xyz, r.perturbed.xyz, sky));
     outputs[i] = o;
 }

@@ -28,7 +28,7 @@ void main() {
     float sun = max(dot(n, frame.sun_direction.xyz), 0.0);
     vec3 colour = albedo * (frame.ambient.rgb + frame.sun_colour.rgb * sun);
 #if defined(DISTANCE_IN_ALPHA)
-    out_colour = vec4(colour, distance_beyond_plane(in_position, water_height()));
+    out_colour = vec4(colour, wl_distance_beyond_plane(in_position, water_height()));
 #else
     out_colour = vec4(colour, 1.0);
 #endif

@@ -31,7 +31,7 @@ void main() {
 #if defined(PASS_REFLECTION)
     // The clip plane keeps what stands above the water; M mirrors it below.
     gl_ClipDistance[0] = world.y - water_height();
-    vec3 mirrored = mirror_point(world, water_height());
+    vec3 mirrored = wl_mirror_point(world, water_height());
     out_position = mirrored;
     gl_Position = frame.reflection_view_proj * vec4(mirrored, 1.0);
 #elif defined(PASS_REFRACTION)

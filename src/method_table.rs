@@ -4,7 +4,8 @@
 // shaders-glsl/water.frag once per row with the row's defines (and again
 // with ANALYSIS added), and by src/method.rs, where the host reads the
 // names, parameters and expectations. Adding a method is adding a row here
-// and its code in water.frag, nothing else.
+// and its code: a function in shaders-glsl/lib/waterline_lookup.glsl and
+// its call in water.frag under the row's macro, nothing else.
 //
 // It holds plain items only, so that it compiles in both places.
 

@@ -1,5 +1,6 @@
 //! The optics of docs/DESIGN.md in plain Rust,
-//! with no Vulkan in it: the same functions as `shaders-glsl/lib/optics.glsl`, used by the host (Fresnel
+//! with no Vulkan in it: the same functions as `shaders-glsl/lib/optics.glsl` (most of them
+//! `shaders-glsl/lib/waterline_lookup.glsl`'s, named with `wl_` before them), used by the host (Fresnel
 //! facts, the reflection projection, reference computations) and by tests
 //! that hold the GLSL to them.
 //!

@@ -1,4 +1,5 @@
-//! The GLSL optics (`shaders-glsl/lib/optics.glsl`, run by
+//! The GLSL optics (`shaders-glsl/lib/optics.glsl` and the portable
+//! `lib/waterline_lookup.glsl` it includes, run by
 //! `shaders-glsl/optics_test.comp`) against the Rust optics (`src/optics.rs`)
 //! on a few thousand inputs: a deterministic mix of water pixels from a
 //! micrometre above the water to a kilometre, from straight down to grazing,

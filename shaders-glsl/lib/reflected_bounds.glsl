@@ -16,17 +16,16 @@ BOX(16) BOX(17) BOX(18) BOX(19) BOX(20) BOX(21) BOX(22) BOX(23)
 #define MARCH_BOX(n) vec4(B##n##_min_x, B##n##_min_z, B##n##_max_x, B##n##_max_z)
 #define MARCH_TOP(n) B##n##_top
 
-vec2 add_to_span(vec2 span, vec2 t) { return t.x <= t.y ? vec2(min(span.x, t.x), max(span.y, t.y)) : span; }
-#define ADD_BOX(n) span = add_to_span(span, standing_box_interval(origin, inv, MARCH_BOX(n), MARCH_TOP(n)));
+#define ADD_BOX(n) span = wl_add_to_span(span, wl_standing_box_interval(origin, inv, MARCH_BOX(n), MARCH_TOP(n)));
 
 // The part of R' (from P on the water, in the boxes' space) that can meet
 // anything they hold: from where it first enters a box to where it last leaves one; a
 // miss (x > y) where it enters none. A falling ray is taken as rising very
-// slowly (safe_inverse_direction): it can only be given a longer span.
+// slowly (wl_safe_inverse_direction): it can only be given a longer span.
 // Straight-line code: one slab test per box, no reads. src/optics.rs
 // `reflected_span`; tests/optics_gpu.rs runs this one with harbor's boxes.
 vec2 reflected_span(vec3 origin, vec3 dir, float sky) {
-    vec3 inv = safe_inverse_direction(dir);
+    vec3 inv = wl_safe_inverse_direction(dir);
     vec2 span = vec2(sky, 0.0);
     ADD_BOX(0) ADD_BOX(1) ADD_BOX(2) ADD_BOX(3) ADD_BOX(4) ADD_BOX(5) ADD_BOX(6) ADD_BOX(7)
     ADD_BOX(8) ADD_BOX(9) ADD_BOX(10) ADD_BOX(11) ADD_BOX(12) ADD_BOX(13) ADD_BOX(14) ADD_BOX(15)
