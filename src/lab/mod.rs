@@ -1,4 +1,4 @@
-//! The lab: what measures the renderer. [`bench`] times the methods side
+//! The lab: what measures the renderer. [`mod@bench`] times the methods side
 //! by side; [`tradeoff`] measures each one's error against [`raytrace`],
 //! a CPU ray tracer of the scene's triangles; [`stats`] holds the
 //! statistics both report with, and [`plot`] draws their figures from

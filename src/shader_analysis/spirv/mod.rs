@@ -1,7 +1,7 @@
 //! Reading the compiled SPIR-V: the layout of a block, to check host structs
-//! shared with shaders against the modules ([`layout`]), the
+//! shared with shaders against the modules (`layout`), the
 //! specialization constants a pipeline must fill, and what an entry
-//! point's code asks of the hardware ([`stats`]: texture reads,
+//! point's code asks of the hardware (`stats`: texture reads,
 //! arithmetic, how deep reads depend on reads, flow control), for the
 //! shader model 2 budget of [`super::sm2`].
 //!
