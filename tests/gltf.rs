@@ -279,3 +279,131 @@ fn obj_materials_and_full_rotations_are_read() {
     let flat_at_one = (b.min.y - 1.0).abs() < 1e-6 && (b.max.y - 1.0).abs() < 1e-6;
     assert!((b.max.z - 1.0).abs() < 1e-6 && flat_at_one, "the turned triangle's bounds: {b:?}");
 }
+
+/// A glTF of one triangle (0,0,0) (1,0,0) (0,1,0) facing +z, with a
+/// COLOR_0, texture coordinates, a JPEG base colour texture of `texel` and
+/// an unlit material, no indices; `edit` changes it before it is written.
+fn triangle(dir: &Path, name: &str, texel: [u8; 3], edit: impl FnOnce(&mut serde_json::Value)) -> PathBuf {
+    let mut jpeg = Vec::new();
+    image::RgbImage::from_pixel(8, 8, image::Rgb(texel))
+        .write_to(&mut std::io::Cursor::new(&mut jpeg), image::ImageFormat::Jpeg)
+        .expect("encode a JPEG");
+    let mut bytes = Vec::new();
+    let floats: [f32; 24] = [
+        0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, // POSITION
+        1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, // COLOR_0: red, green, blue corners
+        0.0, 0.0, 1.0, 0.0, 0.0, 1.0, // TEXCOORD_0
+    ];
+    floats.iter().for_each(|f| bytes.extend(f.to_le_bytes()));
+    let image_offset = bytes.len();
+    bytes.extend(&jpeg);
+    let mut json = serde_json::json!({
+        "asset": { "version": "2.0" },
+        "extensionsUsed": ["KHR_materials_unlit"],
+        "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0, "COLOR_0": 1, "TEXCOORD_0": 2 }, "material": 0 }] }],
+        "materials": [{
+            "pbrMetallicRoughness": { "baseColorFactor": [0.5, 1.0, 1.0, 1.0], "baseColorTexture": { "index": 0 } },
+            "extensions": { "KHR_materials_unlit": {} }
+        }],
+        "textures": [{ "source": 0 }],
+        "images": [{ "bufferView": 3, "mimeType": "image/jpeg" }],
+        "buffers": [{ "byteLength": bytes.len(), "uri": format!("data:application/octet-stream;base64,{}",
+            base64::Engine::encode(&base64::engine::general_purpose::STANDARD, &bytes)) }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 0, "byteLength": 36 },
+            { "buffer": 0, "byteOffset": 36, "byteLength": 36 },
+            { "buffer": 0, "byteOffset": 72, "byteLength": 24 },
+            { "buffer": 0, "byteOffset": image_offset, "byteLength": jpeg.len() }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0] },
+            { "bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3" },
+            { "bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC2" }
+        ]
+    });
+    edit(&mut json);
+    let path = dir.join(format!("{name}.gltf"));
+    std::fs::write(&path, serde_json::to_vec(&json).unwrap()).unwrap();
+    path
+}
+
+#[test]
+fn jpeg_textures_vertex_colours_unlit_materials_and_unindexed_triangles_are_read() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("gltf-features");
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = load_model(&triangle(&dir, "triangle", [200, 40, 40], |_| {})).expect("the triangle loads");
+    assert_eq!(model.parts.len(), 1);
+    let part = &model.parts[0];
+    assert_eq!(part.mesh.triangle_count(), 1, "three vertices without indices are one triangle");
+    let colours: Vec<[f32; 3]> = part.mesh.vertices.iter().map(|v| v.colour).collect();
+    assert_eq!(colours, vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], "COLOR_0");
+    // No NORMAL: the flat normal glTF asks for, +z for this winding.
+    assert!(part.mesh.vertices.iter().all(|v| v.normal == [0.0, 0.0, 1.0]), "{:?}", part.mesh.vertices[0].normal);
+    assert!(part.material.unlit, "KHR_materials_unlit");
+    assert_eq!(part.material.colour.to_array(), [0.5, 1.0, 1.0]);
+    let texture = part.material.texture.as_ref().expect("the JPEG base colour texture");
+    let [r, g, b, _] = texture.get_pixel(4, 4).0;
+    assert!(r.abs_diff(200) < 8 && g.abs_diff(40) < 8 && b.abs_diff(40) < 8, "the JPEG decodes to ({r}, {g}, {b})");
+
+    let lit = load_model(&triangle(&dir, "lit", [200, 40, 40], |json| {
+        json["materials"][0].as_object_mut().unwrap().remove("extensions");
+    }))
+    .expect("the lit triangle loads");
+    assert!(!lit.parts[0].material.unlit);
+}
+
+#[test]
+fn an_unlit_gltf_material_shows_its_colour_unshaded() {
+    // A white, unlit triangle facing the camera shows the texture's colour
+    // as it is, whatever the sun; the same triangle lit is shaded.
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("gltf-unlit");
+    std::fs::create_dir_all(&dir).unwrap();
+    let white_corners = |json: &mut serde_json::Value| {
+        json["meshes"][0]["primitives"][0]["attributes"].as_object_mut().unwrap().remove("COLOR_0");
+        json["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"] = serde_json::json!([1.0, 1.0, 1.0, 1.0]);
+    };
+    let unlit = triangle(&dir, "unlit", [128, 128, 128], white_corners);
+    let lit = triangle(&dir, "lit", [128, 128, 128], |json| {
+        white_corners(json);
+        json["materials"][0].as_object_mut().unwrap().remove("extensions");
+    });
+    let gpu = common::gpu();
+    let mut centre = Vec::new();
+    for path in [&unlit, &lit] {
+        let text = common::scene_header([0.0, 1.0, 3.0], [0.0, 1.0, 0.0], [64, 64])
+            + &common::water("")
+            + &format!(
+                "[[objects]]\nname = \"triangle\"\nmodel = {:?}\nposition = [-1.0, 0.5, 0.0]\nscale = [3.0, 3.0, 3.0]\n",
+                path.display().to_string()
+            );
+        let scene = common::inline_scene("unlit", &text);
+        let renderer = common::render(&gpu, &scene, Method::DBS, false);
+        let colour = renderer.read_colour(&gpu).expect("colour");
+        centre.push(colour.texels[(36 * 64 + 24) as usize]);
+    }
+    common::finish(&gpu);
+    // sRGB 128 is 0.2158 linear; the JPEG may move it by a level or two.
+    let [r, g, b, _] = centre[0];
+    println!("unlit centre {:?}, lit centre {:?}", centre[0], centre[1]);
+    assert!((r - 0.2158).abs() < 0.01 && (g - r).abs() < 0.005 && (b - r).abs() < 0.005, "unlit: {:?}", centre[0]);
+    assert!((centre[1][0] - r).abs() > 0.02, "the lit triangle looks the same as the unlit one: {:?}", centre[1]);
+}
+
+#[test]
+fn an_obj_material_texture_is_read() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("obj-texture");
+    std::fs::create_dir_all(&dir).unwrap();
+    image::RgbImage::from_pixel(4, 4, image::Rgb([10, 200, 30])).save(dir.join("green.png")).unwrap();
+    std::fs::write(
+        dir.join("t.obj"),
+        "mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl g\nf 1/1 2/2 3/3\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("t.mtl"), "newmtl g\nKd 1 1 1\nmap_Kd green.png\n").unwrap();
+    let model = load_model(&dir.join("t.obj")).expect("t.obj");
+    let texture = model.parts[0].material.texture.as_ref().expect("map_Kd");
+    assert_eq!(texture.get_pixel(1, 1).0, [10, 200, 30, 255]);
+    assert!(model.files.contains(&dir.join("green.png")), "{:?}", model.files);
+}

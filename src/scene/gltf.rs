@@ -204,6 +204,7 @@ pub fn gltf_from_bytes(path: &Path, bytes: &[u8]) -> Result<Model> {
                 None => None,
             };
             let colours = attribute(Semantic::Colors(0), "COLOR_0", &[Dimensions::Vec3, Dimensions::Vec4], false)?;
+            let indexed = primitive.indices().is_some();
             let indices: Vec<u32> = match primitive.indices() {
                 Some(accessor) => {
                     let values = reader.integers(&at, &accessor)?;
@@ -215,7 +216,8 @@ pub fn gltf_from_bytes(path: &Path, bytes: &[u8]) -> Result<Model> {
                 None => (0..count as u32).collect(),
             };
             if !indices.len().is_multiple_of(3) {
-                return Err(bad(format!("{at}: its {} indices do not make whole triangles", indices.len())));
+                let what = if indexed { "indices" } else { "vertices (it has no indices)" };
+                return Err(bad(format!("{at}: its {} {what} do not make whole triangles", indices.len())));
             }
             if indices.is_empty() {
                 continue;

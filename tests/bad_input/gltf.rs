@@ -214,3 +214,33 @@ fn an_object_given_two_rotations_is_refused() {
     );
     assert_error(&run, &["scene.toml", "objects[0] ('wall').rotation_y_degrees and", "both given"]);
 }
+
+#[test]
+fn a_skinned_model_named_twice_is_said_once_to_be_drawn_in_its_bind_pose() {
+    let dir = fresh_dir("gltf_bind_pose");
+    let fox = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf/kiss3d/Fox.glb");
+    assert!(fox.is_file(), "{} is missing: scripts/setup.sh fetches it", fox.display());
+    let second = format!(
+        "\n[[objects]]\nname = \"fox-2\"\nmodel = {:?}\nposition = [2.0, 0.0, 12.0]\nscale = [0.01, 0.01, 0.01]\n",
+        fox.display().to_string()
+    );
+    let valid = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(VALID)).unwrap();
+    let head = &valid[..valid.find("[[objects]]").unwrap()];
+    let scene = format!(
+        "{head}[[objects]]\nname = \"fox-1\"\nmodel = {:?}\nposition = [0.0, 0.0, 14.0]\nscale = [0.01, 0.01, 0.01]\n{second}",
+        fox.display().to_string()
+    );
+    std::fs::write(dir.join("scene.toml"), scene).unwrap();
+    let out = dir.join("out.png");
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .args(["render", "--scene"])
+        .arg(dir.join("scene.toml"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let run = Run { dir, out, output };
+    assert!(run.output.status.success(), "the foxes failed\n{}", run.context());
+    let said = run.stderr().lines().filter(|l| l.contains("Fox.glb") && l.contains("bind pose")).count();
+    assert_eq!(said, 1, "the bind pose is said {said} times\n{}", run.context());
+}
