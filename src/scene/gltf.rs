@@ -57,9 +57,9 @@ pub fn gltf_from_bytes(path: &Path, bytes: &[u8]) -> Result<Model> {
             )));
         }
     }
+    // Fuzzing found two panics in the crates, checked here first:
     // gltf-json 1.4.1's validation reads a primitive's POSITION accessor
-    // before it checks that the index is in range (and panics when it is
-    // not, as fuzzing found): the indices are checked here first.
+    // before it checks that the index is in range.
     let root = unchecked.document.as_json();
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, primitive) in mesh.primitives.iter().enumerate() {
@@ -73,6 +73,19 @@ pub fn gltf_from_bytes(path: &Path, bytes: &[u8]) -> Result<Model> {
                     )));
                 }
             }
+        }
+    }
+    // And gltf 1.4.1's `Image::source` unwraps a mimeType and a uri that
+    // validation lets be absent.
+    for (i, image) in root.images.iter().enumerate() {
+        match (&image.buffer_view, &image.uri, &image.mime_type) {
+            (Some(_), _, None) => {
+                return Err(bad(format!("invalid glTF: images[{i}] is in a bufferView but gives no mimeType")))
+            }
+            (None, None, _) => {
+                return Err(bad(format!("invalid glTF: images[{i}] has neither a uri nor a bufferView")))
+            }
+            _ => {}
         }
     }
     let blob = unchecked.blob;

@@ -244,3 +244,26 @@ fn a_skinned_model_named_twice_is_said_once_to_be_drawn_in_its_bind_pose() {
     let said = run.stderr().lines().filter(|l| l.contains("Fox.glb") && l.contains("bind pose")).count();
     assert_eq!(said, 1, "the bind pose is said {said} times\n{}", run.context());
 }
+
+/// Two panics fuzzing found in the gltf crates, refused before they are
+/// reached: an image in a buffer view with no mimeType, and a POSITION
+/// naming an accessor the file does not have.
+#[test]
+fn gltf_inputs_that_panicked_the_gltf_crate_are_refused() {
+    let run = render_gltf(
+        "gltf_image_mime",
+        |json, _| {
+            json["images"] = json!([{ "bufferView": 0 }]);
+            json["textures"] = json!([{ "source": 0 }]);
+            json["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = json!({ "index": 0 });
+        },
+        "",
+    );
+    assert_error(&run, &["quad.gltf", "images[0] is in a bufferView but gives no mimeType"]);
+    let run = render_gltf(
+        "gltf_position_index",
+        |json, _| json["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = json!(7),
+        "",
+    );
+    assert_error(&run, &["quad.gltf", "meshes[0].primitives[0].attributes", "names an accessor past the file's 2"]);
+}
