@@ -59,14 +59,6 @@ fn standing_in_water(name: &str, model: &Path, height: f64, extra: &str) -> Scen
     common::inline_scene(name, &text)
 }
 
-fn flip_mean(reference: &image::RgbImage, actual: &image::RgbImage) -> f32 {
-    let (w, h) = reference.dimensions();
-    let reference = nv_flip::FlipImageRgb8::with_data(w, h, reference.as_raw());
-    let test = nv_flip::FlipImageRgb8::with_data(w, h, actual.as_raw());
-    let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
-    nv_flip::FlipPool::from_image(&error).mean()
-}
-
 /// Each real file, at a height that suits it, turned so its front shows.
 const SAMPLES: &[(&str, &str, f64, &str)] = &[
     ("cube-classic", "easy-gltf/cube_classic.gltf", 2.0, "rotation_degrees = [0.0, 30.0, 0.0]\n"),
@@ -103,7 +95,7 @@ fn real_gltf_files_stand_in_the_water_as_their_references_show() {
                 .push(format!("{name}: no reference at {} (WATERLINE_BLESS=1 writes it)", reference_path.display()));
             continue;
         };
-        let mean = flip_mean(&reference.to_rgb8(), &actual);
+        let mean = waterline::lab::stats::flip_mean(&reference.to_rgb8(), &actual) as f32;
         println!("{name} ({file}): mean FLIP error {mean:.5} against its reference");
         if mean > TOLERANCE {
             common::write_debug_png(&output_dir.join(format!("gltf-{name}-actual.png")), &actual);

@@ -17,16 +17,6 @@ use waterline::Method;
 const TOLERANCE: f32 = 0.01;
 const SIZE: [u32; 2] = [256, 192];
 
-fn flip_mean(reference: &image::RgbImage, actual: &image::RgbImage) -> (f32, image::RgbImage) {
-    let (w, h) = reference.dimensions();
-    let reference = nv_flip::FlipImageRgb8::with_data(w, h, reference.as_raw());
-    let test = nv_flip::FlipImageRgb8::with_data(w, h, actual.as_raw());
-    let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
-    let mean = nv_flip::FlipPool::from_image(&error).mean();
-    let heat = error.apply_color_lut(&nv_flip::magma_lut());
-    (mean, image::RgbImage::from_raw(w, h, heat.to_vec()).expect("FLIP heat map has the image's size"))
-}
-
 #[test]
 fn bundled_scenes_match_their_reference_images() {
     let bless = std::env::var("WATERLINE_BLESS").map(|v| v == "1").unwrap_or(false);
@@ -65,7 +55,7 @@ fn bundled_scenes_match_their_reference_images() {
                 ));
                 continue;
             }
-            let (mean, heat) = flip_mean(&reference, &actual);
+            let (mean, heat) = common::flip(&reference, &actual);
             println!("{file}: mean FLIP error {mean:.5} (tolerance {TOLERANCE})");
             if mean > TOLERANCE {
                 common::write_debug_png(&output_dir.join(format!("{file}-actual.png")), &actual);
@@ -85,7 +75,7 @@ fn the_metric_tells_dbs_from_typical() {
     let dir = common::repo().join("tests/reference");
     let dbs = image::open(dir.join("harbor-dbs.png")).expect("harbor-dbs reference").to_rgb8();
     let typical = image::open(dir.join("harbor-typical.png")).expect("harbor-typical reference").to_rgb8();
-    let (mean, _) = flip_mean(&dbs, &typical);
+    let (mean, _) = common::flip(&dbs, &typical);
     println!("harbor: DBS against typical, mean FLIP error {mean:.4}");
     assert!(mean > 3.0 * TOLERANCE, "DBS and typical differ by only {mean}");
 }

@@ -83,7 +83,6 @@ impl SceneBuilder {
     /// A scene called `name` (which its errors give as the file) rendered at
     /// `size` pixels.
     pub fn new(name: &str, size: [u32; 2]) -> SceneBuilder {
-        let water = WaterSettings::default();
         let file = SceneFile {
             camera: CameraFile {
                 position: None,
@@ -95,18 +94,7 @@ impl SceneBuilder {
             },
             sun: SunFile { direction: [0.45, 0.65, 0.6], colour: [1.0, 0.95, 0.85], ambient: [0.25, 0.3, 0.35] },
             sky: SkyFile { zenith: [0.18, 0.35, 0.7], horizon: [0.7, 0.8, 0.9] },
-            water: WaterFile {
-                height: water.height,
-                centre: None,
-                extent: None,
-                grid: water.grid,
-                tile: water.tile,
-                colour: array_f32(water.colour),
-                density: water.density,
-                ior: water.ior,
-                typical_k: water.typical_k,
-                waves: Vec::new(),
-            },
+            water: water_file(WaterSettings::default(), Vec::new()),
             geometry: None,
             objects: Vec::new(),
         };
@@ -152,18 +140,7 @@ impl SceneBuilder {
     /// The water, its waves kept.
     pub fn water(mut self, water: WaterSettings) -> SceneBuilder {
         let waves = std::mem::take(&mut self.file.water.waves);
-        self.file.water = WaterFile {
-            height: water.height,
-            centre: None,
-            extent: None,
-            grid: water.grid,
-            tile: water.tile,
-            colour: array_f32(water.colour),
-            density: water.density,
-            ior: water.ior,
-            typical_k: water.typical_k,
-            waves,
-        };
+        self.file.water = water_file(water, waves);
         self
     }
 
@@ -210,6 +187,21 @@ impl SceneBuilder {
             models.insert(&self.name, path, model)?;
         }
         Scene::from_file(&self.name, self.file, models)
+    }
+}
+
+fn water_file(water: WaterSettings, waves: Vec<WaveFile>) -> WaterFile {
+    WaterFile {
+        height: water.height,
+        centre: None,
+        extent: None,
+        grid: water.grid,
+        tile: water.tile,
+        colour: array_f32(water.colour),
+        density: water.density,
+        ior: water.ior,
+        typical_k: water.typical_k,
+        waves,
     }
 }
 

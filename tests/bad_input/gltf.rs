@@ -63,14 +63,18 @@ fn render_gltf(test: &str, edit: impl FnOnce(&mut Value, &mut Vec<u8>), extra_sc
 }
 
 fn write_and_render(test: &str, dir: &Path, model: &str, extra_scene: &str) -> Run {
-    let scene = dir.join("scene.toml");
-    std::fs::write(&scene, scene_naming(model, extra_scene)).unwrap();
+    std::fs::write(dir.join("scene.toml"), scene_naming(model, extra_scene)).unwrap();
+    render_scene_in(test, dir)
+}
+
+/// `waterline render --scene <dir>/scene.toml --out <dir>/out.png`.
+fn render_scene_in(test: &str, dir: &Path) -> Run {
     let out = dir.join("out.png");
     let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .arg("render")
         .arg("--scene")
-        .arg(&scene)
+        .arg(dir.join("scene.toml"))
         .arg("--out")
         .arg(&out)
         .output()
@@ -185,7 +189,8 @@ fn a_required_gltf_extension_waterline_lacks_is_refused() {
 
 #[test]
 fn a_gltf_camera_the_file_lacks_is_refused() {
-    let dir = fresh_dir("gltf_no_camera");
+    const TEST: &str = "gltf_no_camera";
+    let dir = fresh_dir(TEST);
     std::fs::write(dir.join("quad.gltf"), serde_json::to_vec(&quad_json()).unwrap()).unwrap();
     std::fs::write(dir.join("quad.bin"), quad_buffer()).unwrap();
     let valid = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(VALID)).unwrap();
@@ -193,15 +198,7 @@ fn a_gltf_camera_the_file_lacks_is_refused() {
     let head = head.replace("position = [0.0, 3.0, 22.0]\ntarget = [0.0, 0.8, 0.0]\n", "from_geometry = 2\n");
     let scene = format!("{head}[geometry]\nmodel = \"quad.gltf\"\n");
     std::fs::write(dir.join("scene.toml"), scene).unwrap();
-    let out = dir.join("out.png");
-    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-        .args(["render", "--scene"])
-        .arg(dir.join("scene.toml"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    let run = Run { dir, out, output };
+    let run = render_scene_in(TEST, &dir);
     assert_error(&run, &["scene.toml", "camera.from_geometry = Index(2)", "has no such camera", "it has: none"]);
 }
 
@@ -217,7 +214,8 @@ fn an_object_given_two_rotations_is_refused() {
 
 #[test]
 fn a_skinned_model_named_twice_is_said_once_to_be_drawn_in_its_bind_pose() {
-    let dir = fresh_dir("gltf_bind_pose");
+    const TEST: &str = "gltf_bind_pose";
+    let dir = fresh_dir(TEST);
     let fox = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf/kiss3d/Fox.glb");
     assert!(fox.is_file(), "{} is missing: scripts/setup.sh fetches it", fox.display());
     let second = format!(
@@ -231,15 +229,7 @@ fn a_skinned_model_named_twice_is_said_once_to_be_drawn_in_its_bind_pose() {
         fox.display().to_string()
     );
     std::fs::write(dir.join("scene.toml"), scene).unwrap();
-    let out = dir.join("out.png");
-    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-        .args(["render", "--scene"])
-        .arg(dir.join("scene.toml"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    let run = Run { dir, out, output };
+    let run = render_scene_in(TEST, &dir);
     assert!(run.output.status.success(), "the foxes failed\n{}", run.context());
     let said = run.stderr().lines().filter(|l| l.contains("Fox.glb") && l.contains("bind pose")).count();
     assert_eq!(said, 1, "the bind pose is said {said} times\n{}", run.context());

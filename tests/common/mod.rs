@@ -186,3 +186,15 @@ pub fn gap_count(analysis: &FloatImage, sky: f32) -> (usize, usize) {
     }
     (band, gaps)
 }
+
+/// NVIDIA's FLIP between two images: the mean error and its heat map (as
+/// wgpu's tests compare images).
+pub fn flip(reference: &image::RgbImage, actual: &image::RgbImage) -> (f32, image::RgbImage) {
+    let (w, h) = reference.dimensions();
+    let reference = nv_flip::FlipImageRgb8::with_data(w, h, reference.as_raw());
+    let test = nv_flip::FlipImageRgb8::with_data(w, h, actual.as_raw());
+    let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    let mean = nv_flip::FlipPool::from_image(&error).mean();
+    let heat = error.apply_color_lut(&nv_flip::magma_lut());
+    (mean, image::RgbImage::from_raw(w, h, heat.to_vec()).expect("FLIP heat map has the image's size"))
+}
