@@ -7,9 +7,10 @@
 // dependent levels deep. The refined lookups (METHOD_DBS_ITERATIVE with
 // ITERATIONS, METHOD_SECANT with LINEAR_STEPS and REFINE_STEPS,
 // METHOD_ADAPTIVE with those and ADAPTIVE_THRESHOLD, METHOD_MARCH with
-// the MARCH_* constants) loop and need shader model 3; METHOD_DIRECTION
-// and METHOD_GLOBAL are the lookups of public engines (distance at
-// infinity; one distance for the scene).
+// the MARCH_* constants) loop and need shader model 3; METHOD_DIRECTION,
+// METHOD_GLOBAL and METHOD_TYPICAL_FADE (with FADE_DEPTH) are the lookups
+// of public engines (distance at infinity; one distance for the scene;
+// typical faded where the water is shallow).
 // Every lookup, the refraction's too, is a function of the portable
 // include lib/waterline_lookup.glsl (docs/ADOPTING.md), called here with
 // the frame's maps and matrices.
@@ -78,6 +79,11 @@ void main() {
     float mirror_distance = wl_mirror_distance(reflection_distance, in_reflection_clip);  // d, from alpha
 #if defined(METHOD_TYPICAL)
     vec2 reflection_uv = wl_reflection_typical(in_reflection_clip, wave_normal, frame.typical_k);
+#elif defined(METHOD_TYPICAL_FADE)
+    // s0 behind P, the same texel the refraction lookup reads.
+    float depth_behind = texture(refraction_path, wl_clip_to_uv(in_view_clip)).a;
+    vec2 reflection_uv =
+        wl_reflection_typical_fade(in_reflection_clip, wave_normal, frame.typical_k, depth_behind, FADE_DEPTH);
 #elif defined(METHOD_DIRECTION)
     vec2 reflection_uv = wl_reflection_direction(frame.reflection_view_proj, reflect_dir);
 #elif defined(METHOD_DBS)

@@ -19,6 +19,8 @@ impl Method {
     pub const DBS: Method = Method::named("dbs");
     /// Distance-based plane: `R'` meets the vertical plane through `RP`.
     pub const DBP: Method = Method::named("dbp");
+    /// Typical with the engines' edge fade where the water is shallow.
+    pub const TYPICAL_FADE: Method = Method::named("typical-fade");
     /// One distance for the whole scene.
     pub const GLOBAL: Method = Method::named("global");
     /// The secant search on the map's distances (GPU Gems 3, chapter 17).

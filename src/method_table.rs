@@ -63,6 +63,17 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         summary: "distance-based plane: R' meets the vertical plane through P + d R facing the eye",
     },
     MethodRow {
+        // The fade length: 1 m of water behind P, what engines' "depth
+        // fade" or "edge fade" defaults to in the order of magnitude; the
+        // trade-off measures what it buys (docs/measurements-*.md).
+        name: "typical-fade",
+        defines: &["METHOD_TYPICAL_FADE", "FADE_DEPTH=1.0"],
+        parameters: &[LookupParameter::TypicalK],
+        paper: false,
+        fits_ps_2_0: true,
+        summary: "typical with the engines' edge fade: k scaled by min(s / 1 m, 1), s the water behind P",
+    },
+    MethodRow {
         name: "direction",
         defines: &["METHOD_DIRECTION"],
         parameters: &[],

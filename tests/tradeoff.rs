@@ -50,6 +50,7 @@ fn tradeoff_reports_every_method() {
         "typical",
         "dbs",
         "dbp",
+        "typical-fade",
         "direction",
         "global",
         "dbs-iter1",

@@ -183,6 +183,17 @@ vec2 wl_reflection_typical(vec4 reflection_clip, vec3 wave_normal, vec2 k) {
     return wl_typical_uv(wl_clip_to_uv(reflection_clip), wave_normal, k);
 }
 
+// Typical with the edge fade engines ship: the shift scaled down where the
+// water in front of the scene is shallow, uv0 + k N'.xz min(s0 / fade, 1),
+// with s0 the underwater path length behind P (from the refraction map,
+// read NEAREST at P's own coordinate: wl_refraction's path0) and fade the
+// path length over which the shift grows to its full size, in metres. At
+// the base of an object standing in the water s0 -> 0 and the lookup stays
+// on the object's own reflection; over deep water it is typical's.
+vec2 wl_reflection_typical_fade(vec4 reflection_clip, vec3 wave_normal, vec2 k, float depth_behind, float fade) {
+    return wl_typical_uv(wl_clip_to_uv(reflection_clip), wave_normal, k * min(depth_behind / fade, 1.0));
+}
+
 // Direction only: the distance taken as infinite, so only R' counts (what
 // engines that reflect a probe or a far planar map do). No distance read,
 // and no reflection_clip: at infinity P's own position does not matter.
