@@ -16,8 +16,10 @@ impl TradeoffReport {
             let k = |n: &str| self.methods[n].typical_k.unwrap_or(0.0);
             k(a).total_cmp(&k(b))
         });
+        // The typical lookups (and their sweeps of k) first, by k; then the
+        // rest in the table's order.
         for m in Method::every() {
-            if m != Method::TYPICAL && self.methods.contains_key(m.name()) {
+            if !names.contains(&m.name()) && self.methods.contains_key(m.name()) {
                 names.push(m.name());
             }
         }
