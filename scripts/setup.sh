@@ -23,6 +23,8 @@ packages=(
   libxkbcommon-x11-0
   xvfb                   # an X server without a screen, for the window's tests (xvfb-run)
   xauth                  # which xvfb-run uses
+  curl                   # fetches the glTF test files (scripts/fetch-gltf-samples.sh)
+  ca-certificates
 )
 
 missing=()
