@@ -13,6 +13,7 @@ use crate::method::Method;
 use crate::output::{self, Staged};
 use crate::renderer::{Renderer, RendererOptions};
 use crate::scene::Scene;
+use crate::views::MapScales;
 
 /// The most frames one animation holds.
 pub const MAX_FRAMES: usize = 100_000;
@@ -27,6 +28,8 @@ pub struct AnimationOptions {
     pub fps: f64,
     /// Path time of the first frame, seconds.
     pub start: f64,
+    /// The maps' sizes (`RendererOptions::reflection_scale`, `refraction_scale`).
+    pub scales: MapScales,
 }
 
 /// The name of frame `i`'s PNG.
@@ -78,8 +81,13 @@ pub fn render(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<()> {
     check(options)?;
-    let mut renderer =
-        Renderer::new(gpu, scene, RendererOptions { methods: options.methods.clone(), ..Default::default() })?;
+    let renderer_options = RendererOptions {
+        methods: options.methods.clone(),
+        reflection_scale: options.scales.reflection,
+        refraction_scale: options.scales.refraction,
+        ..Default::default()
+    };
+    let mut renderer = Renderer::new(gpu, scene, renderer_options)?;
     let (width, height) = {
         let [w, h] = scene.size;
         if options.methods.len() == 2 {

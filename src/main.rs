@@ -10,6 +10,7 @@ use waterline::gpu::{Gpu, GpuOptions};
 use waterline::output;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::scene::Scene;
+use waterline::views::MapScales;
 use waterline::{Error, Method, Result};
 
 #[derive(Parser)]
@@ -32,6 +33,30 @@ struct GpuArgs {
     /// Use the Vulkan device whose name contains NAME (see `waterline info`).
     #[arg(long, value_name = "NAME")]
     device: Option<String>,
+}
+
+/// The maps' sizes, as fractions of the output's pixel count.
+#[derive(Args, Clone, Copy)]
+struct MapArgs {
+    /// The reflection map's pixel count as a fraction of the output's
+    /// (1/64..4; its shape is the widened reflection view's): more
+    /// resolves finer reflections, for more fill work in the reflection pass.
+    #[arg(long, value_name = "F", default_value_t = 1.0, allow_negative_numbers = true)]
+    reflection_scale: f64,
+    /// The refraction map's pixel count as a fraction of the output's
+    /// (1/64..4; the output's shape): less makes the refraction pass
+    /// cheaper and what shows through the water blurrier.
+    #[arg(long, value_name = "F", default_value_t = 1.0, allow_negative_numbers = true)]
+    refraction_scale: f64,
+}
+
+impl MapArgs {
+    /// The scales, refused outside 1/64..4 (or NaN) with the option named.
+    fn scales(&self) -> Result<MapScales> {
+        let scales = MapScales { reflection: self.reflection_scale, refraction: self.refraction_scale };
+        scales.check("--reflection-scale", "--refraction-scale")?;
+        Ok(scales)
+    }
 }
 
 /// The methods `--method` takes, from the method table.
@@ -80,6 +105,8 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         layers: Option<PathBuf>,
         #[command(flatten)]
+        maps: MapArgs,
+        #[command(flatten)]
         gpu: GpuArgs,
     },
     /// Measure frame timings of the lookup methods against each other and
@@ -113,6 +140,8 @@ enum Command {
         /// Directory for bench.json, frames.csv, frames.svg/png and figure7.png.
         #[arg(long, value_name = "DIR", default_value = "out/bench")]
         out: PathBuf,
+        #[command(flatten)]
+        maps: MapArgs,
         #[command(flatten)]
         gpu: GpuArgs,
     },
@@ -148,6 +177,8 @@ enum Command {
         /// then timed along the path too.
         #[arg(long, value_name = "K", default_value_t = 1)]
         viewpoints: usize,
+        #[command(flatten)]
+        maps: MapArgs,
         #[command(flatten)]
         gpu: GpuArgs,
     },
@@ -230,7 +261,8 @@ fn one_line(message: &str) -> String {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Render { scene, method, compare, out, size, time, frames, fps, layers, gpu } => {
+        Command::Render { scene, method, compare, out, size, time, frames, fps, layers, maps, gpu } => {
+            let scales = maps.scales()?;
             if !compare.is_empty() && compare.len() != 2 {
                 return Err(Error::InvalidParameter(format!(
                     "--compare takes two methods (left,right); {} given",
@@ -239,11 +271,13 @@ fn run(cli: Cli) -> Result<()> {
             }
             let methods = if compare.is_empty() { vec![method] } else { compare };
             match frames {
-                Some(frames) => animate(&scene, methods, &out, size, time, frames, fps, layers.as_deref(), &gpu),
-                None => render(&scene, methods, &out, size, time, layers.as_deref(), &gpu),
+                Some(frames) => {
+                    animate(&scene, methods, &out, size, time, frames, fps, layers.as_deref(), scales, &gpu)
+                }
+                None => render(&scene, methods, &out, size, time, layers.as_deref(), scales, &gpu),
             }
         }
-        Command::Bench { scene, methods, frames, warmup, water_repeats, path, size, out, gpu } => {
+        Command::Bench { scene, methods, frames, warmup, water_repeats, path, size, out, maps, gpu } => {
             let options = waterline::lab::bench::BenchOptions {
                 methods,
                 frames,
@@ -251,12 +285,14 @@ fn run(cli: Cli) -> Result<()> {
                 global_distance: None,
                 water_repeats,
                 path,
+                scales: maps.scales()?,
             };
             bench(&scene, &options, size, &out, &gpu)
         }
-        Command::Tradeoff { scene, out, methods, frames, warmup, size, time, viewpoints, gpu } => {
+        Command::Tradeoff { scene, out, methods, frames, warmup, size, time, viewpoints, maps, gpu } => {
             let mut options = waterline::lab::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
             options.viewpoints = viewpoints;
+            options.scales = maps.scales()?;
             tradeoff(&scene, &out, &options, size, &gpu)
         }
         Command::View { scene, method, compare, size, mailbox, frames, screenshot_at, script, gpu } => {
@@ -303,6 +339,7 @@ fn animate(
     frames: usize,
     fps: f64,
     layers: Option<&Path>,
+    scales: MapScales,
     gpu_args: &GpuArgs,
 ) -> Result<()> {
     use waterline::animation::{self, AnimationOptions};
@@ -319,9 +356,9 @@ fn animate(
         return Err(Error::InvalidParameter(format!("--out {}: exists and is not a folder", out.display())));
     }
     // What needs no device is checked before one is opened.
-    animation::check(&AnimationOptions { methods: methods.clone(), frames, fps, start: time.unwrap_or(0.0) })?;
+    animation::check(&AnimationOptions { methods: methods.clone(), frames, fps, start: time.unwrap_or(0.0), scales })?;
     let (scene, start) = load_scene(scene_path, size, time)?;
-    let options = AnimationOptions { methods, frames, fps, start };
+    let options = AnimationOptions { methods, frames, fps, start, scales };
     animation::check(&options)?;
     let gpu = open_gpu(gpu_args)?;
     let mut staged = output::Staged::protecting(&scene.inputs());
@@ -351,6 +388,7 @@ fn animate(
     Ok(())
 }
 
+#[allow(clippy::too_many_arguments)]
 fn render(
     scene_path: &Path,
     methods: Vec<Method>,
@@ -358,6 +396,7 @@ fn render(
     size: Option<[u32; 2]>,
     time: Option<f64>,
     layers: Option<&Path>,
+    scales: MapScales,
     gpu_args: &GpuArgs,
 ) -> Result<()> {
     if methods.len() > 2 {
@@ -375,7 +414,13 @@ fn render(
     let (scene, time) = load_scene(scene_path, size, time)?;
     let gpu = open_gpu(gpu_args)?;
     // Only what this command uses is built: the water pipelines of its methods.
-    let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { methods: methods.clone(), ..Default::default() })?;
+    let options = RendererOptions {
+        methods: methods.clone(),
+        reflection_scale: scales.reflection,
+        refraction_scale: scales.refraction,
+        ..Default::default()
+    };
+    let mut renderer = Renderer::new(&gpu, &scene, options)?;
     let mut pictures = Vec::new();
     let mut stats = None;
     for &method in &methods {
@@ -420,8 +465,10 @@ fn render(
     staged.png(out, &picture)?;
     gpu.check_validation()?;
     staged.commit()?;
+    let (reflection_size, refraction_size) = (renderer.layout().reflection_size, renderer.layout().refraction_size);
     eprintln!(
-        "waterline: {} ({}x{}, {method}) on {}: {:.1} ms; triangles drawn: reflection {}, refraction {}, main {}, water {}",
+        "waterline: {} ({}x{}, {method}) on {}: {:.1} ms; triangles drawn: reflection {}, refraction {}, main {}, \
+         water {}; maps: reflection {}x{}, refraction {}x{}",
         out.display(),
         scene.size[0],
         scene.size[1],
@@ -430,7 +477,11 @@ fn render(
         stats.reflection_triangles,
         stats.refraction_triangles,
         stats.main_triangles,
-        stats.water_triangles
+        stats.water_triangles,
+        reflection_size.width,
+        reflection_size.height,
+        refraction_size.width,
+        refraction_size.height
     );
     Ok(())
 }

@@ -25,7 +25,7 @@ use crate::passes::targets::{RenderTarget, RenderTargetDesc};
 use crate::passes::water::{WaterInputs, WaterPass};
 use crate::passes::waves::WavesPass;
 use crate::scene::Scene;
-use crate::views::{MapLayout, Views};
+use crate::views::{MapLayout, MapScales, Views};
 
 /// The GPU passes a frame times, in order.
 pub const PASS_NAMES: [&str; 7] = ["reflection", "refraction", "waves", "water", "objects", "sky", "analysis"];
@@ -37,7 +37,7 @@ const SKY_MARGIN: f64 = 0.8;
 
 /// What a renderer is built with, besides the device and the scene (whose
 /// `size` is the output size). Nothing here belongs to one frame.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct RendererOptions {
     /// Also build the analysis output: per water pixel, what its lookup used.
     pub analysis: bool,
@@ -57,6 +57,35 @@ pub struct RendererOptions {
     /// benchmark repeats it on fast GPUs, where one draw is too short for
     /// timestamps to resolve; the water pass's time is then per draw.
     pub water_repeats: u32,
+    /// The reflection map's pixel count as a fraction of the output's, its
+    /// shape the widened reflection view's; 1/64..=4, by default 1.
+    pub reflection_scale: f64,
+    /// The refraction map's pixel count as a fraction of the output's, its
+    /// shape the output's; 1/64..=4, by default 1 (the output size).
+    pub refraction_scale: f64,
+}
+
+impl Default for RendererOptions {
+    fn default() -> RendererOptions {
+        let scales = MapScales::default();
+        RendererOptions {
+            analysis: false,
+            floor: false,
+            f32_distances: false,
+            methods: Vec::new(),
+            max_fov_y: None,
+            water_repeats: 0,
+            reflection_scale: scales.reflection,
+            refraction_scale: scales.refraction,
+        }
+    }
+}
+
+impl RendererOptions {
+    /// The maps' scales.
+    pub fn map_scales(&self) -> MapScales {
+        MapScales { reflection: self.reflection_scale, refraction: self.refraction_scale }
+    }
 }
 
 /// What one frame cost and drew.
@@ -134,6 +163,8 @@ impl Renderer {
     /// time, placement and lookup each frame shows is the frame's
     /// (`render`, `submit`).
     pub fn new(gpu: &Gpu, scene: &Scene, options: RendererOptions) -> Result<Renderer> {
+        let scales = options.map_scales();
+        scales.check("RendererOptions::reflection_scale", "RendererOptions::refraction_scale")?;
         let mut layout = match options.max_fov_y {
             Some(max_fov_y) => {
                 if !(1.0..=170.0).contains(&max_fov_y.to_degrees()) {
@@ -145,9 +176,9 @@ impl Renderer {
                         ),
                     ));
                 }
-                MapLayout::new(scene, scene.size, max_fov_y)?
+                MapLayout::new(scene, scene.size, max_fov_y, scales)?
             }
-            None => MapLayout::for_scene(scene, scene.size)?,
+            None => MapLayout::for_scene(scene, scene.size, scales)?,
         };
         if options.f32_distances {
             layout.distance_format = vk::Format::R32G32B32A32_SFLOAT;
@@ -159,13 +190,8 @@ impl Renderer {
         let geometry = SceneGeometry::new(gpu, scene)?;
         let shared = SharedResources::new(gpu, *geometry.material_layout)?;
         let reflection = ReflectionPass::new(gpu, &layout, &shared, options.floor)?;
-        // Only what the scene requires: one texel of deep water when nothing
-        // stands below the water as the scene places its objects. (A frame
-        // that moves an object under the water of such a scene shows deep
-        // water there; a scene whose objects move says so by placing one
-        // below.)
-        let anything_below = scene.objects.iter().any(|o| o.bounds.min.y < scene.water.height);
-        let refraction = RefractionPass::new(gpu, &layout, &shared, anything_below, options.floor)?;
+        // `layout.refraction_size`: one texel when nothing is below the water.
+        let refraction = RefractionPass::new(gpu, &layout, &shared, options.floor)?;
         let waves = WavesPass::new(gpu, &scene.water)?;
         let fresnel = FresnelTable::new(gpu, scene.water.ior as f32)?;
         let main_view = RenderTarget::new(
@@ -523,6 +549,7 @@ impl Drop for Renderer {
 fn check_memory(gpu: &Gpu, scene: &Scene, layout: &MapLayout, options: &RendererOptions) -> Result<()> {
     let output = layout.output_size.width as u64 * layout.output_size.height as u64;
     let reflection = layout.reflection_size.width as u64 * layout.reflection_size.height as u64;
+    let refraction = layout.refraction_size.width as u64 * layout.refraction_size.height as u64;
     let distance = texel_size(layout.distance_format) as u64;
     let depth = 4;
     // Main view (RGBA16F) and its depth, the analysis view, the reflection
@@ -544,13 +571,13 @@ fn check_memory(gpu: &Gpu, scene: &Scene, layout: &MapLayout, options: &Renderer
             .map(|t| t.width() as u64 * t.height() as u64 * 4)
             .sum()
     };
-    let device = output * (8 + depth + if options.analysis { 16 } else { 0 } + distance + depth)
-        + reflection * (distance + depth)
+    let device = output * (8 + depth + if options.analysis { 16 } else { 0 })
+        + (reflection + refraction) * (distance + depth)
         + meshes
         + textures;
     // A readback: its buffer, the host copy, the float image and an RGB8 image.
     let largest_texel = if options.analysis { 16 } else { distance.max(8) };
-    let host = output.max(reflection) * (2 * largest_texel + 16 + 3);
+    let host = output.max(reflection).max(refraction) * (2 * largest_texel + 16 + 3);
     let available = host_available_bytes();
     let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
     let size = format!("{}x{}", layout.output_size.width, layout.output_size.height);

@@ -8,6 +8,7 @@
 
 use ash::vk;
 use glam::{DMat4, DVec3, Mat4, Vec3, Vec4};
+use std::ops::RangeInclusive;
 
 use crate::error::{Error, Result};
 use crate::optics;
@@ -18,12 +19,48 @@ const MAX_HALF_ANGLE: f32 = 80.0 * std::f32::consts::PI / 180.0;
 /// Margin on the wave deviation bound (the normal map's filtering can
 /// exceed the analytic slope by a little near its texels).
 const DEVIATION_MARGIN: f32 = 1.1;
-/// Decision: the reflection map keeps the main view's pixel density at its
-/// centre as far as this many times the output's pixel count allows; past
-/// that it spends the pixels it has over the wider field of view.
-const MAX_REFLECTION_PIXEL_RATIO: f64 = 1.0;
+/// The sizes the maps may be given, as fractions of the output's pixel count
+/// (`MapScales`).
+pub const MAP_SCALE_RANGE: RangeInclusive<f64> = 1.0 / 64.0..=4.0;
 /// Largest distance a 16-bit float holds with room to spare (65504 is the max).
 const HALF_FLOAT_DISTANCE_LIMIT: f32 = 60000.0;
+
+/// How many pixels each map has, as a fraction of the output's pixel count.
+/// Decision: by default (1, 1) the reflection map has as many pixels as the
+/// output, spread over its wider field of view (so a little less than the
+/// main view's density at its centre), and the refraction map is the output
+/// size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapScales {
+    /// The reflection map's pixels over the output's, its shape the widened
+    /// view's.
+    pub reflection: f64,
+    /// The refraction map's pixels over the output's, its shape the output's.
+    pub refraction: f64,
+}
+
+impl Default for MapScales {
+    fn default() -> MapScales {
+        MapScales { reflection: 1.0, refraction: 1.0 }
+    }
+}
+
+impl MapScales {
+    /// Refuses a scale outside `MAP_SCALE_RANGE` (or NaN), naming it as
+    /// `reflection` and `refraction` say (an option, a field).
+    pub fn check(&self, reflection: &str, refraction: &str) -> Result<()> {
+        for (name, value) in [(reflection, self.reflection), (refraction, self.refraction)] {
+            if !MAP_SCALE_RANGE.contains(&value) {
+                return Err(Error::InvalidParameter(format!(
+                    "{name} {value}: give a fraction of the output's pixel count in 1/64..4 ({}..{})",
+                    MAP_SCALE_RANGE.start(),
+                    MAP_SCALE_RANGE.end()
+                )));
+            }
+        }
+        Ok(())
+    }
+}
 
 /// What a renderer fixes when it is built, for a scene and an output size:
 /// the target sizes, d_sky and the format that holds distances. Nothing in
@@ -32,6 +69,12 @@ const HALF_FLOAT_DISTANCE_LIMIT: f32 = 60000.0;
 pub struct MapLayout {
     pub output_size: vk::Extent2D,
     pub reflection_size: vk::Extent2D,
+    /// The refraction map's size: the output's shape, scaled; one texel when
+    /// nothing of the scene reaches below the water (the map can show only
+    /// deep water then).
+    pub refraction_size: vk::Extent2D,
+    /// What the maps' sizes were made from.
+    pub scales: MapScales,
     /// The widest vertical field of view (radians) a frame may use; the
     /// reflection map is sized for it.
     pub max_fov_y: f64,
@@ -47,9 +90,9 @@ pub struct MapLayout {
 impl MapLayout {
     /// The layout for `scene`'s own frames at `size`: for the widest field
     /// of view along its camera path (an error names that keyframe).
-    pub fn for_scene(scene: &Scene, size: [u32; 2]) -> Result<MapLayout> {
+    pub fn for_scene(scene: &Scene, size: [u32; 2], scales: MapScales) -> Result<MapLayout> {
         let (widest, key) = scene.widest_fov();
-        MapLayout::new(scene, size, widest).map_err(|e| match (e, key, &scene.camera_path) {
+        MapLayout::new(scene, size, widest, scales).map_err(|e| match (e, key, &scene.camera_path) {
             // The field of view is linear between keyframes: the widest is
             // at a keyframe, named with the interval that reaches it.
             (Error::Input { path, message }, Some(key), Some(camera_path)) => {
@@ -79,7 +122,10 @@ impl MapLayout {
     /// at most `max_fov_y`; an error when the reflection map cannot cover
     /// what the perturbed rays can reach (a field of view or aspect ratio so
     /// wide that a half-angle plus the waves' deviation passes 80 degrees).
-    pub fn new(scene: &Scene, size: [u32; 2], max_fov_y: f64) -> Result<MapLayout> {
+    /// The maps have about `scales` times the output's pixels (a scale
+    /// outside `MAP_SCALE_RANGE` is an error).
+    pub fn new(scene: &Scene, size: [u32; 2], max_fov_y: f64, scales: MapScales) -> Result<MapLayout> {
+        scales.check("reflection scale", "refraction scale")?;
         let [width, height] = size;
         let (half_y, half_x) = half_angles(max_fov_y, size);
         // The perturbed rays leave the mirror rays by up to twice the waves'
@@ -103,10 +149,29 @@ impl MapLayout {
         }
         let scale_x = ((half_x + deviation).tan() / half_x.tan()) as f64;
         let scale_y = ((half_y + deviation).tan() / half_y.tan()) as f64;
-        let density = (MAX_REFLECTION_PIXEL_RATIO / (scale_x * scale_y)).sqrt().min(1.0);
+        // The widened view's shape, with `scales.reflection` times the
+        // output's pixels (scale_x and scale_y are at least 1: the cap only
+        // keeps rounding from ever passing the main view's density times
+        // the scale's).
+        let density = (scales.reflection / (scale_x * scale_y)).sqrt().min(scales.reflection.sqrt());
         let reflection_size = vk::Extent2D {
             width: ((width as f64 * scale_x * density).round() as u32).max(1),
             height: ((height as f64 * scale_y * density).round() as u32).max(1),
+        };
+        // Only what the scene requires: one texel of deep water when nothing
+        // stands below the water as the scene places its objects. (A frame
+        // that moves an object under the water of such a scene shows deep
+        // water there; a scene whose objects move says so by placing one
+        // below.)
+        let anything_below = scene.objects.iter().any(|o| o.bounds.min.y < scene.water.height);
+        let side = scales.refraction.sqrt();
+        let refraction_size = if anything_below {
+            vk::Extent2D {
+                width: ((width as f64 * side).round() as u32).max(1),
+                height: ((height as f64 * side).round() as u32).max(1),
+            }
+        } else {
+            vk::Extent2D { width: 1, height: 1 }
         };
 
         // d is at most the diagonal of the scene's bounds (P and the hit both
@@ -123,6 +188,8 @@ impl MapLayout {
         Ok(MapLayout {
             output_size: vk::Extent2D { width, height },
             reflection_size,
+            refraction_size,
+            scales,
             max_fov_y,
             deviation,
             sky_distance,
@@ -165,7 +232,7 @@ pub struct Views {
 impl Views {
     /// The views of `scene`'s own camera at its own size.
     pub fn new(scene: &Scene) -> Result<Views> {
-        let layout = MapLayout::for_scene(scene, scene.size)?;
+        let layout = MapLayout::for_scene(scene, scene.size, MapScales::default())?;
         Views::for_camera(&layout, scene, &scene.camera)
     }
 

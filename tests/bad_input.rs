@@ -16,6 +16,8 @@ use std::process::{Command, Output};
 mod gltf;
 #[path = "bad_input/paths.rs"]
 mod paths;
+#[path = "bad_input/scales.rs"]
+mod scales;
 
 const VALID: &str = "tests/data/bad/valid.toml";
 

@@ -17,6 +17,7 @@ use crate::method::{Method, Shading};
 use crate::output;
 use crate::renderer::{FrameStats, Renderer, RendererOptions, PASS_NAMES};
 use crate::scene::Scene;
+use crate::views::MapScales;
 
 /// The passes a benchmark reports (the analysis pass is not run).
 pub const BENCH_PASSES: [&str; 6] = ["reflection", "refraction", "waves", "water", "objects", "sky"];
@@ -45,6 +46,8 @@ pub struct BenchOptions {
     /// path time. Otherwise the camera and objects stay at the paths' start
     /// and only the waves move.
     pub path: bool,
+    /// The maps' sizes (`RendererOptions::reflection_scale`, `refraction_scale`).
+    pub scales: MapScales,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -104,6 +107,11 @@ pub struct BenchReport {
     pub lp_num_threads: Option<String>,
     pub size: [u32; 2],
     pub reflection_map_size: [u32; 2],
+    /// One texel when nothing of the scene is below the water.
+    pub refraction_map_size: [u32; 2],
+    /// The maps' pixel counts as fractions of the output's (`--reflection-scale`, `--refraction-scale`).
+    pub reflection_scale: f64,
+    pub refraction_scale: f64,
     /// Measured frames per method (after the warm-up).
     pub frames: usize,
     pub warmup: usize,
@@ -165,6 +173,8 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
         floor: true,
         methods: options.methods.clone(),
         water_repeats: options.water_repeats.max(1),
+        reflection_scale: options.scales.reflection,
+        refraction_scale: options.scales.refraction,
         ..Default::default()
     };
     let mut renderer = Renderer::new(gpu, scene, renderer_options)?;
@@ -234,6 +244,9 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
         lp_num_threads: std::env::var("LP_NUM_THREADS").ok(),
         size: scene.size,
         reflection_map_size: [renderer.layout().reflection_size.width, renderer.layout().reflection_size.height],
+        refraction_map_size: [renderer.layout().refraction_size.width, renderer.layout().refraction_size.height],
+        reflection_scale: options.scales.reflection,
+        refraction_scale: options.scales.refraction,
         frames: options.frames,
         warmup: options.warmup,
         path: options.path.then_some(PathSpan { start, end }),

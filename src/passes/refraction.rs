@@ -23,17 +23,13 @@ pub struct RefractionPass {
 }
 
 impl RefractionPass {
-    /// `anything_below` says whether any object of the scene reaches below
-    /// the water; if none does, the map cannot show anything but deep water
-    /// and is one texel.
-    pub fn new(
-        gpu: &Gpu,
-        layout: &MapLayout,
-        shared: &SharedResources,
-        anything_below: bool,
-        with_floor: bool,
-    ) -> Result<RefractionPass> {
-        let extent = if anything_below { layout.output_size } else { vk::Extent2D { width: 1, height: 1 } };
+    /// The map is `layout.refraction_size`: the output's shape at the
+    /// layout's scale, or one texel when no object of the scene reaches
+    /// below the water (the map cannot show anything but deep water then).
+    /// The water looks it up by the main view's uv, whatever its size; its
+    /// viewport and scissor follow its extent (`RenderTarget::begin`).
+    pub fn new(gpu: &Gpu, layout: &MapLayout, shared: &SharedResources, with_floor: bool) -> Result<RefractionPass> {
+        let extent = layout.refraction_size;
         let target = RenderTarget::new(
             gpu,
             &RenderTargetDesc {

@@ -28,6 +28,7 @@ use crate::output;
 use crate::passes::FrameInputs;
 use crate::renderer::{Renderer, RendererOptions};
 use crate::scene::Scene;
+use crate::views::MapScales;
 
 mod metrics;
 mod report;
@@ -61,6 +62,8 @@ pub struct TradeoffOptions {
     /// How many viewpoints along the scene's paths the error is measured
     /// at (from its start to its end); 1: the frame at `time` alone.
     pub viewpoints: usize,
+    /// The maps' sizes, for the analysed renderer and the timing's alike.
+    pub scales: MapScales,
 }
 
 impl TradeoffOptions {
@@ -69,7 +72,7 @@ impl TradeoffOptions {
     pub fn new(methods: Vec<Method>, frames: usize, warmup: usize, time: f32) -> TradeoffOptions {
         let methods =
             Method::every().filter(|m| methods.is_empty() || methods.contains(m) || *m == Method::DBS).collect();
-        TradeoffOptions { methods, frames, warmup, time, viewpoints: 1 }
+        TradeoffOptions { methods, frames, warmup, time, viewpoints: 1, scales: MapScales::default() }
     }
 
     /// The times of the measured viewpoints: `time` alone, or `viewpoints`
@@ -175,6 +178,11 @@ pub struct TradeoffReport {
     pub driver: String,
     pub size: [u32; 2],
     pub reflection_map_size: [u32; 2],
+    /// One texel when nothing of the scene is below the water.
+    pub refraction_map_size: [u32; 2],
+    /// The maps' pixel counts as fractions of the output's (`--reflection-scale`, `--refraction-scale`).
+    pub reflection_scale: f64,
+    pub refraction_scale: f64,
     pub water_pixels: usize,
     /// Water pixels whose true hit is geometry that shows in the reflection map.
     pub measured_pixels: usize,
@@ -210,8 +218,15 @@ pub fn run(
     staged: &mut output::Staged,
 ) -> Result<TradeoffReport> {
     let times = options.viewpoint_times(scene)?;
-    let renderer_options = RendererOptions { analysis: true, methods: options.methods.clone(), ..Default::default() };
+    let renderer_options = RendererOptions {
+        analysis: true,
+        methods: options.methods.clone(),
+        reflection_scale: options.scales.reflection,
+        refraction_scale: options.scales.refraction,
+        ..Default::default()
+    };
     let mut renderer = Renderer::new(gpu, scene, renderer_options)?;
+    let refraction_size = renderer.layout().refraction_size;
     // `global` and the adaptive probe use the scene's median d (over every viewpoint).
     let global_distance = median_distance(gpu, scene, &mut renderer, &times)?;
     // Cost: the benchmark's water pass, every method interleaved (along
@@ -226,6 +241,7 @@ pub fn run(
             global_distance: Some(global_distance),
             water_repeats: 1,
             path: times.len() > 1,
+            scales: options.scales,
         },
     )?;
     // The benchmark's renderer is done with.
@@ -290,6 +306,9 @@ pub fn run(
         driver: gpu.info.driver.clone(),
         size: first.size,
         reflection_map_size: first.reflection_map_size,
+        refraction_map_size: [refraction_size.width, refraction_size.height],
+        reflection_scale: options.scales.reflection,
+        refraction_scale: options.scales.refraction,
         water_pixels: sum(&|m| m.water_pixels),
         measured_pixels: sum(&|m| m.measured_pixels),
         band_pixels: sum(&|m| m.band_pixels),
