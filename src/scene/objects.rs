@@ -183,7 +183,10 @@ impl Models {
         let turned = o.rotation_y_degrees.is_some() || o.rotation_degrees.is_some();
         let (position, rotation) = match (&object_path, o.position) {
             (Some(_), Some(_)) => return Err(bad(beside_path(&field("position"), &field("path")))),
-            (Some(_), None) if turned => return Err(bad(beside_path(&field("rotation_degrees"), &field("path")))),
+            (Some(_), None) if turned => {
+                let key = if o.rotation_y_degrees.is_some() { "rotation_y_degrees" } else { "rotation_degrees" };
+                return Err(bad(beside_path(&field(key), &field("path"))));
+            }
             (Some(p), None) => (p.keys[0].position, p.keys[0].rotation),
             (None, Some(position)) => {
                 let rotation = match (o.rotation_y_degrees, o.rotation_degrees) {

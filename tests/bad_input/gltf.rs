@@ -257,3 +257,26 @@ fn gltf_inputs_that_panicked_the_gltf_crate_are_refused() {
     );
     assert_error(&run, &["quad.gltf", "meshes[0].primitives[0].attributes", "names an accessor past the file's 2"]);
 }
+
+#[test]
+fn a_rotation_beside_a_path_is_refused_naming_the_key_given() {
+    const TEST: &str = "gltf_rotation_path";
+    let dir = fresh_dir(TEST);
+    std::fs::write(dir.join("quad.gltf"), serde_json::to_vec(&quad_json()).unwrap()).unwrap();
+    std::fs::write(dir.join("quad.bin"), quad_buffer()).unwrap();
+    let valid = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(VALID)).unwrap();
+    let head = &valid[..valid.find("[[objects]]").unwrap()];
+    for key in ["rotation_y_degrees = 10.0", "rotation_degrees = [0.0, 10.0, 0.0]"] {
+        let object = format!(
+            "[[objects]]\nname = \"wall\"\nmodel = \"quad.gltf\"\nscale = [1.0, 1.0, 1.0]\n{key}\n\
+             [[objects.path]]\ntime = 0.0\nposition = [0.0, 0.0, 14.0]\n"
+        );
+        std::fs::write(dir.join("scene.toml"), format!("{head}{object}")).unwrap();
+        let run = render_scene_in(TEST, &dir);
+        let named = key.split(' ').next().unwrap();
+        assert_error(
+            &run,
+            &["scene.toml", &format!("objects[0] ('wall').{named} is given beside objects[0] ('wall').path")],
+        );
+    }
+}
