@@ -6,22 +6,20 @@ mod common;
 
 use waterline::Method;
 
-#[test]
-fn dbs_closes_the_gap_that_typical_leaves_at_the_base_of_a_post() {
+/// A post 0.6 m across standing 8 m ahead in harbor-like waves, seen from
+/// 1.5 m above the water.
+fn post_in_water(name: &str) -> waterline::scene::Scene {
     let text = common::scene_header([0.0, 1.5, 0.0], [0.0, 0.3, -8.0], [512, 384])
         + &common::water(common::HARBOR_WAVES)
         + &common::object("post", "post", [0.0, -3.0, -8.0], [0.6, 7.0, 0.6], [0.55, 0.4, 0.25]);
-    let scene = common::inline_scene("contact", &text);
+    common::inline_scene(name, &text)
+}
+
+#[test]
+fn dbs_closes_the_gap_that_typical_leaves_at_the_base_of_a_post() {
+    let scene = post_in_water("contact");
     let gpu = common::gpu();
-    let mut counts = Vec::new();
-    for method in [Method::TYPICAL, Method::DBS, Method::DBP] {
-        let renderer = common::render(&gpu, &scene, method, true);
-        let analysis = renderer.read_analysis(&gpu).expect("analysis").expect("analysis was asked for");
-        common::assert_finite(&analysis);
-        let (band, gaps) = common::gap_count(&analysis, renderer.views().sky_distance);
-        println!("{method}: {gaps} of {band} pixels along the post's waterline sample sky");
-        counts.push((band, gaps));
-    }
+    let counts = common::gap_counts(&gpu, &scene, &[Method::TYPICAL, Method::DBS, Method::DBP], "post");
     common::finish(&gpu);
     let (band, typical) = counts[0];
     let (_, dbs) = counts[1];
@@ -38,10 +36,7 @@ fn dbs_closes_the_gap_that_typical_leaves_at_the_base_of_a_post() {
 /// thin reflection. Over open water it is typical, pixel for pixel.
 #[test]
 fn the_edge_fade_narrows_typicals_gap_at_the_base_of_a_post() {
-    let text = common::scene_header([0.0, 1.5, 0.0], [0.0, 0.3, -8.0], [512, 384])
-        + &common::water(common::HARBOR_WAVES)
-        + &common::object("post", "post", [0.0, -3.0, -8.0], [0.6, 7.0, 0.6], [0.55, 0.4, 0.25]);
-    let scene = common::inline_scene("contact-fade", &text);
+    let scene = post_in_water("contact-fade");
     let gpu = common::gpu();
     let mut counts = Vec::new();
     let mut far_uv = Vec::new();

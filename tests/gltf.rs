@@ -111,15 +111,7 @@ fn dbs_closes_the_gap_at_the_base_of_a_gltf_model() {
     let scene =
         standing_in_water("box-gap", &sample("kiss3d/BoxTextured.glb"), 2.0, "rotation_degrees = [0.0, 35.0, 0.0]\n");
     let gpu = common::gpu();
-    let mut counts = Vec::new();
-    for method in [Method::TYPICAL, Method::DBS] {
-        let renderer = common::render(&gpu, &scene, method, true);
-        let analysis = renderer.read_analysis(&gpu).expect("analysis").expect("analysis was asked for");
-        common::assert_finite(&analysis);
-        let (band, gaps) = common::gap_count(&analysis, renderer.views().sky_distance);
-        println!("{method}: {gaps} of {band} pixels along the box's waterline sample sky");
-        counts.push((band, gaps));
-    }
+    let counts = common::gap_counts(&gpu, &scene, &[Method::TYPICAL, Method::DBS], "box");
     common::finish(&gpu);
     let ((band, typical), (_, dbs)) = (counts[0], counts[1]);
     assert!(band > 100, "the band along the waterline has only {band} pixels");

@@ -40,11 +40,22 @@ fn quad_json() -> Value {
     })
 }
 
+/// `valid.toml` up to its object: camera, sun, sky and water.
+fn valid_head() -> String {
+    let valid = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(VALID)).expect("valid.toml");
+    valid[..valid.find("[[objects]]").expect("valid.toml has an object")].to_string()
+}
+
+/// The unbroken quad, `quad.gltf` and `quad.bin`, in `dir`.
+fn write_quad(dir: &Path) {
+    std::fs::write(dir.join("quad.gltf"), serde_json::to_vec(&quad_json()).unwrap()).unwrap();
+    std::fs::write(dir.join("quad.bin"), quad_buffer()).unwrap();
+}
+
 /// `valid.toml` with its object replaced by `model` (in the test's folder)
 /// and `extra` appended.
 fn scene_naming(model: &str, extra: &str) -> String {
-    let valid = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(VALID)).expect("valid.toml");
-    let head = &valid[..valid.find("[[objects]]").expect("valid.toml has an object")];
+    let head = valid_head();
     format!(
         "{head}[[objects]]\nname = \"wall\"\nmodel = \"{model}\"\nposition = [0.0, 0.0, 14.0]\n\
          scale = [1.0, 1.0, 1.0]\n{extra}"
@@ -191,10 +202,8 @@ fn a_required_gltf_extension_waterline_lacks_is_refused() {
 fn a_gltf_camera_the_file_lacks_is_refused() {
     const TEST: &str = "gltf_no_camera";
     let dir = fresh_dir(TEST);
-    std::fs::write(dir.join("quad.gltf"), serde_json::to_vec(&quad_json()).unwrap()).unwrap();
-    std::fs::write(dir.join("quad.bin"), quad_buffer()).unwrap();
-    let valid = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(VALID)).unwrap();
-    let head = &valid[..valid.find("[[objects]]").unwrap()];
+    write_quad(&dir);
+    let head = valid_head();
     let head = head.replace("position = [0.0, 3.0, 22.0]\ntarget = [0.0, 0.8, 0.0]\n", "from_geometry = 2\n");
     let scene = format!("{head}[geometry]\nmodel = \"quad.gltf\"\n");
     std::fs::write(dir.join("scene.toml"), scene).unwrap();
@@ -222,8 +231,7 @@ fn a_skinned_model_named_twice_is_said_once_to_be_drawn_in_its_bind_pose() {
         "\n[[objects]]\nname = \"fox-2\"\nmodel = {:?}\nposition = [2.0, 0.0, 12.0]\nscale = [0.01, 0.01, 0.01]\n",
         fox.display().to_string()
     );
-    let valid = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(VALID)).unwrap();
-    let head = &valid[..valid.find("[[objects]]").unwrap()];
+    let head = valid_head();
     let scene = format!(
         "{head}[[objects]]\nname = \"fox-1\"\nmodel = {:?}\nposition = [0.0, 0.0, 14.0]\nscale = [0.01, 0.01, 0.01]\n{second}",
         fox.display().to_string()
@@ -262,10 +270,8 @@ fn gltf_inputs_that_panicked_the_gltf_crate_are_refused() {
 fn a_rotation_beside_a_path_is_refused_naming_the_key_given() {
     const TEST: &str = "gltf_rotation_path";
     let dir = fresh_dir(TEST);
-    std::fs::write(dir.join("quad.gltf"), serde_json::to_vec(&quad_json()).unwrap()).unwrap();
-    std::fs::write(dir.join("quad.bin"), quad_buffer()).unwrap();
-    let valid = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(VALID)).unwrap();
-    let head = &valid[..valid.find("[[objects]]").unwrap()];
+    write_quad(&dir);
+    let head = valid_head();
     for key in ["rotation_y_degrees = 10.0", "rotation_degrees = [0.0, 10.0, 0.0]"] {
         let object = format!(
             "[[objects]]\nname = \"wall\"\nmodel = \"quad.gltf\"\nscale = [1.0, 1.0, 1.0]\n{key}\n\

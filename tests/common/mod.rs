@@ -198,3 +198,19 @@ pub fn flip(reference: &image::RgbImage, actual: &image::RgbImage) -> (f32, imag
     let heat = error.apply_color_lut(&nv_flip::magma_lut());
     (mean, image::RgbImage::from_raw(w, h, heat.to_vec()).expect("FLIP heat map has the image's size"))
 }
+
+/// For each method, (band pixels, of which the lookup sampled sky) in an
+/// analysis render of `scene`, printed with `what` names the object.
+pub fn gap_counts(gpu: &Gpu, scene: &Scene, methods: &[Method], what: &str) -> Vec<(usize, usize)> {
+    methods
+        .iter()
+        .map(|&method| {
+            let renderer = render(gpu, scene, method, true);
+            let analysis = renderer.read_analysis(gpu).expect("analysis").expect("analysis was asked for");
+            assert_finite(&analysis);
+            let (band, gaps) = gap_count(&analysis, renderer.views().sky_distance);
+            println!("{method}: {gaps} of {band} pixels along the {what}'s waterline sample sky");
+            (band, gaps)
+        })
+        .collect()
+}
