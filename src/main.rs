@@ -177,6 +177,10 @@ enum Command {
         /// then timed along the path too.
         #[arg(long, value_name = "K", default_value_t = 1)]
         viewpoints: usize,
+        /// Rays per pixel of the reference picture, the whole frame traced
+        /// (a square number, 1 to 256).
+        #[arg(long, value_name = "N", default_value_t = waterline::lab::reference::DEFAULT_RAYS)]
+        reference_rays: u32,
         #[command(flatten)]
         maps: MapArgs,
         #[command(flatten)]
@@ -289,9 +293,22 @@ fn run(cli: Cli) -> Result<()> {
             };
             bench(&scene, &options, size, &out, &gpu)
         }
-        Command::Tradeoff { scene, out, methods, frames, warmup, size, time, viewpoints, maps, gpu } => {
+        Command::Tradeoff {
+            scene,
+            out,
+            methods,
+            frames,
+            warmup,
+            size,
+            time,
+            viewpoints,
+            reference_rays,
+            maps,
+            gpu,
+        } => {
             let mut options = waterline::lab::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
             options.viewpoints = viewpoints;
+            options.reference_rays = waterline::lab::reference::check_rays(reference_rays)?;
             options.scales = maps.scales()?;
             tradeoff(&scene, &out, &options, size, &gpu)
         }
@@ -538,9 +555,9 @@ fn tradeoff(
     println!("\nthe water variants against the ps_2_0 budget (32 texture, 64 arithmetic instructions, 4 dependent levels, no flow control):");
     print!("{}", waterline::shader_analysis::sm2::report()?);
     let images = if options.viewpoints > 1 {
-        "viewpoint-NN/{heat-<method>.png, truth-reflection.png}"
+        "viewpoint-NN/{heat-<method>.png, truth-reflection.png, reference.png}"
     } else {
-        "heat-<method>.png, truth-reflection.png"
+        "heat-<method>.png, truth-reflection.png, reference.png"
     };
     println!("\nwrote {}/{{tradeoff.json, pareto.svg, pareto.png, {images}}}", out.display());
     Ok(())

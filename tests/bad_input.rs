@@ -308,6 +308,27 @@ fn tradeoff_unknown_method() {
     assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
 }
 
+/// `tradeoff --reference-rays` that is not a square number from 1 to 256:
+/// refused before any work, naming the option and what it takes, and no
+/// output directory.
+#[test]
+fn tradeoff_reference_rays_not_a_square() {
+    for rays in ["0", "15", "1024"] {
+        let test = format!("tradeoff_reference_rays_{rays}");
+        let dir = fresh_dir(&test);
+        let out = dir.join("tradeoff");
+        let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(["tradeoff", "--scene", VALID, "--reference-rays", rays, "--out"])
+            .arg(&out)
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
+        let run = Run { dir, out: out.clone(), output };
+        assert_error(&run, &[&format!("--reference-rays {rays}"), "square number from 1 to 256"]);
+        assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
+    }
+}
+
 // 12. No Vulkan driver at all: the loader finds no ICD.
 
 #[test]

@@ -29,9 +29,16 @@ fn tradeoff_reports_every_method() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "tradeoff failed:\n{stderr}");
     println!("{stdout}");
-    for file in
-        ["tradeoff.json", "pareto.svg", "pareto.png", "heat-dbs.png", "heat-typical.png", "truth-reflection.png"]
-    {
+    for file in [
+        "tradeoff.json",
+        "pareto.svg",
+        "pareto.png",
+        "heat-dbs.png",
+        "heat-typical.png",
+        "truth-reflection.png",
+        "reference.png",
+        "reference-centre.png",
+    ] {
         assert!(out.join(file).is_file(), "tradeoff did not write {file}");
     }
     let text = std::fs::read_to_string(out.join("tradeoff.json")).expect("read");
@@ -84,8 +91,15 @@ fn tradeoff_reports_every_method() {
             let v = number(&[rate]);
             assert!((0.0..=1.0).contains(&v), "{name}: {rate} = {v}");
         }
-        let flip = number(&["flip_mean"]);
-        assert!((0.0..=1.0).contains(&flip), "{name}: flip_mean = {flip}");
+        for key in ["flip_mean", "picture_flip_mean", "picture_flip_p95", "centre_flip_mean", "centre_flip_p95"] {
+            let flip = number(&[key]);
+            assert!((0.0..=1.0).contains(&flip), "{name}: {key} = {flip}");
+        }
+        assert!(number(&["picture_flip_mean"]) <= number(&["picture_flip_p95"]), "{name}: picture FLIP mean > p95");
+        for stat in ["mean", "p95", "max"] {
+            let v = number(&["lookup_angle_deg", stat]);
+            assert!((0.0..=180.0).contains(&v), "{name}: lookup_angle_deg.{stat} = {v}");
+        }
         assert!(heat_map_has_water(&out.join(format!("heat-{name}.png"))), "{name}: the heat map is empty");
     }
     assert!(
@@ -100,6 +114,20 @@ fn tradeoff_reports_every_method() {
         gap("dbs"),
         gap("typical")
     );
+    assert_eq!(json["reference_rays"].as_u64(), Some(16), "the reference's rays per pixel");
+    // End to end, against the whole frame traced: DBS's picture is closer
+    // to it than typical's, and so is its lookup's angle.
+    let figure = |name: &str, key: &str| methods[name][key].as_f64().unwrap_or(f64::NAN);
+    for key in ["picture_flip_mean", "centre_flip_mean"] {
+        assert!(
+            figure("dbs", key) < figure("typical", key),
+            "{key}: DBS {} against typical {}",
+            figure("dbs", key),
+            figure("typical", key)
+        );
+    }
+    let angle = |name: &str| methods[name]["lookup_angle_deg"]["mean"].as_f64().unwrap_or(f64::NAN);
+    assert!(angle("dbs") < angle("typical"), "lookup angle: DBS {} against typical {}", angle("dbs"), angle("typical"));
     let error = |name: &str| methods[name]["lookup_error_px"]["mean"].as_f64().unwrap_or(f64::NAN);
     assert!(
         error("dbs") < error("typical"),

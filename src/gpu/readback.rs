@@ -148,6 +148,32 @@ impl FloatImage {
         self.texels[(y * self.width + x) as usize]
     }
 
+    /// Bilinear read at uv (texel centres at (i + 0.5) / size), repeating
+    /// or clamping at the edges, as the GPU's linear sampler reads it.
+    pub fn bilinear(&self, uv: glam::Vec2, repeat: bool) -> glam::Vec4 {
+        let (w, h) = (self.width as i64, self.height as i64);
+        let x = uv.x as f64 * w as f64 - 0.5;
+        let y = uv.y as f64 * h as f64 - 0.5;
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = ((x - x0) as f32, (y - y0) as f32);
+        let texel = |i: i64, j: i64| {
+            let (i, j) =
+                if repeat { (i.rem_euclid(w), j.rem_euclid(h)) } else { (i.clamp(0, w - 1), j.clamp(0, h - 1)) };
+            glam::Vec4::from(self.at(i as u32, j as u32))
+        };
+        let (i, j) = (x0 as i64, y0 as i64);
+        let top = texel(i, j).lerp(texel(i + 1, j), fx);
+        let bottom = texel(i, j + 1).lerp(texel(i + 1, j + 1), fx);
+        top.lerp(bottom, fy)
+    }
+
+    /// Nearest read at uv, clamped, as a nearest sampler reads it.
+    pub fn nearest(&self, uv: glam::Vec2) -> glam::Vec4 {
+        let i = ((uv.x * self.width as f32).floor() as i64).clamp(0, self.width as i64 - 1);
+        let j = ((uv.y * self.height as f32).floor() as i64).clamp(0, self.height as i64 - 1);
+        glam::Vec4::from(self.at(i as u32, j as u32))
+    }
+
     /// How many texel components are NaN or infinite.
     pub fn non_finite_count(&self) -> usize {
         self.texels.iter().flatten().filter(|v| !v.is_finite()).count()

@@ -1,10 +1,12 @@
 //! What a method's lookups are measured by against the truth: the lookup
-//! error in map pixels, the gap along the waterlines, the contact lines,
-//! FLIP, lookups outside the map; counted per viewpoint and pooled.
+//! error in map pixels and as an angle at P, the gap along the waterlines,
+//! the contact lines, FLIP of the reflected colour, lookups outside the
+//! map; and its whole picture's FLIP against the traced reference; counted
+//! per viewpoint and pooled.
 
 use glam::Vec2;
 
-use super::truth::{bilinear, inside, MapFrame, Truth};
+use super::truth::{inside, MapFrame, Truth};
 use super::{ErrorSummary, BAND_DISTANCE, CONTACT_DISTANCE, HEAT_MAP_MAX_PX};
 use crate::gpu::readback::FloatImage;
 use crate::lab::raytrace::SceneTracer;
@@ -23,6 +25,12 @@ pub(super) struct MethodErrors {
 #[derive(Clone, Debug, Default)]
 pub(super) struct Tally {
     pub(super) errors_px: Vec<f64>,
+    /// The angle at P between the looked-up point and R', degrees.
+    pub(super) angles_deg: Vec<f64>,
+    /// The final picture's FLIP against the reference, over the water
+    /// pixels, and against the reference of one ray per pixel centre.
+    pub(super) picture: PictureError,
+    pub(super) centre: PictureError,
     pub(super) band: usize,
     pub(super) band_sky: usize,
     pub(super) band_wrong: usize,
@@ -37,12 +45,22 @@ pub(super) struct Tally {
 
 impl Tally {
     /// The counts of `errors`, with its FLIP mean over its water pixels.
-    pub(super) fn of(errors: &MethodErrors, flip_mean: f64, water_pixels: usize) -> Tally {
-        Tally { flip_sum: flip_mean * water_pixels as f64, flip_pixels: water_pixels, ..errors.counts.clone() }
+    pub(super) fn of(errors: &MethodErrors, flip_mean: f64, water_pixels: usize, pictures: [PictureError; 2]) -> Tally {
+        let [picture, centre] = pictures;
+        Tally {
+            flip_sum: flip_mean * water_pixels as f64,
+            flip_pixels: water_pixels,
+            picture,
+            centre,
+            ..errors.counts.clone()
+        }
     }
 
     pub(super) fn add(&mut self, other: &Tally) {
         self.errors_px.extend_from_slice(&other.errors_px);
+        self.angles_deg.extend_from_slice(&other.angles_deg);
+        self.picture.add(&other.picture);
+        self.centre.add(&other.centre);
         self.band += other.band;
         self.band_sky += other.band_sky;
         self.band_wrong += other.band_wrong;
@@ -55,17 +73,84 @@ impl Tally {
     }
 
     pub(super) fn errors(&self) -> ErrorSummary {
-        let mut sorted = self.errors_px.clone();
-        sorted.sort_by(f64::total_cmp);
-        ErrorSummary {
-            mean: sorted.iter().sum::<f64>() / sorted.len().max(1) as f64,
-            p95: stats::quantile(&sorted, 0.95),
-            max: sorted.last().copied().unwrap_or(f64::NAN),
-        }
+        summary(&self.errors_px)
+    }
+
+    pub(super) fn angles(&self) -> ErrorSummary {
+        summary(&self.angles_deg)
     }
 
     pub(super) fn flip_mean(&self) -> f64 {
         self.flip_sum / self.flip_pixels.max(1) as f64
+    }
+}
+
+fn summary(values: &[f64]) -> ErrorSummary {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    ErrorSummary {
+        mean: sorted.iter().sum::<f64>() / sorted.len().max(1) as f64,
+        p95: stats::quantile(&sorted, 0.95),
+        max: sorted.last().copied().unwrap_or(f64::NAN),
+    }
+}
+
+/// Bins of the picture's FLIP histogram over 0..1: its p95 is read from
+/// them, to a thousandth, without keeping every pixel's error.
+const PICTURE_BINS: usize = 1000;
+
+/// FLIP of a picture against the reference over some pixels: their sum
+/// and histogram, which pool over viewpoints.
+#[derive(Clone, Debug, Default)]
+pub(super) struct PictureError {
+    sum: f64,
+    count: usize,
+    bins: Vec<u64>,
+}
+
+impl PictureError {
+    /// FLIP of `picture` against `reference` over `pixels`.
+    pub(super) fn of(reference: &image::RgbImage, picture: &image::RgbImage, pixels: &[(u32, u32)]) -> PictureError {
+        let width = reference.width();
+        let error = stats::flip_error(reference, picture);
+        let mut result = PictureError { bins: vec![0; PICTURE_BINS], ..Default::default() };
+        for &(x, y) in pixels {
+            let e = error[(y * width + x) as usize] as f64;
+            result.sum += e;
+            result.count += 1;
+            result.bins[((e * PICTURE_BINS as f64) as usize).min(PICTURE_BINS - 1)] += 1;
+        }
+        result
+    }
+
+    fn add(&mut self, other: &PictureError) {
+        self.sum += other.sum;
+        self.count += other.count;
+        if self.bins.is_empty() {
+            self.bins = vec![0; PICTURE_BINS];
+        }
+        self.bins.iter_mut().zip(&other.bins).for_each(|(a, b)| *a += b);
+    }
+
+    pub(super) fn mean(&self) -> f64 {
+        if self.count == 0 {
+            f64::NAN
+        } else {
+            self.sum / self.count as f64
+        }
+    }
+
+    /// The 95th percentile: the upper edge of the bin where it falls.
+    pub(super) fn p95(&self) -> f64 {
+        let target = (0.95 * self.count as f64).ceil() as u64;
+        let mut seen = 0;
+        for (i, n) in self.bins.iter().enumerate() {
+            seen += n;
+            if seen >= target.max(1) {
+                return (i + 1) as f64 / PICTURE_BINS as f64;
+            }
+        }
+        f64::NAN
     }
 }
 
@@ -109,7 +194,9 @@ pub(super) fn method_errors(
         if !inside(uv) {
             errors.outside += 1;
         }
-        let c = bilinear(frame.reflection, uv, false).truncate();
+        let shown = frame.shown_direction(truth.surface_point, uv);
+        errors.angles_deg.push(shown.dot(truth.reflect_dir).clamp(-1.0, 1.0).acos().to_degrees());
+        let c = frame.reflection.bilinear(uv, false).truncate();
         colour[(y * width + x) as usize] = c.to_array().map(output::srgb8);
         match (truth.uv, truth.hit) {
             (Some(true_uv), Some(_)) => {

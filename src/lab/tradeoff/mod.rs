@@ -1,7 +1,8 @@
 //! The speed/accuracy trade: every lookup method's water-pass cost (the
 //! benchmark's machinery) against its error, measured per pixel against a
 //! CPU ray tracer that follows each perturbed ray to the scene's exact
-//! triangles.
+//! triangles, and end to end: each method's final picture against the
+//! whole frame traced (`lab::reference`).
 //!
 //! The truth for a water pixel: `P` where its eye ray meets the water, `N'`
 //! from the normal map read back from the GPU (filtered as the GPU filters
@@ -34,7 +35,8 @@ mod metrics;
 mod report;
 mod truth;
 
-use metrics::{flip_over, method_errors, rate, Tally};
+use super::reference::{self, ReferenceFrame};
+use metrics::{flip_over, method_errors, rate, PictureError, Tally};
 pub use report::write_report;
 use truth::{MapFrame, Truth};
 
@@ -64,6 +66,8 @@ pub struct TradeoffOptions {
     pub viewpoints: usize,
     /// The maps' sizes, for the analysed renderer and the timing's alike.
     pub scales: MapScales,
+    /// Rays per pixel of the reference picture (a square number).
+    pub reference_rays: u32,
 }
 
 impl TradeoffOptions {
@@ -72,7 +76,15 @@ impl TradeoffOptions {
     pub fn new(methods: Vec<Method>, frames: usize, warmup: usize, time: f32) -> TradeoffOptions {
         let methods =
             Method::every().filter(|m| methods.is_empty() || methods.contains(m) || *m == Method::DBS).collect();
-        TradeoffOptions { methods, frames, warmup, time, viewpoints: 1, scales: MapScales::default() }
+        TradeoffOptions {
+            methods,
+            frames,
+            warmup,
+            time,
+            viewpoints: 1,
+            scales: MapScales::default(),
+            reference_rays: reference::DEFAULT_RAYS,
+        }
     }
 
     /// The times of the measured viewpoints: `time` alone, or `viewpoints`
@@ -111,6 +123,9 @@ pub struct ViewpointFigures {
     pub gap_rate: f64,
     pub contact_gap_rate: f64,
     pub flip_mean: f64,
+    pub picture_flip_mean: f64,
+    pub centre_flip_mean: f64,
+    pub lookup_angle_deg_mean: f64,
 }
 
 /// A method over the viewpoints of a path: the mean of its per-viewpoint
@@ -123,6 +138,9 @@ pub struct PathFigures {
     pub flip_mean: f64,
     pub worst_flip_mean: f64,
     pub worst_flip_time: f64,
+    pub picture_flip_mean: f64,
+    pub worst_picture_flip_mean: f64,
+    pub worst_picture_flip_time: f64,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -154,9 +172,22 @@ pub struct MethodFigures {
     /// unperturbed lookup sees geometry within `CONTACT_DISTANCE` of the
     /// water, the share whose lookup samples sky.
     pub contact_gap_rate: f64,
-    /// Mean FLIP error of the reflected colour against the traced reflection,
-    /// over the water pixels.
+    /// Mean FLIP error of the reflected colour against the colour a perfect
+    /// lookup would read, over the water pixels: a diagnostic of the lookup.
     pub flip_mean: f64,
+    /// FLIP of the method's final picture against the reference (the whole
+    /// frame traced), over the water pixels: mean and 95th percentile.
+    pub picture_flip_mean: f64,
+    pub picture_flip_p95: f64,
+    /// The same against the reference traced with one ray through each
+    /// pixel's centre, as the renderer samples: it shares the renderer's
+    /// aliasing of the waves, and so measures the optics alone.
+    pub centre_flip_mean: f64,
+    pub centre_flip_p95: f64,
+    /// The angle at P between the point the lookup read (what the map shows
+    /// there, at the distance it stores) and the true reflected ray R', in
+    /// degrees: a lookup error that does not change with the map's size.
+    pub lookup_angle_deg: ErrorSummary,
     /// Share of lookups outside the reflection map.
     pub outside_map_rate: f64,
     /// "ps_2_0", or "needs shader model 3" (measured from the SPIR-V, `sm2`).
@@ -199,6 +230,8 @@ pub struct TradeoffReport {
     /// The distance `global` assumes: the median d over the water pixels.
     pub global_distance: f64,
     pub timing_frames: usize,
+    /// Rays per pixel of the reference picture.
+    pub reference_rays: u32,
     /// Over every measured viewpoint's pixels together.
     pub methods: BTreeMap<String, MethodFigures>,
     /// Each viewpoint along the path (with `--viewpoints`); empty for one frame.
@@ -265,12 +298,14 @@ pub fn run(
     };
 
     let mut measured: Vec<Measured> = Vec::new();
-    let progress = bench::progress_bar_of(times.len() as u64, "tradeoff", "viewpoints traced and measured");
+    // The reference's rows, the long part, count the progress.
+    let rows = 2 * times.len() as u64 * renderer.views().output_size.height as u64;
+    let progress = bench::progress_bar_of(rows, "tradeoff", "rows of the reference traced");
     for (i, &time) in times.iter().enumerate() {
         // One viewpoint's images in `out`; several in a folder each.
         let dir = if times.len() == 1 { out.to_path_buf() } else { out.join(format!("viewpoint-{i:02}")) };
-        measured.push(measure(gpu, scene, &mut renderer, options, time, global_distance, (&dir, staged))?);
-        progress.inc(1);
+        let context = Context { options, global_distance, progress: &progress };
+        measured.push(measure(gpu, scene, &mut renderer, &context, time, (&dir, staged))?);
     }
     progress.finish_and_clear();
 
@@ -292,6 +327,11 @@ pub fn run(
                 band_wrong_object_rate: rate(pooled.band_wrong, pooled.band),
                 contact_gap_rate: rate(pooled.contact_sky, pooled.contact),
                 flip_mean: pooled.flip_mean(),
+                picture_flip_mean: pooled.picture.mean(),
+                picture_flip_p95: pooled.picture.p95(),
+                centre_flip_mean: pooled.centre.mean(),
+                centre_flip_p95: pooled.centre.p95(),
+                lookup_angle_deg: pooled.angles(),
                 outside_map_rate: rate(pooled.outside, pooled.valid),
                 shader_model: shader_model(*method),
                 typical_k: *k,
@@ -316,6 +356,7 @@ pub fn run(
         below_horizon_pixels: sum(&|m| m.below_horizon_pixels),
         global_distance: global_distance as f64,
         timing_frames: options.frames,
+        reference_rays: options.reference_rays,
         methods,
         viewpoints,
         path,
@@ -343,6 +384,9 @@ fn along_path(measured: &[Measured]) -> (Vec<Viewpoint>, BTreeMap<String, PathFi
                         gap_rate: rate(t.band_sky + t.band_wrong, t.band),
                         contact_gap_rate: rate(t.contact_sky, t.contact),
                         flip_mean: t.flip_mean(),
+                        picture_flip_mean: t.picture.mean(),
+                        centre_flip_mean: t.centre.mean(),
+                        lookup_angle_deg_mean: t.angles().mean,
                     };
                     (name.clone(), figures)
                 })
@@ -366,6 +410,7 @@ fn along_path(measured: &[Measured]) -> (Vec<Viewpoint>, BTreeMap<String, PathFi
             };
         let (worst_lookup, worst_lookup_time) = worst(&|v| v.lookup_error_px_mean);
         let (worst_flip, worst_flip_time) = worst(&|v| v.flip_mean);
+        let (worst_picture, worst_picture_time) = worst(&|v| v.picture_flip_mean);
         path.insert(
             name.clone(),
             PathFigures {
@@ -375,6 +420,9 @@ fn along_path(measured: &[Measured]) -> (Vec<Viewpoint>, BTreeMap<String, PathFi
                 flip_mean: mean(&|v| v.flip_mean),
                 worst_flip_mean: worst_flip,
                 worst_flip_time,
+                picture_flip_mean: mean(&|v| v.picture_flip_mean),
+                worst_picture_flip_mean: worst_picture,
+                worst_picture_flip_time: worst_picture_time,
             },
         );
     }
@@ -411,17 +459,25 @@ struct Measured {
     tallies: Vec<(String, Method, Option<f64>, Tally)>,
 }
 
+/// What every viewpoint's measurement shares.
+struct Context<'a> {
+    options: &'a TradeoffOptions,
+    global_distance: f32,
+    progress: &'a indicatif::ProgressBar,
+}
+
 /// Every variant's error at the frame at `time`, against the truth traced
-/// there; its heat maps and the truth's reflection staged in `out`.
+/// there; its heat maps, the truth's reflection and the reference picture
+/// staged in `out`.
 fn measure(
     gpu: &Gpu,
     scene: &Scene,
     renderer: &mut Renderer,
-    options: &TradeoffOptions,
+    context: &Context,
     time: f32,
-    global_distance: f32,
     (out, staged): (&Path, &mut output::Staged),
 ) -> Result<Measured> {
+    let Context { options, global_distance, progress } = *context;
     // The maps do not depend on the method: read them once.
     let mut dbs = Frame::at(scene, Method::DBS, time);
     dbs.lookup.global_distance = global_distance;
@@ -468,6 +524,20 @@ fn measure(
     }
     let truth_image = image::RgbImage::from_raw(width, height, truth_colour.concat()).expect("sized buffer");
 
+    // The whole picture, traced: supersampled, and with one ray through
+    // each pixel's centre as the renderer samples it, which shares the
+    // renderer's aliasing of the waves and so isolates the optics.
+    let traced = ReferenceFrame {
+        scene,
+        tracer: &tracer,
+        views: &views,
+        normals: &normals,
+        wave_origin: frame.wave_origin,
+        inverse_tile: frame.inverse_tile,
+    };
+    let reference_image = traced.render(options.reference_rays, progress).image();
+    let centre_image = traced.render(1, progress).image();
+
     let typical_k = scene.water.typical_k;
     // A method that reads the typical constant is measured over a sweep of it.
     let mut entries: Vec<(String, Method, Option<f64>)> = Vec::new();
@@ -494,10 +564,14 @@ fn measure(
         let errors = method_errors(&frame, &tracer, &analysis, &pixels, &truths);
         let method_image = image::RgbImage::from_raw(width, height, errors.colour.concat()).expect("sized buffer");
         let flip_mean = flip_over(&truth_image, &method_image, &pixels);
+        let picture = output::colour_image(&renderer.read_colour(gpu)?);
+        let pictures = [&reference_image, &centre_image].map(|r| PictureError::of(r, &picture, &pixels));
         staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
-        tallies.push((name, method, k, Tally::of(&errors, flip_mean, pixels.len())));
+        tallies.push((name, method, k, Tally::of(&errors, flip_mean, pixels.len(), pictures)));
     }
     staged.png(&out.join("truth-reflection.png"), &truth_image)?;
+    staged.png(&out.join("reference.png"), &reference_image)?;
+    staged.png(&out.join("reference-centre.png"), &centre_image)?;
     Ok(Measured {
         time: time as f64,
         camera: dbs.camera.position.to_array(),

@@ -42,13 +42,20 @@ impl TradeoffReport {
         );
         s += &format!("global distance: {:.2} m (the median d)\n", self.global_distance);
         s += &format!(
+            "picture: FLIP of the final picture against the reference, the whole frame traced with {} rays per pixel (mean / p95 over the water pixels), and centre: against one ray through each pixel's centre, which aliases the waves as the renderer does; angle: at P, between the point looked up and the true reflected ray (degrees); lookup px and FLIP of the reflection: in the reflection map, diagnostics\n",
+            self.reference_rays
+        );
+        s += &format!(
             "gap: in the band, lookups that sample sky or another object; contact: of the pixels whose unperturbed lookup sees geometry within {CONTACT_DISTANCE} m of the water, lookups that sample sky\n\n"
         );
         s += &format!(
-            "{:<16} {:>9} {:>21} {:>22} {:>8} {:>8} {:>7} {:>8} {:>8}  {}\n",
+            "{:<16} {:>9} {:>21} {:>15} {:>15} {:>13} {:>22} {:>8} {:>8} {:>7} {:>8} {:>8}  {}\n",
             "method",
             "water ms",
             "x dbs [95% CI]",
+            "picture FLIP",
+            "centre FLIP",
+            "angle deg",
             "lookup px mean/p95/max",
             "gap",
             "contact",
@@ -70,10 +77,13 @@ impl TradeoffReport {
                 }
             };
             s += &format!(
-                "{:<16} {:>9.2} {:>21} {:>22} {:>8} {:>8} {:>7.4} {:>8} {:>8}  {}\n",
+                "{:<16} {:>9.2} {:>21} {:>15} {:>15} {:>13} {:>22} {:>8} {:>8} {:>7.4} {:>8} {:>8}  {}\n",
                 name,
                 m.water_ms,
                 format!("{:.3} [{:.3}, {:.3}]", r.median, r.ci95_low, r.ci95_high),
+                format!("{:.4} / {:.3}", m.picture_flip_mean, m.picture_flip_p95),
+                format!("{:.4} / {:.3}", m.centre_flip_mean, m.centre_flip_p95),
+                format!("{:.2} / {:.1}", m.lookup_angle_deg.mean, m.lookup_angle_deg.p95),
                 format!("{:.2} / {:.1} / {:.0}", e.mean, e.p95, e.max),
                 percent(m.gap_rate, 1),
                 percent(m.contact_gap_rate, 1),
@@ -91,18 +101,26 @@ impl TradeoffReport {
                 self.viewpoints.last().map_or(0.0, |v| v.time)
             );
             s += &format!(
-                "{:<16} {:>10} {:>18} {:>10} {:>18}\n",
-                "method", "px mean", "px worst (at t)", "FLIP mean", "FLIP worst (at t)"
+                "{:<16} {:>10} {:>18} {:>10} {:>18} {:>13} {:>20}\n",
+                "method",
+                "px mean",
+                "px worst (at t)",
+                "FLIP mean",
+                "FLIP worst (at t)",
+                "picture mean",
+                "picture worst (at t)"
             );
             for name in self.ordered() {
                 let p = &self.path[name];
                 s += &format!(
-                    "{:<16} {:>10.2} {:>18} {:>10.4} {:>18}\n",
+                    "{:<16} {:>10.2} {:>18} {:>10.4} {:>18} {:>13.4} {:>20}\n",
                     name,
                     p.lookup_error_px_mean,
                     format!("{:.2} ({:.2} s)", p.worst_lookup_error_px_mean, p.worst_lookup_time),
                     p.flip_mean,
-                    format!("{:.4} ({:.2} s)", p.worst_flip_mean, p.worst_flip_time)
+                    format!("{:.4} ({:.2} s)", p.worst_flip_mean, p.worst_flip_time),
+                    p.picture_flip_mean,
+                    format!("{:.4} ({:.2} s)", p.worst_picture_flip_mean, p.worst_picture_flip_time)
                 );
             }
         }

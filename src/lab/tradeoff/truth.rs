@@ -1,7 +1,7 @@
 //! The truth: each water pixel's perturbed ray traced to the scene's
 //! triangles, with host copies of how the GPU samples its maps.
 
-use glam::{Mat4, Vec2, Vec3, Vec4};
+use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::gpu::readback::FloatImage;
 use crate::lab::raytrace::{Hit, SceneTracer};
@@ -18,6 +18,9 @@ pub(super) struct Truth {
     pub(super) hit: Option<Hit>,
     /// The reflected colour a perfect lookup would give.
     pub(super) colour: Vec3,
+    /// P, where the pixel's eye ray meets the water (eye-relative), and R'.
+    pub(super) surface_point: DVec3,
+    pub(super) reflect_dir: DVec3,
 }
 
 /// Host copies of the GPU's view of a frame.
@@ -28,31 +31,6 @@ pub(super) struct MapFrame<'a> {
     pub(super) inverse_reflection_view_proj: Mat4,
     pub(super) wave_origin: Vec2,
     pub(super) inverse_tile: f32,
-}
-
-/// Bilinear read of a float image at uv, repeating or clamping at the edges,
-/// as the GPU's linear sampler reads it.
-pub(super) fn bilinear(image: &FloatImage, uv: Vec2, repeat: bool) -> Vec4 {
-    let (w, h) = (image.width as i64, image.height as i64);
-    let x = uv.x as f64 * w as f64 - 0.5;
-    let y = uv.y as f64 * h as f64 - 0.5;
-    let (x0, y0) = (x.floor(), y.floor());
-    let (fx, fy) = ((x - x0) as f32, (y - y0) as f32);
-    let texel = |i: i64, j: i64| {
-        let (i, j) = if repeat { (i.rem_euclid(w), j.rem_euclid(h)) } else { (i.clamp(0, w - 1), j.clamp(0, h - 1)) };
-        Vec4::from(image.at(i as u32, j as u32))
-    };
-    let (i, j) = (x0 as i64, y0 as i64);
-    let top = texel(i, j).lerp(texel(i + 1, j), fx);
-    let bottom = texel(i, j + 1).lerp(texel(i + 1, j + 1), fx);
-    top.lerp(bottom, fy)
-}
-
-/// Nearest read at uv, clamped, as the distance sampler reads it.
-pub(super) fn nearest(image: &FloatImage, uv: Vec2) -> Vec4 {
-    let i = ((uv.x * image.width as f32).floor() as i64).clamp(0, image.width as i64 - 1);
-    let j = ((uv.y * image.height as f32).floor() as i64).clamp(0, image.height as i64 - 1);
-    Vec4::from(image.at(i as u32, j as u32))
 }
 
 pub(super) fn inside(uv: Vec2) -> bool {
@@ -82,6 +60,24 @@ impl MapFrame<'_> {
         tracer.trace(crossing + up * 1e-6, up, self.views.sky_distance as f64).map(|hit| hit.object)
     }
 
+    /// The unit direction from `point` (eye-relative) to what the reflection
+    /// map shows at uv: the point at the distance d stored there (read
+    /// nearest, as the lookups read it), or, where it holds d_sky (or uv is
+    /// above the map's horizon), the sky's direction there.
+    pub(super) fn shown_direction(&self, point: DVec3, uv: Vec2) -> DVec3 {
+        let ndc = uv * 2.0 - 1.0;
+        let near = self.inverse_reflection_view_proj * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
+        let dir = (near.truncate() / near.w).as_dvec3().normalize();
+        let d = self.reflection.nearest(uv).w;
+        if d >= self.views.sky_distance * 0.999 || dir.y >= -1e-9 {
+            return DVec3::new(dir.x, -dir.y, dir.z);
+        }
+        let h = self.views.water_height as f64;
+        let mirrored = dir * (h / dir.y + d as f64);
+        let shown = DVec3::new(mirrored.x, 2.0 * h - mirrored.y, mirrored.z);
+        (shown - point).normalize()
+    }
+
     /// The truth at main-view pixel (x, y); None where the perturbed ray
     /// points below the horizon.
     pub(super) fn truth(&self, scene: &Scene, tracer: &SceneTracer, x: u32, y: u32) -> Option<Truth> {
@@ -95,7 +91,7 @@ impl MapFrame<'_> {
         let h = self.views.water_height as f64;
         let surface_point = dir * (h / dir.y);
         let wave_uv = self.wave_origin + Vec2::new(surface_point.x as f32, surface_point.z as f32) * self.inverse_tile;
-        let wave_normal = bilinear(self.normals, wave_uv, true).truncate().as_dvec3().normalize();
+        let wave_normal = self.normals.bilinear(wave_uv, true).truncate().as_dvec3().normalize();
         let reflect_dir = dir - 2.0 * wave_normal.dot(dir) * wave_normal;
         if reflect_dir.y <= 0.0 {
             return None;
@@ -110,33 +106,20 @@ impl MapFrame<'_> {
                     self.views.water_height,
                 );
                 let shown = inside(uv) && {
-                    let d = nearest(self.reflection, uv).w;
+                    let d = self.reflection.nearest(uv).w;
                     (d - expected).abs() <= 0.02 * expected + 0.05
                 };
-                let colour = if shown {
-                    bilinear(self.reflection, uv, false).truncate()
-                } else {
-                    shade(scene, &hit, reflect_dir)
-                };
-                Truth { uv: shown.then_some(uv), hit: Some(hit), colour }
+                let colour =
+                    if shown { self.reflection.bilinear(uv, false).truncate() } else { tracer.shade(scene, &hit) };
+                Truth { uv: shown.then_some(uv), hit: Some(hit), colour, surface_point, reflect_dir }
             }
             None => {
                 let m = optics::mirror_direction(reflect_dir.as_vec3());
                 let uv = optics::clip_to_uv(self.views.reflection_view_proj * m.extend(0.0));
-                let colour = if inside(uv) { bilinear(self.reflection, uv, false).truncate() } else { Vec3::ZERO };
-                Truth { uv: inside(uv).then_some(uv), hit: None, colour }
+                let colour = if inside(uv) { self.reflection.bilinear(uv, false).truncate() } else { Vec3::ZERO };
+                Truth { uv: inside(uv).then_some(uv), hit: None, colour, surface_point, reflect_dir }
             }
         };
         Some(truth)
     }
-}
-
-/// The scene shader's lighting at a traced hit, for hits the reflection map
-/// does not show (the face normal, turned towards the ray's origin, stands in
-/// for the interpolated one; textures are not sampled).
-pub(super) fn shade(scene: &Scene, hit: &Hit, ray_dir: glam::DVec3) -> Vec3 {
-    let object = &scene.objects[hit.object];
-    let normal = if hit.normal.dot(ray_dir) > 0.0 { -hit.normal } else { hit.normal };
-    let sun = normal.as_vec3().dot(scene.sun.direction).max(0.0);
-    object.colour * (scene.sun.ambient + scene.sun.colour * sun)
 }

@@ -1,0 +1,259 @@
+//! The reference for the whole picture: a Whitted ray tracer of the frame,
+//! supersampled over each pixel's footprint, on all cores. Every method's
+//! final picture is judged against it end to end.
+//!
+//! Per ray through the pixel: the first front face (shaded as the scene
+//! shader shades it, `SceneTracer::shade`), the water plane, or the sky
+//! (`sky_radiance`, lib/sky.glsl's). At the water point P, with the wave
+//! normal N' read from the normal map as the GPU filters it:
+//! - the reflected ray R' = reflect(E, N') is traced to its true hit or
+//!   the sky;
+//! - the refracted ray T' (Snell's law with N') is traced to the
+//!   underwater geometry, whose colour the fog equation attenuates over
+//!   the true path length s (deep water's colour where T' meets nothing);
+//! - the two are mixed with the exact Fresnel reflectance at E·N' and
+//!   its complement.
+//!
+//! It shares no lookup, map or table with the renderer: only the scene,
+//! the camera's matrices and the normal map the frame's waves made.
+
+use glam::{DVec3, Vec2, Vec3, Vec4};
+use rayon::prelude::*;
+
+use super::raytrace::SceneTracer;
+use crate::error::{Error, Result};
+use crate::gpu::readback::FloatImage;
+use crate::optics;
+use crate::output;
+use crate::scene::Scene;
+use crate::views::Views;
+
+/// The rays per pixel the trade-off traces unless told (`--reference-rays`).
+pub const DEFAULT_RAYS: u32 = 16;
+/// The most rays per pixel: 16 by 16.
+pub const MAX_RAYS: u32 = 256;
+
+/// What the reference needs of a frame besides the scene.
+pub struct ReferenceFrame<'a> {
+    pub scene: &'a Scene,
+    pub tracer: &'a SceneTracer,
+    pub views: &'a Views,
+    /// The frame's normal map, read back from the GPU.
+    pub normals: &'a FloatImage,
+    /// The normal-map coordinate under the eye, and 1 / the tile's size.
+    pub wave_origin: Vec2,
+    pub inverse_tile: f32,
+}
+
+/// What every ray of a pixel saw first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Seen {
+    Sky,
+    Water,
+    Object(u32),
+    /// Its rays saw different things: an edge.
+    Mixed,
+}
+
+/// The traced picture.
+pub struct Reference {
+    pub width: u32,
+    pub height: u32,
+    pub rays: u32,
+    /// Linear RGB per pixel, the mean of its rays' radiance each clamped
+    /// to 0..1.
+    pub colour: Vec<Vec3>,
+    pub seen: Vec<Seen>,
+}
+
+impl Reference {
+    /// As an 8-bit sRGB picture, encoded as the renderer's output is.
+    pub fn image(&self) -> image::RgbImage {
+        let bytes: Vec<u8> = self.colour.iter().flat_map(|c| c.to_array().map(output::srgb8)).collect();
+        image::RgbImage::from_raw(self.width, self.height, bytes).expect("sized buffer")
+    }
+
+    pub fn seen_at(&self, x: u32, y: u32) -> Seen {
+        self.seen[(y * self.width + x) as usize]
+    }
+}
+
+/// The rays per pixel, checked: a square number (an n by n stratified
+/// pattern) from 1 to `MAX_RAYS`.
+pub fn check_rays(rays: u32) -> Result<u32> {
+    let side = (rays as f64).sqrt().round() as u32;
+    if rays == 0 || rays > MAX_RAYS || side * side != rays {
+        return Err(Error::InvalidParameter(format!(
+            "--reference-rays {rays}: the rays per pixel must be a square number from 1 to {MAX_RAYS} (1, 4, 9, 16, ..., 256)"
+        )));
+    }
+    Ok(rays)
+}
+
+/// A hash of a pixel and a ray, as two numbers in [0, 1): the jitter of
+/// the ray within its stratum (SplitMix64), the same on every run.
+fn jitter(x: u32, y: u32, ray: u32) -> Vec2 {
+    let mut z = ((x as u64) << 40) ^ ((y as u64) << 16) ^ ray as u64;
+    let mut next = || {
+        z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut r = z;
+        r = (r ^ (r >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        r = (r ^ (r >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((r ^ (r >> 31)) >> 40) as f32 / (1u64 << 24) as f32
+    };
+    Vec2::new(next(), next())
+}
+
+fn smoothstep(edge0: f32, edge1: f32, x: f32) -> f32 {
+    let t = ((x - edge0) / (edge1 - edge0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// The sky's radiance along a direction: lib/sky.glsl's `sky_radiance`,
+/// the gradient from horizon to zenith and the sun's disc and halo.
+pub fn sky_radiance(scene: &Scene, dir: Vec3) -> Vec3 {
+    let d = dir.normalize();
+    let up = d.y.clamp(0.0, 1.0);
+    let mut colour = scene.sky.horizon.lerp(scene.sky.zenith, up.sqrt());
+    let sun = d.dot(scene.sun.direction).max(0.0);
+    let halo = sun.powi(400);
+    colour += scene.sun.colour * (smoothstep(0.99994, 0.99997, sun) * 20.0 + halo * 0.6);
+    colour
+}
+
+impl ReferenceFrame<'_> {
+    /// The radiance along a ray from `origin` that leaves the water upwards
+    /// or starts at the eye, ignoring the water: the first front face, or
+    /// the sky.
+    fn above_water(&self, origin: DVec3, dir: DVec3) -> Vec3 {
+        match self.tracer.trace(origin, dir, self.views.sky_distance as f64) {
+            Some(hit) => self.tracer.shade(self.scene, &hit),
+            None => sky_radiance(self.scene, dir.as_vec3()),
+        }
+    }
+
+    /// The water's radiance at P (eye-relative) seen along the unit eye
+    /// direction `eye_dir`.
+    fn water(&self, point: DVec3, eye_dir: DVec3) -> Vec3 {
+        let scene = self.scene;
+        let wave_uv = self.wave_origin + Vec2::new(point.x as f32, point.z as f32) * self.inverse_tile;
+        let wave_normal = self.normals.bilinear(wave_uv, true).truncate().normalize();
+        let e = eye_dir.as_vec3();
+        let mut reflect_dir = optics::reflect(e, wave_normal);
+        // A reflected ray that points into the water meets the surface again
+        // at a grazing angle, where the reflectance is near 1: it is taken to
+        // go on as mirrored by the mean surface (the GPU's lookups do
+        // something of the kind, reading the map at the horizon).
+        reflect_dir.y = reflect_dir.y.abs().max(1e-6);
+        let reflect_dir = reflect_dir.normalize().as_dvec3();
+        let reflected = self.above_water(point + reflect_dir * 1e-6, reflect_dir);
+
+        let ior = scene.water.ior as f32;
+        let refract_dir = optics::refract(e, wave_normal, 1.0 / ior).normalize().as_dvec3();
+        let deep = scene.water.colour;
+        let underwater =
+            match self.tracer.trace(point + refract_dir * 1e-6, refract_dir, self.views.sky_distance as f64) {
+                Some(hit) => {
+                    // The fog equation over the true underwater path length s.
+                    let transmitted = (-scene.water.density * hit.distance).exp() as f32;
+                    deep.lerp(self.tracer.shade(scene, &hit), transmitted)
+                }
+                None => deep,
+            };
+        let cos_alpha = (-e).dot(wave_normal).clamp(0.0, 1.0);
+        let reflectance = optics::fresnel_reflectance(cos_alpha, optics::AIR_IOR, ior);
+        reflected * reflectance + underwater * (1.0 - reflectance)
+    }
+
+    /// One ray through the main view at the output position `pixel`
+    /// (in pixels from the top left): its radiance and what it saw first.
+    fn ray(&self, inverse_view_proj: glam::Mat4, pixel: Vec2) -> (Vec3, Seen) {
+        let size = self.views.output_size;
+        let ndc = Vec2::new(pixel.x / size.width as f32, pixel.y / size.height as f32) * 2.0 - 1.0;
+        let near = inverse_view_proj * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
+        let dir = (near.truncate() / near.w).as_dvec3().normalize();
+        let h = self.views.water_height as f64;
+        let water_t = if dir.y < 0.0 { h / dir.y } else { f64::INFINITY };
+        let max = (self.views.sky_distance as f64).min(water_t);
+        if let Some(hit) = self.tracer.trace(DVec3::ZERO, dir, max) {
+            return (self.tracer.shade(self.scene, &hit), Seen::Object(hit.object as u32));
+        }
+        if water_t.is_finite() {
+            (self.water(dir * water_t, dir), Seen::Water)
+        } else {
+            (sky_radiance(self.scene, dir.as_vec3()), Seen::Sky)
+        }
+    }
+
+    /// Traces the whole picture with `rays` per pixel (a square number,
+    /// `check_rays`), rows across the cores; `progress` counts the rows.
+    pub fn render(&self, rays: u32, progress: &indicatif::ProgressBar) -> Reference {
+        let size = self.views.output_size;
+        let (width, height) = (size.width, size.height);
+        let side = (rays as f64).sqrt().round() as u32;
+        let inverse_view_proj = self.views.view_proj.inverse();
+        let rows: Vec<Vec<(Vec3, Seen)>> = (0..height)
+            .into_par_iter()
+            .map(|y| {
+                let row = (0..width)
+                    .map(|x| {
+                        let mut sum = Vec3::ZERO;
+                        let mut seen: Option<Seen> = None;
+                        for ray in 0..side * side {
+                            let (i, j) = (ray % side, ray / side);
+                            // One ray goes through the pixel's centre, as the
+                            // renderer samples; more are jittered in their strata.
+                            let within = if side == 1 { Vec2::splat(0.5) } else { jitter(x, y, ray) };
+                            let offset = (Vec2::new(i as f32, j as f32) + within) / side as f32;
+                            let (radiance, what) = self.ray(inverse_view_proj, Vec2::new(x as f32, y as f32) + offset);
+                            // The output is 8-bit with no tone mapping: each ray is
+                            // clamped to what a pixel can show before they are
+                            // averaged, so the reference is the antialiased version
+                            // of the picture the renderer means to show.
+                            sum += radiance.clamp(Vec3::ZERO, Vec3::ONE);
+                            seen = match seen {
+                                None => Some(what),
+                                Some(s) if s == what => Some(s),
+                                Some(_) => Some(Seen::Mixed),
+                            };
+                        }
+                        (sum / (side * side) as f32, seen.unwrap_or(Seen::Mixed))
+                    })
+                    .collect();
+                progress.inc(1);
+                row
+            })
+            .collect();
+        let (colour, seen) = rows.into_iter().flatten().unzip();
+        Reference { width, height, rays: side * side, colour, seen }
+    }
+}
+
+/// The reference of the frame `renderer` rendered last, `frame` of
+/// `scene`: its views and the normal map its waves made, read back, and
+/// the objects where `frame` places them. `rays` per pixel (`check_rays`).
+pub fn trace_rendered(
+    gpu: &crate::gpu::Gpu,
+    renderer: &crate::renderer::Renderer,
+    scene: &Scene,
+    frame: &crate::frame::Frame,
+    rays: u32,
+    progress: &indicatif::ProgressBar,
+) -> Result<Reference> {
+    let rays = check_rays(rays)?;
+    let normals = renderer.read_normal_map(gpu)?;
+    normals.check_finite()?;
+    let views = renderer.views();
+    let placements = crate::frame::place_objects(scene, &frame.transforms)?;
+    let uniforms = crate::passes::FrameInputs::new(scene, views, &placements, frame).uniforms;
+    let tracer = SceneTracer::new(scene, &placements, views.eye)?;
+    let traced = ReferenceFrame {
+        scene,
+        tracer: &tracer,
+        views,
+        normals: &normals,
+        wave_origin: Vec2::new(uniforms.water_grid[2], uniforms.water_grid[3]),
+        inverse_tile: uniforms.wave_params[0],
+    };
+    Ok(traced.render(rays, progress))
+}
