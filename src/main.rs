@@ -181,6 +181,11 @@ enum Command {
         /// (a square number, 1 to 256).
         #[arg(long, value_name = "N", default_value_t = waterline::lab::reference::DEFAULT_RAYS)]
         reference_rays: u32,
+        /// Also measure the stability over time: after each viewpoint's frame,
+        /// K more 1/30 s apart, each method's frame-to-frame change of the
+        /// water against the reference's, and its band's sky-object flips.
+        #[arg(long, value_name = "K", default_value_t = 0)]
+        flicker: usize,
         #[command(flatten)]
         maps: MapArgs,
         #[command(flatten)]
@@ -303,12 +308,17 @@ fn run(cli: Cli) -> Result<()> {
             time,
             viewpoints,
             reference_rays,
+            flicker,
             maps,
             gpu,
         } => {
             let mut options = waterline::lab::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
             options.viewpoints = viewpoints;
             options.reference_rays = waterline::lab::reference::check_rays(reference_rays)?;
+            if flicker > 100 {
+                return Err(Error::InvalidParameter(format!("--flicker {flicker}: give 0..100 frames")));
+            }
+            options.flicker_frames = flicker;
             options.scales = maps.scales()?;
             tradeoff(&scene, &out, &options, size, &gpu)
         }

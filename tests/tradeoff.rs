@@ -145,6 +145,49 @@ fn tradeoff_reports_every_method() {
     );
 }
 
+/// `--flicker K`: over the K frames after the measured one, each method's
+/// frame-to-frame change of the water against the reference's, and its
+/// band's sky-object flips against the truth's. Typical's constant offset
+/// flips along the waterlines far more often than DBS's lookups do.
+#[test]
+fn tradeoff_measures_the_flicker() {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-flicker");
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .args(["tradeoff", "--scene", "tests/data/tradeoff-post.toml", "--frames", "2", "--warmup", "1"])
+        .args(["--methods", "typical", "--flicker", "3", "--reference-rays", "4", "--validate", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run waterline tradeoff");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "tradeoff failed:\n{}", String::from_utf8_lossy(&output.stderr));
+    println!("{stdout}");
+    assert!(stdout.contains("flicker x ref"), "the table has no stability columns");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("tradeoff.json")).expect("read")).expect("parses");
+    assert_eq!(json["flicker_frames"].as_u64(), Some(3));
+    assert_eq!(json["reference_rays"].as_u64(), Some(4));
+    let top = |key: &str| json[key].as_f64().unwrap_or(f64::NAN);
+    // The waves move: the reference's water changes from frame to frame.
+    assert!(top("reference_flicker_levels") > 0.0, "reference_flicker_levels {}", top("reference_flicker_levels"));
+    assert!(top("centre_flicker_levels") > 0.0, "centre_flicker_levels {}", top("centre_flicker_levels"));
+    assert!((0.0..=1.0).contains(&top("truth_band_flip_rate")), "truth_band_flip_rate {}", top("truth_band_flip_rate"));
+    let figure = |name: &str, key: &str| json["methods"][name][key].as_f64().unwrap_or(f64::NAN);
+    for name in ["typical", "dbs"] {
+        for key in ["flicker_ratio", "centre_flicker_ratio"] {
+            assert!(figure(name, key) > 0.0 && figure(name, key).is_finite(), "{name}: {key} {}", figure(name, key));
+        }
+        assert!((0.0..=1.0).contains(&figure(name, "band_flip_rate")), "{name}: band_flip_rate");
+    }
+    assert!(
+        figure("dbs", "band_flip_rate") < 0.5 * figure("typical", "band_flip_rate"),
+        "band flips: DBS {} against typical {}",
+        figure("dbs", "band_flip_rate"),
+        figure("typical", "band_flip_rate")
+    );
+}
+
 /// `--methods` measures the methods named, and DBS, which the costs are
 /// reported against; a typical method brings its sweep.
 #[test]

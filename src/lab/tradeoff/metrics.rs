@@ -31,6 +31,8 @@ pub(super) struct Tally {
     /// pixels, and against the reference of one ray per pixel centre.
     pub(super) picture: PictureError,
     pub(super) centre: PictureError,
+    /// The change over the frames after it (`--flicker`).
+    pub(super) flicker: super::flicker::Flicker,
     pub(super) band: usize,
     pub(super) band_sky: usize,
     pub(super) band_wrong: usize,
@@ -61,6 +63,7 @@ impl Tally {
         self.angles_deg.extend_from_slice(&other.angles_deg);
         self.picture.add(&other.picture);
         self.centre.add(&other.centre);
+        self.flicker.add(&other.flicker);
         self.band += other.band;
         self.band_sky += other.band_sky;
         self.band_wrong += other.band_wrong;

@@ -14,31 +14,30 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use glam::Vec2;
-use rayon::prelude::*;
 use serde::Serialize;
 
 use super::bench::{self, BenchOptions};
-use super::raytrace::SceneTracer;
 use super::stats::Ratio;
 use crate::error::{Error, Result};
-use crate::frame::{place_objects, Frame, Lookup, DEFAULT_GLOBAL_DISTANCE};
+use crate::frame::{Frame, Lookup, DEFAULT_GLOBAL_DISTANCE};
 use crate::gpu::Gpu;
 use crate::method::{LookupParameter, Method, Shading};
 use crate::output;
-use crate::passes::FrameInputs;
 use crate::renderer::{Renderer, RendererOptions};
 use crate::scene::Scene;
 use crate::views::MapScales;
 
+mod flicker;
 mod metrics;
 mod report;
 mod truth;
 
-use super::reference::{self, ReferenceFrame};
+use super::reference;
+use flicker::Flicker;
+pub use flicker::FLICKER_STEP_S;
 use metrics::{flip_over, method_errors, rate, PictureError, Tally};
 pub use report::write_report;
-use truth::{MapFrame, Truth};
+use truth::{TracedFrame, Truth};
 
 /// Pixels whose true reflected hit is closer than this to the water point
 /// form the band along the waterlines (metres along R').
@@ -68,6 +67,9 @@ pub struct TradeoffOptions {
     pub scales: MapScales,
     /// Rays per pixel of the reference picture (a square number).
     pub reference_rays: u32,
+    /// Frames after each viewpoint's (`FLICKER_STEP_S` apart) over which the
+    /// frame-to-frame change is measured; 0: none.
+    pub flicker_frames: usize,
 }
 
 impl TradeoffOptions {
@@ -84,6 +86,7 @@ impl TradeoffOptions {
             viewpoints: 1,
             scales: MapScales::default(),
             reference_rays: reference::DEFAULT_RAYS,
+            flicker_frames: 0,
         }
     }
 
@@ -188,6 +191,14 @@ pub struct MethodFigures {
     /// there, at the distance it stores) and the true reflected ray R', in
     /// degrees: a lookup error that does not change with the map's size.
     pub lookup_angle_deg: ErrorSummary,
+    /// With `--flicker`: the mean frame-to-frame change of the water's luma
+    /// over the reference's own (1: as steady as the truth), and the share
+    /// of band pixels whose lookup flips between sky and object from one
+    /// frame to the next (the truth's own rate is the report's).
+    pub flicker_ratio: f64,
+    /// The change over that of the reference of one ray per pixel centre.
+    pub centre_flicker_ratio: f64,
+    pub band_flip_rate: f64,
     /// Share of lookups outside the reflection map.
     pub outside_map_rate: f64,
     /// "ps_2_0", or "needs shader model 3" (measured from the SPIR-V, `sm2`).
@@ -232,6 +243,17 @@ pub struct TradeoffReport {
     pub timing_frames: usize,
     /// Rays per pixel of the reference picture.
     pub reference_rays: u32,
+    /// Frames after each viewpoint's over which the change is measured
+    /// (`--flicker`; 0: none), `flicker_step_s` apart; the reference's mean
+    /// change of the water's luma per frame (sRGB levels), and the share
+    /// of band pixels whose true reflection flips between sky and object.
+    pub flicker_frames: usize,
+    pub flicker_step_s: f64,
+    pub reference_flicker_levels: f64,
+    /// The same change for the reference of one ray per pixel centre, which
+    /// aliases the waves as the renderer does.
+    pub centre_flicker_levels: f64,
+    pub truth_band_flip_rate: f64,
     /// Over every measured viewpoint's pixels together.
     pub methods: BTreeMap<String, MethodFigures>,
     /// Each viewpoint along the path (with `--viewpoints`); empty for one frame.
@@ -299,7 +321,8 @@ pub fn run(
 
     let mut measured: Vec<Measured> = Vec::new();
     // The reference's rows, the long part, count the progress.
-    let rows = 2 * times.len() as u64 * renderer.views().output_size.height as u64;
+    let frames = times.len() * (1 + options.flicker_frames);
+    let rows = 2 * frames as u64 * renderer.views().output_size.height as u64;
     let progress = bench::progress_bar_of(rows, "tradeoff", "rows of the reference traced");
     for (i, &time) in times.iter().enumerate() {
         // One viewpoint's images in `out`; several in a folder each.
@@ -311,6 +334,10 @@ pub fn run(
 
     // The figures over every viewpoint's pixels together.
     let first = &measured[0];
+    let mut reference_flicker = [Flicker::default(), Flicker::default()];
+    for m in &measured {
+        reference_flicker.iter_mut().zip(&m.reference_flicker).for_each(|(total, f)| total.add(f));
+    }
     let mut methods = BTreeMap::new();
     for (n, (name, method, k, _)) in first.tallies.iter().enumerate() {
         let mut pooled = Tally::default();
@@ -332,6 +359,9 @@ pub fn run(
                 centre_flip_mean: pooled.centre.mean(),
                 centre_flip_p95: pooled.centre.p95(),
                 lookup_angle_deg: pooled.angles(),
+                flicker_ratio: pooled.flicker.change() / reference_flicker[0].change(),
+                centre_flicker_ratio: pooled.flicker.change() / reference_flicker[1].change(),
+                band_flip_rate: pooled.flicker.flip_rate(),
                 outside_map_rate: rate(pooled.outside, pooled.valid),
                 shader_model: shader_model(*method),
                 typical_k: *k,
@@ -357,6 +387,11 @@ pub fn run(
         global_distance: global_distance as f64,
         timing_frames: options.frames,
         reference_rays: options.reference_rays,
+        flicker_frames: options.flicker_frames,
+        flicker_step_s: FLICKER_STEP_S as f64,
+        reference_flicker_levels: reference_flicker[0].change(),
+        centre_flicker_levels: reference_flicker[1].change(),
+        truth_band_flip_rate: reference_flicker[0].flip_rate(),
         methods,
         viewpoints,
         path,
@@ -455,6 +490,9 @@ struct Measured {
     band_pixels: usize,
     band_unreachable_pixels: usize,
     below_horizon_pixels: usize,
+    /// The references' own change over the frames after this one:
+    /// supersampled, and of one ray per pixel centre.
+    reference_flicker: [Flicker; 2],
     /// Per measured variant: its name, method, typical constant, and counts.
     tallies: Vec<(String, Method, Option<f64>, Tally)>,
 }
@@ -467,8 +505,9 @@ struct Context<'a> {
 }
 
 /// Every variant's error at the frame at `time`, against the truth traced
-/// there; its heat maps, the truth's reflection and the reference picture
-/// staged in `out`.
+/// there (and, with `flicker_frames`, its change over the frames after it);
+/// its heat maps, the truth's reflection and the reference pictures staged
+/// in `out`.
 fn measure(
     gpu: &Gpu,
     scene: &Scene,
@@ -478,37 +517,15 @@ fn measure(
     (out, staged): (&Path, &mut output::Staged),
 ) -> Result<Measured> {
     let Context { options, global_distance, progress } = *context;
-    // The maps do not depend on the method: read them once.
-    let mut dbs = Frame::at(scene, Method::DBS, time);
-    dbs.lookup.global_distance = global_distance;
-    renderer.render(gpu, &dbs)?;
-    let reflection = renderer.read_reflection_map(gpu)?;
-    let normals = renderer.read_normal_map(gpu)?;
-    let dbs_analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
-    reflection.check_finite()?;
-    normals.check_finite()?;
-    let views = renderer.views().clone();
-    let placements = place_objects(scene, &dbs.transforms)?;
-    let frame_inputs = FrameInputs::new(scene, &views, &placements, &dbs);
-    let u = frame_inputs.uniforms;
-    let frame = MapFrame {
-        views: &views,
-        reflection: &reflection,
-        normals: &normals,
-        inverse_reflection_view_proj: views.reflection_view_proj.inverse(),
-        wave_origin: Vec2::new(u.water_grid[2], u.water_grid[3]),
-        inverse_tile: u.wave_params[0],
+    let dbs_at = |time: f32| {
+        let mut dbs = Frame::at(scene, Method::DBS, time);
+        dbs.lookup.global_distance = global_distance;
+        dbs
     };
+    let base = TracedFrame::trace(gpu, scene, renderer, dbs_at(time), options.reference_rays, progress)?;
+    let (pixels, truths) = (&base.pixels, &base.truths);
+    let views = &base.views;
     let (width, height) = (views.output_size.width, views.output_size.height);
-    let is_water = |t: [f32; 4]| t.iter().any(|c| *c != 0.0);
-
-    // The truth, traced once per water pixel across the cores.
-    let tracer = SceneTracer::new(scene, &placements, views.eye)?;
-    let pixels: Vec<(u32, u32)> = (0..height)
-        .flat_map(|y| (0..width).map(move |x| (x, y)))
-        .filter(|&(x, y)| is_water(dbs_analysis.at(x, y)))
-        .collect();
-    let truths: Vec<Option<Truth>> = pixels.par_iter().map(|&(x, y)| frame.truth(scene, &tracer, x, y)).collect();
     let below_horizon = truths.iter().filter(|t| t.is_none()).count();
     let measured = truths.iter().filter(|t| matches!(t, Some(Truth { uv: Some(_), hit: Some(_), .. }))).count();
     let near = |t: &&Option<Truth>| matches!(t, Some(Truth { hit: Some(h), .. }) if h.distance < BAND_DISTANCE);
@@ -517,29 +534,81 @@ fn measure(
 
     // The truth's reflected colours, as an image.
     let mut truth_colour = vec![[0u8; 3]; (width * height) as usize];
-    for (&(x, y), truth) in pixels.iter().zip(&truths) {
+    for (&(x, y), truth) in pixels.iter().zip(truths) {
         if let Some(t) = truth {
             truth_colour[(y * width + x) as usize] = t.colour.to_array().map(output::srgb8);
         }
     }
     let truth_image = image::RgbImage::from_raw(width, height, truth_colour.concat()).expect("sized buffer");
 
-    // The whole picture, traced: supersampled, and with one ray through
-    // each pixel's centre as the renderer samples it, which shares the
-    // renderer's aliasing of the waves and so isolates the optics.
-    let traced = ReferenceFrame {
-        scene,
-        tracer: &tracer,
-        views: &views,
-        normals: &normals,
-        wave_origin: frame.wave_origin,
-        inverse_tile: frame.inverse_tile,
+    let entries = variants(scene, options);
+    let render_variant = |renderer: &mut Renderer, frame: &Frame, method: Method, k: Option<f64>| -> Result<_> {
+        let typical_k = k.unwrap_or(scene.water.typical_k);
+        let lookup = Lookup { shading: Shading::Lookup(method), typical_k, global_distance };
+        renderer.render(gpu, &Frame { lookup, ..frame.clone() })?;
+        let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
+        analysis.check_finite()?;
+        let picture = output::colour_image(&renderer.read_colour(gpu)?);
+        Ok((analysis, picture))
     };
-    let reference_image = traced.render(options.reference_rays, progress).image();
-    let centre_image = traced.render(1, progress).image();
+    let map = base.map_frame();
+    let mut tallies = Vec::new();
+    let mut states = Vec::new();
+    for (name, method, k) in entries.iter().cloned() {
+        let (analysis, picture) = render_variant(renderer, &base.frame, method, k)?;
+        let errors = method_errors(&map, &base.tracer, &analysis, pixels, truths);
+        let method_image = image::RgbImage::from_raw(width, height, errors.colour.concat()).expect("sized buffer");
+        let flip_mean = flip_over(&truth_image, &method_image, pixels);
+        let pictures = [&base.reference, &base.centre].map(|r| PictureError::of(r, &picture, pixels));
+        staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
+        if options.flicker_frames > 0 {
+            states.push(flicker::method_state(&picture, &analysis, views.sky_distance));
+        }
+        tallies.push((name, method, k, Tally::of(&errors, flip_mean, pixels.len(), pictures)));
+    }
+    staged.png(&out.join("truth-reflection.png"), &truth_image)?;
+    staged.png(&out.join("reference.png"), &base.reference)?;
+    staged.png(&out.join("reference-centre.png"), &base.centre)?;
 
+    // Stability: the frames after this one, each against the one before.
+    let mut reference_flicker = [Flicker::default(), Flicker::default()];
+    let mut classes = flicker::truth_classes(&base);
+    let mut reference_state = flicker::reference_states(&base, &classes);
+    for step in 1..=options.flicker_frames {
+        let at = time + step as f32 * flicker::FLICKER_STEP_S;
+        let next = TracedFrame::trace(gpu, scene, renderer, dbs_at(at), options.reference_rays, progress)?;
+        let next_classes = flicker::truth_classes(&next);
+        let next_reference = flicker::reference_states(&next, &next_classes);
+        for (i, total) in reference_flicker.iter_mut().enumerate() {
+            total.add(&Flicker::between((&classes, &next_classes), &reference_state[i], &next_reference[i]));
+        }
+        for (n, (_, method, k)) in entries.iter().enumerate() {
+            let (analysis, picture) = render_variant(renderer, &next.frame, *method, *k)?;
+            let state = flicker::method_state(&picture, &analysis, next.views.sky_distance);
+            tallies[n].3.flicker.add(&Flicker::between((&classes, &next_classes), &states[n], &state));
+            states[n] = state;
+        }
+        (classes, reference_state) = (next_classes, next_reference);
+    }
+    Ok(Measured {
+        time: time as f64,
+        camera: base.frame.camera.position.to_array(),
+        size: [width, height],
+        reflection_map_size: [views.reflection_size.width, views.reflection_size.height],
+        water_pixels: pixels.len(),
+        measured_pixels: measured,
+        band_pixels: band,
+        band_unreachable_pixels: band_unreachable,
+        below_horizon_pixels: below_horizon,
+        reference_flicker,
+        tallies,
+    })
+}
+
+/// The measured variants: each method, and a method that reads the typical
+/// constant over a sweep of it; the typical ones first.
+fn variants(scene: &Scene, options: &TradeoffOptions) -> Vec<(String, Method, Option<f64>)> {
     let typical_k = scene.water.typical_k;
-    // A method that reads the typical constant is measured over a sweep of it.
     let mut entries: Vec<(String, Method, Option<f64>)> = Vec::new();
     for method in options.methods.iter().copied() {
         if method.reads(LookupParameter::TypicalK) {
@@ -554,34 +623,5 @@ fn measure(
         }
     }
     entries.sort_by_key(|(_, method, _)| !method.reads(LookupParameter::TypicalK));
-
-    let mut tallies = Vec::new();
-    for (name, method, k) in entries {
-        let lookup = Lookup { shading: Shading::Lookup(method), typical_k: k.unwrap_or(typical_k), global_distance };
-        renderer.render(gpu, &Frame { lookup, ..dbs.clone() })?;
-        let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
-        analysis.check_finite()?;
-        let errors = method_errors(&frame, &tracer, &analysis, &pixels, &truths);
-        let method_image = image::RgbImage::from_raw(width, height, errors.colour.concat()).expect("sized buffer");
-        let flip_mean = flip_over(&truth_image, &method_image, &pixels);
-        let picture = output::colour_image(&renderer.read_colour(gpu)?);
-        let pictures = [&reference_image, &centre_image].map(|r| PictureError::of(r, &picture, &pixels));
-        staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
-        tallies.push((name, method, k, Tally::of(&errors, flip_mean, pixels.len(), pictures)));
-    }
-    staged.png(&out.join("truth-reflection.png"), &truth_image)?;
-    staged.png(&out.join("reference.png"), &reference_image)?;
-    staged.png(&out.join("reference-centre.png"), &centre_image)?;
-    Ok(Measured {
-        time: time as f64,
-        camera: dbs.camera.position.to_array(),
-        size: [width, height],
-        reflection_map_size: [views.reflection_size.width, views.reflection_size.height],
-        water_pixels: pixels.len(),
-        measured_pixels: measured,
-        band_pixels: band,
-        band_unreachable_pixels: band_unreachable,
-        below_horizon_pixels: below_horizon,
-        tallies,
-    })
+    entries
 }

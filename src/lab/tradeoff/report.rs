@@ -64,18 +64,18 @@ impl TradeoffReport {
             "k",
             "shader"
         );
+        // A rate over no pixels (an empty band) is not a number: "-".
+        let percent = |rate: f64, decimals: usize| {
+            if rate.is_finite() {
+                format!("{:.*}%", decimals, 100.0 * rate)
+            } else {
+                "-".to_string()
+            }
+        };
         for name in self.ordered() {
             let m = &self.methods[name];
             let e = &m.lookup_error_px;
             let r = &m.water_ratio_to_dbs;
-            // A rate over no pixels (an empty band) is not a number: "-".
-            let percent = |rate: f64, decimals: usize| {
-                if rate.is_finite() {
-                    format!("{:.*}%", decimals, 100.0 * rate)
-                } else {
-                    "-".to_string()
-                }
-            };
             s += &format!(
                 "{:<16} {:>9.2} {:>21} {:>15} {:>15} {:>13} {:>22} {:>8} {:>8} {:>7.4} {:>8} {:>8}  {}\n",
                 name,
@@ -92,6 +92,27 @@ impl TradeoffReport {
                 m.typical_k.map(|k| format!("{k:.2}")).unwrap_or_else(|| "-".into()),
                 m.shader_model
             );
+        }
+        if self.flicker_frames > 0 {
+            s += &format!(
+                "\nstability over {} frames {:.4} s apart after each viewpoint's: the reference's water changes by {:.3} sRGB levels of luma per frame ({:.3} with one ray per pixel centre), and {} of its band pixels flip between sky and object\n",
+                self.flicker_frames,
+                self.flicker_step_s,
+                self.reference_flicker_levels,
+                self.centre_flicker_levels,
+                percent(self.truth_band_flip_rate, 2)
+            );
+            s += &format!("{:<16} {:>16} {:>16} {:>12}\n", "method", "flicker x ref", "x centre ref", "band flips");
+            for name in self.ordered() {
+                let m = &self.methods[name];
+                s += &format!(
+                    "{:<16} {:>16.3} {:>16.3} {:>12}\n",
+                    name,
+                    m.flicker_ratio,
+                    m.centre_flicker_ratio,
+                    percent(m.band_flip_rate, 2)
+                );
+            }
         }
         if !self.path.is_empty() {
             s += &format!(

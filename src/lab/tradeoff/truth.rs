@@ -1,11 +1,20 @@
 //! The truth: each water pixel's perturbed ray traced to the scene's
-//! triangles, with host copies of how the GPU samples its maps.
+//! triangles, with host copies of how the GPU samples its maps; and a
+//! frame with its truth and reference pictures traced (`TracedFrame`).
 
 use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
 
+use rayon::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::frame::{place_objects, Frame};
 use crate::gpu::readback::FloatImage;
+use crate::gpu::Gpu;
 use crate::lab::raytrace::{Hit, SceneTracer};
+use crate::lab::reference::ReferenceFrame;
 use crate::optics;
+use crate::passes::FrameInputs;
+use crate::renderer::Renderer;
 use crate::scene::Scene;
 use crate::views::Views;
 
@@ -121,5 +130,100 @@ impl MapFrame<'_> {
             }
         };
         Some(truth)
+    }
+}
+
+/// One frame with everything traced for it: the maps read back, the truth
+/// at each water pixel and the reference pictures. Every method is then
+/// rendered at `frame` with its own lookup.
+pub(super) struct TracedFrame {
+    /// The frame, with DBS (its maps do not depend on the method).
+    pub(super) frame: Frame,
+    pub(super) views: Views,
+    pub(super) reflection: FloatImage,
+    pub(super) normals: FloatImage,
+    pub(super) wave_origin: Vec2,
+    pub(super) inverse_tile: f32,
+    pub(super) tracer: SceneTracer,
+    /// The water pixels (where DBS's analysis wrote), row by row, and the
+    /// truth at each.
+    pub(super) pixels: Vec<(u32, u32)>,
+    pub(super) truths: Vec<Option<Truth>>,
+    /// The supersampled reference, and the one of a ray per pixel centre.
+    pub(super) reference: image::RgbImage,
+    pub(super) centre: image::RgbImage,
+}
+
+impl TracedFrame {
+    /// Renders `frame` with DBS, reads its maps back and traces the truth
+    /// and the reference pictures (`rays` per pixel); `progress` counts the
+    /// reference's rows.
+    pub(super) fn trace(
+        gpu: &Gpu,
+        scene: &Scene,
+        renderer: &mut Renderer,
+        frame: Frame,
+        rays: u32,
+        progress: &indicatif::ProgressBar,
+    ) -> Result<TracedFrame> {
+        renderer.render(gpu, &frame)?;
+        let reflection = renderer.read_reflection_map(gpu)?;
+        let normals = renderer.read_normal_map(gpu)?;
+        let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
+        reflection.check_finite()?;
+        normals.check_finite()?;
+        let views = renderer.views().clone();
+        let placements = place_objects(scene, &frame.transforms)?;
+        let u = FrameInputs::new(scene, &views, &placements, &frame).uniforms;
+        let tracer = SceneTracer::new(scene, &placements, views.eye)?;
+        let (width, height) = (views.output_size.width, views.output_size.height);
+        let pixels: Vec<(u32, u32)> = (0..height)
+            .flat_map(|y| (0..width).map(move |x| (x, y)))
+            .filter(|&(x, y)| analysis.at(x, y).iter().any(|c| *c != 0.0))
+            .collect();
+        let mut traced = TracedFrame {
+            frame,
+            views,
+            reflection,
+            normals,
+            wave_origin: Vec2::new(u.water_grid[2], u.water_grid[3]),
+            inverse_tile: u.wave_params[0],
+            tracer,
+            pixels,
+            truths: Vec::new(),
+            reference: image::RgbImage::new(1, 1),
+            centre: image::RgbImage::new(1, 1),
+        };
+        // The truth, traced once per water pixel across the cores.
+        let map = traced.map_frame();
+        let truths = traced.pixels.par_iter().map(|&(x, y)| map.truth(scene, &traced.tracer, x, y)).collect();
+        // The whole picture: supersampled, and with one ray through each
+        // pixel's centre as the renderer samples it, which shares the
+        // renderer's aliasing of the waves and so isolates the optics.
+        let whole = ReferenceFrame {
+            scene,
+            tracer: &traced.tracer,
+            views: &traced.views,
+            normals: &traced.normals,
+            wave_origin: traced.wave_origin,
+            inverse_tile: traced.inverse_tile,
+        };
+        let reference = whole.render(rays, progress).image();
+        let centre = whole.render(1, progress).image();
+        traced.truths = truths;
+        traced.reference = reference;
+        traced.centre = centre;
+        Ok(traced)
+    }
+
+    pub(super) fn map_frame(&self) -> MapFrame<'_> {
+        MapFrame {
+            views: &self.views,
+            reflection: &self.reflection,
+            normals: &self.normals,
+            inverse_reflection_view_proj: self.views.reflection_view_proj.inverse(),
+            wave_origin: self.wave_origin,
+            inverse_tile: self.inverse_tile,
+        }
     }
 }
