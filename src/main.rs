@@ -155,8 +155,8 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "out/tradeoff")]
         out: PathBuf,
         /// Methods to measure, comma-separated (default: every method; `typical`
-        /// brings its sweep of constants). DBS is always measured: the costs
-        /// are reported as ratios to it.
+        /// brings its sweep of constants). DBS and typical are always measured:
+        /// the costs are reported as ratios to DBS and as time added to typical.
         #[arg(long, value_delimiter = ',')]
         methods: Vec<Method>,
         /// Frames per method for the water-pass timing.

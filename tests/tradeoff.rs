@@ -83,6 +83,12 @@ fn tradeoff_reports_every_method() {
         if name == "dbs" {
             assert_eq!((low, median, high), (1.0, 1.0, 1.0), "DBS against itself");
         }
+        // The time added to typical's, per megapixel, paired round by round.
+        let added = number(&["added_water_us_per_megapixel", "median"]);
+        assert!(added.is_finite(), "{name}: added_water_us_per_megapixel {added}");
+        if name == "typical" {
+            assert_eq!(added, 0.0, "typical against itself");
+        }
         for stat in ["mean", "p95", "max"] {
             let v = number(&["lookup_error_px", stat]);
             assert!(v.is_finite() && v >= 0.0, "{name}: lookup_error_px.{stat} = {v}");

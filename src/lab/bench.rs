@@ -331,6 +331,20 @@ pub fn paired_pass_ratio(records: &[FrameRecord], shading: Shading, base: Shadin
     paired_ratio(&ratios)
 }
 
+/// One pass's time under `shading` less its time under `base`, paired by
+/// round as `paired_pass_ratio` pairs them: the median of the per-round
+/// differences (ms) with their 95 % interval, by the same order statistics.
+pub fn paired_pass_difference(records: &[FrameRecord], shading: Shading, base: Shading, pass: usize) -> Ratio {
+    let base_by_round: BTreeMap<usize, f64> =
+        records.iter().filter(|r| r.shading == base).map(|r| (r.round, r.stats.pass_ms[pass])).collect();
+    let differences: Vec<f64> = records
+        .iter()
+        .filter(|r| r.shading == shading)
+        .filter_map(|r| base_by_round.get(&r.round).map(|b| r.stats.pass_ms[pass] - b))
+        .collect();
+    paired_ratio(&differences)
+}
+
 impl BenchReport {
     /// The table printed to stdout.
     pub fn table(&self) -> String {

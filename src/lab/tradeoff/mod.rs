@@ -73,11 +73,12 @@ pub struct TradeoffOptions {
 }
 
 impl TradeoffOptions {
-    /// `methods` empty means every method; DBS is added when missing (costs
-    /// are reported against it) and repeats are dropped.
+    /// `methods` empty means every method; DBS and typical are added when
+    /// missing (costs are reported against them) and repeats are dropped.
     pub fn new(methods: Vec<Method>, frames: usize, warmup: usize, time: f32) -> TradeoffOptions {
+        let base = [Method::DBS, Method::TYPICAL];
         let methods =
-            Method::every().filter(|m| methods.is_empty() || methods.contains(m) || *m == Method::DBS).collect();
+            Method::every().filter(|m| methods.is_empty() || methods.contains(m) || base.contains(m)).collect();
         TradeoffOptions {
             methods,
             frames,
@@ -161,6 +162,10 @@ pub struct MethodFigures {
     /// and 95 % interval of those paired ratios: steadier on a shared
     /// machine than the ratio of two medians.
     pub water_ratio_to_dbs: Ratio,
+    /// The water pass's time over typical's as users budget it: the paired
+    /// per-round difference, in microseconds per megapixel of the output
+    /// (median and 95 % interval).
+    pub added_water_us_per_megapixel: Ratio,
     /// Distance from the chosen coordinate to where the true hit shows in
     /// the reflection map, in reflection-map pixels, over the pixels whose
     /// true hit shows in it.
@@ -302,11 +307,19 @@ pub fn run(
     // The benchmark's renderer is done with.
     drop(timing.renderer);
     let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
+    let megapixels = scene.size[0] as f64 * scene.size[1] as f64 / 1e6;
     let cost = |method: Method| {
         let median = timing.report.methods.get(method.name()).map(|m| m.passes["water"].median_ms);
-        let dbs = Shading::Lookup(Method::DBS);
+        let (dbs, typical) = (Shading::Lookup(Method::DBS), Shading::Lookup(Method::TYPICAL));
         let ratio = bench::paired_pass_ratio(&timing.records, Shading::Lookup(method), dbs, water_pass);
-        (median.unwrap_or(f64::NAN), ratio)
+        let added = bench::paired_pass_difference(&timing.records, Shading::Lookup(method), typical, water_pass);
+        let per_megapixel = |ms: f64| ms * 1000.0 / megapixels;
+        let added = Ratio {
+            median: per_megapixel(added.median),
+            ci95_low: per_megapixel(added.ci95_low),
+            ci95_high: per_megapixel(added.ci95_high),
+        };
+        (median.unwrap_or(f64::NAN), ratio, added)
     };
 
     // Each variant's shader model, measured from its SPIR-V.
@@ -342,12 +355,13 @@ pub fn run(
     for (n, (name, method, k, _)) in first.tallies.iter().enumerate() {
         let mut pooled = Tally::default();
         measured.iter().for_each(|m| pooled.add(&m.tallies[n].3));
-        let (water_ms, water_ratio_to_dbs) = cost(*method);
+        let (water_ms, water_ratio_to_dbs, added_water_us_per_megapixel) = cost(*method);
         methods.insert(
             name.clone(),
             MethodFigures {
                 water_ms,
                 water_ratio_to_dbs,
+                added_water_us_per_megapixel,
                 lookup_error_px: pooled.errors(),
                 gap_rate: rate(pooled.band_sky + pooled.band_wrong, pooled.band),
                 band_sky_rate: rate(pooled.band_sky, pooled.band),
