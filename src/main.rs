@@ -186,6 +186,12 @@ enum Command {
         /// water against the reference's, and its band's sky-object flips.
         #[arg(long, value_name = "K", default_value_t = 0)]
         flicker: usize,
+        /// Measure every method at each of these reflection-map scales
+        /// (comma-separated, e.g. 0.25,0.5,1; each into scale-<s>/), time
+        /// them side by side, and plot the Pareto front over method x scale
+        /// (scales.json, pareto-scales.svg/png). Replaces --reflection-scale.
+        #[arg(long, value_name = "S1,S2,...", value_delimiter = ',', allow_negative_numbers = true)]
+        scales: Vec<f64>,
         #[command(flatten)]
         maps: MapArgs,
         #[command(flatten)]
@@ -309,6 +315,7 @@ fn run(cli: Cli) -> Result<()> {
             viewpoints,
             reference_rays,
             flicker,
+            scales,
             maps,
             gpu,
         } => {
@@ -320,7 +327,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             options.flicker_frames = flicker;
             options.scales = maps.scales()?;
-            tradeoff(&scene, &out, &options, size, &gpu)
+            tradeoff(&scene, &out, &options, &scales, size, &gpu)
         }
         Command::View { scene, method, compare, size, mailbox, frames, screenshot_at, script, gpu } => {
             view(&scene, method, compare, size, mailbox, frames, screenshot_at, script.as_deref(), &gpu)
@@ -544,9 +551,15 @@ fn tradeoff(
     scene_path: &Path,
     out: &Path,
     options: &waterline::lab::tradeoff::TradeoffOptions,
+    scales: &[f64],
     size: Option<[u32; 2]>,
     gpu_args: &GpuArgs,
 ) -> Result<()> {
+    use waterline::lab::tradeoff::scales as joint;
+    for &s in scales {
+        waterline::views::MapScales { reflection: s, refraction: options.scales.refraction }
+            .check("--scales", "--refraction-scale")?;
+    }
     check_time(options.time)?;
     if options.viewpoints == 0 || options.viewpoints > 1000 {
         return Err(Error::InvalidParameter(format!("--viewpoints {}: give 1..1000", options.viewpoints)));
@@ -557,6 +570,18 @@ fn tradeoff(
     }
     let gpu = open_gpu(gpu_args)?;
     let mut staged = output::Staged::protecting(&scene.inputs());
+    if !scales.is_empty() {
+        let (reports, report) = joint::run(&gpu, &scene, options, scales, out, &mut staged)?;
+        joint::write_report(&report, out, &mut staged)?;
+        gpu.check_validation()?;
+        staged.commit()?;
+        for r in &reports {
+            print!("{}\n", r.table());
+        }
+        print!("{}", report.table());
+        println!("\nwrote {}/{{scales.json, pareto-scales.svg, pareto-scales.png, scale-<s>/}}", out.display());
+        return Ok(());
+    }
     let report = waterline::lab::tradeoff::run(&gpu, &scene, options, out, &mut staged)?;
     waterline::lab::tradeoff::write_report(&report, out, &mut staged)?;
     gpu.check_validation()?;

@@ -268,3 +268,74 @@ fn tradeoff_over_viewpoints_along_a_path() {
     let px = |m: &str| json["path"][m]["lookup_error_px_mean"].as_f64().expect("px");
     assert!(px("dbs") < px("typical"), "dbs {} px against typical {} px", px("dbs"), px("typical"));
 }
+
+/// `--scales`: every method at every reflection-map scale, each scale's own
+/// report in `scale-<s>/`, their costs timed side by side against typical's
+/// at scale 1, and the Pareto front over method x scale.
+#[test]
+fn tradeoff_measures_every_method_at_every_scale() {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-scales");
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .args(["tradeoff", "--scene", "tests/data/tradeoff-post.toml", "--frames", "3", "--warmup", "1"])
+        .args(["--methods", "typical", "--scales", "0.25,1", "--reference-rays", "1", "--validate", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run waterline tradeoff");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "tradeoff failed:\n{}", String::from_utf8_lossy(&output.stderr));
+    println!("{stdout}");
+    for file in
+        ["scales.json", "pareto-scales.svg", "pareto-scales.png", "scale-0.25/tradeoff.json", "scale-1/tradeoff.json"]
+    {
+        assert!(out.join(file).is_file(), "tradeoff --scales did not write {file}");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("scales.json")).expect("read")).expect("parses");
+    assert_eq!(json["schema_version"].as_u64(), Some(1));
+    let points = json["points"].as_array().expect("points");
+    let point = |method: &str, scale: f64| {
+        points
+            .iter()
+            .find(|p| p["method"] == method && p["reflection_scale"].as_f64() == Some(scale))
+            .unwrap_or_else(|| panic!("no point for {method} at {scale}"))
+    };
+    assert_eq!(points.len(), 4, "typical and DBS at two scales");
+    // The baseline against itself, paired round by round.
+    assert_eq!(point("typical", 1.0)["added_us_per_megapixel"]["median"].as_f64(), Some(0.0));
+    let pixels = |p: &serde_json::Value| {
+        p["reflection_map_size"].as_array().expect("size").iter().map(|v| v.as_u64().unwrap_or(0)).product::<u64>()
+    };
+    let (small, full) = (pixels(point("dbs", 0.25)), pixels(point("dbs", 1.0)));
+    assert!(small * 3 < full && small * 5 > full, "the map at 0.25 has {small} pixels against {full}");
+    for p in points {
+        let flip = p["picture_flip_mean"].as_f64().unwrap_or(f64::NAN);
+        assert!((0.0..=1.0).contains(&flip), "picture_flip_mean {flip}");
+    }
+    assert!(points.iter().any(|p| p["on_front"] == true), "nothing on the Pareto front");
+    // DBS is closer to the reference than typical at each scale.
+    for scale in [0.25, 1.0] {
+        let flip = |m: &str| point(m, scale)["picture_flip_mean"].as_f64().unwrap_or(f64::NAN);
+        assert!(flip("dbs") < flip("typical"), "at {scale}: DBS {} against typical {}", flip("dbs"), flip("typical"));
+    }
+}
+
+/// A scale outside 1/64..4 in `--scales` is refused before any work, naming
+/// the option and the range.
+#[test]
+fn tradeoff_refuses_a_scale_out_of_range() {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-bad-scale");
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .args(["tradeoff", "--scene", "tests/data/tradeoff-post.toml", "--scales", "0.5,9", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run waterline tradeoff");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    let last = stderr.lines().last().unwrap_or("");
+    assert!(last.starts_with("waterline: error:") && last.contains("--scales") && last.contains("1/64..4"), "{stderr}");
+    assert!(!out.exists(), "tradeoff made its output directory");
+}

@@ -27,7 +27,7 @@ pub const BENCH_PASSES: [&str; 6] = ["reflection", "refraction", "waves", "water
 pub const PAPER_TABLE_1: [(&str, f64, f64); 2] = [("GeForce 6600GT", 86.0, 94.0), ("GeForce 7800GT", 215.0, 221.0)];
 
 /// The waves advance by this much between rounds, as at 60 frames a second.
-const SECONDS_PER_ROUND: f32 = 1.0 / 60.0;
+pub const SECONDS_PER_ROUND: f32 = 1.0 / 60.0;
 
 #[derive(Clone, Debug)]
 pub struct BenchOptions {

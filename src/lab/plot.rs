@@ -185,13 +185,9 @@ pub fn line_chart_svg(title: &str, x_label: &str, y_label: &str, series: &[(Stri
 fn format_tick(v: f64, step: f64) -> String {
     // No "-0" where a tick falls on zero within rounding.
     let v = if v.abs() < step * 1e-6 { 0.0 } else { v };
-    if step >= 1.0 {
-        format!("{v:.0}")
-    } else if step >= 0.1 {
-        format!("{v:.1}")
-    } else {
-        format!("{v:.2}")
-    }
+    // As many decimals as the step needs (0.005: three).
+    let decimals = if step >= 1.0 { 0 } else { (-step.log10()).ceil().max(1.0) as usize };
+    format!("{v:.decimals$}")
 }
 
 /// An SVG's opening: its size, a white ground and its title at `at`.
@@ -306,28 +302,33 @@ pub fn place_labels(marks: &[(f64, f64, usize)], area: (f64, f64, f64, f64)) -> 
     placed
 }
 
-/// The trade-off's Pareto plot: water-pass time (x) against mean lookup
-/// error in reflection-map pixels (y, log scale), one labelled point per
-/// method, the Pareto front joined by a line.
-/// `points` are `(name, water-pass ms, mean lookup error in px, fits ps_2_0)`.
-pub fn pareto_svg(title: &str, points: &[(String, f64, f64, bool)]) -> String {
+/// The trade-off's Pareto plot: a cost (x) against an error (y; a log
+/// scale where the errors span more than a decade), one labelled point per
+/// method, the Pareto front joined by a line. `axes` are the x and y
+/// labels; `points` are `(name, cost, error, fits ps_2_0)`.
+pub fn pareto_svg(title: &str, axes: (&str, &str), points: &[(String, f64, f64, bool)]) -> String {
     let points: Vec<(&str, f64, f64, bool)> = points
         .iter()
         .map(|(n, ms, px, ps2)| (n.as_str(), *ms, px.max(1e-3), *ps2))
         .filter(|p| p.1.is_finite() && p.2.is_finite())
         .collect();
+    let (y_min, y_max) = points.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p.2), hi.max(p.2)));
+    let log = y_max > 10.0 * y_min;
+    let scale = move |y: f64| if log { y.log10() } else { y };
     let (w, h) = (WIDTH, 520.0);
     let (left, right, top, bottom) = (80.0, 160.0, 50.0, 60.0);
     let xs: Vec<f64> = points.iter().map(|p| p.1).collect();
-    let ys: Vec<f64> = points.iter().map(|p| p.2.log10()).collect();
+    let ys: Vec<f64> = points.iter().map(|p| scale(p.2)).collect();
     let fold = |v: &[f64], f: fn(f64, f64) -> f64, init: f64| v.iter().cloned().fold(init, f);
     let (x_lo, x_hi) = (fold(&xs, f64::min, f64::INFINITY), fold(&xs, f64::max, f64::NEG_INFINITY));
-    let (y_lo, y_hi) = (fold(&ys, f64::min, f64::INFINITY).floor(), fold(&ys, f64::max, f64::NEG_INFINITY).ceil());
+    let (y_lo, y_hi) = (fold(&ys, f64::min, f64::INFINITY), fold(&ys, f64::max, f64::NEG_INFINITY));
+    let y_step = if log { 1.0 } else { nice_step(y_hi - y_lo) };
+    let (y_lo, y_hi) = ((y_lo / y_step).floor() * y_step, (y_hi / y_step).ceil() * y_step);
     let (x_lo, x_hi) =
         if x_hi > x_lo { (x_lo - 0.05 * (x_hi - x_lo), x_hi + 0.05 * (x_hi - x_lo)) } else { (x_lo - 1.0, x_hi + 1.0) };
     let (y_lo, y_hi) = if y_hi > y_lo { (y_lo, y_hi) } else { (y_lo - 1.0, y_hi + 1.0) };
     let px = |x: f64| left + (x - x_lo) / (x_hi - x_lo) * (w - left - right);
-    let py = |y: f64| top + (y_hi - y.log10()) / (y_hi - y_lo) * (h - top - bottom);
+    let py = |y: f64| top + (y_hi - scale(y)) / (y_hi - y_lo) * (h - top - bottom);
     let mut s = svg_start([w, h], 12, [left, 24.0], title);
     let step = nice_step(x_hi - x_lo);
     let mut tick = (x_lo / step).ceil() * step;
@@ -343,25 +344,28 @@ pub fn pareto_svg(title: &str, points: &[(String, f64, f64, bool)]) -> String {
         tick += step;
     }
     let mut decade = y_lo;
-    while decade <= y_hi {
-        let y = py(10f64.powf(decade));
+    while decade <= y_hi + 1e-9 {
+        let value = if log { 10f64.powf(decade) } else { decade };
+        let y = py(value);
         s += &format!(
             r##"<line x1="{left}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#e4e4e4"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>
 "##,
             w - right,
             left - 8.0,
             y + 4.0,
-            10f64.powf(decade)
+            if log { value.to_string() } else { format_tick(value, y_step) }
         );
-        decade += 1.0;
+        decade += y_step;
     }
     s += &format!(
-        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">water pass, median ms</text><text x="18" y="{:.1}" transform="rotate(-90 18 {:.1})" text-anchor="middle">mean lookup error, reflection-map pixels</text>
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text><text x="18" y="{:.1}" transform="rotate(-90 18 {:.1})" text-anchor="middle">{}</text>
 "#,
         (left + w - right) / 2.0,
         h - 18.0,
+        axes.0,
         (top + h - bottom) / 2.0,
-        (top + h - bottom) / 2.0
+        (top + h - bottom) / 2.0,
+        axes.1
     );
     // The Pareto front: no other method is both cheaper and more accurate.
     let mut front: Vec<&(&str, f64, f64, bool)> =

@@ -30,6 +30,7 @@ use crate::views::MapScales;
 mod flicker;
 mod metrics;
 mod report;
+pub mod scales;
 mod truth;
 
 use super::reference;

@@ -168,7 +168,11 @@ pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::St
         .collect();
     let title =
         format!("Cost against accuracy: {} {}x{}, {}", report.scene, report.size[0], report.size[1], report.device);
-    let svg = crate::lab::plot::pareto_svg(&title, &points);
+    let svg = crate::lab::plot::pareto_svg(
+        &title,
+        ("water pass, median ms", "mean lookup error, reflection-map pixels"),
+        &points,
+    );
     staged.write(&out.join("pareto.svg"), svg.as_bytes())?;
     if !report.viewpoints.is_empty() {
         // The paper's methods and the march along the path (the sweep's other
