@@ -576,7 +576,7 @@ fn tradeoff(
         gpu.check_validation()?;
         staged.commit()?;
         for r in &reports {
-            print!("{}\n", r.table());
+            println!("{}", r.table());
         }
         print!("{}", report.table());
         println!("\nwrote {}/{{scales.json, pareto-scales.svg, pareto-scales.png, scale-<s>/}}", out.display());
