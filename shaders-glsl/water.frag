@@ -10,12 +10,21 @@
 // the MARCH_* constants) loop and need shader model 3; METHOD_DIRECTION,
 // METHOD_GLOBAL and METHOD_TYPICAL_FADE (with FADE_DEPTH) are the lookups
 // of public engines (distance at infinity; one distance for the scene;
-// typical faded where the water is shallow).
+// typical faded where the water is shallow). METHOD_SSR and METHOD_SSR_DBS
+// (with SSR_STRIDE_PX, SSR_MAX_STEPS and SSR_THICKNESS) march R' through the
+// main view's opaque depth (lib/ssr.glsl, McGuire and Mara 2014), drawn
+// after the objects and the sky, which they sample; where the march has no
+// answer, SSR takes the sky along R' and SSR_DBS the DBS lookup.
 // Every lookup, the refraction's too, is a function of the portable
 // include lib/waterline_lookup.glsl (docs/ADOPTING.md), called here with
 // the frame's maps and matrices.
 // ANALYSIS: instead of a colour, write what the lookup used
 // (uv.x, uv.y, the distance found at uv, d at the unperturbed coordinate).
+// The screen-space methods write (uv, t, +1) where the march hit: uv the hit
+// texel's centre in the main view, t the distance along R' from P to the
+// ray there, in metres; and (uv, distance, -1) where it did not: uv and the
+// distance of the fallback, in the reflection map (SSR_DBS: DBS's uv and
+// the distance found there; SSR: where R''s direction shows, and d_sky).
 #include "lib/frame.glsl"
 // The include's loops of a fixed count (the iterative DBS) unroll.
 #define WL_UNROLL [[unroll]]
@@ -43,6 +52,16 @@ layout(location = 0) out vec4 out_colour;
 
 const float FRESNEL_TABLE_SIZE = 256.0;
 
+#if defined(METHOD_SSR) || defined(METHOD_SSR_DBS)
+#define SCREEN_SPACE 1
+#include "lib/sky.glsl"
+#include "lib/ssr.glsl"
+// Copies of the main view's objects and sky and of its depth, made before
+// the water is drawn (passes/screen_space.rs).
+layout(set = 1, binding = 6) uniform sampler2D opaque_colour;
+layout(set = 1, binding = 7) uniform sampler2D opaque_depth;
+#endif
+
 #if defined(METHOD_MARCH)
 #include "lib/reflected_bounds.glsl"
 
@@ -66,7 +85,7 @@ vec2 march_span(vec3 surface_point, vec3 dir) {
 #endif
 
 void main() {
-#if defined(METHOD_MARCH) || defined(METHOD_SECANT) || defined(METHOD_ADAPTIVE)
+#if defined(METHOD_MARCH) || defined(METHOD_SECANT) || defined(METHOD_ADAPTIVE) || defined(SCREEN_SPACE)
     vec3 surface_point = in_eye_vector.xyz / in_eye_vector.w;
 #endif
     vec3 eye_dir = normalize(in_eye_vector.xyz);
@@ -115,14 +134,43 @@ void main() {
         reflection_distance, frame.reflection_view_proj, in_reflection_clip, weight, surface_point, reflect_dir,
         mirror_distance, water_height(), sky_distance(), frame.global_distance, ADAPTIVE_THRESHOLD, LINEAR_STEPS,
         REFINE_STEPS);
+#elif defined(SCREEN_SPACE)
+    SsrHit ssr = ssr_trace(opaque_depth, frame.view_proj, surface_point, reflect_dir, sky_distance(), SSR_THICKNESS,
+                           SSR_STRIDE_PX, SSR_MAX_STEPS);
+    // The fallback's coordinate in the reflection map.
+#if defined(METHOD_SSR_DBS)
+    vec2 reflection_uv =
+        wl_reflection_dbs(frame.reflection_view_proj, in_reflection_clip, weight, reflect_dir, mirror_distance);
+#else
+    vec2 reflection_uv = wl_reflection_direction(frame.reflection_view_proj, reflect_dir);
 #endif
+#endif
+#if defined(SCREEN_SPACE)
+    // rgb: what the reflection shows; a: the distance found (t where the march hit).
+    vec4 reflection;
+    if (ssr.hit) {
+        reflection = vec4(texelFetch(opaque_colour, ivec2(ssr.pixel), 0).rgb, ssr.t);
+    } else {
+#if defined(METHOD_SSR_DBS)
+        reflection = texture(reflection_map, reflection_uv);
+#else
+        reflection = vec4(sky_radiance(reflect_dir), sky_distance());
+#endif
+    }
+#else
     vec4 reflection = texture(reflection_map, reflection_uv);
+#endif
 
 #if defined(ANALYSIS)
     // The distance where the lookup landed, filtered as the colour is: it is
     // d_sky only where every tap the colour blends is sky, that is where the
     // pixel shows pure sky.
+#if defined(SCREEN_SPACE)
+    vec2 opaque_size = vec2(textureSize(opaque_colour, 0));
+    out_colour = ssr.hit ? vec4(ssr.pixel / opaque_size, ssr.t, 1.0) : vec4(reflection_uv, reflection.a, -1.0);
+#else
     out_colour = vec4(reflection_uv, reflection.a, mirror_distance);
+#endif
 #else
     // The refraction lookup: the underwater point along the straight eye ray
     // at path length s, moved by how much the wave turns the refracted ray

@@ -33,6 +33,12 @@ pub struct MethodRow {
     /// Whether its shading variant fits the ps_2_0 budget (`sm2`); a test
     /// holds the compiled SPIR-V to this.
     pub fits_ps_2_0: bool,
+    /// Whether it reads the main view's opaque colour and depth (the
+    /// screen-space methods): the renderer then draws the objects and the
+    /// sky first, copies their colour and depth where the water samples
+    /// them, and draws the water in a second render pass
+    /// (`passes/screen_space.rs`). The water then writes no depth.
+    pub screen_space: bool,
     /// One line for `--help` and the docs.
     pub summary: &'static str,
 }
@@ -44,6 +50,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[LookupParameter::TypicalK],
         paper: true,
         fits_ps_2_0: true,
+        screen_space: false,
         summary: "uv0 + k N'.xz with a constant k (Lombard 2004)",
     },
     MethodRow {
@@ -52,6 +59,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[],
         paper: true,
         fits_ps_2_0: true,
+        screen_space: false,
         summary: "distance-based sphere: AP = P + d R'",
     },
     MethodRow {
@@ -60,6 +68,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[],
         paper: true,
         fits_ps_2_0: true,
+        screen_space: false,
         summary: "distance-based plane: R' meets the vertical plane through P + d R facing the eye",
     },
     MethodRow {
@@ -71,6 +80,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[LookupParameter::TypicalK],
         paper: false,
         fits_ps_2_0: true,
+        screen_space: false,
         summary: "typical with the engines' edge fade: k scaled by min(s / 1 m, 1), s the water behind P",
     },
     MethodRow {
@@ -79,6 +89,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[],
         paper: false,
         fits_ps_2_0: true,
+        screen_space: false,
         summary: "the distance taken as infinite: only R''s direction counts (as Crest does)",
     },
     MethodRow {
@@ -87,6 +98,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[LookupParameter::GlobalDistance],
         paper: false,
         fits_ps_2_0: true,
+        screen_space: false,
         summary: "one distance for the whole scene (a planar reflection's single distortion strength)",
     },
     MethodRow {
@@ -95,6 +107,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[],
         paper: false,
         fits_ps_2_0: true,
+        screen_space: false,
         summary: "the paper's iterative DBS, one re-read of d where the guess landed",
     },
     MethodRow {
@@ -103,6 +116,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[],
         paper: false,
         fits_ps_2_0: false,
+        screen_space: false,
         summary: "iterative DBS, two re-reads",
     },
     MethodRow {
@@ -111,6 +125,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[],
         paper: false,
         fits_ps_2_0: false,
+        screen_space: false,
         summary: "iterative DBS, three re-reads",
     },
     MethodRow {
@@ -119,6 +134,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[],
         paper: false,
         fits_ps_2_0: false,
+        screen_space: false,
         summary: "iterative DBS, four re-reads",
     },
     MethodRow {
@@ -127,6 +143,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[],
         paper: false,
         fits_ps_2_0: false,
+        screen_space: false,
         summary: "a search along R' on the map's distances: 12 geometric steps, 3 bisections, a secant step",
     },
     MethodRow {
@@ -141,6 +158,7 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[],
         paper: false,
         fits_ps_2_0: false,
+        screen_space: false,
         summary: "a march along R' in map-pixel steps, bounded by boxes around what the map shows",
     },
     MethodRow {
@@ -149,7 +167,43 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         parameters: &[LookupParameter::GlobalDistance],
         paper: false,
         fits_ps_2_0: false,
+        screen_space: false,
         summary: "DBS, refined by the secant search only where DBS is in doubt",
+    },
+    MethodRow {
+        // McGuire and Mara (2014), "Efficient GPU Screen-Space Ray Tracing"
+        // (JCGT 3(4)): R' marched through the main view's depth by a
+        // perspective-correct DDA in screen pixels (shaders-glsl/lib/ssr.glsl).
+        // One pixel a step sees every surface the depth holds; 384 steps
+        // cross a 512-pixel-wide view at 45 degrees and more; the depth's
+        // surfaces are taken as 0.5 m thick, under the thinnest objects the
+        // bundled scenes stand in the water (posts of 0.6 m). Off screen,
+        // past the steps, or with nothing hit, the sky along R'.
+        // ANALYSIS writes (uv, t, +1) where the march hit: uv the hit texel's
+        // centre in the main view, t the distance along R' from P to the
+        // ray there, in metres; and (uv, d_sky, -1) where it did not: uv
+        // where R''s direction shows in the reflection map (what
+        // `direction` looks up). `lab::ssr::coverage` counts them.
+        name: "ssr",
+        defines: &["METHOD_SSR", "SSR_STRIDE_PX=1.0", "SSR_MAX_STEPS=384", "SSR_THICKNESS=0.5"],
+        parameters: &[],
+        paper: false,
+        fits_ps_2_0: false,
+        screen_space: true,
+        summary:
+            "screen-space reflection: R' marched through the main view's depth (McGuire and Mara 2014), else the sky",
+    },
+    MethodRow {
+        // The march of `ssr`; where it has no answer, DBS's lookup of the
+        // reflection map. ANALYSIS: as `ssr` where the march hit; where it
+        // did not, (DBS's reflection-map uv, the distance found there, -1).
+        name: "ssr-dbs",
+        defines: &["METHOD_SSR_DBS", "SSR_STRIDE_PX=1.0", "SSR_MAX_STEPS=384", "SSR_THICKNESS=0.5"],
+        parameters: &[],
+        paper: false,
+        fits_ps_2_0: false,
+        screen_space: true,
+        summary: "ssr where the march hits, DBS's reflection-map lookup where it does not",
     },
 ];
 

@@ -19,6 +19,7 @@ use crate::passes::geometry::SceneGeometry;
 use crate::passes::objects::ObjectsPass;
 use crate::passes::reflection::ReflectionPass;
 use crate::passes::refraction::RefractionPass;
+use crate::passes::screen_space::ScreenSpacePass;
 use crate::passes::shared::{SharedResources, FRAMES_IN_FLIGHT};
 use crate::passes::sky::SkyPass;
 use crate::passes::targets::{RenderTarget, RenderTargetDesc};
@@ -27,8 +28,22 @@ use crate::passes::waves::WavesPass;
 use crate::scene::Scene;
 use crate::views::{MapLayout, MapScales, Views};
 
-/// The GPU passes a frame times, in order.
+/// The GPU passes a frame times (`FrameStats::pass_ms` is in this order).
+/// They are recorded in the order `recorded_order` gives: the objects
+/// before the water, and the sky after it, or (for the screen-space
+/// methods) before it.
 pub const PASS_NAMES: [&str; 7] = ["reflection", "refraction", "waves", "water", "objects", "sky", "analysis"];
+
+/// The order a frame records `PASS_NAMES` in, one timestamp after each:
+/// the screen-space methods draw the sky with the objects, before the copy
+/// of the opaque scene and the water (both timed as the water pass).
+fn recorded_order(screen_space: bool) -> [&'static str; 7] {
+    if screen_space {
+        ["reflection", "refraction", "waves", "objects", "sky", "water", "analysis"]
+    } else {
+        ["reflection", "refraction", "waves", "objects", "water", "sky", "analysis"]
+    }
+}
 
 /// The largest diagonal of a frame's bounds, as a fraction of d_sky: the
 /// water shader takes any d within 0.1 % of d_sky for the sky, so a frame's
@@ -99,7 +114,8 @@ pub struct FrameStats {
     /// the frames before it).
     pub wall_ms: f64,
     /// GPU time of each pass of `PASS_NAMES`, milliseconds (analysis is 0
-    /// unless asked for; water is per draw when it is repeated).
+    /// unless asked for; water is per draw when it is repeated; for the
+    /// screen-space methods it includes the copy of the opaque scene, once).
     pub pass_ms: [f64; 7],
     /// GPU time from the frame's first timestamp to its last, milliseconds.
     pub gpu_ms: f64,
@@ -127,6 +143,8 @@ struct Pending {
     shading: Shading,
     submitted: Instant,
     triangles: [u64; 4],
+    /// Whether the frame drew the screen-space methods' way (`recorded_order`).
+    screen_space: bool,
 }
 
 /// GPU fields are declared in the order they are destroyed: each before
@@ -146,6 +164,8 @@ pub struct Renderer {
     sky: SkyPass,
     objects: ObjectsPass,
     water: WaterPass,
+    /// Its copy of the opaque scene is sampled by `water`.
+    screen_space: ScreenSpacePass,
     /// Drawn over `main_view`'s depth.
     analysis_view: Option<RenderTarget>,
     main_view: RenderTarget,
@@ -201,9 +221,11 @@ impl Renderer {
                 extent: layout.output_size,
                 colour_format: vk::Format::R16G16B16A16_SFLOAT,
                 colour_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                copied_depth: true,
             },
         )?;
         let analysis_view = if options.analysis { Some(analysis_target(gpu, &layout, &main_view)?) } else { None };
+        let screen_space = ScreenSpacePass::new(gpu, &main_view)?;
         let mut water = WaterPass::new(
             gpu,
             &shared,
@@ -212,6 +234,8 @@ impl Renderer {
                 refraction_map: &refraction.target.colour,
                 normal_map: &waves.normal_map,
                 fresnel_table: &fresnel.image,
+                opaque_colour: &screen_space.opaque_colour,
+                opaque_depth: &screen_space.opaque_depth,
             },
             *main_view.render_pass,
             analysis_view.as_ref().map(|a| *a.render_pass),
@@ -243,6 +267,7 @@ impl Renderer {
             sky,
             objects,
             water,
+            screen_space,
             analysis_view,
             main_view,
             fresnel,
@@ -304,6 +329,7 @@ impl Renderer {
         self.record_frame(gpu, cmd, &self.slots[slot].timestamps, &inputs, frame.lookup.shading);
         let id = self.next_id;
         let pending = Pending {
+            screen_space: is_screen_space(frame.lookup.shading),
             id,
             shading: frame.lookup.shading,
             submitted: Instant::now(),
@@ -372,8 +398,9 @@ impl Renderer {
         let wall_ms = pending.submitted.elapsed().as_secs_f64() * 1e3;
         let stamps = self.slots[slot].timestamps.read_ms(gpu)?;
         let mut pass_ms = [0.0; PASS_NAMES.len()];
-        for (i, ms) in pass_ms.iter_mut().enumerate() {
-            *ms = stamps[i + 1] - stamps[i];
+        for (i, name) in recorded_order(pending.screen_space).iter().enumerate() {
+            let pass = PASS_NAMES.iter().position(|p| p == name).expect("recorded_order names PASS_NAMES");
+            pass_ms[pass] = stamps[i + 1] - stamps[i];
         }
         let water = PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
         pass_ms[water] /= self.water_repeats as f64;
@@ -441,33 +468,56 @@ impl Renderer {
         self.waves.record(gpu, cmd, frame.time);
         timestamps.write(gpu, cmd, 3);
 
-        // 5. The water surface with the chosen lookup, then 6. the rest of the
-        //    scene and the sky around it, in the main view.
+        // 5. The rest of the scene, 6. the water surface with the chosen
+        //    lookup, 7. the sky where nothing was drawn, in the main view
+        //    (the paper draws the water first). The objects go first so that the water is depth-tested against
+        //    them: no water fragment is shaded where an object hides it. The
+        //    picture is the one the paper's order draws: the water's test
+        //    (greater or equal) passes at a tie with an object, where the
+        //    objects' (greater) failed against the water drawn first. The
+        //    screen-space methods draw the sky with the objects, copy that
+        //    colour and depth for the water to sample and draw the water over
+        //    them in a second render pass (`passes/screen_space.rs`).
         let sky = frame.uniforms.sky_horizon;
+        let screen_space = is_screen_space(shading);
         let main_view = Label::begin(gpu, cmd, "main view");
         self.main_view.begin(gpu, cmd, [sky[0], sky[1], sky[2], 1.0]);
-        let water = match self.water_repeats {
-            1 => Label::begin(gpu, cmd, format_args!("water surface ({shading})")),
-            n => Label::begin(gpu, cmd, format_args!("water surface ({shading}) x{n}")),
-        };
-        self.water.record(
-            gpu,
-            cmd,
-            shared,
-            geometry,
-            frame.water_visible,
-            shading,
-            false,
-            frame.moved,
-            self.water_repeats,
-        );
-        drop(water);
-        timestamps.write(gpu, cmd, 4);
         label(gpu, cmd, "main view: objects", || self.objects.record(gpu, cmd, frame, shared, geometry, floor));
-        timestamps.write(gpu, cmd, 5);
-        label(gpu, cmd, "main view: sky", || self.sky.record(gpu, cmd, shared, floor));
-        self.main_view.end(gpu, cmd);
-        drop(main_view);
+        timestamps.write(gpu, cmd, 4);
+        let draw_water = || {
+            let _water = match self.water_repeats {
+                1 => Label::begin(gpu, cmd, format_args!("water surface ({shading})")),
+                n => Label::begin(gpu, cmd, format_args!("water surface ({shading}) x{n}")),
+            };
+            self.water.record(
+                gpu,
+                cmd,
+                shared,
+                geometry,
+                frame.water_visible,
+                shading,
+                false,
+                frame.moved,
+                self.water_repeats,
+            );
+        };
+        if screen_space {
+            label(gpu, cmd, "main view: sky", || self.sky.record(gpu, cmd, shared, floor));
+            self.main_view.end(gpu, cmd);
+            drop(main_view);
+            timestamps.write(gpu, cmd, 5);
+            label(gpu, cmd, "opaque scene copy", || self.screen_space.record_copy(gpu, cmd, &self.main_view));
+            let _water_view = Label::begin(gpu, cmd, "main view: water over the opaque scene");
+            self.screen_space.begin_water(gpu, cmd, &self.main_view);
+            draw_water();
+            self.main_view.end(gpu, cmd);
+        } else {
+            draw_water();
+            timestamps.write(gpu, cmd, 5);
+            label(gpu, cmd, "main view: sky", || self.sky.record(gpu, cmd, shared, floor));
+            self.main_view.end(gpu, cmd);
+            drop(main_view);
+        }
         timestamps.write(gpu, cmd, 6);
 
         // Analysis: what each water pixel's lookup used, over the main depth.
@@ -507,7 +557,8 @@ impl Renderer {
     }
 
     /// The last frame's analysis image: per water pixel (uv.x, uv.y, d at
-    /// uv, d at the unperturbed uv0); zero where no water shows.
+    /// uv, d at the unperturbed uv0), for the screen-space methods what
+    /// their rows in `method_table.rs` say; zero where no water shows.
     pub fn read_analysis(&self, gpu: &Gpu) -> Result<Option<FloatImage>> {
         self.analysis_view.as_ref().map(|a| read_float_image(gpu, &a.colour, a.colour_layout)).transpose()
     }
@@ -571,7 +622,9 @@ fn check_memory(gpu: &Gpu, scene: &Scene, layout: &MapLayout, options: &Renderer
             .map(|t| t.width() as u64 * t.height() as u64 * 4)
             .sum()
     };
-    let device = output * (8 + depth + if options.analysis { 16 } else { 0 })
+    // The main view's colour and depth, their copies for the screen-space
+    // methods.
+    let device = output * (2 * (8 + depth) + if options.analysis { 16 } else { 0 })
         + (reflection + refraction) * (distance + depth)
         + meshes
         + textures;
@@ -638,7 +691,13 @@ fn analysis_target(gpu: &Gpu, layout: &MapLayout, main_view: &RenderTarget) -> R
             extent: layout.output_size,
             colour_format: vk::Format::R32G32B32A32_SFLOAT,
             colour_layout: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            copied_depth: false,
         },
         main_view,
     )
+}
+
+/// Whether `shading` draws the main view the screen-space methods' way.
+fn is_screen_space(shading: Shading) -> bool {
+    matches!(shading, Shading::Lookup(method) if method.row().screen_space)
 }

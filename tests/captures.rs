@@ -19,10 +19,27 @@ const FRAME_LABELS: [&str; 10] = [
     "waves: height map",
     "waves: normal map",
     "main view",
-    "water surface (dbs)",
     "main view: objects",
+    "water surface (dbs)",
     "main view: sky",
     "analysis output (dbs)",
+];
+
+/// The same for a screen-space method: the main view in two render passes
+/// with the copy of the opaque scene between them.
+const SCREEN_SPACE_FRAME_LABELS: [&str; 12] = [
+    "frame (ssr)",
+    "reflection map",
+    "refraction map",
+    "waves: height map",
+    "waves: normal map",
+    "main view",
+    "main view: objects",
+    "main view: sky",
+    "opaque scene copy",
+    "main view: water over the opaque scene",
+    "water surface (ssr)",
+    "analysis output (ssr)",
 ];
 
 #[test]
@@ -42,6 +59,14 @@ fn a_frame_is_recorded_inside_balanced_labels_named_as_section_4() {
     assert_eq!(after.ended - before.ended, FRAME_LABELS.len(), "labels ended in one frame: {after:?}");
     for name in FRAME_LABELS {
         assert!(after.names.iter().any(|n| n == name), "no label '{name}' in {:?}", after.names);
+    }
+    let ssr: Method = "ssr".parse().expect("the ssr method");
+    renderer.render(&gpu, &Frame::at(&scene, ssr, 1.0)).expect("a screen-space frame renders");
+    let screen_space = gpu.label_stats();
+    assert_eq!(screen_space.begun - after.begun, SCREEN_SPACE_FRAME_LABELS.len(), "{screen_space:?}");
+    assert_eq!(screen_space.ended - after.ended, SCREEN_SPACE_FRAME_LABELS.len(), "{screen_space:?}");
+    for name in SCREEN_SPACE_FRAME_LABELS {
+        assert!(screen_space.names.iter().any(|n| n == name), "no label '{name}' in {:?}", screen_space.names);
     }
     renderer.read_colour(&gpu).expect("colour reads back");
     let stats = gpu.label_stats();

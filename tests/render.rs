@@ -1,4 +1,5 @@
-//! Every bundled scene renders with every method, on lavapipe with
+//! Every bundled scene renders with the paper's methods and the
+//! screen-space ones, on lavapipe with
 //! validation: the images are not blank and no float target holds NaN or
 //! infinity.
 
@@ -15,7 +16,9 @@ fn every_bundled_scene_renders_with_every_method() {
         let scene = common::bundled(name);
         let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() })
             .expect("renderer builds");
-        for method in Method::paper() {
+        // The paper's three, and the screen-space methods, which draw the
+        // main view in two render passes.
+        for method in Method::paper().chain(Method::every().filter(|m| m.row().screen_space)) {
             let stats = renderer.render(&gpu, &Frame::at(&scene, method, 2.0)).expect("frame renders");
             let colour = renderer.read_colour(&gpu).expect("colour reads back");
             common::assert_finite(&colour);
@@ -29,7 +32,9 @@ fn every_bundled_scene_renders_with_every_method() {
             assert!(variance > 1e-3, "{name}/{method}: the image is nearly uniform (variance {variance})");
             let analysis = renderer.read_analysis(&gpu).expect("analysis reads back").expect("analysis was asked for");
             common::assert_finite(&analysis);
-            let water_pixels = analysis.texels.iter().filter(|t| t[3] > 0.0).count();
+            // Zero where no water shows (the screen-space methods write -1
+            // where their march had no answer).
+            let water_pixels = analysis.texels.iter().filter(|t| t[3] != 0.0).count();
             assert!(water_pixels > colour.texels.len() / 10, "{name}/{method}: only {water_pixels} water pixels");
             for image in [
                 renderer.read_reflection_map(&gpu).expect("reflection map"),

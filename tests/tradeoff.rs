@@ -339,3 +339,46 @@ fn tradeoff_refuses_a_scale_out_of_range() {
     assert!(last.starts_with("waterline: error:") && last.contains("--scales") && last.contains("1/64..4"), "{stderr}");
     assert!(!out.exists(), "tradeoff made its output directory");
 }
+
+/// The screen-space methods in the trade-off: their pictures are judged
+/// against the reference like every method's, the share of water pixels
+/// their march had no answer for is reported, and the figures of a lookup
+/// in the reflection map, which they do not make, are left empty (null).
+#[test]
+fn tradeoff_reports_the_screen_space_methods() {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-ssr");
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .args(["tradeoff", "--scene", "tests/data/tradeoff-post.toml", "--frames", "2", "--warmup", "1"])
+        .args(["--methods", "ssr,ssr-dbs", "--reference-rays", "1", "--validate", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run waterline tradeoff");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "tradeoff failed:\n{}", String::from_utf8_lossy(&output.stderr));
+    println!("{stdout}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("tradeoff.json")).expect("read")).expect("parses");
+    let figure = |name: &str, key: &str| json["methods"][name][key].clone();
+    for name in ["ssr", "ssr-dbs"] {
+        let miss = figure(name, "ssr_miss_rate").as_f64().unwrap_or(f64::NAN);
+        assert!(miss > 0.0 && miss < 1.0, "{name}: ssr_miss_rate {miss}");
+        let flip = figure(name, "picture_flip_mean").as_f64().unwrap_or(f64::NAN);
+        assert!((0.0..=1.0).contains(&flip), "{name}: picture_flip_mean {flip}");
+        for key in ["flip_mean", "reflection_flip_mean", "outside_map_rate"] {
+            assert!(
+                figure(name, key).is_null(),
+                "{name}: {key} is {} for a method that reads no map",
+                figure(name, key)
+            );
+        }
+        assert!(figure(name, "lookup_error_px")["mean"].is_null(), "{name}: lookup_error_px");
+    }
+    // Both march the same depth: the same pixels have no answer.
+    assert_eq!(figure("ssr", "ssr_miss_rate"), figure("ssr-dbs", "ssr_miss_rate"));
+    // The methods that read the map have no screen-space coverage.
+    assert!(figure("dbs", "ssr_miss_rate").is_null());
+    let reflection = figure("dbs", "reflection_flip_mean").as_f64().unwrap_or(f64::NAN);
+    assert!((0.0..=1.0).contains(&reflection), "dbs: reflection_flip_mean {reflection}");
+}

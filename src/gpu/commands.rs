@@ -141,6 +141,26 @@ impl Use {
         vk::PipelineStageFlags::FRAGMENT_SHADER,
         vk::AccessFlags::SHADER_READ,
     );
+    /// A colour attachment loaded and written by a render pass.
+    pub const COLOUR_ATTACHMENT: Use = Use::new(
+        vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+        vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT,
+        vk::AccessFlags::from_raw(
+            vk::AccessFlags::COLOR_ATTACHMENT_READ.as_raw() | vk::AccessFlags::COLOR_ATTACHMENT_WRITE.as_raw(),
+        ),
+    );
+    /// A depth attachment tested and written by a render pass.
+    pub const DEPTH_ATTACHMENT: Use = Use::new(
+        vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+        vk::PipelineStageFlags::from_raw(
+            vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS.as_raw()
+                | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS.as_raw(),
+        ),
+        vk::AccessFlags::from_raw(
+            vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_READ.as_raw()
+                | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE.as_raw(),
+        ),
+    );
     /// Written as a storage image by a compute shader.
     pub const COMPUTE_WRITE: Use =
         Use::new(vk::ImageLayout::GENERAL, vk::PipelineStageFlags::COMPUTE_SHADER, vk::AccessFlags::SHADER_WRITE);

@@ -20,9 +20,9 @@ pub fn shader_module(gpu: &Gpu, name: &str) -> Result<Owned<vk::ShaderModule>> {
     unsafe { Owned::create(gpu, name, "vkCreateShaderModule", |device| device.create_shader_module(&info, None)) }
 }
 
-/// One colour target and one depth target, cleared at the start, with the
-/// layouts and external dependencies that make the pass safe to follow and
-/// be followed by shader reads.
+/// One colour target and one depth target, cleared (or loaded) at the
+/// start, with the layouts and external dependencies that make the pass
+/// safe to follow and be followed by shader reads.
 #[derive(Clone, Copy, Debug)]
 pub struct RenderPassDesc<'a> {
     pub name: &'a str,
@@ -33,6 +33,9 @@ pub struct RenderPassDesc<'a> {
     /// main pass's depth).
     pub load_depth: bool,
     pub store_depth: bool,
+    /// Load the colour target, which what came before left in this layout,
+    /// rather than clearing it (the water drawn over the opaque scene).
+    pub load_colour: Option<vk::ImageLayout>,
 }
 
 pub fn render_pass(gpu: &Gpu, desc: &RenderPassDesc) -> Result<Owned<vk::RenderPass>> {
@@ -40,11 +43,11 @@ pub fn render_pass(gpu: &Gpu, desc: &RenderPassDesc) -> Result<Owned<vk::RenderP
         vk::AttachmentDescription::default()
             .format(desc.color_format)
             .samples(vk::SampleCountFlags::TYPE_1)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .load_op(if desc.load_colour.is_some() { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::CLEAR })
             .store_op(vk::AttachmentStoreOp::STORE)
             .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
             .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
-            .initial_layout(vk::ImageLayout::UNDEFINED)
+            .initial_layout(desc.load_colour.unwrap_or(vk::ImageLayout::UNDEFINED))
             .final_layout(desc.color_final_layout),
         vk::AttachmentDescription::default()
             .format(desc.depth_format)

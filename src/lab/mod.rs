@@ -1,7 +1,8 @@
 //! The lab: what measures the renderer. [`mod@bench`] times the methods side
 //! by side; [`tradeoff`] measures each one's error against [`raytrace`],
 //! a CPU ray tracer of the scene's triangles, and against [`reference`],
-//! the whole picture traced by it; [`stats`] holds the
+//! the whole picture traced by it; [`ssr`] reads where the screen-space
+//! methods had no answer; [`stats`] holds the
 //! statistics both report with, and [`plot`] draws their figures from
 //! plain data (it knows neither report).
 
@@ -9,5 +10,6 @@ pub mod bench;
 pub mod plot;
 pub mod raytrace;
 pub mod reference;
+pub mod ssr;
 pub mod stats;
 pub mod tradeoff;

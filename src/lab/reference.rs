@@ -63,6 +63,10 @@ pub struct Reference {
     /// Linear RGB per pixel, the mean of its rays' radiance each clamped
     /// to 0..1.
     pub colour: Vec<Vec3>,
+    /// The radiance along the reflected rays R' alone (before Fresnel),
+    /// each clamped so, averaged over the pixel's rays that met the water
+    /// (zero where none did): what a reflection lookup should read.
+    pub reflection: Vec<Vec3>,
     pub seen: Vec<Seen>,
 }
 
@@ -70,6 +74,12 @@ impl Reference {
     /// As an 8-bit sRGB picture, encoded as the renderer's output is.
     pub fn image(&self) -> image::RgbImage {
         let bytes: Vec<u8> = self.colour.iter().flat_map(|c| c.to_array().map(output::srgb8)).collect();
+        image::RgbImage::from_raw(self.width, self.height, bytes).expect("sized buffer")
+    }
+
+    /// The reflection alone as an 8-bit sRGB picture.
+    pub fn reflection_image(&self) -> image::RgbImage {
+        let bytes: Vec<u8> = self.reflection.iter().flat_map(|c| c.to_array().map(output::srgb8)).collect();
         image::RgbImage::from_raw(self.width, self.height, bytes).expect("sized buffer")
     }
 
@@ -133,8 +143,8 @@ impl ReferenceFrame<'_> {
     }
 
     /// The water's radiance at P (eye-relative) seen along the unit eye
-    /// direction `eye_dir`.
-    fn water(&self, point: DVec3, eye_dir: DVec3) -> Vec3 {
+    /// direction `eye_dir`, and the reflected radiance alone.
+    fn water(&self, point: DVec3, eye_dir: DVec3) -> (Vec3, Vec3) {
         let scene = self.scene;
         let wave_uv = self.wave_origin + Vec2::new(point.x as f32, point.z as f32) * self.inverse_tile;
         let wave_normal = self.normals.bilinear(wave_uv, true).truncate().normalize();
@@ -162,12 +172,13 @@ impl ReferenceFrame<'_> {
             };
         let cos_alpha = (-e).dot(wave_normal).clamp(0.0, 1.0);
         let reflectance = optics::fresnel_reflectance(cos_alpha, optics::AIR_IOR, ior);
-        reflected * reflectance + underwater * (1.0 - reflectance)
+        (reflected * reflectance + underwater * (1.0 - reflectance), reflected)
     }
 
     /// One ray through the main view at the output position `pixel`
-    /// (in pixels from the top left): its radiance and what it saw first.
-    fn ray(&self, inverse_view_proj: glam::Mat4, pixel: Vec2) -> (Vec3, Seen) {
+    /// (in pixels from the top left): its radiance, what it saw first, and
+    /// where that is water, the reflected radiance alone.
+    fn ray(&self, inverse_view_proj: glam::Mat4, pixel: Vec2) -> (Vec3, Seen, Option<Vec3>) {
         let size = self.views.output_size;
         let ndc = Vec2::new(pixel.x / size.width as f32, pixel.y / size.height as f32) * 2.0 - 1.0;
         let near = inverse_view_proj * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
@@ -176,12 +187,13 @@ impl ReferenceFrame<'_> {
         let water_t = if dir.y < 0.0 { h / dir.y } else { f64::INFINITY };
         let max = (self.views.sky_distance as f64).min(water_t);
         if let Some(hit) = self.tracer.trace(DVec3::ZERO, dir, max) {
-            return (self.tracer.shade(self.scene, &hit), Seen::Object(hit.object as u32));
+            return (self.tracer.shade(self.scene, &hit), Seen::Object(hit.object as u32), None);
         }
         if water_t.is_finite() {
-            (self.water(dir * water_t, dir), Seen::Water)
+            let (radiance, reflected) = self.water(dir * water_t, dir);
+            (radiance, Seen::Water, Some(reflected))
         } else {
-            (sky_radiance(self.scene, dir.as_vec3()), Seen::Sky)
+            (sky_radiance(self.scene, dir.as_vec3()), Seen::Sky, None)
         }
     }
 
@@ -192,12 +204,13 @@ impl ReferenceFrame<'_> {
         let (width, height) = (size.width, size.height);
         let side = (rays as f64).sqrt().round() as u32;
         let inverse_view_proj = self.views.view_proj.inverse();
-        let rows: Vec<Vec<(Vec3, Seen)>> = (0..height)
+        let rows: Vec<Vec<(Vec3, Seen, Vec3)>> = (0..height)
             .into_par_iter()
             .map(|y| {
                 let row = (0..width)
                     .map(|x| {
                         let mut sum = Vec3::ZERO;
+                        let (mut reflection, mut water_rays) = (Vec3::ZERO, 0);
                         let mut seen: Option<Seen> = None;
                         for ray in 0..side * side {
                             let (i, j) = (ray % side, ray / side);
@@ -205,7 +218,12 @@ impl ReferenceFrame<'_> {
                             // renderer samples; more are jittered in their strata.
                             let within = if side == 1 { Vec2::splat(0.5) } else { jitter(x, y, ray) };
                             let offset = (Vec2::new(i as f32, j as f32) + within) / side as f32;
-                            let (radiance, what) = self.ray(inverse_view_proj, Vec2::new(x as f32, y as f32) + offset);
+                            let (radiance, what, reflected) =
+                                self.ray(inverse_view_proj, Vec2::new(x as f32, y as f32) + offset);
+                            if let Some(r) = reflected {
+                                reflection += r.clamp(Vec3::ZERO, Vec3::ONE);
+                                water_rays += 1;
+                            }
                             // The output is 8-bit with no tone mapping: each ray is
                             // clamped to what a pixel can show before they are
                             // averaged, so the reference is the antialiased version
@@ -217,15 +235,21 @@ impl ReferenceFrame<'_> {
                                 Some(_) => Some(Seen::Mixed),
                             };
                         }
-                        (sum / (side * side) as f32, seen.unwrap_or(Seen::Mixed))
+                        let reflection = if water_rays > 0 { reflection / water_rays as f32 } else { Vec3::ZERO };
+                        (sum / (side * side) as f32, seen.unwrap_or(Seen::Mixed), reflection)
                     })
                     .collect();
                 progress.inc(1);
                 row
             })
             .collect();
-        let (colour, seen) = rows.into_iter().flatten().unzip();
-        Reference { width, height, rays: side * side, colour, seen }
+        let (mut colour, mut seen, mut reflection) = (Vec::new(), Vec::new(), Vec::new());
+        for (c, s, r) in rows.into_iter().flatten() {
+            colour.push(c);
+            seen.push(s);
+            reflection.push(r);
+        }
+        Reference { width, height, rays: side * side, colour, seen, reflection }
     }
 }
 

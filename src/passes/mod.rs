@@ -6,6 +6,7 @@ pub mod geometry;
 pub mod objects;
 pub mod reflection;
 pub mod refraction;
+pub mod screen_space;
 pub mod shared;
 pub mod sky;
 pub mod targets;

@@ -31,6 +31,7 @@ impl ReflectionPass {
                 extent: layout.reflection_size,
                 colour_format: layout.distance_format,
                 colour_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                copied_depth: false,
             },
         )?;
         let scene_pipeline = Pipelines::new(

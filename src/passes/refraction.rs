@@ -37,6 +37,7 @@ impl RefractionPass {
                 extent,
                 colour_format: layout.distance_format,
                 colour_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                copied_depth: false,
             },
         )?;
         let scene_pipeline = Pipelines::new(

@@ -30,6 +30,9 @@ pub struct RenderTargetDesc<'a> {
     /// SHADER_READ_ONLY_OPTIMAL for maps the water samples, TRANSFER_SRC_OPTIMAL
     /// for images read back.
     pub colour_layout: vk::ImageLayout,
+    /// Whether the depth is copied out (the main view's, which the
+    /// screen-space methods sample a copy of).
+    pub copied_depth: bool,
 }
 
 impl RenderTarget {
@@ -40,7 +43,11 @@ impl RenderTarget {
                 name: &format!("{} depth", desc.name),
                 extent: desc.extent,
                 format: DEPTH_FORMAT,
-                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+                usage: if desc.copied_depth {
+                    vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC
+                } else {
+                    vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+                },
             },
         )?;
         let view = depth.view;
@@ -86,6 +93,7 @@ impl RenderTarget {
                 depth_format: DEPTH_FORMAT,
                 load_depth: depth.is_none(),
                 store_depth: true,
+                load_colour: None,
             },
         )?;
         let framebuffer = pipeline::framebuffer(
@@ -101,12 +109,19 @@ impl RenderTarget {
     /// Begins the render pass, clearing colour to `clear` and depth to 0 (the
     /// far plane with reverse Z), and sets the viewport.
     pub fn begin(&self, gpu: &Gpu, cmd: vk::CommandBuffer, clear: [f32; 4]) {
+        self.begin_in(gpu, cmd, *self.render_pass, clear);
+    }
+
+    /// As `begin`, with another render pass compatible with this target's
+    /// (the same formats: it may load where this one clears), over this
+    /// target's framebuffer.
+    pub fn begin_in(&self, gpu: &Gpu, cmd: vk::CommandBuffer, render_pass: vk::RenderPass, clear: [f32; 4]) {
         let clears = [
             vk::ClearValue { color: vk::ClearColorValue { float32: clear } },
             vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } },
         ];
         let info = vk::RenderPassBeginInfo::default()
-            .render_pass(*self.render_pass)
+            .render_pass(render_pass)
             .framebuffer(*self.framebuffer)
             .render_area(vk::Rect2D { offset: vk::Offset2D { x: 0, y: 0 }, extent: self.colour.extent })
             .clear_values(&clears);

@@ -24,6 +24,10 @@ pub struct WaterInputs<'a> {
     pub refraction_map: &'a Image,
     pub normal_map: &'a Image,
     pub fresnel_table: &'a Image,
+    /// Copies of the main view's objects and sky, and of its depth, for the
+    /// screen-space methods.
+    pub opaque_colour: &'a Image,
+    pub opaque_depth: &'a Image,
 }
 
 /// Fields are declared in the order they are destroyed: dependents first.
@@ -69,6 +73,8 @@ impl WaterPass {
             (3, sampled, fragment),
             (4, sampled, fragment),
             (5, sampled, fragment),
+            (6, sampled, fragment),
+            (7, sampled, fragment),
         ];
         let set_layout = descriptors::set_layout(gpu, "water set layout", &bindings)?;
         let layout =
@@ -100,6 +106,9 @@ impl WaterPass {
                 (3, Resource::Sampled(inputs.fresnel_table.view, *clamp_sampler, read)),
                 (4, Resource::Sampled(inputs.reflection_map.view, *nearest_sampler, read)),
                 (5, Resource::Sampled(inputs.refraction_map.view, *nearest_sampler, read)),
+                // Read by the screen-space methods only (`passes/screen_space.rs`).
+                (6, Resource::Sampled(inputs.opaque_colour.view, *nearest_sampler, read)),
+                (7, Resource::Sampled(inputs.opaque_depth.view, *nearest_sampler, read)),
             ],
         );
         let floor = if with_floor {
@@ -146,9 +155,12 @@ impl WaterPass {
         // The main view keeps the nearest surface (reverse Z), and its depth
         // test passes at equal depth so that a repeated draw (`bench
         // --water-repeats`) shades again rather than failing it; the water
-        // grid never covers a pixel twice in one draw. The analysis image is
-        // drawn over the main pass's depth: the water shows where its own
-        // depth is what the main pass kept.
+        // grid never covers a pixel twice in one draw. The objects are drawn
+        // before the water, so that no water fragment passes where an
+        // object stands in front of it. The analysis image is drawn over
+        // the main pass's depth: the water shows where its own depth is at
+        // least what the main pass kept (for the screen-space methods,
+        // whose water writes no depth, the opaque scene's: the same pixels).
         let mut variants = vec![(false, self.main_pass)];
         if let Some(analysis) = self.analysis_pass {
             variants.push((true, analysis));
@@ -182,7 +194,9 @@ impl WaterPass {
                     render_pass,
                     cull_mode: vk::CullModeFlags::NONE,
                     front_face: vk::FrontFace::COUNTER_CLOCKWISE,
-                    depth_write: !analysis,
+                    // The screen-space methods' water writes no depth: the
+                    // main view's stays the opaque scene's, which they sample.
+                    depth_write: !analysis && !method.row().screen_space,
                     depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
                     fragment_constants: if declares_boxes { &constants } else { &[] },
                 },

@@ -31,6 +31,15 @@ pub(super) struct Tally {
     /// pixels, and against the reference of one ray per pixel centre.
     pub(super) picture: PictureError,
     pub(super) centre: PictureError,
+    /// The reflected colour the lookup read against the traced reflection.
+    pub(super) reflection: PictureError,
+    /// Whether the lookup reads the reflection map, so that the figures of
+    /// the lookup in the map apply (not for the screen-space methods).
+    pub(super) in_map: bool,
+    /// Screen-space methods: water pixels, and those the march had no
+    /// answer for.
+    pub(super) ssr_water: usize,
+    pub(super) ssr_misses: usize,
     /// The change over the frames after it (`--flicker`).
     pub(super) flicker: super::flicker::Flicker,
     pub(super) band: usize,
@@ -47,15 +56,24 @@ pub(super) struct Tally {
 
 impl Tally {
     /// The counts of `errors`, with its FLIP mean over its water pixels.
-    pub(super) fn of(errors: &MethodErrors, flip_mean: f64, water_pixels: usize, pictures: [PictureError; 2]) -> Tally {
-        let [picture, centre] = pictures;
+    pub(super) fn of(errors: &MethodErrors, flip_mean: f64, water_pixels: usize, pictures: [PictureError; 3]) -> Tally {
+        let [picture, centre, reflection] = pictures;
         Tally {
             flip_sum: flip_mean * water_pixels as f64,
             flip_pixels: water_pixels,
             picture,
             centre,
+            reflection,
+            in_map: true,
             ..errors.counts.clone()
         }
+    }
+
+    /// A screen-space method's: its pictures' figures and its coverage;
+    /// none of the lookup in the map.
+    pub(super) fn screen_space(pictures: [PictureError; 2], coverage: crate::lab::ssr::SsrCoverage) -> Tally {
+        let [picture, centre] = pictures;
+        Tally { picture, centre, ssr_water: coverage.water, ssr_misses: coverage.misses, ..Tally::default() }
     }
 
     pub(super) fn add(&mut self, other: &Tally) {
@@ -63,6 +81,10 @@ impl Tally {
         self.angles_deg.extend_from_slice(&other.angles_deg);
         self.picture.add(&other.picture);
         self.centre.add(&other.centre);
+        self.reflection.add(&other.reflection);
+        self.in_map = other.in_map;
+        self.ssr_water += other.ssr_water;
+        self.ssr_misses += other.ssr_misses;
         self.flicker.add(&other.flicker);
         self.band += other.band;
         self.band_sky += other.band_sky;

@@ -193,6 +193,15 @@ pub struct MethodFigures {
     /// aliasing of the waves, and so measures the optics alone.
     pub centre_flip_mean: f64,
     pub centre_flip_p95: f64,
+    /// FLIP of the reflected colour the lookup read from the map against
+    /// the reflection traced (supersampled, before Fresnel), over the water
+    /// pixels: what the map's resolution and the near hits it hides cost
+    /// the lookup, apart from the refraction's errors.
+    pub reflection_flip_mean: f64,
+    pub reflection_flip_p95: f64,
+    /// The screen-space methods: the share of water pixels where the march
+    /// through the main view's depth had no answer (NaN for the others).
+    pub ssr_miss_rate: f64,
     /// The angle at P between the point the lookup read (what the map shows
     /// there, at the distance it stores) and the true reflected ray R', in
     /// degrees: a lookup error that does not change with the map's size.
@@ -357,27 +366,38 @@ pub fn run(
         let mut pooled = Tally::default();
         measured.iter().for_each(|m| pooled.add(&m.tallies[n].3));
         let (water_ms, water_ratio_to_dbs, added_water_us_per_megapixel) = cost(*method);
+        let in_map = |x: f64| if pooled.in_map { x } else { f64::NAN };
+        let in_map_summary = |e: ErrorSummary| {
+            if pooled.in_map {
+                e
+            } else {
+                ErrorSummary { mean: f64::NAN, p95: f64::NAN, max: f64::NAN }
+            }
+        };
         methods.insert(
             name.clone(),
             MethodFigures {
                 water_ms,
                 water_ratio_to_dbs,
                 added_water_us_per_megapixel,
-                lookup_error_px: pooled.errors(),
+                lookup_error_px: in_map_summary(pooled.errors()),
                 gap_rate: rate(pooled.band_sky + pooled.band_wrong, pooled.band),
                 band_sky_rate: rate(pooled.band_sky, pooled.band),
                 band_wrong_object_rate: rate(pooled.band_wrong, pooled.band),
                 contact_gap_rate: rate(pooled.contact_sky, pooled.contact),
-                flip_mean: pooled.flip_mean(),
+                flip_mean: in_map(pooled.flip_mean()),
+                reflection_flip_mean: in_map(pooled.reflection.mean()),
+                reflection_flip_p95: in_map(pooled.reflection.p95()),
+                ssr_miss_rate: rate(pooled.ssr_misses, pooled.ssr_water),
                 picture_flip_mean: pooled.picture.mean(),
                 picture_flip_p95: pooled.picture.p95(),
                 centre_flip_mean: pooled.centre.mean(),
                 centre_flip_p95: pooled.centre.p95(),
-                lookup_angle_deg: pooled.angles(),
+                lookup_angle_deg: in_map_summary(pooled.angles()),
                 flicker_ratio: pooled.flicker.change() / reference_flicker[0].change(),
                 centre_flicker_ratio: pooled.flicker.change() / reference_flicker[1].change(),
                 band_flip_rate: pooled.flicker.flip_rate(),
-                outside_map_rate: rate(pooled.outside, pooled.valid),
+                outside_map_rate: in_map(rate(pooled.outside, pooled.valid)),
                 shader_model: shader_model(*method),
                 typical_k: *k,
             },
@@ -428,15 +448,17 @@ fn along_path(measured: &[Measured]) -> (Vec<Viewpoint>, BTreeMap<String, PathFi
                 .iter()
                 .map(|(name, _, _, t)| {
                     let errors = t.errors();
+                    // The lookup's figures in the map: none for screen-space methods.
+                    let in_map = |x: f64| if t.in_map { x } else { f64::NAN };
                     let figures = ViewpointFigures {
-                        lookup_error_px_mean: errors.mean,
-                        lookup_error_px_p95: errors.p95,
+                        lookup_error_px_mean: in_map(errors.mean),
+                        lookup_error_px_p95: in_map(errors.p95),
                         gap_rate: rate(t.band_sky + t.band_wrong, t.band),
                         contact_gap_rate: rate(t.contact_sky, t.contact),
-                        flip_mean: t.flip_mean(),
+                        flip_mean: in_map(t.flip_mean()),
                         picture_flip_mean: t.picture.mean(),
                         centre_flip_mean: t.centre.mean(),
-                        lookup_angle_deg_mean: t.angles().mean,
+                        lookup_angle_deg_mean: in_map(t.angles().mean),
                     };
                     (name.clone(), figures)
                 })
@@ -571,18 +593,28 @@ fn measure(
     let mut states = Vec::new();
     for (name, method, k) in entries.iter().cloned() {
         let (analysis, picture) = render_variant(renderer, &base.frame, method, k)?;
-        let errors = method_errors(&map, &base.tracer, &analysis, pixels, truths);
-        let method_image = image::RgbImage::from_raw(width, height, errors.colour.concat()).expect("sized buffer");
-        let flip_mean = flip_over(&truth_image, &method_image, pixels);
         let pictures = [&base.reference, &base.centre].map(|r| PictureError::of(r, &picture, pixels));
-        staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
         if options.flicker_frames > 0 {
             states.push(flicker::method_state(&picture, &analysis, views.sky_distance));
         }
-        tallies.push((name, method, k, Tally::of(&errors, flip_mean, pixels.len(), pictures)));
+        if method.row().screen_space {
+            // Its analysis holds where the march went, not a lookup into the
+            // reflection map: only the pictures' figures and its coverage.
+            let coverage = crate::lab::ssr::coverage(&analysis)?;
+            tallies.push((name, method, k, Tally::screen_space(pictures, coverage)));
+            continue;
+        }
+        let errors = method_errors(&map, &base.tracer, &analysis, pixels, truths);
+        let method_image = image::RgbImage::from_raw(width, height, errors.colour.concat()).expect("sized buffer");
+        let flip_mean = flip_over(&truth_image, &method_image, pixels);
+        let reflection = PictureError::of(&base.reflection_traced, &method_image, pixels);
+        let [picture, centre] = pictures;
+        staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
+        tallies.push((name, method, k, Tally::of(&errors, flip_mean, pixels.len(), [picture, centre, reflection])));
     }
     staged.png(&out.join("truth-reflection.png"), &truth_image)?;
     staged.png(&out.join("reference.png"), &base.reference)?;
+    staged.png(&out.join("reference-reflection.png"), &base.reflection_traced)?;
     staged.png(&out.join("reference-centre.png"), &base.centre)?;
 
     // Stability: the frames after this one, each against the one before.

@@ -149,8 +149,10 @@ pub(super) struct TracedFrame {
     /// truth at each.
     pub(super) pixels: Vec<(u32, u32)>,
     pub(super) truths: Vec<Option<Truth>>,
-    /// The supersampled reference, and the one of a ray per pixel centre.
+    /// The supersampled reference, its reflection alone, and the
+    /// reference of a ray per pixel centre.
     pub(super) reference: image::RgbImage,
+    pub(super) reflection_traced: image::RgbImage,
     pub(super) centre: image::RgbImage,
 }
 
@@ -192,6 +194,7 @@ impl TracedFrame {
             pixels,
             truths: Vec::new(),
             reference: image::RgbImage::new(1, 1),
+            reflection_traced: image::RgbImage::new(1, 1),
             centre: image::RgbImage::new(1, 1),
         };
         // The truth, traced once per water pixel across the cores.
@@ -208,10 +211,11 @@ impl TracedFrame {
             wave_origin: traced.wave_origin,
             inverse_tile: traced.inverse_tile,
         };
-        let reference = whole.render(rays, progress).image();
+        let supersampled = whole.render(rays, progress);
         let centre = whole.render(1, progress).image();
         traced.truths = truths;
-        traced.reference = reference;
+        traced.reference = supersampled.image();
+        traced.reflection_traced = supersampled.reflection_image();
         traced.centre = centre;
         Ok(traced)
     }
