@@ -219,8 +219,13 @@ pub(super) fn method_errors(
         if !inside(uv) {
             errors.outside += 1;
         }
-        let shown = frame.shown_direction(truth.surface_point, uv);
-        errors.angles_deg.push(shown.dot(truth.reflect_dir).clamp(-1.0, 1.0).acos().to_degrees());
+        // The angle to the true hit, where R' meets geometry (where it meets
+        // the sky, a lookup of the sky reads it along the eye's ray to the
+        // looked-up point, off R' by that point's parallax: not a hit).
+        if truth.hit.is_some() {
+            let shown = frame.shown_direction(truth.surface_point, uv);
+            errors.angles_deg.push(shown.dot(truth.reflect_dir).clamp(-1.0, 1.0).acos().to_degrees());
+        }
         let c = frame.reflection.bilinear(uv, false).truncate();
         colour[(y * width + x) as usize] = c.to_array().map(output::srgb8);
         match (truth.uv, truth.hit) {

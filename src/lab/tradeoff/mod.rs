@@ -203,8 +203,9 @@ pub struct MethodFigures {
     /// through the main view's depth had no answer (NaN for the others).
     pub ssr_miss_rate: f64,
     /// The angle at P between the point the lookup read (what the map shows
-    /// there, at the distance it stores) and the true reflected ray R', in
-    /// degrees: a lookup error that does not change with the map's size.
+    /// there, at the distance it stores) and the true hit along R', in
+    /// degrees, over the pixels whose R' meets geometry (shown in the map or
+    /// not): a lookup error that does not change with the map's size.
     pub lookup_angle_deg: ErrorSummary,
     /// With `--flicker`: the mean frame-to-frame change of the water's luma
     /// over the reference's own (1: as steady as the truth), and the share
