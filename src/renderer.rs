@@ -35,14 +35,10 @@ use crate::views::{MapLayout, MapScales, Views};
 pub const PASS_NAMES: [&str; 7] = ["reflection", "refraction", "waves", "water", "objects", "sky", "analysis"];
 
 /// The order a frame records `PASS_NAMES` in, one timestamp after each:
-/// the screen-space methods draw the sky with the objects, before the copy
-/// of the opaque scene and the water (both timed as the water pass).
-fn recorded_order(screen_space: bool) -> [&'static str; 7] {
-    if screen_space {
-        ["reflection", "refraction", "waves", "objects", "sky", "water", "analysis"]
-    } else {
-        ["reflection", "refraction", "waves", "objects", "water", "sky", "analysis"]
-    }
+/// the sky is drawn with the objects, before the water (the screen-space
+/// methods' copy of the opaque scene is timed with the water pass).
+fn recorded_order() -> [&'static str; 7] {
+    ["reflection", "refraction", "waves", "objects", "sky", "water", "analysis"]
 }
 
 /// The largest diagonal of a frame's bounds, as a fraction of d_sky: the
@@ -143,8 +139,6 @@ struct Pending {
     shading: Shading,
     submitted: Instant,
     triangles: [u64; 4],
-    /// Whether the frame drew the screen-space methods' way (`recorded_order`).
-    screen_space: bool,
 }
 
 /// GPU fields are declared in the order they are destroyed: each before
@@ -329,7 +323,6 @@ impl Renderer {
         self.record_frame(gpu, cmd, &self.slots[slot].timestamps, &inputs, frame.lookup.shading);
         let id = self.next_id;
         let pending = Pending {
-            screen_space: is_screen_space(frame.lookup.shading),
             id,
             shading: frame.lookup.shading,
             submitted: Instant::now(),
@@ -398,7 +391,7 @@ impl Renderer {
         let wall_ms = pending.submitted.elapsed().as_secs_f64() * 1e3;
         let stamps = self.slots[slot].timestamps.read_ms(gpu)?;
         let mut pass_ms = [0.0; PASS_NAMES.len()];
-        for (i, name) in recorded_order(pending.screen_space).iter().enumerate() {
+        for (i, name) in recorded_order().iter().enumerate() {
             let pass = PASS_NAMES.iter().position(|p| p == name).expect("recorded_order names PASS_NAMES");
             pass_ms[pass] = stamps[i + 1] - stamps[i];
         }
@@ -470,14 +463,20 @@ impl Renderer {
 
         // 5. The rest of the scene, 6. the water surface with the chosen
         //    lookup, 7. the sky where nothing was drawn, in the main view
-        //    (the paper draws the water first). The objects go first so that the water is depth-tested against
-        //    them: no water fragment is shaded where an object hides it. The
-        //    picture is the one the paper's order draws: the water's test
-        //    (greater or equal) passes at a tie with an object, where the
-        //    objects' (greater) failed against the water drawn first. The
-        //    screen-space methods draw the sky with the objects, copy that
-        //    colour and depth for the water to sample and draw the water over
-        //    them in a second render pass (`passes/screen_space.rs`).
+        //    (the paper draws the water first). The objects go first so that
+        //    the water is depth-tested against them: no water fragment is
+        //    shaded where an object hides it. The picture is the one the
+        //    paper's order draws: the water's test (greater or equal) passes
+        //    at a tie with an object, where the objects' (greater) failed
+        //    against the water drawn first. The objects and the sky are one
+        //    render pass and the water a second (`passes/screen_space.rs`):
+        //    the screen-space methods sample a copy of the first's colour and
+        //    depth, and every method's water pass is timed on its own.
+        //    Lavapipe bins a render pass's draws and rasterizes them at its
+        //    end, so a timestamp between two draws of one pass does not
+        //    divide their costs: with the water in the objects' pass, the
+        //    objects' interval took 243 ms with typical's water and 58 ms
+        //    with the floor's (harbor, 1024x768).
         let sky = frame.uniforms.sky_horizon;
         let screen_space = is_screen_space(shading);
         let main_view = Label::begin(gpu, cmd, "main view");
@@ -501,23 +500,19 @@ impl Renderer {
                 self.water_repeats,
             );
         };
+        label(gpu, cmd, "main view: sky", || self.sky.record(gpu, cmd, shared, floor));
+        self.main_view.end(gpu, cmd);
+        drop(main_view);
+        timestamps.write(gpu, cmd, 5);
         if screen_space {
-            label(gpu, cmd, "main view: sky", || self.sky.record(gpu, cmd, shared, floor));
-            self.main_view.end(gpu, cmd);
-            drop(main_view);
-            timestamps.write(gpu, cmd, 5);
             label(gpu, cmd, "opaque scene copy", || self.screen_space.record_copy(gpu, cmd, &self.main_view));
-            let _water_view = Label::begin(gpu, cmd, "main view: water over the opaque scene");
-            self.screen_space.begin_water(gpu, cmd, &self.main_view);
-            draw_water();
-            self.main_view.end(gpu, cmd);
         } else {
-            draw_water();
-            timestamps.write(gpu, cmd, 5);
-            label(gpu, cmd, "main view: sky", || self.sky.record(gpu, cmd, shared, floor));
-            self.main_view.end(gpu, cmd);
-            drop(main_view);
+            self.screen_space.record_handoff(gpu, cmd, &self.main_view);
         }
+        let _water_view = Label::begin(gpu, cmd, "main view: water over the opaque scene");
+        self.screen_space.begin_water(gpu, cmd, &self.main_view);
+        draw_water();
+        self.main_view.end(gpu, cmd);
         timestamps.write(gpu, cmd, 6);
 
         // Analysis: what each water pixel's lookup used, over the main depth.

@@ -11,8 +11,9 @@ use waterline::gpu::labels::Label;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::Method;
 
-/// The labels of one frame with the analysis output, outermost first.
-const FRAME_LABELS: [&str; 10] = [
+/// The labels of one frame with the analysis output, outermost first: the
+/// main view in two render passes, the objects and the sky, then the water.
+const FRAME_LABELS: [&str; 11] = [
     "frame (dbs)",
     "reflection map",
     "refraction map",
@@ -20,13 +21,14 @@ const FRAME_LABELS: [&str; 10] = [
     "waves: normal map",
     "main view",
     "main view: objects",
-    "water surface (dbs)",
     "main view: sky",
+    "main view: water over the opaque scene",
+    "water surface (dbs)",
     "analysis output (dbs)",
 ];
 
-/// The same for a screen-space method: the main view in two render passes
-/// with the copy of the opaque scene between them.
+/// The same for a screen-space method: with the copy of the opaque scene
+/// between the two render passes.
 const SCREEN_SPACE_FRAME_LABELS: [&str; 12] = [
     "frame (ssr)",
     "reflection map",

@@ -136,8 +136,24 @@ impl ScreenSpacePass {
         image_barrier(gpu, cmd, depth.barrier(copied, Use::DEPTH_ATTACHMENT));
     }
 
+    /// For the methods that sample no opaque copy: the first pass's colour
+    /// and depth handed to the second, its writes made visible to the
+    /// second's loads, tests and writes (the colour leaves the first pass in
+    /// its final layout, the depth as an attachment).
+    pub fn record_handoff(&self, gpu: &Gpu, cmd: vk::CommandBuffer, main_view: &RenderTarget) {
+        let colour = &main_view.colour;
+        let Some(depth) = &main_view.depth else { return };
+        let written = Use::new(
+            main_view.colour_layout,
+            vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT,
+            vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
+        );
+        image_barrier(gpu, cmd, colour.barrier(written, Use::COLOUR_ATTACHMENT));
+        image_barrier(gpu, cmd, depth.barrier(Use::DEPTH_ATTACHMENT, Use::DEPTH_ATTACHMENT));
+    }
+
     /// Begins the second render pass of the main view: the water over the
-    /// opaque colour and depth (after `record_copy`).
+    /// opaque colour and depth (after `record_copy` or `record_handoff`).
     pub fn begin_water(&self, gpu: &Gpu, cmd: vk::CommandBuffer, main_view: &RenderTarget) {
         main_view.begin_in(gpu, cmd, *self.water_pass, [0.0; 4]);
     }
