@@ -157,21 +157,12 @@ fn tradeoff_reports_every_method() {
 /// flips along the waterlines far more often than DBS's lookups do.
 #[test]
 fn tradeoff_measures_the_flicker() {
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-flicker");
-    let _ = std::fs::remove_dir_all(&out);
-    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-        .args(["tradeoff", "--scene", "tests/data/tradeoff-post.toml", "--frames", "2", "--warmup", "1"])
-        .args(["--methods", "typical", "--flicker", "3", "--reference-rays", "4", "--validate", "--out"])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run waterline tradeoff");
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(output.status.success(), "tradeoff failed:\n{}", String::from_utf8_lossy(&output.stderr));
-    println!("{stdout}");
+    let (stdout, out) = run_post_scene(
+        "tradeoff-flicker",
+        &["--frames", "2", "--methods", "typical", "--flicker", "3", "--reference-rays", "4"],
+    );
     assert!(stdout.contains("flicker x ref"), "the table has no stability columns");
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("tradeoff.json")).expect("read")).expect("parses");
+    let json = read_json(&out.join("tradeoff.json"));
     assert_eq!(json["flicker_frames"].as_u64(), Some(3));
     assert_eq!(json["reference_rays"].as_u64(), Some(4));
     let top = |key: &str| json[key].as_f64().unwrap_or(f64::NAN);
@@ -198,18 +189,8 @@ fn tradeoff_measures_the_flicker() {
 /// reported against; a typical method brings its sweep.
 #[test]
 fn tradeoff_measures_the_methods_asked_for() {
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-methods");
-    let _ = std::fs::remove_dir_all(&out);
-    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-        .args(["tradeoff", "--scene", "tests/data/tradeoff-post.toml", "--frames", "2", "--warmup", "1"])
-        .args(["--methods", "march,typical", "--validate", "--out"])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run waterline tradeoff");
-    assert!(output.status.success(), "tradeoff failed:\n{}", String::from_utf8_lossy(&output.stderr));
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("tradeoff.json")).expect("read")).expect("parses");
+    let (_, out) = run_post_scene("tradeoff-methods", &["--frames", "2", "--methods", "march,typical"]);
+    let json = read_json(&out.join("tradeoff.json"));
     let mut names: Vec<&str> = json["methods"].as_object().expect("methods").keys().map(|k| k.as_str()).collect();
     names.sort();
     assert_eq!(names, ["dbs", "march", "typical", "typical-k0.30", "typical-k0.60", "typical-k2.40"]);
@@ -238,8 +219,7 @@ fn tradeoff_over_viewpoints_along_a_path() {
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success(), "tradeoff failed:\n{}", String::from_utf8_lossy(&output.stderr));
     assert!(stdout.contains("along the path, 3 viewpoints from t = 0.00 s to 10.00 s"), "{stdout}");
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("tradeoff.json")).expect("read")).expect("parses");
+    let json = read_json(&out.join("tradeoff.json"));
     let viewpoints = json["viewpoints"].as_array().expect("viewpoints");
     let times: Vec<f64> = viewpoints.iter().map(|v| v["time"].as_f64().expect("time")).collect();
     assert_eq!(times, [0.0, 5.0, 10.0]);
@@ -274,25 +254,16 @@ fn tradeoff_over_viewpoints_along_a_path() {
 /// at scale 1, and the Pareto front over method x scale.
 #[test]
 fn tradeoff_measures_every_method_at_every_scale() {
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-scales");
-    let _ = std::fs::remove_dir_all(&out);
-    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-        .args(["tradeoff", "--scene", "tests/data/tradeoff-post.toml", "--frames", "3", "--warmup", "1"])
-        .args(["--methods", "typical", "--scales", "0.25,1", "--reference-rays", "1", "--validate", "--out"])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run waterline tradeoff");
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(output.status.success(), "tradeoff failed:\n{}", String::from_utf8_lossy(&output.stderr));
-    println!("{stdout}");
+    let (_, out) = run_post_scene(
+        "tradeoff-scales",
+        &["--frames", "3", "--methods", "typical", "--scales", "0.25,1", "--reference-rays", "1"],
+    );
     for file in
         ["scales.json", "pareto-scales.svg", "pareto-scales.png", "scale-0.25/tradeoff.json", "scale-1/tradeoff.json"]
     {
         assert!(out.join(file).is_file(), "tradeoff --scales did not write {file}");
     }
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("scales.json")).expect("read")).expect("parses");
+    let json = read_json(&out.join("scales.json"));
     assert_eq!(json["schema_version"].as_u64(), Some(1));
     let points = json["points"].as_array().expect("points");
     let point = |method: &str, scale: f64| {
@@ -346,20 +317,9 @@ fn tradeoff_refuses_a_scale_out_of_range() {
 /// in the reflection map, which they do not make, are left empty (null).
 #[test]
 fn tradeoff_reports_the_screen_space_methods() {
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-ssr");
-    let _ = std::fs::remove_dir_all(&out);
-    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-        .args(["tradeoff", "--scene", "tests/data/tradeoff-post.toml", "--frames", "2", "--warmup", "1"])
-        .args(["--methods", "ssr,ssr-dbs", "--reference-rays", "1", "--validate", "--out"])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run waterline tradeoff");
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(output.status.success(), "tradeoff failed:\n{}", String::from_utf8_lossy(&output.stderr));
-    println!("{stdout}");
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("tradeoff.json")).expect("read")).expect("parses");
+    let (_, out) =
+        run_post_scene("tradeoff-ssr", &["--frames", "2", "--methods", "ssr,ssr-dbs", "--reference-rays", "1"]);
+    let json = read_json(&out.join("tradeoff.json"));
     let figure = |name: &str, key: &str| json["methods"][name][key].clone();
     for name in ["ssr", "ssr-dbs"] {
         let miss = figure(name, "ssr_miss_rate").as_f64().unwrap_or(f64::NAN);
@@ -381,4 +341,29 @@ fn tradeoff_reports_the_screen_space_methods() {
     assert!(figure("dbs", "ssr_miss_rate").is_null());
     let reflection = figure("dbs", "reflection_flip_mean").as_f64().unwrap_or(f64::NAN);
     assert!((0.0..=1.0).contains(&reflection), "dbs: reflection_flip_mean {reflection}");
+}
+
+/// Runs `waterline tradeoff` on the post scene (one warm-up frame, under
+/// validation) with `args`, into a fresh folder `name`; fails the test if
+/// it fails. Returns what it printed and the folder.
+fn run_post_scene(name: &str, args: &[&str]) -> (String, std::path::PathBuf) {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&out);
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .args(["tradeoff", "--scene", "tests/data/tradeoff-post.toml", "--warmup", "1", "--validate"])
+        .args(args)
+        .arg("--out")
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run waterline tradeoff");
+    let stdout = String::from_utf8_lossy(&output.stdout).to_string();
+    assert!(output.status.success(), "tradeoff failed:\n{}", String::from_utf8_lossy(&output.stderr));
+    println!("{stdout}");
+    (stdout, out)
+}
+
+fn read_json(path: &std::path::Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }

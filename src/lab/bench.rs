@@ -321,28 +321,31 @@ fn method_report(records: &[FrameRecord], shading: Shading, frames: usize) -> Me
 /// round (the frames of a round ran back to back): the median of the
 /// per-round ratios with their 95 % interval. `pass` indexes `PASS_NAMES`.
 pub fn paired_pass_ratio(records: &[FrameRecord], shading: Shading, base: Shading, pass: usize) -> Ratio {
-    let base_by_round: BTreeMap<usize, f64> =
-        records.iter().filter(|r| r.shading == base).map(|r| (r.round, r.stats.pass_ms[pass])).collect();
-    let ratios: Vec<f64> = records
-        .iter()
-        .filter(|r| r.shading == shading)
-        .filter_map(|r| base_by_round.get(&r.round).map(|b| r.stats.pass_ms[pass] / b))
-        .collect();
-    paired_ratio(&ratios)
+    paired_ratio(&paired_by_round(records, shading, base, pass, |a, b| a / b))
 }
 
 /// One pass's time under `shading` less its time under `base`, paired by
 /// round as `paired_pass_ratio` pairs them: the median of the per-round
 /// differences (ms) with their 95 % interval, by the same order statistics.
 pub fn paired_pass_difference(records: &[FrameRecord], shading: Shading, base: Shading, pass: usize) -> Ratio {
+    paired_ratio(&paired_by_round(records, shading, base, pass, |a, b| a - b))
+}
+
+/// `pair(time under shading, time under base)` for each round both ran.
+fn paired_by_round(
+    records: &[FrameRecord],
+    shading: Shading,
+    base: Shading,
+    pass: usize,
+    pair: fn(f64, f64) -> f64,
+) -> Vec<f64> {
     let base_by_round: BTreeMap<usize, f64> =
         records.iter().filter(|r| r.shading == base).map(|r| (r.round, r.stats.pass_ms[pass])).collect();
-    let differences: Vec<f64> = records
+    records
         .iter()
         .filter(|r| r.shading == shading)
-        .filter_map(|r| base_by_round.get(&r.round).map(|b| r.stats.pass_ms[pass] - b))
-        .collect();
-    paired_ratio(&differences)
+        .filter_map(|r| base_by_round.get(&r.round).map(|b| pair(r.stats.pass_ms[pass], *b)))
+        .collect()
 }
 
 impl BenchReport {
