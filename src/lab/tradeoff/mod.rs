@@ -471,7 +471,12 @@ fn along_path(measured: &[Measured]) -> (Vec<Viewpoint>, BTreeMap<String, PathFi
         let series: Vec<(f64, &ViewpointFigures)> = viewpoints.iter().map(|v| (v.time, &v.methods[name])).collect();
         let mean = |f: &dyn Fn(&ViewpointFigures) -> f64| {
             let finite: Vec<f64> = series.iter().map(|(_, v)| f(v)).filter(|x| x.is_finite()).collect();
-            finite.iter().sum::<f64>() / finite.len().max(1) as f64
+            // No finite value (a figure the method does not have): none.
+            if finite.is_empty() {
+                f64::NAN
+            } else {
+                finite.iter().sum::<f64>() / finite.len() as f64
+            }
         };
         let worst =
             |f: &dyn Fn(&ViewpointFigures) -> f64| {
