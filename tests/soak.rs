@@ -27,9 +27,13 @@ fn resident_bytes() -> u64 {
 }
 
 /// Prints the samples `(frame, resident bytes, gpu objects, gpu
-/// allocations)` and checks them flat: no sample more than 2 % above the
-/// first after the warm-up (falling is fine: the allocator gives memory
-/// back), and the same objects and allocations at every sample.
+/// allocations)` and checks them flat: the median of the second half of
+/// the samples no more than 2 % above the first sample after the warm-up
+/// (a leak grows it; falling is fine: the allocator gives memory back), no
+/// single sample more than 5 % above it, and the same objects and
+/// allocations at every sample. A single sample may stand above the trend
+/// and fall back: one clean-clone CI run of the animation soak went from
+/// 117.5 MiB to 120.6 MiB at frame 270 and back to 118.2 MiB at 300.
 fn assert_flat(samples: &[(usize, u64, usize, usize)]) {
     for (i, rss, objects, allocations) in samples {
         println!(
@@ -37,10 +41,17 @@ fn assert_flat(samples: &[(usize, u64, usize, usize)]) {
             *rss as f64 / 1048576.0
         );
     }
-    let first = samples[0].1;
+    let first = samples[0].1 as f64;
     for (i, rss, _, _) in samples {
-        assert!(*rss as f64 <= first as f64 * 1.02, "frame {i}: resident memory grew from {first} to {rss} bytes");
+        assert!(*rss as f64 <= first * 1.05, "frame {i}: resident memory rose from {first} to {rss} bytes");
     }
+    let mut later: Vec<u64> = samples[samples.len() / 2..].iter().map(|s| s.1).collect();
+    later.sort();
+    let median = later[later.len() / 2] as f64;
+    assert!(
+        median <= first * 1.02,
+        "resident memory grew from {first} to a median of {median} bytes over the run's second half"
+    );
     assert!(samples.windows(2).all(|w| w[0].2 == w[1].2 && w[0].3 == w[1].3), "the gpu layer's objects changed");
 }
 
