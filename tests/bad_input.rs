@@ -329,6 +329,23 @@ fn tradeoff_reference_rays_not_a_square() {
     }
 }
 
+/// `tradeoff --flicker` beyond 100 frames: refused before any work, naming
+/// the option and the range, and no output directory.
+#[test]
+fn tradeoff_flicker_too_many() {
+    let dir = fresh_dir("tradeoff_flicker_too_many");
+    let out = dir.join("tradeoff");
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["tradeoff", "--scene", VALID, "--flicker", "101", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
+    let run = Run { dir, out: out.clone(), output };
+    assert_error(&run, &["--flicker 101", "0..100 frames"]);
+    assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
+}
+
 // 12. No Vulkan driver at all: the loader finds no ICD.
 
 #[test]

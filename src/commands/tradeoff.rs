@@ -1,0 +1,63 @@
+//! `waterline tradeoff`: every method's cost against its error.
+
+use std::path::Path;
+
+use waterline::output;
+use waterline::scene::Scene;
+use waterline::{Error, Result};
+
+use super::{check_time, open_gpu, GpuArgs};
+
+pub fn tradeoff(
+    scene_path: &Path,
+    out: &Path,
+    options: &waterline::lab::tradeoff::TradeoffOptions,
+    scales: &[f64],
+    size: Option<[u32; 2]>,
+    gpu_args: &GpuArgs,
+) -> Result<()> {
+    use waterline::lab::tradeoff::scales as joint;
+    for &s in scales {
+        waterline::views::MapScales { reflection: s, refraction: options.scales.refraction }
+            .check("--scales", "--refraction-scale")?;
+    }
+    check_time(options.time)?;
+    if options.flicker_frames > 100 {
+        return Err(Error::InvalidParameter(format!("--flicker {}: give 0..100 frames", options.flicker_frames)));
+    }
+    if options.viewpoints == 0 || options.viewpoints > 1000 {
+        return Err(Error::InvalidParameter(format!("--viewpoints {}: give 1..1000", options.viewpoints)));
+    }
+    let mut scene = Scene::load(scene_path)?;
+    if let Some(size) = size {
+        scene.set_size(size)?;
+    }
+    let gpu = open_gpu(gpu_args)?;
+    let mut staged = output::Staged::protecting(&scene.inputs());
+    if !scales.is_empty() {
+        let (reports, report) = joint::run(&gpu, &scene, options, scales, out, &mut staged)?;
+        joint::write_report(&report, out, &mut staged)?;
+        gpu.check_validation()?;
+        staged.commit()?;
+        for r in &reports {
+            println!("{}", r.table());
+        }
+        print!("{}", report.table());
+        println!("\nwrote {}/{{scales.json, pareto-scales.svg, pareto-scales.png, scale-<s>/}}", out.display());
+        return Ok(());
+    }
+    let report = waterline::lab::tradeoff::run(&gpu, &scene, options, out, &mut staged)?;
+    waterline::lab::tradeoff::write_report(&report, out, &mut staged)?;
+    gpu.check_validation()?;
+    staged.commit()?;
+    print!("{}", report.table());
+    println!("\nthe water variants against the ps_2_0 budget (32 texture, 64 arithmetic instructions, 4 dependent levels, no flow control):");
+    print!("{}", waterline::shader_analysis::sm2::report()?);
+    let images = if options.viewpoints > 1 {
+        "viewpoint-NN/{heat-<method>.png, truth-reflection.png, reference.png}"
+    } else {
+        "heat-<method>.png, truth-reflection.png, reference.png"
+    };
+    println!("\nwrote {}/{{tradeoff.json, pareto.svg, pareto.png, {images}}}", out.display());
+    Ok(())
+}
