@@ -42,19 +42,35 @@ const PORTABLE_EXAMPLE: &str = "docs/adopting/example.frag";
 mod methods {
     include!("src/method_table.rs");
 }
-use methods::{water_module_name, METHOD_TABLE};
+use methods::{
+    water_module_name, water_refraction_analysis_module_name, water_refraction_module_name, METHOD_TABLE,
+    REFRACTION_TABLE,
+};
 
-/// Every module: `MODULES`, then each water lookup shading, then each one's
-/// analysis variant.
+/// Every module: `MODULES`, then each water lookup shading, with each
+/// refraction lookup, then each one's analysis variant.
 fn modules() -> Vec<(String, &'static str, Vec<&'static str>)> {
     let mut all: Vec<_> =
         MODULES.iter().map(|(name, source, defines)| (name.to_string(), *source, defines.to_vec())).collect();
-    for row in METHOD_TABLE {
-        all.push((water_module_name(row.name, false), "water.frag", row.defines.to_vec()));
+    // Each method with each refraction lookup, the default (the first) under
+    // the method's own name (the analysis output writes the reflection
+    // lookup only: it needs none).
+    for (r, refraction) in REFRACTION_TABLE.iter().enumerate() {
+        for row in METHOD_TABLE {
+            let defines = row.defines.iter().chain(refraction.defines).copied().collect();
+            all.push((water_refraction_module_name(row.name, r), "water.frag", defines));
+        }
     }
     for row in METHOD_TABLE {
         let analysis = row.defines.iter().copied().chain(["ANALYSIS"]).collect();
         all.push((water_module_name(row.name, true), "water.frag", analysis));
+    }
+    // Each refraction lookup's analysis, with DBS's reflection.
+    let dbs = METHOD_TABLE.iter().find(|row| row.name == "dbs").expect("a dbs row");
+    for (r, refraction) in REFRACTION_TABLE.iter().enumerate() {
+        let defines =
+            dbs.defines.iter().chain(refraction.defines).copied().chain(["ANALYSIS", "ANALYSIS_REFRACTION"]).collect();
+        all.push((water_refraction_analysis_module_name(r), "water.frag", defines));
     }
     all
 }

@@ -9,7 +9,7 @@
 layout(local_size_x = 64) in;
 
 // Every member is a vec4, so std430 and the test's #[repr(C)] structs agree
-// without padding: 12 and 11 vec4s.
+// without padding: 12 and 12 vec4s.
 struct OpticsInput {
     vec4 surface;      // xyz: P on the water plane, w: plane height h
     vec4 eye;          // xyz: E, w: d
@@ -38,6 +38,7 @@ struct OpticsOutput {
     vec4 segment;         // x: segment_t, y: segment_s
     vec4 inverse;         // xyz: wl_safe_inverse_direction(R')
     vec4 stand;           // xy: standing_box_interval, zw: reflected_span of P along R'
+    vec4 refraction;      // xyz: wl_refracted_down(E, N', eta), w: wl_depth_of_path(beyond, segment.x)
 };
 
 layout(std430, set = 0, binding = 0) readonly buffer Inputs { OpticsInput inputs[]; };
@@ -74,5 +75,6 @@ void main() {
     o.inverse = vec4(inv, 0.0);
     o.stand = vec4(wl_standing_box_interval(r.surface.xyz, inv, r.stand, r.stand_top.x),
                    reflected_span(r.surface.xyz, r.perturbed.xyz, sky));
+    o.refraction = vec4(wl_refracted_down(r.eye.xyz, r.wave_normal.xyz, eta), wl_depth_of_path(r.beyond.xyz, g.x));
     outputs[i] = o;
 }

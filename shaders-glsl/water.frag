@@ -19,7 +19,9 @@
 // include lib/waterline_lookup.glsl (docs/ADOPTING.md), called here with
 // the frame's maps and matrices.
 // ANALYSIS: instead of a colour, write what the lookup used
-// (uv.x, uv.y, the distance found at uv, d at the unperturbed coordinate).
+// (uv.x, uv.y, the distance found at uv, d at the unperturbed coordinate);
+// with ANALYSIS_REFRACTION too, what the refraction lookup used (uv.x, uv.y
+// in the refraction map, the path length attenuated over, s at P).
 // The screen-space methods write (uv, t, +1) where the march hit: uv the hit
 // texel's centre in the main view, t the distance along R' from P to the
 // ray there, in metres; and (uv, distance, -1) where it did not: uv and the
@@ -161,7 +163,47 @@ void main() {
     vec4 reflection = texture(reflection_map, reflection_uv);
 #endif
 
-#if defined(ANALYSIS)
+#if !defined(ANALYSIS) || defined(ANALYSIS_REFRACTION)
+    // The refraction lookup, one REFRACTION_* macro (the refraction table in
+    // src/method_table.rs): where the refraction map is read, and the
+    // underwater path length the attenuation uses. REFRACTION_SNELL (the
+    // default) and REFRACTION_MARCH follow the true refracted ray T' and
+    // attenuate over the path along it. REFRACTION_BEND takes the point
+    // along the straight eye ray at path length s, moved by how much the
+    // wave turns the refracted ray, uv(P + s (E + T' - T)) with s read at
+    // P's own coordinate, and REFRACTION_TYPICAL the paper's constant
+    // offset; both attenuate over the straight eye ray's s (filtered) where
+    // they land, which at a grazing view is many times the refracted path.
+#if defined(REFRACTION_TYPICAL)
+    vec2 refraction_uv = wl_refraction_typical(in_view_clip, wave_normal, frame.typical_k);
+#elif defined(REFRACTION_BEND)
+    vec2 refraction_uv = wl_refraction(refraction_path, frame.view_proj, in_view_clip, weight, eye_dir, wave_normal,
+                                       frame.wave_params.z);
+#else
+    vec3 view_point = in_eye_vector.xyz / in_eye_vector.w;
+#if defined(REFRACTION_SNELL)
+    vec3 refraction_hit = wl_refraction_snell(refraction_path, frame.view_proj, in_view_clip, weight, view_point,
+                                              eye_dir, wave_normal, frame.wave_params.z, SNELL_REREADS);
+#else
+    vec3 refraction_hit = wl_refraction_march(refraction_path, frame.view_proj, in_view_clip, weight, view_point,
+                                              eye_dir, wave_normal, frame.wave_params.z, water_height(),
+                                              sky_distance(), REFRACTION_STEPS, REFRACTION_REFINE_STEPS);
+#endif
+    vec2 refraction_uv = refraction_hit.xy;
+#endif
+    vec4 refraction = texture(refraction_map, refraction_uv);
+#if defined(REFRACTION_TYPICAL) || defined(REFRACTION_BEND)
+    float underwater_path = refraction.a;
+#else
+    float underwater_path = refraction_hit.z;
+#endif
+#endif
+
+#if defined(ANALYSIS_REFRACTION)
+    // The refraction lookup instead: its coordinate, the path length the
+    // attenuation uses, and s at P's own coordinate.
+    out_colour = vec4(refraction_uv, underwater_path, texture(refraction_path, wl_clip_to_uv(in_view_clip)).a);
+#elif defined(ANALYSIS)
     // The distance where the lookup landed, filtered as the colour is: it is
     // d_sky only where every tap the colour blends is sky, that is where the
     // pixel shows pure sky.
@@ -172,20 +214,12 @@ void main() {
     out_colour = vec4(reflection_uv, reflection.a, mirror_distance);
 #endif
 #else
-    // The refraction lookup: the underwater point along the straight eye ray
-    // at path length s, moved by how much the wave turns the refracted ray
-    // (the distance-based idea applied to s; it vanishes on flat water).
-    // uv(P + s (E + T' - T)), s read at P's own coordinate.
-    vec2 refraction_uv = wl_refraction(refraction_path, frame.view_proj, in_view_clip, weight, eye_dir, wave_normal,
-                                       frame.wave_params.z);
-    vec4 refraction = texture(refraction_map, refraction_uv);
-
     // Both Fresnel terms with one read, at the eye's incidence angle.
     float cos_alpha = clamp(dot(-eye_dir, wave_normal), 0.0, 1.0);
     vec2 fresnel = texture(fresnel_table, vec2((cos_alpha * (FRESNEL_TABLE_SIZE - 1.0) + 0.5) / FRESNEL_TABLE_SIZE, 0.5)).rg;
 
     // Exponential attenuation of the refracted light (the fog equation).
-    float transmitted = exp(-frame.water_colour.a * refraction.a);
+    float transmitted = exp(-frame.water_colour.a * underwater_path);
     vec3 underwater = mix(frame.water_colour.rgb, refraction.rgb, transmitted);
 
     out_colour = vec4(fresnel.r * reflection.rgb + fresnel.g * underwater, 1.0);

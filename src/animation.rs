@@ -30,6 +30,8 @@ pub struct AnimationOptions {
     pub start: f64,
     /// The maps' sizes (`RendererOptions::reflection_scale`, `refraction_scale`).
     pub scales: MapScales,
+    /// The refraction lookup of every frame.
+    pub refraction: crate::method::Refraction,
 }
 
 /// The name of frame `i`'s PNG.
@@ -104,7 +106,7 @@ pub fn render(
         let time = frame_time(options, i);
         let mut images = Vec::new();
         for &method in &options.methods {
-            renderer.render(gpu, &Frame::at(scene, method, time as f32))?;
+            renderer.render(gpu, &Frame::at(scene, method, time as f32).with_refraction(options.refraction))?;
             let colour = renderer.read_colour(gpu)?;
             colour.check_finite()?;
             images.push(output::colour_image(&colour));

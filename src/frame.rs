@@ -6,7 +6,7 @@
 use glam::{DMat4, DVec3};
 
 use crate::error::{Error, Result};
-use crate::method::{Method, Shading};
+use crate::method::{Method, Refraction, Shading};
 use crate::scene::{Bounds, Camera, Scene, MAX_COORDINATE};
 
 /// `Method::GLOBAL`'s distance unless set: engines that use one distance
@@ -23,6 +23,12 @@ pub struct Lookup {
     /// The one distance of `Method::GLOBAL` (and the adaptive method's
     /// probe scale), metres.
     pub global_distance: f32,
+    /// Where the refraction map is read, and over which path the
+    /// refracted light is attenuated.
+    pub refraction: Refraction,
+    /// Whether the analysis output (where the renderer has one) writes
+    /// what the refraction lookup used rather than the reflection lookup.
+    pub analyse_refraction: bool,
 }
 
 impl Lookup {
@@ -32,7 +38,13 @@ impl Lookup {
     }
 
     pub fn shaded(scene: &Scene, shading: Shading) -> Lookup {
-        Lookup { shading, typical_k: scene.water.typical_k, global_distance: DEFAULT_GLOBAL_DISTANCE }
+        Lookup {
+            shading,
+            typical_k: scene.water.typical_k,
+            global_distance: DEFAULT_GLOBAL_DISTANCE,
+            refraction: Refraction::default(),
+            analyse_refraction: false,
+        }
     }
 }
 
@@ -63,6 +75,11 @@ impl Frame {
 
     pub fn with_shading(mut self, shading: Shading) -> Frame {
         self.lookup.shading = shading;
+        self
+    }
+
+    pub fn with_refraction(mut self, refraction: Refraction) -> Frame {
+        self.lookup.refraction = refraction;
         self
     }
 

@@ -36,4 +36,4 @@ pub mod view;
 pub mod views;
 
 pub use error::{Error, Result};
-pub use method::Method;
+pub use method::{Method, Refraction};

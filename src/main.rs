@@ -34,7 +34,7 @@ fn init_logging() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Render { scene, method, compare, out, size, time, frames, fps, layers, maps, gpu } => {
+        Command::Render { scene, method, compare, out, size, time, frames, fps, layers, refraction, maps, gpu } => {
             let scales = maps.scales()?;
             if !compare.is_empty() && compare.len() != 2 {
                 return Err(Error::InvalidParameter(format!(
@@ -44,10 +44,21 @@ fn run(cli: Cli) -> Result<()> {
             }
             let methods = if compare.is_empty() { vec![method] } else { compare };
             match frames {
-                Some(frames) => {
-                    render::animate(&scene, methods, &out, size, time, frames, fps, layers.as_deref(), scales, &gpu)
+                Some(frames) => render::animate(
+                    &scene,
+                    (methods, refraction),
+                    &out,
+                    size,
+                    time,
+                    frames,
+                    fps,
+                    layers.as_deref(),
+                    scales,
+                    &gpu,
+                ),
+                None => {
+                    render::render(&scene, (methods, refraction), &out, size, time, layers.as_deref(), scales, &gpu)
                 }
-                None => render::render(&scene, methods, &out, size, time, layers.as_deref(), scales, &gpu),
             }
         }
         Command::Bench { scene, methods, frames, warmup, water_repeats, path, size, out, maps, gpu } => {
@@ -73,6 +84,7 @@ fn run(cli: Cli) -> Result<()> {
             viewpoints,
             reference_rays,
             flicker,
+            refractions,
             scales,
             maps,
             gpu,
@@ -81,6 +93,9 @@ fn run(cli: Cli) -> Result<()> {
             options.viewpoints = viewpoints;
             options.reference_rays = waterline::lab::reference::check_rays(reference_rays)?;
             options.flicker_frames = flicker;
+            if !refractions.is_empty() {
+                options.refractions = refractions;
+            }
             options.scales = maps.scales()?;
             tradeoff::tradeoff(&scene, &out, &options, &scales, size, &gpu)
         }

@@ -110,6 +110,81 @@ impl FromStr for Method {
     }
 }
 
+/// Where the water shader reads the refraction map, and over which path
+/// it attenuates the refracted light: one row of [`REFRACTION_TABLE`].
+/// The default is the table's first row, `snell`.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub struct Refraction(u8);
+
+impl Refraction {
+    /// Along T' to a floor at the depth behind P (the default).
+    pub const SNELL: Refraction = Refraction::named("snell");
+    /// The straight eye ray's point at s, bent by T' - T.
+    pub const BEND: Refraction = Refraction::named("bend");
+
+    /// The row named `name`; a compile-time error when there is none.
+    const fn named(name: &str) -> Refraction {
+        let mut i = 0;
+        while i < REFRACTION_TABLE.len() {
+            if const_str_eq(REFRACTION_TABLE[i].name, name) {
+                return Refraction(i as u8);
+            }
+            i += 1;
+        }
+        panic!("no refraction lookup of that name in REFRACTION_TABLE");
+    }
+
+    /// Every refraction lookup, in the table's order.
+    pub fn every() -> impl Iterator<Item = Refraction> + Clone {
+        (0..REFRACTION_TABLE.len()).map(|i| Refraction(i as u8))
+    }
+
+    pub fn row(self) -> &'static RefractionRow {
+        &REFRACTION_TABLE[self.0 as usize]
+    }
+
+    pub fn name(self) -> &'static str {
+        self.row().name
+    }
+
+    /// The compiled water fragment shader of `method` with this refraction.
+    pub fn fragment_shader(self, method: Method) -> String {
+        water_refraction_module_name(method.name(), self.0 as usize)
+    }
+
+    /// Its analysis module: DBS's water shader writing what this lookup
+    /// used (refraction-map uv, the path attenuated over, s at P).
+    pub fn analysis_shader(self) -> String {
+        water_refraction_analysis_module_name(self.0 as usize)
+    }
+
+    /// The names of every refraction lookup, comma-separated.
+    pub fn names() -> String {
+        Refraction::every().map(Refraction::name).collect::<Vec<_>>().join(", ")
+    }
+}
+
+impl fmt::Debug for Refraction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl fmt::Display for Refraction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Refraction {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Refraction, String> {
+        Refraction::every()
+            .find(|r| r.name().eq_ignore_ascii_case(s))
+            .ok_or_else(|| format!("unknown refraction lookup '{s}' (expected one of {})", Refraction::names()))
+    }
+}
+
 /// What a frame's fragment shaders compute: the full shading with a lookup
 /// method, or the benchmark's floor (the same passes, targets and draws with
 /// constant-output fragment shaders).

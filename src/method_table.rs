@@ -207,6 +207,60 @@ pub const METHOD_TABLE: &[MethodRow] = &[
     },
 ];
 
+/// One refraction lookup: where the refraction map is read, and the path
+/// length the attenuation uses. Every reflection method is compiled with
+/// each; the first row is the default, whose modules carry no suffix.
+#[derive(Clone, Copy, Debug)]
+pub struct RefractionRow {
+    /// The command-line name, also what reports call it.
+    pub name: &'static str,
+    /// The macro definitions water.frag is compiled with, besides the
+    /// reflection method's.
+    pub defines: &'static [&'static str],
+    /// Whether the water shader with DBS's reflection and this refraction
+    /// fits the ps_2_0 budget (`sm2`); a test holds the SPIR-V to this.
+    pub fits_ps_2_0: bool,
+    /// One line for `--help` and the docs.
+    pub summary: &'static str,
+}
+
+pub const REFRACTION_TABLE: &[RefractionRow] = &[
+    RefractionRow {
+        // The default, the first row: on harbor (1024x768, DBS) it took the
+        // picture's FLIP against the frame traced from 0.2337 with `bend`
+        // to 0.1200, for the same water-pass time, within ps_2_0 (DBP's
+        // shader with it takes all 64 of ps_2_0's arithmetic instructions).
+        name: "snell",
+        defines: &["REFRACTION_SNELL", "SNELL_REREADS=0"],
+        fits_ps_2_0: true,
+        summary: "along T' to a floor at the depth the map shows behind P; attenuated over the path along T'",
+    },
+    RefractionRow {
+        name: "typical",
+        defines: &["REFRACTION_TYPICAL"],
+        fits_ps_2_0: true,
+        summary: "uv0 + k N'.xz, the paper's perturbation; attenuated over the eye ray's s there",
+    },
+    RefractionRow {
+        name: "bend",
+        defines: &["REFRACTION_BEND"],
+        fits_ps_2_0: true,
+        summary: "uv(P + s (E + T' - T)), s at P; attenuated over the straight eye ray's s",
+    },
+    RefractionRow {
+        name: "snell-reread",
+        defines: &["REFRACTION_SNELL", "SNELL_REREADS=1"],
+        fits_ps_2_0: false,
+        summary: "snell, then at the depth the map shows where that lands (one more dependent read)",
+    },
+    RefractionRow {
+        name: "march",
+        defines: &["REFRACTION_MARCH", "REFRACTION_STEPS=12", "REFRACTION_REFINE_STEPS=4"],
+        fits_ps_2_0: false,
+        summary: "the first crossing along T' of the refraction map's geometry (12 steps, 4 bisections)",
+    },
+];
+
 /// The compiled water fragment module of the method named `name`: it
 /// shades, or (`analysis`) writes what its lookup used.
 pub fn water_module_name(name: &str, analysis: bool) -> String {
@@ -216,4 +270,20 @@ pub fn water_module_name(name: &str, analysis: bool) -> String {
     } else {
         format!("water_{stem}.frag")
     }
+}
+
+/// The shading module of the method named `name` with the refraction lookup
+/// `refraction` (row 0, the default, is `water_module_name`'s).
+pub fn water_refraction_module_name(name: &str, refraction: usize) -> String {
+    if refraction == 0 {
+        return water_module_name(name, false);
+    }
+    let stem = name.replace('-', "_");
+    format!("water_{stem}_refraction_{}.frag", REFRACTION_TABLE[refraction].name.replace('-', "_"))
+}
+
+/// The analysis module of the refraction lookup `refraction`: DBS's water
+/// shader writing what the refraction lookup used.
+pub fn water_refraction_analysis_module_name(refraction: usize) -> String {
+    format!("water_refraction_{}_analysis.frag", REFRACTION_TABLE[refraction].name.replace('-', "_"))
 }

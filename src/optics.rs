@@ -59,6 +59,25 @@ pub fn clip_to_uv(clip: Vec4) -> Vec2 {
     }
 }
 
+/// The steepest the refraction lookups let T' rise: `wl_refracted_down`'s
+/// WL_MIN_DESCENT (a wave facing away from the eye can turn T' level).
+pub const MIN_DESCENT: f32 = 0.05;
+
+/// T' = refract(E, N', eta), held at least `MIN_DESCENT` downwards
+/// (`wl_refracted_down`).
+pub fn refracted_down(incident: Vec3, normal: Vec3, eta: f32) -> Vec3 {
+    let mut t = refract(incident, normal, eta);
+    t.y = t.y.min(-MIN_DESCENT);
+    t
+}
+
+/// The depth below the plane of the underwater point the refraction map
+/// shows with path `s` at the coordinate of the eye-relative point `q`
+/// (`wl_depth_of_path`).
+pub fn depth_of_path(q: Vec3, s: f32) -> f32 {
+    s * (-q.normalize().y).max(0.0)
+}
+
 /// Where `clip_to_uv` puts a point behind the eye (the same in GLSL).
 pub const BEHIND_THE_EYE_UV: f32 = -1.0e6;
 

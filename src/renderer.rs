@@ -12,7 +12,7 @@ use crate::gpu::format::texel_size;
 use crate::gpu::readback::{read_float_image, FloatImage, Readback};
 use crate::gpu::timestamps::Timestamps;
 use crate::gpu::Gpu;
-use crate::method::{Method, Shading};
+use crate::method::{Method, Refraction, Shading};
 use crate::passes::frame::{march_fixed_constants, march_origin, FrameInputs, ScenePass};
 use crate::passes::fresnel::FresnelTable;
 use crate::passes::geometry::SceneGeometry;
@@ -23,7 +23,7 @@ use crate::passes::screen_space::ScreenSpacePass;
 use crate::passes::shared::{SharedResources, FRAMES_IN_FLIGHT};
 use crate::passes::sky::SkyPass;
 use crate::passes::targets::{RenderTarget, RenderTargetDesc};
-use crate::passes::water::{WaterInputs, WaterPass};
+use crate::passes::water::{WaterInputs, WaterOutput, WaterPass};
 use crate::passes::waves::WavesPass;
 use crate::scene::Scene;
 use crate::views::{MapLayout, MapScales, Views};
@@ -237,7 +237,7 @@ impl Renderer {
             march_fixed_constants(scene, march_origin(scene)),
         )?;
         for &method in &options.methods {
-            water.prepare(gpu, method, false)?;
+            water.prepare(gpu, method, Refraction::default(), false, false)?;
         }
         let objects = ObjectsPass::new(gpu, &shared, *main_view.render_pass, options.floor)?;
         let sky = SkyPass::new(gpu, &shared, *main_view.render_pass, options.floor)?;
@@ -312,7 +312,7 @@ impl Renderer {
         }
         let inputs = FrameInputs::new(&self.scene, &views, &placements, frame);
         if let Shading::Lookup(method) = frame.lookup.shading {
-            self.water.prepare(gpu, method, inputs.moved)?;
+            self.water.prepare(gpu, method, inputs.refraction, inputs.analyse_refraction, inputs.moved)?;
         }
         let slot = (self.next_id % FRAMES_IN_FLIGHT as u64) as usize;
         let retired = self.retire(gpu, slot)?;
@@ -495,7 +495,8 @@ impl Renderer {
                 geometry,
                 frame.water_visible,
                 shading,
-                false,
+                frame.refraction,
+                WaterOutput::Shade,
                 frame.moved,
                 self.water_repeats,
             );
@@ -519,7 +520,22 @@ impl Renderer {
         if let Some(analysis) = &self.analysis_view {
             let _analysis = Label::begin(gpu, cmd, format_args!("analysis output ({shading})"));
             analysis.begin(gpu, cmd, [0.0; 4]);
-            self.water.record(gpu, cmd, shared, geometry, frame.water_visible, shading, true, frame.moved, 1);
+            self.water.record(
+                gpu,
+                cmd,
+                shared,
+                geometry,
+                frame.water_visible,
+                shading,
+                frame.refraction,
+                if frame.analyse_refraction {
+                    WaterOutput::RefractionAnalysis
+                } else {
+                    WaterOutput::ReflectionAnalysis
+                },
+                frame.moved,
+                1,
+            );
             analysis.end(gpu, cmd);
         }
         timestamps.write(gpu, cmd, 7);

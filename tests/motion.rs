@@ -29,8 +29,14 @@ fn the_animation_is_the_still_renderer_frame_by_frame() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("motion-animation");
     let _ = std::fs::remove_dir_all(&dir);
     // Four frames, 2.5 s apart: the camera and the boat at four places.
-    let options =
-        AnimationOptions { methods: vec![Method::DBS], frames: 4, fps: 0.4, start: 0.5, scales: Default::default() };
+    let options = AnimationOptions {
+        methods: vec![Method::DBS],
+        frames: 4,
+        fps: 0.4,
+        start: 0.5,
+        scales: Default::default(),
+        refraction: Default::default(),
+    };
     let mut staged = Staged::protecting(&scene.inputs());
     let mut reported = Vec::new();
     animation::render(&gpu, &scene, &options, &dir, &mut staged, &mut |done, total| reported.push((done, total)))

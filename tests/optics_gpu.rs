@@ -111,6 +111,8 @@ struct OpticsOutput {
     /// xy: standing_box_interval of P along R', zw: reflected_span of P along
     /// R' through harbor's boxes.
     stand: [f32; 4],
+    /// xyz: refracted_down(E, N', eta), w: depth_of_path(beyond, segment s).
+    refraction: [f32; 4],
 }
 
 fn v4(v: Vec3, w: f32) -> [f32; 4] {
@@ -349,6 +351,19 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32],
         let near_tir = k_refract.abs() <= k_error && (gpu_refracted == Vec3::ZERO || refracted == Vec3::ZERO);
         near_tir || difference(gpu_refracted[i], refracted[i]) <= tolerance(refracted[i], refract_scale) + sqrt_error
     });
+    // The refraction lookups' T', held downwards: refract's error, or the
+    // bound itself exactly.
+    let down = optics::refracted_down(eye_dir, wave_normal, eta);
+    let gpu_down = xyz(gpu.refraction);
+    comparison.check(index, "refracted_down", &gpu_down.to_array(), &down.to_array(), refract_scale, |i| {
+        let near_tir = k_refract.abs() <= k_error;
+        let near_bound =
+            i == 1 && (refracted.y + optics::MIN_DESCENT).abs() <= tolerance(refracted.y, refract_scale) + sqrt_error;
+        near_tir || near_bound || difference(gpu_down[i], down[i]) <= tolerance(down[i], refract_scale) + sqrt_error
+    });
+    // The depth of a path: one normalisation and a product, a few ulp of s.
+    let depth = optics::depth_of_path(beyond, s);
+    comparison.check(index, "depth_of_path", &[gpu.refraction[3]], &[depth], s.abs(), |_| false);
 }
 
 /// The host structs have the layout the compiled shader gives them.
@@ -357,7 +372,7 @@ fn records_match_the_shader_layout() {
     let bytes = waterline::gpu::shaders::spirv(SHADER).expect("optics_test.comp in build.rs");
     for (name, size, members) in [
         ("OpticsInput", std::mem::size_of::<OpticsInput>(), 12),
-        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 11),
+        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 12),
     ] {
         let layout = spirv::block_layout(bytes, name).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(layout.size as usize, size, "{name}: size in the SPIR-V vs the host struct");

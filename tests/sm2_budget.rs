@@ -5,7 +5,7 @@
 //! loop of waves_height.comp.
 
 use waterline::gpu::shaders;
-use waterline::method::Method;
+use waterline::method::{Method, Refraction};
 use waterline::shader_analysis::sm2::{self, PS_2_0};
 use waterline::shader_analysis::spirv::{self, ShaderStats};
 
@@ -34,6 +34,19 @@ fn every_method_fits_ps_2_0_as_its_row_says() {
         let module = method.fragment_shader(false);
         let violations = PS_2_0.violations(&stats(&module));
         assert_eq!(violations.is_empty(), method.row().fits_ps_2_0, "{module}: {violations:?}");
+    }
+}
+
+/// Each row of the refraction table says whether DBS's shader with it fits
+/// ps_2_0; the SPIR-V agrees, either way. (With another method the budget
+/// is the two's together: `dbs-iter2`, 72 arithmetic instructions with the
+/// default, fits with `typical`, whose offset reads no s at P.)
+#[test]
+fn every_refraction_fits_ps_2_0_as_its_row_says() {
+    for refraction in Refraction::every() {
+        let module = refraction.fragment_shader(Method::DBS);
+        let violations = PS_2_0.violations(&stats(&module));
+        assert_eq!(violations.is_empty(), refraction.row().fits_ps_2_0, "{module}: {violations:?}");
     }
 }
 

@@ -113,6 +113,7 @@ fn the_animation_output_stays_flat_over_many_frames() {
         fps: (frames - 1).max(1) as f64 / (end - start),
         start,
         scales: Default::default(),
+        refraction: Default::default(),
     };
     // Every tenth of the run, and at least every 500 frames.
     let step = (frames / 10).clamp(1, 500);

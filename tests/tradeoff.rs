@@ -185,6 +185,61 @@ fn tradeoff_measures_the_flicker() {
     );
 }
 
+/// The refraction lookups against the refracted rays traced, over a floor a
+/// metre down seen 20 to 45 degrees below the horizon: there the straight
+/// eye ray's path is half as long again as the refracted ray's, which
+/// `snell` and the march follow. They read the map nearer to where the true
+/// hit shows, attenuate over a path nearer the true one and make a picture
+/// nearer the reference's. `snell`, the default, with DBS is DBS's own
+/// picture.
+#[test]
+fn tradeoff_measures_the_refraction_lookups() {
+    let (stdout, out) = run_scene(
+        "tradeoff-refraction",
+        "tests/data/refraction-floor.toml",
+        &["--frames", "2", "--methods", "dbs", "--reference-rays", "4"],
+    );
+    assert!(stdout.contains("the refraction lookups"), "the table has no refraction section");
+    let json = read_json(&out.join("tradeoff.json"));
+    let figure = |name: &str, key: &str| json["refractions"][name][key].as_f64().unwrap_or(f64::NAN);
+    let summary = |name: &str, key: &str| json["refractions"][name][key]["mean"].as_f64().unwrap_or(f64::NAN);
+    for name in ["bend", "typical", "snell", "snell-reread", "march"] {
+        assert!(summary(name, "lookup_error_px").is_finite(), "{name}: no lookup error");
+        assert!(out.join(format!("refraction-{name}.png")).exists(), "{name}: no underwater picture");
+    }
+    assert!(out.join("refraction-traced.png").exists());
+    // The straight eye ray's path is too long, by about half.
+    assert!(figure("bend", "path_bias") > 0.2, "bend's path bias {}", figure("bend", "path_bias"));
+    for name in ["snell", "snell-reread", "march"] {
+        assert!(
+            summary(name, "path_error") < 0.25 * summary("bend", "path_error"),
+            "{name}'s path error {} against bend's {}",
+            summary(name, "path_error"),
+            summary("bend", "path_error")
+        );
+        assert!(
+            summary(name, "lookup_error_px") < summary("bend", "lookup_error_px"),
+            "{name}'s lookup error {} px against bend's {} px",
+            summary(name, "lookup_error_px"),
+            summary("bend", "lookup_error_px")
+        );
+        assert!(
+            figure(name, "picture_flip_mean") < figure("bend", "picture_flip_mean"),
+            "{name}'s picture FLIP {} against bend's {}",
+            figure(name, "picture_flip_mean"),
+            figure("bend", "picture_flip_mean")
+        );
+    }
+    // The default refraction with DBS is DBS's own picture.
+    let dbs = json["methods"]["dbs"]["picture_flip_mean"].as_f64().unwrap_or(f64::NAN);
+    assert!(
+        (figure("snell", "picture_flip_mean") - dbs).abs() < 1e-9,
+        "snell {} against DBS {dbs}",
+        figure("snell", "picture_flip_mean")
+    );
+    assert_eq!(json["refractions"]["snell"]["shader_model"].as_str(), Some("ps_2_0"));
+}
+
 /// `--methods` measures the methods named, and DBS, which the costs are
 /// reported against; a typical method brings its sweep.
 #[test]
@@ -347,10 +402,14 @@ fn tradeoff_reports_the_screen_space_methods() {
 /// validation) with `args`, into a fresh folder `name`; fails the test if
 /// it fails. Returns what it printed and the folder.
 fn run_post_scene(name: &str, args: &[&str]) -> (String, std::path::PathBuf) {
+    run_scene(name, "tests/data/tradeoff-post.toml", args)
+}
+
+fn run_scene(name: &str, scene: &str, args: &[&str]) -> (String, std::path::PathBuf) {
     let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&out);
     let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-        .args(["tradeoff", "--scene", "tests/data/tradeoff-post.toml", "--warmup", "1", "--validate"])
+        .args(["tradeoff", "--scene", scene, "--warmup", "1", "--validate"])
         .args(args)
         .arg("--out")
         .arg(&out)

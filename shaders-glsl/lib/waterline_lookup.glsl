@@ -515,4 +515,105 @@ vec2 wl_refraction(sampler2D refraction_path, mat4 view_proj, vec4 view_clip, fl
     return wl_clip_to_uv(view_clip + view_proj * vec4((path0 * weight) * (eye_dir + bend), 0.0));
 }
 
+// The typical refraction lookup, as the paper perturbs its refraction map
+// ("change texture coordinates according to the perturbation scheme"): the
+// typical reflection's constant offset, uv0 + k N'.xz, at P's coordinate in
+// the main view. The attenuation then reads s where it lands.
+vec2 wl_refraction_typical(vec4 view_clip, vec3 wave_normal, vec2 k) {
+    return wl_clip_to_uv(view_clip) + k * wave_normal.xz;
+}
+
+// The steepest descent the refracted-ray lookups allow: a wave facing away
+// from the eye can turn T' up to the horizontal, where a path to a depth
+// would be unbounded. Air to water bends every other ray to at least 0.66.
+const float WL_MIN_DESCENT = 0.05;
+
+// T' = refract(E, N', 1/n), held at least WL_MIN_DESCENT downwards.
+vec3 wl_refracted_down(vec3 eye_dir, vec3 wave_normal, float inverse_ior) {
+    vec3 t = refract(eye_dir, wave_normal, inverse_ior);
+    t.y = min(t.y, -WL_MIN_DESCENT);
+    return t;
+}
+
+// The depth below the plane of the underwater point that the refraction
+// map shows with path s at the coordinate of the eye-relative point q: the
+// eye ray through q descends at -normalize(q).y.
+float wl_depth_of_path(vec3 q, float s) {
+    return s * max(-normalize(q).y, 0.0);
+}
+
+// The refraction lookup along the true refracted ray T' (Snell's law with
+// N'), distance-based as DBS is for the reflection: the geometry under P is
+// taken as a floor at the depth the map shows behind P, then, rereads
+// times, at the depth it shows where the last point lands. Returns
+// (uv, path): the coordinate into the refraction map, and the path length
+// along T' that the attenuation uses, not the straight eye ray's.
+//   refraction_path  the refraction map through a NEAREST sampler
+//   surface_point    P, eye-relative
+//   rereads          0 or more, a constant (each one dependent read more;
+//                    with WL_UNROLL the loop unrolls)
+//   the others as for wl_refraction
+vec3 wl_refraction_snell(sampler2D refraction_path, mat4 view_proj, vec4 view_clip, float weight, vec3 surface_point,
+                         vec3 eye_dir, vec3 wave_normal, float inverse_ior, int rereads) {
+    vec3 refract_dir = wl_refracted_down(eye_dir, wave_normal, inverse_ior);
+    // The clip position of P + t T' is P's plus t times T''s, projected once.
+    vec4 clip_step = view_proj * vec4(weight * refract_dir, 0.0);
+    // Behind P itself the eye ray is E (below the horizon, as the water
+    // is): the depth is s (-E.y), and t = depth / -T'.y.
+    float t = texture(refraction_path, wl_clip_to_uv(view_clip)).a * (eye_dir.y / refract_dir.y);
+    vec2 uv = wl_clip_to_uv(view_clip + t * clip_step);
+    WL_UNROLL for (int i = 0; i < rereads; ++i) {
+        t = wl_depth_of_path(surface_point + t * refract_dir, texture(refraction_path, uv).a) / -refract_dir.y;
+        uv = wl_clip_to_uv(view_clip + t * clip_step);
+    }
+    return vec3(uv, t);
+}
+
+// The refraction march: the first crossing along T' of what the refraction
+// map shows, g(t) = s at uv(P + t T') minus the point's own path beyond the
+// plane along its eye ray (positive in front of the geometry), by steps
+// geometric from sky / 10^4 to sky, bisections of the bracket in log t and
+// a secant step, as wl_reflection_secant searches the reflection map.
+// Without a crossing the Snell lookup's floor stands. Returns (uv, path)
+// as wl_refraction_snell. linear_steps >= 1, refine_steps >= 0: constants.
+vec3 wl_refraction_march(sampler2D refraction_path, mat4 view_proj, vec4 view_clip, float weight, vec3 surface_point,
+                         vec3 eye_dir, vec3 wave_normal, float inverse_ior, float water_height, float sky,
+                         int linear_steps, int refine_steps) {
+    vec3 refract_dir = wl_refracted_down(eye_dir, wave_normal, inverse_ior);
+    vec4 clip_step = view_proj * vec4(weight * refract_dir, 0.0);
+    float t0 = 0.0;
+    float g0 = texture(refraction_path, wl_clip_to_uv(view_clip)).a;
+    float t1 = sky;
+    float g1 = -1.0;
+    bool found = false;
+    float ratio = pow(1.0e4, 1.0 / float(linear_steps));
+    float t = sky * 1.0e-4;
+    for (int i = 0; i < linear_steps; ++i) {
+        vec3 q = surface_point + t * refract_dir;
+        vec2 uv = wl_clip_to_uv(view_clip + t * clip_step);
+        float g = texture(refraction_path, uv).a - wl_distance_beyond_plane(q, water_height);
+        bool crossing = !found && g < 0.0;
+        t1 = crossing ? t : t1;
+        g1 = crossing ? g : g1;
+        found = found || crossing;
+        t0 = found ? t0 : t;
+        g0 = found ? g0 : g;
+        t *= ratio;
+    }
+    for (int i = 0; i < refine_steps; ++i) {
+        float tm = t0 > 0.0 ? sqrt(t0 * t1) : 0.5 * t1;
+        vec3 q = surface_point + tm * refract_dir;
+        vec2 uv = wl_clip_to_uv(view_clip + tm * clip_step);
+        float gm = texture(refraction_path, uv).a - wl_distance_beyond_plane(q, water_height);
+        bool before = gm > 0.0;
+        t0 = before ? tm : t0;
+        g0 = before ? gm : g0;
+        t1 = before ? t1 : tm;
+        g1 = before ? g1 : gm;
+    }
+    float floor_t = wl_depth_of_path(surface_point, texture(refraction_path, wl_clip_to_uv(view_clip)).a) / -refract_dir.y;
+    float t_hit = found ? wl_secant_step(t0, g0, t1, g1, sky) : floor_t;
+    return vec3(wl_clip_to_uv(view_clip + t_hit * clip_step), t_hit);
+}
+
 #endif  // WL_LOOKUP_GLSL

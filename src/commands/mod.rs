@@ -12,7 +12,7 @@ use clap::{Args, Parser, Subcommand};
 use waterline::gpu::{Gpu, GpuOptions};
 use waterline::scene::Scene;
 use waterline::views::MapScales;
-use waterline::{Error, Method, Result};
+use waterline::{Error, Method, Refraction, Result};
 
 #[derive(Parser)]
 #[command(
@@ -65,6 +65,17 @@ fn method_help() -> String {
     format!("Reflection lookup, one of: {}", waterline::method::Method::names())
 }
 
+/// The refraction lookups `--refraction` takes.
+fn refraction_help() -> String {
+    format!("Refraction lookup, one of: {}", Refraction::names())
+}
+
+/// The same, one line a lookup with what it does (`--help`).
+fn refraction_long_help() -> String {
+    let lines: Vec<String> = Refraction::every().map(|r| format!("  {:<10} {}", r.name(), r.row().summary)).collect();
+    format!("Refraction lookup, one of:\n{}", lines.join("\n"))
+}
+
 /// The same, one line a method with what it does (`--help`).
 fn method_long_help() -> String {
     let lines: Vec<String> =
@@ -105,6 +116,8 @@ pub enum Command {
         /// Also write the intermediate targets as PNGs into DIR.
         #[arg(long, value_name = "DIR")]
         layers: Option<PathBuf>,
+        #[arg(long, default_value = "snell", help = refraction_help(), long_help = refraction_long_help())]
+        refraction: Refraction,
         #[command(flatten)]
         maps: MapArgs,
         #[command(flatten)]
@@ -187,6 +200,11 @@ pub enum Command {
         /// water against the reference's, and its band's sky-object flips.
         #[arg(long, value_name = "K", default_value_t = 0)]
         flicker: usize,
+        /// The refraction lookups to measure against the refracted rays
+        /// traced, each with DBS's reflection (comma-separated; default
+        /// every one).
+        #[arg(long, value_delimiter = ',', value_name = "R1,R2,...")]
+        refractions: Vec<Refraction>,
         /// Measure every method at each of these reflection-map scales
         /// (comma-separated, e.g. 0.25,0.5,1; each into scale-<s>/), time
         /// them side by side, and plot the Pareto front over method x scale

@@ -6,14 +6,14 @@ use waterline::frame::Frame;
 use waterline::output;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::views::MapScales;
-use waterline::{Error, Method, Result};
+use waterline::{Error, Method, Refraction, Result};
 
 use super::{load_scene, open_gpu, GpuArgs};
 
 #[allow(clippy::too_many_arguments)]
 pub fn animate(
     scene_path: &Path,
-    methods: Vec<Method>,
+    (methods, refraction): (Vec<Method>, Refraction),
     out: &Path,
     size: Option<[u32; 2]>,
     time: Option<f64>,
@@ -37,9 +37,16 @@ pub fn animate(
         return Err(Error::InvalidParameter(format!("--out {}: exists and is not a folder", out.display())));
     }
     // What needs no device is checked before one is opened.
-    animation::check(&AnimationOptions { methods: methods.clone(), frames, fps, start: time.unwrap_or(0.0), scales })?;
+    animation::check(&AnimationOptions {
+        methods: methods.clone(),
+        frames,
+        fps,
+        start: time.unwrap_or(0.0),
+        scales,
+        refraction,
+    })?;
     let (scene, start) = load_scene(scene_path, size, time)?;
-    let options = AnimationOptions { methods, frames, fps, start, scales };
+    let options = AnimationOptions { methods, frames, fps, start, scales, refraction };
     animation::check(&options)?;
     let gpu = open_gpu(gpu_args)?;
     let mut staged = output::Staged::protecting(&scene.inputs());
@@ -72,7 +79,7 @@ pub fn animate(
 #[allow(clippy::too_many_arguments)]
 pub fn render(
     scene_path: &Path,
-    methods: Vec<Method>,
+    (methods, refraction): (Vec<Method>, Refraction),
     out: &Path,
     size: Option<[u32; 2]>,
     time: Option<f64>,
@@ -105,7 +112,8 @@ pub fn render(
     let mut pictures = Vec::new();
     let mut stats = None;
     for &method in &methods {
-        stats = Some(renderer.render(&gpu, &Frame::at(&scene, method, time as f32))?);
+        let frame = Frame::at(&scene, method, time as f32).with_refraction(refraction);
+        stats = Some(renderer.render(&gpu, &frame)?);
         let colour = renderer.read_colour(&gpu)?;
         colour.check_finite()?;
         pictures.push(output::colour_image(&colour));

@@ -45,6 +45,14 @@ pub struct ReferenceFrame<'a> {
     pub inverse_tile: f32,
 }
 
+/// What a refracted ray met (`ReferenceFrame::refracted`).
+pub struct Refracted {
+    /// The underwater radiance, attenuated over the true path.
+    pub radiance: Vec3,
+    /// The eye-relative point it met and the path length to it.
+    pub hit: Option<(DVec3, f64)>,
+}
+
 /// What every ray of a pixel saw first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Seen {
@@ -142,12 +150,39 @@ impl ReferenceFrame<'_> {
         }
     }
 
+    /// The wave normal N' at the water point P (eye-relative), read from the
+    /// normal map as the GPU filters it.
+    pub fn wave_normal_at(&self, point: DVec3) -> Vec3 {
+        let wave_uv = self.wave_origin + Vec2::new(point.x as f32, point.z as f32) * self.inverse_tile;
+        self.normals.bilinear(wave_uv, true).truncate().normalize()
+    }
+
+    /// What the refracted ray T' = refract(E, N', 1/n) from the water point
+    /// P meets: the underwater radiance, which the fog equation attenuates
+    /// over the true path length (deep water's colour where T' meets
+    /// nothing), and the hit's eye-relative point and path length.
+    pub fn refracted(&self, point: DVec3, eye_dir: Vec3, wave_normal: Vec3) -> Refracted {
+        let scene = self.scene;
+        let ior = scene.water.ior as f32;
+        let refract_dir = optics::refract(eye_dir, wave_normal, 1.0 / ior).normalize().as_dvec3();
+        let deep = scene.water.colour;
+        match self.tracer.trace(point + refract_dir * 1e-6, refract_dir, self.views.sky_distance as f64) {
+            Some(hit) => {
+                let transmitted = (-scene.water.density * hit.distance).exp() as f32;
+                Refracted {
+                    radiance: deep.lerp(self.tracer.shade(scene, &hit), transmitted),
+                    hit: Some((point + refract_dir * hit.distance, hit.distance)),
+                }
+            }
+            None => Refracted { radiance: deep, hit: None },
+        }
+    }
+
     /// The water's radiance at P (eye-relative) seen along the unit eye
     /// direction `eye_dir`, and the reflected radiance alone.
     fn water(&self, point: DVec3, eye_dir: DVec3) -> (Vec3, Vec3) {
         let scene = self.scene;
-        let wave_uv = self.wave_origin + Vec2::new(point.x as f32, point.z as f32) * self.inverse_tile;
-        let wave_normal = self.normals.bilinear(wave_uv, true).truncate().normalize();
+        let wave_normal = self.wave_normal_at(point);
         let e = eye_dir.as_vec3();
         let mut reflect_dir = optics::reflect(e, wave_normal);
         // A reflected ray that points into the water meets the surface again
@@ -157,32 +192,26 @@ impl ReferenceFrame<'_> {
         reflect_dir.y = reflect_dir.y.abs().max(1e-6);
         let reflect_dir = reflect_dir.normalize().as_dvec3();
         let reflected = self.above_water(point + reflect_dir * 1e-6, reflect_dir);
-
-        let ior = scene.water.ior as f32;
-        let refract_dir = optics::refract(e, wave_normal, 1.0 / ior).normalize().as_dvec3();
-        let deep = scene.water.colour;
-        let underwater =
-            match self.tracer.trace(point + refract_dir * 1e-6, refract_dir, self.views.sky_distance as f64) {
-                Some(hit) => {
-                    // The fog equation over the true underwater path length s.
-                    let transmitted = (-scene.water.density * hit.distance).exp() as f32;
-                    deep.lerp(self.tracer.shade(scene, &hit), transmitted)
-                }
-                None => deep,
-            };
+        let underwater = self.refracted(point, e, wave_normal).radiance;
         let cos_alpha = (-e).dot(wave_normal).clamp(0.0, 1.0);
-        let reflectance = optics::fresnel_reflectance(cos_alpha, optics::AIR_IOR, ior);
+        let reflectance = optics::fresnel_reflectance(cos_alpha, optics::AIR_IOR, scene.water.ior as f32);
         (reflected * reflectance + underwater * (1.0 - reflectance), reflected)
+    }
+
+    /// The eye-relative unit direction of the ray through the output
+    /// position `pixel` (in pixels from the top left).
+    pub fn eye_direction(&self, inverse_view_proj: glam::Mat4, pixel: Vec2) -> DVec3 {
+        let size = self.views.output_size;
+        let ndc = Vec2::new(pixel.x / size.width as f32, pixel.y / size.height as f32) * 2.0 - 1.0;
+        let near = inverse_view_proj * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
+        (near.truncate() / near.w).as_dvec3().normalize()
     }
 
     /// One ray through the main view at the output position `pixel`
     /// (in pixels from the top left): its radiance, what it saw first, and
     /// where that is water, the reflected radiance alone.
     fn ray(&self, inverse_view_proj: glam::Mat4, pixel: Vec2) -> (Vec3, Seen, Option<Vec3>) {
-        let size = self.views.output_size;
-        let ndc = Vec2::new(pixel.x / size.width as f32, pixel.y / size.height as f32) * 2.0 - 1.0;
-        let near = inverse_view_proj * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
-        let dir = (near.truncate() / near.w).as_dvec3().normalize();
+        let dir = self.eye_direction(inverse_view_proj, pixel);
         let h = self.views.water_height as f64;
         let water_t = if dir.y < 0.0 { h / dir.y } else { f64::INFINITY };
         let max = (self.views.sky_distance as f64).min(water_t);

@@ -103,6 +103,10 @@ pub struct FrameInputs {
     /// Whether the frame moves an object its reflection map shows (the
     /// march then also reads `moved_box`).
     pub moved: bool,
+    /// The frame's refraction lookup (which water pipeline it draws with).
+    pub refraction: crate::method::Refraction,
+    /// Whether the analysis output writes what the refraction lookup used.
+    pub analyse_refraction: bool,
 }
 
 fn v4(v: glam::Vec3, w: f32) -> [f32; 4] {
@@ -200,6 +204,8 @@ impl FrameInputs {
             main_draws,
             water_visible: water_rows.is_some(),
             moved: moved_count > 0,
+            refraction: frame.lookup.refraction,
+            analyse_refraction: frame.lookup.analyse_refraction,
         }
     }
 

@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::{image, shaders, Gpu, Image, Owned};
-use crate::method::{Method, Shading};
+use crate::method::{Method, Refraction, Shading};
 use crate::passes::frame::MARCH_CONSTANTS;
 use crate::shader_analysis::spirv;
 
@@ -30,11 +30,22 @@ pub struct WaterInputs<'a> {
     pub opaque_depth: &'a Image,
 }
 
+/// What a water draw writes: the shaded water, or into the analysis image
+/// what the reflection lookup used, or what the refraction lookup used.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum WaterOutput {
+    Shade,
+    ReflectionAnalysis,
+    RefractionAnalysis,
+}
+
 /// Fields are declared in the order they are destroyed: dependents first.
 /// Fields named `_x` are held only to be freed with the pass.
 pub struct WaterPass {
-    /// Each (method, analysis, reads moved boxes) made so far.
-    pipelines: HashMap<(Method, bool, bool), Owned<vk::Pipeline>>,
+    /// Each (method, refraction, output, reads moved boxes) made so far (the
+    /// reflection analysis reads no refraction: its key has the default;
+    /// the refraction analysis is DBS's: its key has DBS).
+    pipelines: HashMap<(Method, Refraction, WaterOutput, bool), Owned<vk::Pipeline>>,
     /// The benchmark's floor: the water drawn with a constant colour.
     floor: Option<Owned<vk::Pipeline>>,
     layout: Owned<vk::PipelineLayout>,
@@ -147,11 +158,20 @@ impl WaterPass {
         })
     }
 
-    /// Makes the pipeline of `method` (and its analysis variant when the
-    /// renderer has the analysis output) unless it was made before; with
+    /// Makes the pipeline of `method` with `refraction` (and its analysis
+    /// variant when the renderer has the analysis output) unless it was
+    /// made before (the analysis variant of the refraction lookup with
+    /// `analyse_refraction`, of the reflection lookup otherwise); with
     /// `moved`, the variant that also reads the boxes around objects a
     /// frame moved (the same as the other for a method without boxes).
-    pub fn prepare(&mut self, gpu: &Gpu, method: Method, moved: bool) -> Result<()> {
+    pub fn prepare(
+        &mut self,
+        gpu: &Gpu,
+        method: Method,
+        refraction: Refraction,
+        analyse_refraction: bool,
+        moved: bool,
+    ) -> Result<()> {
         // The main view keeps the nearest surface (reverse Z), and its depth
         // test passes at equal depth so that a repeated draw (`bench
         // --water-repeats`) shades again rather than failing it; the water
@@ -161,28 +181,41 @@ impl WaterPass {
         // the main pass's depth: the water shows where its own depth is at
         // least what the main pass kept (for the screen-space methods,
         // whose water writes no depth, the opaque scene's: the same pixels).
-        let mut variants = vec![(false, self.main_pass)];
+        let mut variants = vec![(WaterOutput::Shade, self.main_pass)];
         if let Some(analysis) = self.analysis_pass {
-            variants.push((true, analysis));
+            let output =
+                if analyse_refraction { WaterOutput::RefractionAnalysis } else { WaterOutput::ReflectionAnalysis };
+            variants.push((output, analysis));
         }
-        for (analysis, render_pass) in variants {
-            let module = method.fragment_shader(analysis);
+        for (output, render_pass) in variants {
+            let (method, refraction) = variant_key(method, refraction, output);
+            let analysis = output != WaterOutput::Shade;
+            let module = match output {
+                WaterOutput::Shade => refraction.fragment_shader(method),
+                WaterOutput::ReflectionAnalysis => method.fragment_shader(true),
+                WaterOutput::RefractionAnalysis => refraction.analysis_shader(),
+            };
             // Only the modules that declare the boxes are given them, and
             // only they have a variant for frames that move objects.
             let bytes = shaders::spirv(&module)
                 .ok_or_else(|| Error::Unsupported(format!("no compiled shader module named {module}")))?;
             let declares_boxes = !spirv::specialization_ids(bytes)?.is_empty();
-            let key = (method, analysis, moved && declares_boxes);
+            let key = (method, refraction, output, moved && declares_boxes);
             if self.pipelines.contains_key(&key) {
                 continue;
             }
             let name = format!(
-                "water {method}{}{} pipeline",
-                if analysis { " analysis" } else { "" },
-                if key.2 { " (moved objects)" } else { "" }
+                "water {method}{}{}{} pipeline",
+                if refraction == Refraction::default() { String::new() } else { format!(" ({refraction} refraction)") },
+                match output {
+                    WaterOutput::Shade => "",
+                    WaterOutput::ReflectionAnalysis => " analysis",
+                    WaterOutput::RefractionAnalysis => " refraction analysis",
+                },
+                if key.3 { " (moved objects)" } else { "" }
             );
             let mut constants = self.fixed_boxes.to_vec();
-            constants.push(if key.2 { 1.0 } else { 0.0 });
+            constants.push(if key.3 { 1.0 } else { 0.0 });
             let pipeline = pipeline::graphics_pipeline(
                 gpu,
                 &GraphicsPipelineDesc {
@@ -208,7 +241,7 @@ impl WaterPass {
 
     /// The methods whose pipelines have been made.
     pub fn prepared(&self) -> Vec<Method> {
-        let mut methods: Vec<Method> = self.pipelines.keys().map(|&(m, _, _)| m).collect();
+        let mut methods: Vec<Method> = self.pipelines.keys().map(|&(m, _, _, _)| m).collect();
         methods.sort();
         methods.dedup();
         methods
@@ -225,16 +258,19 @@ impl WaterPass {
         geometry: &SceneGeometry,
         water_visible: bool,
         shading: Shading,
-        analysis: bool,
+        refraction: Refraction,
+        output: WaterOutput,
         moved: bool,
         repeats: u32,
     ) {
         let pipeline = match shading {
-            Shading::Lookup(method) => self
-                .pipelines
-                .get(&(method, analysis, moved))
-                .or_else(|| self.pipelines.get(&(method, analysis, false)))
-                .map(|p| p.raw()),
+            Shading::Lookup(method) => {
+                let (method, refraction) = variant_key(method, refraction, output);
+                self.pipelines
+                    .get(&(method, refraction, output, moved))
+                    .or_else(|| self.pipelines.get(&(method, refraction, output, false)))
+                    .map(|p| p.raw())
+            }
             Shading::Floor => self.floor.as_ref().map(|p| p.raw()),
         };
         let Some(pipeline) = pipeline.filter(|_| water_visible) else { return };
@@ -247,5 +283,16 @@ impl WaterPass {
         for _ in 0..repeats {
             geometry.draw_water(gpu, cmd);
         }
+    }
+}
+
+/// The method and refraction a pipeline of `output` is made of: the
+/// reflection analysis reads no refraction, and the refraction analysis is
+/// DBS's shader whatever the frame's reflection method.
+fn variant_key(method: Method, refraction: Refraction, output: WaterOutput) -> (Method, Refraction) {
+    match output {
+        WaterOutput::Shade => (method, refraction),
+        WaterOutput::ReflectionAnalysis => (method, Refraction::default()),
+        WaterOutput::RefractionAnalysis => (Method::DBS, refraction),
     }
 }

@@ -153,9 +153,14 @@ pub fn water_variants() -> Result<Vec<VariantBudget>> {
 
 /// The table of [`water_variants`]: one line a variant with its counts and
 /// whether it fits ps_2_0, and if not, why. A dependent depth of "loop" is a
-/// read that feeds its own coordinate round a loop.
+/// read that feeds its own coordinate round a loop. Of the methods with a
+/// refraction lookup other than the default, DBS's alone are listed.
 pub fn report() -> Result<String> {
-    Ok(table(&water_variants()?))
+    let variants: Vec<VariantBudget> = water_variants()?
+        .into_iter()
+        .filter(|v| !v.module.contains("_refraction_") || v.module.starts_with("water_dbs_refraction_"))
+        .collect();
+    Ok(table(&variants))
 }
 
 fn table(variants: &[VariantBudget]) -> String {

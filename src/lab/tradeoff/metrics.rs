@@ -110,7 +110,7 @@ impl Tally {
     }
 }
 
-fn summary(values: &[f64]) -> ErrorSummary {
+pub(super) fn summary(values: &[f64]) -> ErrorSummary {
     let mut sorted = values.to_vec();
     sorted.sort_by(f64::total_cmp);
     ErrorSummary {
@@ -148,7 +148,7 @@ impl PictureError {
         result
     }
 
-    fn add(&mut self, other: &PictureError) {
+    pub(super) fn add(&mut self, other: &PictureError) {
         self.sum += other.sum;
         self.count += other.count;
         if self.bins.is_empty() {

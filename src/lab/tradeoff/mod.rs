@@ -21,7 +21,7 @@ use super::stats::Ratio;
 use crate::error::{Error, Result};
 use crate::frame::{Frame, Lookup, DEFAULT_GLOBAL_DISTANCE};
 use crate::gpu::Gpu;
-use crate::method::{LookupParameter, Method, Shading};
+use crate::method::{LookupParameter, Method, Refraction, Shading};
 use crate::output;
 use crate::renderer::{Renderer, RendererOptions};
 use crate::scene::Scene;
@@ -29,6 +29,7 @@ use crate::views::MapScales;
 
 mod flicker;
 mod metrics;
+mod refraction;
 mod report;
 pub mod scales;
 mod truth;
@@ -37,6 +38,7 @@ use super::reference;
 use flicker::Flicker;
 pub use flicker::FLICKER_STEP_S;
 use metrics::{flip_over, method_errors, rate, PictureError, Tally};
+pub use refraction::RefractionFigures;
 pub use report::write_report;
 use truth::{TracedFrame, Truth};
 
@@ -71,6 +73,9 @@ pub struct TradeoffOptions {
     /// Frames after each viewpoint's (`FLICKER_STEP_S` apart) over which the
     /// frame-to-frame change is measured; 0: none.
     pub flicker_frames: usize,
+    /// The refraction lookups measured against the truth (with DBS's
+    /// reflection); by default every one.
+    pub refractions: Vec<Refraction>,
 }
 
 impl TradeoffOptions {
@@ -89,6 +94,7 @@ impl TradeoffOptions {
             scales: MapScales::default(),
             reference_rays: reference::DEFAULT_RAYS,
             flicker_frames: 0,
+            refractions: Refraction::every().collect(),
         }
     }
 
@@ -276,6 +282,8 @@ pub struct TradeoffReport {
     pub viewpoints: Vec<Viewpoint>,
     /// Per method over the viewpoints: mean and worst.
     pub path: BTreeMap<String, PathFigures>,
+    /// Per refraction lookup, with DBS's reflection, over every viewpoint.
+    pub refractions: BTreeMap<String, RefractionFigures>,
 }
 
 /// Runs the trade-off measurement of every method on `scene`: at one
@@ -355,6 +363,7 @@ pub fn run(
         measured.push(measure(gpu, scene, &mut renderer, &context, time, (&dir, staged))?);
     }
     progress.finish_and_clear();
+    let refractions = refraction_figures(gpu, &mut renderer, options, &mut measured)?;
 
     // The figures over every viewpoint's pixels together.
     let first = &measured[0];
@@ -405,6 +414,7 @@ pub fn run(
         );
     }
     let (viewpoints, path) = if measured.len() > 1 { along_path(&measured) } else { (Vec::new(), BTreeMap::new()) };
+
     let sum = |f: &dyn Fn(&Measured) -> usize| measured.iter().map(f).sum::<usize>();
     Ok(TradeoffReport {
         scene: scene.name.clone(),
@@ -431,7 +441,34 @@ pub fn run(
         methods,
         viewpoints,
         path,
+        refractions,
     })
+}
+
+/// Each refraction lookup's errors pooled over the viewpoints, and its
+/// water pass timed against `bend`'s at the first viewpoint.
+fn refraction_figures(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    options: &TradeoffOptions,
+    measured: &mut [Measured],
+) -> Result<BTreeMap<String, RefractionFigures>> {
+    let mut figures = BTreeMap::new();
+    if options.refractions.is_empty() {
+        return Ok(figures);
+    }
+    let ratios = refraction::timing(gpu, renderer, &measured[0].frame, &options.refractions, options.frames)?;
+    let budgets = crate::shader_analysis::sm2::water_variants()?;
+    for (n, (&r, ratio)) in options.refractions.iter().zip(ratios).enumerate() {
+        let mut pooled = refraction::RefractionTally::default();
+        for m in measured.iter_mut() {
+            pooled.add(std::mem::take(&mut m.refractions[n].1));
+        }
+        let module = r.fragment_shader(Method::DBS);
+        let verdict = budgets.iter().find(|b| b.module == module).map(|b| b.verdict().to_string());
+        figures.insert(r.name().to_string(), pooled.figures(ratio, verdict.unwrap_or_else(|| "unknown".into())));
+    }
+    Ok(figures)
 }
 
 /// Each viewpoint's figures, and per method the mean over the viewpoints
@@ -538,6 +575,10 @@ struct Measured {
     reference_flicker: [Flicker; 2],
     /// Per measured variant: its name, method, typical constant, and counts.
     tallies: Vec<(String, Method, Option<f64>, Tally)>,
+    /// Per refraction lookup measured, its errors.
+    refractions: Vec<(Refraction, refraction::RefractionTally)>,
+    /// The viewpoint's frame (with DBS).
+    frame: Frame,
 }
 
 /// What every viewpoint's measurement shares.
@@ -587,7 +628,13 @@ fn measure(
     let entries = variants(scene, options);
     let render_variant = |renderer: &mut Renderer, frame: &Frame, method: Method, k: Option<f64>| -> Result<_> {
         let typical_k = k.unwrap_or(scene.water.typical_k);
-        let lookup = Lookup { shading: Shading::Lookup(method), typical_k, global_distance };
+        let lookup = Lookup {
+            shading: Shading::Lookup(method),
+            typical_k,
+            global_distance,
+            refraction: Default::default(),
+            analyse_refraction: false,
+        };
         renderer.render(gpu, &Frame { lookup, ..frame.clone() })?;
         let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
         analysis.check_finite()?;
@@ -617,6 +664,17 @@ fn measure(
         let [picture, centre] = pictures;
         staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
         tallies.push((name, method, k, Tally::of(&errors, flip_mean, pixels.len(), [picture, centre, reflection])));
+    }
+    // The refraction lookups, each with DBS's reflection.
+    let mut refractions = Vec::new();
+    if !options.refractions.is_empty() {
+        let truths = refraction::truths(&base, scene);
+        let traced = refraction::truth_image(&base, &truths);
+        for &r in &options.refractions {
+            let tally = refraction::measure(gpu, scene, renderer, &base, (&truths, &traced), r, (out, staged))?;
+            refractions.push((r, tally));
+        }
+        staged.png(&out.join("refraction-traced.png"), &traced)?;
     }
     staged.png(&out.join("truth-reflection.png"), &truth_image)?;
     staged.png(&out.join("reference.png"), &base.reference)?;
@@ -655,6 +713,8 @@ fn measure(
         below_horizon_pixels: below_horizon,
         reference_flicker,
         tallies,
+        refractions,
+        frame: base.frame.clone(),
     })
 }
 

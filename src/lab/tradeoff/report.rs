@@ -121,6 +121,40 @@ impl TradeoffReport {
                 );
             }
         }
+        if !self.refractions.is_empty() {
+            s += "\nthe refraction lookups, with DBS's reflection, against the refracted rays traced: lookup error (output px, where T' meets geometry), the path attenuated over against the true one, the underwater colour's FLIP and the picture's\n";
+            s += &format!(
+                "{:<10} {:>8} {:>8} {:>11} {:>10} {:>11} {:>13} {:>12} {:>16} {:>8}\n",
+                "refraction",
+                "px mean",
+                "px p95",
+                "path error",
+                "path bias",
+                "colour FLIP",
+                "picture FLIP",
+                "picture p95",
+                "water x bend",
+                "model"
+            );
+            for (name, r) in &self.refractions {
+                s += &format!(
+                    "{:<10} {:>8.2} {:>8.2} {:>11} {:>10} {:>11.4} {:>13.4} {:>12.3} {:>16} {:>8}\n",
+                    name,
+                    r.lookup_error_px.mean,
+                    r.lookup_error_px.p95,
+                    percent(r.path_error.mean, 1),
+                    percent(r.path_bias, 1),
+                    r.refraction_flip_mean,
+                    r.picture_flip_mean,
+                    r.picture_flip_p95,
+                    format!(
+                        "{:.3} [{:.3}, {:.3}]",
+                        r.water_ratio_to_bend.median, r.water_ratio_to_bend.ci95_low, r.water_ratio_to_bend.ci95_high
+                    ),
+                    r.shader_model
+                );
+            }
+        }
         if !self.path.is_empty() {
             s += &format!(
                 "\nalong the path, {} viewpoints from t = {:.2} s to {:.2} s: per viewpoint, the mean lookup error (px) and FLIP; their mean and the worst viewpoint\n",

@@ -42,6 +42,10 @@ pub(super) struct MapFrame<'a> {
     pub(super) inverse_tile: f32,
 }
 
+/// A distance in the map within 0.1 % of d_sky reads as the sky (the
+/// shaders' `wl_is_sky`).
+const SKY_SHOWN: f32 = 0.999;
+
 pub(super) fn inside(uv: Vec2) -> bool {
     (0.0..=1.0).contains(&uv.x) && (0.0..=1.0).contains(&uv.y)
 }
@@ -123,10 +127,22 @@ impl MapFrame<'_> {
                 Truth { uv: shown.then_some(uv), hit: Some(hit), colour, surface_point, reflect_dir }
             }
             None => {
+                // R' meets the sky: the map shows it in R''s direction, unless
+                // something the eye sees in that direction stands there (R'
+                // from P passes beside or over it). Then no texel shows the
+                // right answer: the truth is not in the map, and its colour is
+                // the sky traced. (Counted as shown, it scored DBS right where
+                // it reads that object, and the paper's iteration wrong where
+                // it reads the sky.)
                 let m = optics::mirror_direction(reflect_dir.as_vec3());
                 let uv = optics::clip_to_uv(self.views.reflection_view_proj * m.extend(0.0));
-                let colour = if inside(uv) { self.reflection.bilinear(uv, false).truncate() } else { Vec3::ZERO };
-                Truth { uv: inside(uv).then_some(uv), hit: None, colour, surface_point, reflect_dir }
+                let shown = inside(uv) && self.reflection.nearest(uv).w >= SKY_SHOWN * self.views.sky_distance;
+                let colour = if shown {
+                    self.reflection.bilinear(uv, false).truncate()
+                } else {
+                    crate::lab::reference::sky_radiance(scene, reflect_dir.as_vec3())
+                };
+                Truth { uv: shown.then_some(uv), hit: None, colour, surface_point, reflect_dir }
             }
         };
         Some(truth)
@@ -141,6 +157,7 @@ pub(super) struct TracedFrame {
     pub(super) frame: Frame,
     pub(super) views: Views,
     pub(super) reflection: FloatImage,
+    pub(super) refraction: FloatImage,
     pub(super) normals: FloatImage,
     pub(super) wave_origin: Vec2,
     pub(super) inverse_tile: f32,
@@ -170,9 +187,11 @@ impl TracedFrame {
     ) -> Result<TracedFrame> {
         renderer.render(gpu, &frame)?;
         let reflection = renderer.read_reflection_map(gpu)?;
+        let refraction = renderer.read_refraction_map(gpu)?;
         let normals = renderer.read_normal_map(gpu)?;
         let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
         reflection.check_finite()?;
+        refraction.check_finite()?;
         normals.check_finite()?;
         let views = renderer.views().clone();
         let placements = place_objects(scene, &frame.transforms)?;
@@ -187,6 +206,7 @@ impl TracedFrame {
             frame,
             views,
             reflection,
+            refraction,
             normals,
             wave_origin: Vec2::new(u.water_grid[2], u.water_grid[3]),
             inverse_tile: u.wave_params[0],
@@ -203,14 +223,7 @@ impl TracedFrame {
         // The whole picture: supersampled, and with one ray through each
         // pixel's centre as the renderer samples it, which shares the
         // renderer's aliasing of the waves and so isolates the optics.
-        let whole = ReferenceFrame {
-            scene,
-            tracer: &traced.tracer,
-            views: &traced.views,
-            normals: &traced.normals,
-            wave_origin: traced.wave_origin,
-            inverse_tile: traced.inverse_tile,
-        };
+        let whole = traced.whole(scene);
         let supersampled = whole.render(rays, progress);
         let centre = whole.render(1, progress).image();
         traced.truths = truths;
@@ -218,6 +231,18 @@ impl TracedFrame {
         traced.reflection_traced = supersampled.reflection_image();
         traced.centre = centre;
         Ok(traced)
+    }
+
+    /// The whole frame's tracer (`lab::reference`) of this frame.
+    pub(super) fn whole<'a>(&'a self, scene: &'a Scene) -> ReferenceFrame<'a> {
+        ReferenceFrame {
+            scene,
+            tracer: &self.tracer,
+            views: &self.views,
+            normals: &self.normals,
+            wave_origin: self.wave_origin,
+            inverse_tile: self.inverse_tile,
+        }
     }
 
     pub(super) fn map_frame(&self) -> MapFrame<'_> {
