@@ -72,7 +72,7 @@ fn refraction_help() -> String {
 
 /// The same, one line a lookup with what it does (`--help`).
 fn refraction_long_help() -> String {
-    let lines: Vec<String> = Refraction::every().map(|r| format!("  {:<10} {}", r.name(), r.row().summary)).collect();
+    let lines: Vec<String> = Refraction::every().map(|r| format!("  {:<13} {}", r.name(), r.row().summary)).collect();
     format!("Refraction lookup, one of:\n{}", lines.join("\n"))
 }
 
