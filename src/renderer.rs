@@ -23,7 +23,7 @@ use crate::passes::screen_space::ScreenSpacePass;
 use crate::passes::shared::{SharedResources, FRAMES_IN_FLIGHT};
 use crate::passes::sky::SkyPass;
 use crate::passes::targets::{RenderTarget, RenderTargetDesc};
-use crate::passes::water::{WaterInputs, WaterOutput, WaterPass};
+use crate::passes::water::{WaterInputs, WaterPass};
 use crate::passes::waves::WavesPass;
 use crate::scene::Scene;
 use crate::views::{MapLayout, MapScales, Views};
@@ -488,18 +488,7 @@ impl Renderer {
                 1 => Label::begin(gpu, cmd, format_args!("water surface ({shading})")),
                 n => Label::begin(gpu, cmd, format_args!("water surface ({shading}) x{n}")),
             };
-            self.water.record(
-                gpu,
-                cmd,
-                shared,
-                geometry,
-                frame.water_visible,
-                shading,
-                frame.refraction,
-                WaterOutput::Shade,
-                frame.moved,
-                self.water_repeats,
-            );
+            self.water.record(gpu, cmd, shared, geometry, frame, shading, false, self.water_repeats);
         };
         label(gpu, cmd, "main view: sky", || self.sky.record(gpu, cmd, shared, floor));
         self.main_view.end(gpu, cmd);
@@ -520,22 +509,7 @@ impl Renderer {
         if let Some(analysis) = &self.analysis_view {
             let _analysis = Label::begin(gpu, cmd, format_args!("analysis output ({shading})"));
             analysis.begin(gpu, cmd, [0.0; 4]);
-            self.water.record(
-                gpu,
-                cmd,
-                shared,
-                geometry,
-                frame.water_visible,
-                shading,
-                frame.refraction,
-                if frame.analyse_refraction {
-                    WaterOutput::RefractionAnalysis
-                } else {
-                    WaterOutput::ReflectionAnalysis
-                },
-                frame.moved,
-                1,
-            );
+            self.water.record(gpu, cmd, shared, geometry, frame, shading, true, 1);
             analysis.end(gpu, cmd);
         }
         timestamps.write(gpu, cmd, 7);

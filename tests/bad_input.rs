@@ -291,6 +291,14 @@ fn unknown_method() {
     assert_usage_error(&run, &["--method", "foo"]);
 }
 
+/// `--refraction` with a lookup that does not exist: a usage error naming
+/// it and the ones there are.
+#[test]
+fn unknown_refraction() {
+    let run = render("unknown_refraction", &["--scene", VALID, "--size", "64x48", "--refraction", "foo"]);
+    assert_usage_error(&run, &["--refraction", "foo", "snell"]);
+}
+
 /// `tradeoff --methods` with a method that does not exist: a usage error
 /// naming it, before any work, and no output directory.
 #[test]

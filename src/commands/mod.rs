@@ -72,15 +72,19 @@ fn refraction_help() -> String {
 
 /// The same, one line a lookup with what it does (`--help`).
 fn refraction_long_help() -> String {
-    let lines: Vec<String> = Refraction::every().map(|r| format!("  {:<13} {}", r.name(), r.row().summary)).collect();
-    format!("Refraction lookup, one of:\n{}", lines.join("\n"))
+    listed("Refraction lookup", Refraction::every().map(|r| (r.name(), r.row().summary)))
 }
 
 /// The same, one line a method with what it does (`--help`).
 fn method_long_help() -> String {
-    let lines: Vec<String> =
-        waterline::method::Method::every().map(|m| format!("  {:<10} {}", m.name(), m.row().summary)).collect();
-    format!("Reflection lookup, one of:\n{}", lines.join("\n"))
+    listed("Reflection lookup", waterline::method::Method::every().map(|m| (m.name(), m.row().summary)))
+}
+
+/// "`what`, one of:" and a line for each (name, summary), the names in a column.
+fn listed<'a>(what: &str, rows: impl Iterator<Item = (&'a str, &'a str)> + Clone) -> String {
+    let width = rows.clone().map(|(name, _)| name.len()).max().unwrap_or(0);
+    let lines: Vec<String> = rows.map(|(name, summary)| format!("  {name:<width$} {summary}")).collect();
+    format!("{what}, one of:\n{}", lines.join("\n"))
 }
 
 #[derive(Subcommand)]

@@ -15,7 +15,7 @@ use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::{image, shaders, Gpu, Image, Owned};
 use crate::method::{Method, Refraction, Shading};
-use crate::passes::frame::MARCH_CONSTANTS;
+use crate::passes::frame::{FrameInputs, MARCH_CONSTANTS};
 use crate::shader_analysis::spirv;
 
 /// The images the water shader samples.
@@ -247,8 +247,9 @@ impl WaterPass {
         methods
     }
 
-    /// Draws the water `repeats` times with `shading`'s pipeline (made
-    /// beforehand by `prepare`; nothing is drawn without it).
+    /// Draws the water of `frame` `repeats` times with `shading`'s pipeline
+    /// (made beforehand by `prepare`; nothing is drawn without it): shaded,
+    /// or with `analysis` what the frame's analysis output asks for.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
@@ -256,13 +257,17 @@ impl WaterPass {
         cmd: vk::CommandBuffer,
         shared: &SharedResources,
         geometry: &SceneGeometry,
-        water_visible: bool,
+        frame: &FrameInputs,
         shading: Shading,
-        refraction: Refraction,
-        output: WaterOutput,
-        moved: bool,
+        analysis: bool,
         repeats: u32,
     ) {
+        let output = match (analysis, frame.analyse_refraction) {
+            (false, _) => WaterOutput::Shade,
+            (true, false) => WaterOutput::ReflectionAnalysis,
+            (true, true) => WaterOutput::RefractionAnalysis,
+        };
+        let (refraction, moved) = (frame.refraction, frame.moved);
         let pipeline = match shading {
             Shading::Lookup(method) => {
                 let (method, refraction) = variant_key(method, refraction, output);
@@ -273,7 +278,7 @@ impl WaterPass {
             }
             Shading::Floor => self.floor.as_ref().map(|p| p.raw()),
         };
-        let Some(pipeline) = pipeline.filter(|_| water_visible) else { return };
+        let Some(pipeline) = pipeline.filter(|_| frame.water_visible) else { return };
         shared::bind(gpu, cmd, pipeline);
         shared.bind_frame(gpu, cmd, *self.layout);
         // SAFETY: the water layout has the water set at set 1.

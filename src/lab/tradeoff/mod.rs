@@ -363,7 +363,7 @@ pub fn run(
         measured.push(measure(gpu, scene, &mut renderer, &context, time, (&dir, staged))?);
     }
     progress.finish_and_clear();
-    let refractions = refraction_figures(gpu, &mut renderer, options, &mut measured)?;
+    let refractions = refraction::figures(gpu, &mut renderer, options, &mut measured)?;
 
     // The figures over every viewpoint's pixels together.
     let first = &measured[0];
@@ -443,32 +443,6 @@ pub fn run(
         path,
         refractions,
     })
-}
-
-/// Each refraction lookup's errors pooled over the viewpoints, and its
-/// water pass timed against `bend`'s at the first viewpoint.
-fn refraction_figures(
-    gpu: &Gpu,
-    renderer: &mut Renderer,
-    options: &TradeoffOptions,
-    measured: &mut [Measured],
-) -> Result<BTreeMap<String, RefractionFigures>> {
-    let mut figures = BTreeMap::new();
-    if options.refractions.is_empty() {
-        return Ok(figures);
-    }
-    let ratios = refraction::timing(gpu, renderer, &measured[0].frame, &options.refractions, options.frames)?;
-    let budgets = crate::shader_analysis::sm2::water_variants()?;
-    for (n, (&r, ratio)) in options.refractions.iter().zip(ratios).enumerate() {
-        let mut pooled = refraction::RefractionTally::default();
-        for m in measured.iter_mut() {
-            pooled.add(std::mem::take(&mut m.refractions[n].1));
-        }
-        let module = r.fragment_shader(Method::DBS);
-        let verdict = budgets.iter().find(|b| b.module == module).map(|b| b.verdict().to_string());
-        figures.insert(r.name().to_string(), pooled.figures(ratio, verdict.unwrap_or_else(|| "unknown".into())));
-    }
-    Ok(figures)
 }
 
 /// Each viewpoint's figures, and per method the mean over the viewpoints
@@ -628,13 +602,7 @@ fn measure(
     let entries = variants(scene, options);
     let render_variant = |renderer: &mut Renderer, frame: &Frame, method: Method, k: Option<f64>| -> Result<_> {
         let typical_k = k.unwrap_or(scene.water.typical_k);
-        let lookup = Lookup {
-            shading: Shading::Lookup(method),
-            typical_k,
-            global_distance,
-            refraction: Default::default(),
-            analyse_refraction: false,
-        };
+        let lookup = Lookup { typical_k, global_distance, ..Lookup::new(scene, method) };
         renderer.render(gpu, &Frame { lookup, ..frame.clone() })?;
         let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
         analysis.check_finite()?;
@@ -665,17 +633,7 @@ fn measure(
         staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
         tallies.push((name, method, k, Tally::of(&errors, flip_mean, pixels.len(), [picture, centre, reflection])));
     }
-    // The refraction lookups, each with DBS's reflection.
-    let mut refractions = Vec::new();
-    if !options.refractions.is_empty() {
-        let truths = refraction::truths(&base, scene);
-        let traced = refraction::truth_image(&base, &truths);
-        for &r in &options.refractions {
-            let tally = refraction::measure(gpu, scene, renderer, &base, (&truths, &traced), r, (out, staged))?;
-            refractions.push((r, tally));
-        }
-        staged.png(&out.join("refraction-traced.png"), &traced)?;
-    }
+    let refractions = refraction::measure_every(gpu, scene, renderer, &base, &options.refractions, (out, staged))?;
     staged.png(&out.join("truth-reflection.png"), &truth_image)?;
     staged.png(&out.join("reference.png"), &base.reference)?;
     staged.png(&out.join("reference-reflection.png"), &base.reflection_traced)?;

@@ -38,7 +38,7 @@ pub(super) struct RefractionTruth {
 }
 
 /// The truth at each of `base`'s water pixels.
-pub(super) fn truths(base: &TracedFrame, scene: &Scene) -> Vec<RefractionTruth> {
+fn truths(base: &TracedFrame, scene: &Scene) -> Vec<RefractionTruth> {
     let whole = base.whole(scene);
     let views = &base.views;
     let inverse_view_proj = views.view_proj.inverse();
@@ -126,10 +126,59 @@ impl RefractionTally {
     }
 }
 
+/// Every one of `refractions` measured at `base`'s frame, with the traced
+/// underwater colour staged as `refraction-traced.png` (none: nothing).
+pub(super) fn measure_every(
+    gpu: &Gpu,
+    scene: &Scene,
+    renderer: &mut Renderer,
+    base: &TracedFrame,
+    refractions: &[Refraction],
+    (out, staged): (&std::path::Path, &mut output::Staged),
+) -> Result<Vec<(Refraction, RefractionTally)>> {
+    if refractions.is_empty() {
+        return Ok(Vec::new());
+    }
+    let truths = truths(base, scene);
+    let traced = truth_image(base, &truths);
+    let mut tallies = Vec::new();
+    for &r in refractions {
+        tallies.push((r, measure(gpu, scene, renderer, base, (&truths, &traced), r, (out, &mut *staged))?));
+    }
+    staged.png(&out.join("refraction-traced.png"), &traced)?;
+    Ok(tallies)
+}
+
+/// Each refraction lookup's errors pooled over the viewpoints, and its
+/// water pass timed against `bend`'s at the first viewpoint.
+pub(super) fn figures(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    options: &super::TradeoffOptions,
+    measured: &mut [super::Measured],
+) -> Result<std::collections::BTreeMap<String, RefractionFigures>> {
+    let mut figures = std::collections::BTreeMap::new();
+    if options.refractions.is_empty() {
+        return Ok(figures);
+    }
+    let ratios = timing(gpu, renderer, &measured[0].frame, &options.refractions, options.frames)?;
+    let budgets = crate::shader_analysis::sm2::water_variants()?;
+    for (n, (&r, ratio)) in options.refractions.iter().zip(ratios).enumerate() {
+        let mut pooled = RefractionTally::default();
+        for m in measured.iter_mut() {
+            pooled.add(std::mem::take(&mut m.refractions[n].1));
+        }
+        let module = r.fragment_shader(crate::method::Method::DBS);
+        let verdict = budgets.iter().find(|b| b.module == module).map(|b| b.verdict().to_string());
+        figures.insert(r.name().to_string(), pooled.figures(ratio, verdict.unwrap_or_else(|| "unknown".into())));
+    }
+    Ok(figures)
+}
+
 /// `refraction`'s errors at `base`'s frame (rendered with DBS), against
 /// `truths` (and their `truth_image`); its underwater colours staged as
 /// `refraction-<name>.png`.
-pub(super) fn measure(
+fn measure(
     gpu: &Gpu,
     scene: &Scene,
     renderer: &mut Renderer,
@@ -177,7 +226,7 @@ pub(super) fn measure(
 }
 
 /// The traced underwater colours of `base`'s water pixels, as an image.
-pub(super) fn truth_image(base: &TracedFrame, truths: &[RefractionTruth]) -> image::RgbImage {
+fn truth_image(base: &TracedFrame, truths: &[RefractionTruth]) -> image::RgbImage {
     let (width, height) = (base.views.output_size.width, base.views.output_size.height);
     let mut colour = vec![[0u8; 3]; (width * height) as usize];
     for (&(x, y), truth) in base.pixels.iter().zip(truths) {
@@ -189,7 +238,7 @@ pub(super) fn truth_image(base: &TracedFrame, truths: &[RefractionTruth]) -> ima
 /// Each refraction lookup's water pass against `bend`'s, `frames` rounds
 /// of every lookup at `frame` (after one discarded round): the per-round
 /// ratios' median and 95 % interval.
-pub(super) fn timing(
+fn timing(
     gpu: &Gpu,
     renderer: &mut Renderer,
     frame: &Frame,
