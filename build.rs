@@ -43,27 +43,29 @@ mod methods {
     include!("src/method_table.rs");
 }
 use methods::{
-    water_module_name, water_refraction_analysis_module_name, water_refraction_module_name, METHOD_TABLE,
-    REFRACTION_TABLE,
+    water_module_name, water_refraction_analysis_module_name, METHOD_TABLE, REFRACTION_TABLE, WAVE_FILTER_TABLE,
 };
 
 /// Every module: `MODULES`, then each water lookup shading, with each
-/// refraction lookup, then each one's analysis variant.
+/// refraction lookup and wave filter, then each one's analysis variant.
 fn modules() -> Vec<(String, &'static str, Vec<&'static str>)> {
     let mut all: Vec<_> =
         MODULES.iter().map(|(name, source, defines)| (name.to_string(), *source, defines.to_vec())).collect();
-    // Each method with each refraction lookup, the default (the first) under
-    // the method's own name (the analysis output writes the reflection
-    // lookup only: it needs none).
-    for (r, refraction) in REFRACTION_TABLE.iter().enumerate() {
-        for row in METHOD_TABLE {
-            let defines = row.defines.iter().chain(refraction.defines).copied().collect();
-            all.push((water_refraction_module_name(row.name, r), "water.frag", defines));
+    // Each method with each refraction lookup and each wave filter, the
+    // defaults (the first rows) under the method's own name; each method's
+    // analysis with each wave filter (it writes the reflection lookup only,
+    // and reads no refraction).
+    for (w, waves) in WAVE_FILTER_TABLE.iter().enumerate() {
+        for (r, refraction) in REFRACTION_TABLE.iter().enumerate() {
+            for row in METHOD_TABLE {
+                let defines = row.defines.iter().chain(refraction.defines).chain(waves.defines).copied().collect();
+                all.push((water_module_name(row.name, r, w, false), "water.frag", defines));
+            }
         }
-    }
-    for row in METHOD_TABLE {
-        let analysis = row.defines.iter().copied().chain(["ANALYSIS"]).collect();
-        all.push((water_module_name(row.name, true), "water.frag", analysis));
+        for row in METHOD_TABLE {
+            let analysis = row.defines.iter().chain(waves.defines).copied().chain(["ANALYSIS"]).collect();
+            all.push((water_module_name(row.name, 0, w, true), "water.frag", analysis));
+        }
     }
     // Each refraction lookup's analysis, with DBS's reflection.
     let dbs = METHOD_TABLE.iter().find(|row| row.name == "dbs").expect("a dbs row");

@@ -9,7 +9,7 @@
 layout(local_size_x = 64) in;
 
 // Every member is a vec4, so std430 and the test's #[repr(C)] structs agree
-// without padding: 12 and 12 vec4s.
+// without padding: 18 and 14 vec4s.
 struct OpticsInput {
     vec4 surface;      // xyz: P on the water plane, w: plane height h
     vec4 eye;          // xyz: E, w: d
@@ -23,6 +23,9 @@ struct OpticsInput {
     vec4 segment;      // x: s, y: far_t, z: w0, w: far_w for segment_t; segment_s of t = eye.w (d)
     vec4 stand;        // a box standing on the water for standing_box_interval: min x, min z, max x, max z
     vec4 stand_top;    // x: its top; the ray is P (surface) along R' (perturbed)
+    vec4 moments;      // slope moments (dh/dx, dh/dz, (dh/dx)^2, (dh/dz)^2) of filtered waves
+    vec4 lod;          // x: t, y: the footprint's squared texels, zw: the map's size, for wl_reflection_lod
+    mat4 lod_view_proj;  // the reflection map's Pr V; the lod's P is surface, its E eye
 };
 
 struct OpticsOutput {
@@ -39,6 +42,9 @@ struct OpticsOutput {
     vec4 inverse;         // xyz: wl_safe_inverse_direction(R')
     vec4 stand;           // xy: standing_box_interval, zw: reflected_span of P along R'
     vec4 refraction;      // xyz: wl_refracted_down(E, N', eta), w: wl_depth_of_path(beyond, segment.x)
+    vec4 filtered_normal; // xyz: wl_mean_slope_normal(moments), w: wl_slope_variance_along(variance, E)
+    vec4 filtered;        // xy: wl_slope_variance(moments), z: mean_fresnel_reflectance(cos, fresnel.w, n1, n2),
+                          // w: wl_reflection_lod
 };
 
 layout(std430, set = 0, binding = 0) readonly buffer Inputs { OpticsInput inputs[]; };
@@ -76,5 +82,11 @@ void main() {
     o.stand = vec4(wl_standing_box_interval(r.surface.xyz, inv, r.stand, r.stand_top.x),
                    reflected_span(r.surface.xyz, r.perturbed.xyz, sky));
     o.refraction = vec4(wl_refracted_down(r.eye.xyz, r.wave_normal.xyz, eta), wl_depth_of_path(r.beyond.xyz, g.x));
+    vec2 variance = wl_slope_variance(r.moments);
+    o.filtered_normal = vec4(wl_mean_slope_normal(r.moments), wl_slope_variance_along(variance, r.eye.xyz));
+    vec4 lod_clip = r.lod_view_proj * vec4(r.surface.xyz, 1.0);
+    o.filtered = vec4(variance, mean_fresnel_reflectance(cos_alpha, r.fresnel.w, n1, n2),
+                      wl_reflection_lod(r.lod_view_proj, lod_clip, 1.0, r.eye.xyz, r.moments, r.lod.x, r.lod.y,
+                                        r.lod.zw));
     outputs[i] = o;
 }

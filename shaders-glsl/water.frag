@@ -41,6 +41,18 @@ layout(set = 1, binding = 3) uniform sampler2D fresnel_table;   // r: air-to-wat
 layout(set = 1, binding = 4) uniform sampler2D reflection_distance;
 layout(set = 1, binding = 5) uniform sampler2D refraction_path;
 
+// The filtered waves (WAVES_MEAN, WAVES_LEAN: the wave filter table in
+// src/method_table.rs): the slope moments' mip chain, read trilinearly over
+// the pixel's footprint; and for WAVES_LEAN the reflection map's colour
+// with a mip chain, read at the level the slope lobe asks for.
+#if defined(WAVES_MEAN) || defined(WAVES_LEAN)
+#define FILTERED_WAVES 1
+layout(set = 1, binding = 8) uniform sampler2D slope_moments;  // (dh/dx, dh/dz, (dh/dx)^2, (dh/dz)^2)
+#endif
+#if defined(WAVES_LEAN)
+layout(set = 1, binding = 9) uniform sampler2D reflection_mips;  // rgb: the reflection map's, mipmapped
+#endif
+
 // Each varying is P's times W, the homogeneous weight of the projected
 // grid's points (water.vert): in_eye_vector.w. Directions and projective
 // coordinates do not mind the weight; an offset added to a clip position
@@ -53,6 +65,10 @@ layout(location = 3) in vec4 in_view_clip;
 layout(location = 0) out vec4 out_colour;
 
 const float FRESNEL_TABLE_SIZE = 256.0;
+// The table's rows: the slopes' standard deviation from 0 to FRESNEL_MAX_SIGMA
+// (src/passes/fresnel.rs).
+const float FRESNEL_SLOPE_ROWS = 32.0;
+const float FRESNEL_MAX_SIGMA = 0.5;
 
 #if defined(METHOD_SSR) || defined(METHOD_SSR_DBS)
 #define SCREEN_SPACE 1
@@ -91,7 +107,13 @@ void main() {
     vec3 surface_point = in_eye_vector.xyz / in_eye_vector.w;
 #endif
     vec3 eye_dir = normalize(in_eye_vector.xyz);
+#if defined(FILTERED_WAVES)
+    // The footprint's mean slope (and variance), filtered by the sampler.
+    vec4 moments = textureProj(slope_moments, in_wave_uv);
+    vec3 wave_normal = wl_mean_slope_normal(moments);
+#else
     vec3 wave_normal = normalize(textureProj(normal_map, in_wave_uv).xyz);
+#endif
     vec3 reflect_dir = reflect(eye_dir, wave_normal);     // R' = reflect(E, N')
 
     // The perturbed reflection lookup (lib/waterline_lookup.glsl). The
@@ -159,6 +181,17 @@ void main() {
         reflection = vec4(sky_radiance(reflect_dir), sky_distance());
 #endif
     }
+#elif defined(WAVES_LEAN) && !defined(ANALYSIS)
+    // The lookup blurred by the slope lobe: the level from the lobe's axes
+    // at d and from the pixel's footprint in the map (the derivatives of
+    // the unperturbed coordinate, which do not jump where the lookup does).
+    vec2 map_size = vec2(textureSize(reflection_mips, 0));
+    vec2 uv0 = wl_clip_to_uv(in_reflection_clip);
+    vec2 du = dFdx(uv0) * map_size;
+    vec2 dv = dFdy(uv0) * map_size;
+    float lod = wl_reflection_lod(frame.reflection_view_proj, in_reflection_clip, weight, eye_dir, moments,
+                                  mirror_distance, max(dot(du, du), dot(dv, dv)), map_size);
+    vec4 reflection = vec4(textureLod(reflection_mips, reflection_uv, lod).rgb, 0.0);
 #else
     vec4 reflection = texture(reflection_map, reflection_uv);
 #endif
@@ -214,9 +247,18 @@ void main() {
     out_colour = vec4(reflection_uv, reflection.a, mirror_distance);
 #endif
 #else
-    // Both Fresnel terms with one read, at the eye's incidence angle.
+    // Both Fresnel terms with one read, at the eye's incidence angle on the
+    // mean normal and, for WAVES_LEAN, averaged over the slopes' spread
+    // along the eye's direction (the table's rows); row 0 otherwise.
     float cos_alpha = clamp(dot(-eye_dir, wave_normal), 0.0, 1.0);
-    vec2 fresnel = texture(fresnel_table, vec2((cos_alpha * (FRESNEL_TABLE_SIZE - 1.0) + 0.5) / FRESNEL_TABLE_SIZE, 0.5)).rg;
+#if defined(WAVES_LEAN)
+    float sigma = sqrt(wl_slope_variance_along(wl_slope_variance(moments), eye_dir));
+    float row = min(sigma / FRESNEL_MAX_SIGMA, 1.0) * (FRESNEL_SLOPE_ROWS - 1.0);
+#else
+    float row = 0.0;
+#endif
+    vec2 fresnel = texture(fresnel_table, vec2((cos_alpha * (FRESNEL_TABLE_SIZE - 1.0) + 0.5) / FRESNEL_TABLE_SIZE,
+                                               (row + 0.5) / FRESNEL_SLOPE_ROWS)).rg;
 
     // Exponential attenuation of the refracted light (the fog equation).
     float transmitted = exp(-frame.water_colour.a * underwater_path);

@@ -32,6 +32,8 @@ pub struct AnimationOptions {
     pub scales: MapScales,
     /// The refraction lookup of every frame.
     pub refraction: crate::method::Refraction,
+    /// The wave filter of every frame.
+    pub waves: crate::method::WaveFilter,
 }
 
 /// The name of frame `i`'s PNG.
@@ -106,7 +108,10 @@ pub fn render(
         let time = frame_time(options, i);
         let mut images = Vec::new();
         for &method in &options.methods {
-            renderer.render(gpu, &Frame::at(scene, method, time as f32).with_refraction(options.refraction))?;
+            renderer.render(
+                gpu,
+                &Frame::at(scene, method, time as f32).with_refraction(options.refraction).with_waves(options.waves),
+            )?;
             let colour = renderer.read_colour(gpu)?;
             colour.check_finite()?;
             images.push(output::colour_image(&colour));

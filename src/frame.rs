@@ -6,7 +6,7 @@
 use glam::{DMat4, DVec3};
 
 use crate::error::{Error, Result};
-use crate::method::{Method, Refraction, Shading};
+use crate::method::{Method, Refraction, Shading, WaveFilter};
 use crate::scene::{Bounds, Camera, Scene, MAX_COORDINATE};
 
 /// `Method::GLOBAL`'s distance unless set: engines that use one distance
@@ -29,6 +29,8 @@ pub struct Lookup {
     /// Whether the analysis output (where the renderer has one) writes
     /// what the refraction lookup used rather than the reflection lookup.
     pub analyse_refraction: bool,
+    /// How the wave normals are filtered over each pixel's footprint.
+    pub waves: WaveFilter,
 }
 
 impl Lookup {
@@ -44,6 +46,7 @@ impl Lookup {
             global_distance: DEFAULT_GLOBAL_DISTANCE,
             refraction: Refraction::default(),
             analyse_refraction: false,
+            waves: WaveFilter::default(),
         }
     }
 }
@@ -80,6 +83,11 @@ impl Frame {
 
     pub fn with_refraction(mut self, refraction: Refraction) -> Frame {
         self.lookup.refraction = refraction;
+        self
+    }
+
+    pub fn with_waves(mut self, waves: WaveFilter) -> Frame {
+        self.lookup.waves = waves;
         self
     }
 

@@ -34,7 +34,21 @@ fn init_logging() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Render { scene, method, compare, out, size, time, frames, fps, layers, refraction, maps, gpu } => {
+        Command::Render {
+            scene,
+            method,
+            compare,
+            out,
+            size,
+            time,
+            frames,
+            fps,
+            layers,
+            refraction,
+            waves,
+            maps,
+            gpu,
+        } => {
             let scales = maps.scales()?;
             if !compare.is_empty() && compare.len() != 2 {
                 return Err(Error::InvalidParameter(format!(
@@ -46,7 +60,7 @@ fn run(cli: Cli) -> Result<()> {
             match frames {
                 Some(frames) => render::animate(
                     &scene,
-                    (methods, refraction),
+                    (methods, refraction, waves),
                     &out,
                     size,
                     time,
@@ -56,9 +70,16 @@ fn run(cli: Cli) -> Result<()> {
                     scales,
                     &gpu,
                 ),
-                None => {
-                    render::render(&scene, (methods, refraction), &out, size, time, layers.as_deref(), scales, &gpu)
-                }
+                None => render::render(
+                    &scene,
+                    (methods, refraction, waves),
+                    &out,
+                    size,
+                    time,
+                    layers.as_deref(),
+                    scales,
+                    &gpu,
+                ),
             }
         }
         Command::Bench { scene, methods, frames, warmup, water_repeats, path, size, out, maps, gpu } => {
@@ -85,6 +106,7 @@ fn run(cli: Cli) -> Result<()> {
             reference_rays,
             flicker,
             refractions,
+            wave_filters,
             scales,
             maps,
             gpu,
@@ -95,6 +117,9 @@ fn run(cli: Cli) -> Result<()> {
             options.flicker_frames = flicker;
             if !refractions.is_empty() {
                 options.refractions = refractions;
+            }
+            if !wave_filters.is_empty() {
+                options.wave_filters = wave_filters;
             }
             options.scales = maps.scales()?;
             tradeoff::tradeoff(&scene, &out, &options, &scales, size, &gpu)

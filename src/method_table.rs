@@ -261,25 +261,60 @@ pub const REFRACTION_TABLE: &[RefractionRow] = &[
     },
 ];
 
-/// The compiled water fragment module of the method named `name`: it
-/// shades, or (`analysis`) writes what its lookup used.
-pub fn water_module_name(name: &str, analysis: bool) -> String {
-    let stem = name.replace('-', "_");
-    if analysis {
-        format!("water_{stem}_analysis.frag")
-    } else {
-        format!("water_{stem}.frag")
-    }
+/// How the water's normals are filtered over a pixel's footprint. Every
+/// reflection method is compiled with each, and with each refraction; the
+/// first row is the default, whose modules carry no suffix.
+#[derive(Clone, Copy, Debug)]
+pub struct WaveFilterRow {
+    /// The command-line name, also what reports call it.
+    pub name: &'static str,
+    /// The macro definitions water.frag is compiled with, besides the
+    /// reflection method's and the refraction's.
+    pub defines: &'static [&'static str],
+    /// Whether the water shader with DBS's reflection, the default
+    /// refraction and this filter fits the ps_2_0 budget (`sm2`).
+    pub fits_ps_2_0: bool,
+    /// One line for `--help` and the docs.
+    pub summary: &'static str,
 }
 
-/// The shading module of the method named `name` with the refraction lookup
-/// `refraction` (row 0, the default, is `water_module_name`'s).
-pub fn water_refraction_module_name(name: &str, refraction: usize) -> String {
-    if refraction == 0 {
-        return water_module_name(name, false);
+pub const WAVE_FILTER_TABLE: &[WaveFilterRow] = &[
+    WaveFilterRow {
+        name: "none",
+        defines: &[],
+        fits_ps_2_0: true,
+        summary: "the full-resolution normal map, bilinear, as the paper reads it: the far water aliases",
+    },
+    WaveFilterRow {
+        name: "mean",
+        defines: &["WAVES_MEAN"],
+        fits_ps_2_0: true,
+        summary: "the mean slope over the footprint (mipmaps) alone: the far water turns mirror-flat",
+    },
+    WaveFilterRow {
+        name: "lean",
+        defines: &["WAVES_LEAN"],
+        fits_ps_2_0: false,
+        summary:
+            "mean and variance of the slopes (LEAN): the reflection blurred by the slope lobe, Fresnel averaged over it",
+    },
+];
+
+/// The shading module of the method named `name` with the refraction
+/// lookup of row `refraction` and the wave filter of row `waves` (rows 0,
+/// the defaults, add no suffix), or (`analysis`) its analysis variant,
+/// which reads no refraction.
+pub fn water_module_name(name: &str, refraction: usize, waves: usize, analysis: bool) -> String {
+    let mut module = format!("water_{}", name.replace('-', "_"));
+    if analysis {
+        module.push_str("_analysis");
+    } else if refraction != 0 {
+        module.push_str(&format!("_refraction_{}", REFRACTION_TABLE[refraction].name.replace('-', "_")));
     }
-    let stem = name.replace('-', "_");
-    format!("water_{stem}_refraction_{}.frag", REFRACTION_TABLE[refraction].name.replace('-', "_"))
+    if waves != 0 {
+        module.push_str(&format!("_waves_{}", WAVE_FILTER_TABLE[waves].name));
+    }
+    module + ".frag"
 }
 
 /// The analysis module of the refraction lookup `refraction`: DBS's water

@@ -125,6 +125,92 @@ pub fn fresnel_terms(cos_alpha: f32, ior: f32) -> (f32, f32) {
     (reflectance, 1.0 - reflectance)
 }
 
+/// The nodes and weights of 8-point Gauss-Hermite quadrature (weight
+/// e^(-x^2)), the positive half; the same in lib/optics.glsl.
+const HERMITE_X: [f32; 4] = [0.381_187, 1.157_193_7, 1.981_656_8, 2.930_637_4];
+const HERMITE_W: [f32; 4] = [0.661_147, 0.207_802_33, 0.017_077_98, 0.000_199_6];
+
+/// The reflectance from `n1` into `n2` averaged over Gaussian slopes of
+/// standard deviation `sigma` per axis about a mean normal at `cos_alpha`
+/// to the eye: the Fresnel term of a footprint of filtered waves. Each
+/// slope weighs its probability alone, since the water is a flat plane
+/// with normals in a map (no facet is foreshortened or hidden); a slope
+/// that turns the normal from the eye counts as grazing. 8 by 8
+/// Gauss-Hermite points, as lib/optics.glsl's `mean_fresnel_reflectance`.
+pub fn mean_fresnel_reflectance(cos_alpha: f32, sigma: f32, n1: f32, n2: f32) -> f32 {
+    let c = cos_alpha.clamp(0.0, 1.0);
+    if sigma <= 0.0 {
+        return fresnel_reflectance(c, n1, n2);
+    }
+    let to_eye = Vec3::new((1.0 - c * c).sqrt(), c, 0.0);
+    let node = |i: usize| (if i < 4 { -1.0 } else { 1.0 }) * HERMITE_X[i % 4] * std::f32::consts::SQRT_2 * sigma;
+    let mut sum = 0.0;
+    for i in 0..8 {
+        for j in 0..8 {
+            let n = Vec3::new(-node(i), 1.0, -node(j)).normalize();
+            sum += HERMITE_W[i % 4] * HERMITE_W[j % 4] * fresnel_reflectance(to_eye.dot(n), n1, n2);
+        }
+    }
+    sum / std::f32::consts::PI
+}
+
+/// The normal of the mean slope of slope moments `(dh/dx, dh/dz,
+/// (dh/dx)^2, (dh/dz)^2)`, unit (lib/waterline_lookup.glsl's
+/// `wl_mean_slope_normal`).
+pub fn mean_slope_normal(moments: Vec4) -> Vec3 {
+    Vec3::new(-moments.x, 1.0, -moments.y).normalize()
+}
+
+/// The slopes' variance along x and z from their moments, never negative
+/// (`wl_slope_variance`).
+pub fn slope_variance(moments: Vec4) -> Vec2 {
+    (Vec2::new(moments.z, moments.w) - Vec2::new(moments.x, moments.y) * Vec2::new(moments.x, moments.y))
+        .max(Vec2::ZERO)
+}
+
+/// The slopes' variance along the eye's horizontal direction; straight
+/// down, the mean of the two (`wl_slope_variance_along`).
+pub fn slope_variance_along(variance: Vec2, eye_dir: Vec3) -> f32 {
+    let along = Vec2::new(eye_dir.x * eye_dir.x, eye_dir.z * eye_dir.z);
+    let length2 = along.x + along.y;
+    if length2 > 1e-12 {
+        along.dot(variance) / length2
+    } else {
+        0.5 * (variance.x + variance.y)
+    }
+}
+
+/// The reflection map's mip level at which a lookup is blurred by the
+/// slope lobe as well as by the pixel's footprint (`wl_reflection_lod`,
+/// which says why): the lobe's axes are DBS's lookups at distance `t`
+/// with the mean slope moved by one standard deviation along x and z,
+/// through `reflection_view_proj` (the map's Pr V, which sees the
+/// mirrored scene) from the water point `surface_point`, on the plane.
+pub fn reflection_lod(
+    reflection_view_proj: glam::Mat4,
+    surface_point: Vec3,
+    eye_dir: Vec3,
+    moments: Vec4,
+    t: f32,
+    footprint_texels2: f32,
+    map_size: Vec2,
+) -> f32 {
+    let sigma = slope_variance(moments).map(f32::sqrt);
+    // The map sees the mirrored scene: P on the plane is its own mirror,
+    // and the direction is projected apart from P, as wl_reflection_along
+    // does it.
+    let clip = reflection_view_proj * Vec4::from((surface_point, 1.0));
+    let uv = |normal: Vec3| {
+        let offset = mirror_direction(reflect(eye_dir, normal)) * t;
+        clip_to_uv(clip + reflection_view_proj * Vec4::from((offset, 0.0)))
+    };
+    let centre = uv(mean_slope_normal(moments));
+    let lobe_x = (uv(Vec3::new(-(moments.x + sigma.x), 1.0, -moments.y).normalize()) - centre) * map_size;
+    let lobe_z = (uv(Vec3::new(-moments.x, 1.0, -(moments.y + sigma.y)).normalize()) - centre) * map_size;
+    let lobe2 = lobe_x.length_squared() + lobe_z.length_squared();
+    0.5 * (footprint_texels2 + 4.0 * lobe2).max(1.0).log2()
+}
+
 /// DBS: `AP = P + d R'`.
 pub fn dbs_approx_point(surface_point: Vec3, reflect_dir: Vec3, mirror_distance: f32) -> Vec3 {
     surface_point + mirror_distance * reflect_dir

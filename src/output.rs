@@ -13,6 +13,16 @@ pub fn srgb8(linear: f32) -> u8 {
     (s * 255.0 + 0.5) as u8
 }
 
+/// An sRGB-encoded 8-bit level back to linear, `srgb8`'s inverse.
+pub fn srgb8_to_linear(level: u8) -> f32 {
+    let s = level as f32 / 255.0;
+    if s <= 0.04045 {
+        s / 12.92
+    } else {
+        ((s + 0.055) / 1.055).powf(2.4)
+    }
+}
+
 /// The rgb of a float image as an sRGB PNG image.
 pub fn colour_image(image: &FloatImage) -> image::RgbImage {
     image::RgbImage::from_fn(image.width, image.height, |x, y| {

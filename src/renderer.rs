@@ -9,10 +9,10 @@ use crate::error::{Error, Result};
 use crate::frame::{place_objects, Frame};
 use crate::gpu::commands::{label, CommandContext, Label};
 use crate::gpu::format::texel_size;
-use crate::gpu::readback::{read_float_image, FloatImage, Readback};
+use crate::gpu::readback::{read_float_image, read_float_image_level, FloatImage, Readback};
 use crate::gpu::timestamps::Timestamps;
 use crate::gpu::Gpu;
-use crate::method::{Method, Refraction, Shading};
+use crate::method::{Method, Shading};
 use crate::passes::frame::{march_fixed_constants, march_origin, FrameInputs, ScenePass};
 use crate::passes::fresnel::FresnelTable;
 use crate::passes::geometry::SceneGeometry;
@@ -227,6 +227,8 @@ impl Renderer {
                 reflection_map: &reflection.target.colour,
                 refraction_map: &refraction.target.colour,
                 normal_map: &waves.normal_map,
+                slope_moments: &waves.slope_moments,
+                reflection_mips: &reflection.mips,
                 fresnel_table: &fresnel.image,
                 opaque_colour: &screen_space.opaque_colour,
                 opaque_depth: &screen_space.opaque_depth,
@@ -237,7 +239,7 @@ impl Renderer {
             march_fixed_constants(scene, march_origin(scene)),
         )?;
         for &method in &options.methods {
-            water.prepare(gpu, method, Refraction::default(), false, false)?;
+            water.prepare(gpu, method, Default::default(), false, false)?;
         }
         let objects = ObjectsPass::new(gpu, &shared, *main_view.render_pass, options.floor)?;
         let sky = SkyPass::new(gpu, &shared, *main_view.render_pass, options.floor)?;
@@ -312,7 +314,13 @@ impl Renderer {
         }
         let inputs = FrameInputs::new(&self.scene, &views, &placements, frame);
         if let Shading::Lookup(method) = frame.lookup.shading {
-            self.water.prepare(gpu, method, inputs.refraction, inputs.analyse_refraction, inputs.moved)?;
+            self.water.prepare(
+                gpu,
+                method,
+                (inputs.refraction, inputs.waves),
+                inputs.analyse_refraction,
+                inputs.moved,
+            )?;
         }
         let slot = (self.next_id % FRAMES_IN_FLIGHT as u64) as usize;
         let retired = self.retire(gpu, slot)?;
@@ -452,12 +460,18 @@ impl Renderer {
         // 2. The reflection map: mirrored scene above the water, wider field
         //    of view, the distance d in alpha.
         label(gpu, cmd, "reflection map", || self.reflection.record(gpu, cmd, frame, shared, geometry, floor));
+        //    For filtered waves that blur it by the slopes (`WaveFilter::LEAN`),
+        //    its colour's mip chain.
+        if frame.waves.blurs_reflection() && !floor {
+            label(gpu, cmd, "reflection mips", || self.reflection.record_mips(gpu, cmd));
+        }
         timestamps.write(gpu, cmd, 1);
         // 3. The refraction map: the scene below the water, s in alpha.
         label(gpu, cmd, "refraction map", || self.refraction.record(gpu, cmd, frame, shared, geometry, floor));
         timestamps.write(gpu, cmd, 2);
         // 4. The normal map, from the height map animated at this time
-        //    (labelled `waves: height map` and `waves: normal map`).
+        //    (labelled `waves: height map` and `waves: normal map`), and the
+        //    slope moments' mip chain the filtered waves read.
         self.waves.record(gpu, cmd, frame.time);
         timestamps.write(gpu, cmd, 3);
 
@@ -558,6 +572,17 @@ impl Renderer {
 
     pub fn read_normal_map(&self, gpu: &Gpu) -> Result<FloatImage> {
         read_float_image(gpu, &self.waves.normal_map, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
+    }
+
+    /// Mip level `level` of the slope moments (`WavesPass::slope_moments`).
+    pub fn read_slope_moments(&self, gpu: &Gpu, level: u32) -> Result<FloatImage> {
+        let image = &self.waves.slope_moments;
+        read_float_image_level(gpu, image, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, level)
+    }
+
+    /// The slope moments' mip levels.
+    pub fn slope_moment_levels(&self) -> u32 {
+        self.waves.slope_moments.mip_levels
     }
 
     pub fn read_height_map(&self, gpu: &Gpu) -> Result<FloatImage> {

@@ -4,7 +4,7 @@
 mod common;
 
 use waterline::optics::{self, AIR_IOR, WATER_IOR};
-use waterline::passes::fresnel::FRESNEL_TABLE_SIZE;
+use waterline::passes::fresnel::{FRESNEL_MAX_SIGMA, FRESNEL_SLOPE_ROWS, FRESNEL_TABLE_SIZE};
 use waterline::Method;
 
 /// Unpolarised reflectance from the textbook formula, in f64, written out
@@ -60,6 +60,29 @@ fn the_table_on_the_gpu_matches_the_exact_formula() {
     let last = table.at(table.width - 1, 0);
     assert!((last[0] - 0.0204).abs() < 1e-4, "reflectance at normal incidence is {}", last[0]);
     assert!((table.at(0, 0)[0] - 1.0).abs() < 1e-6, "reflectance at grazing incidence is {}", table.at(0, 0)[0]);
+
+    // The rows below the first: the reflectance averaged over the slopes of
+    // filtered waves, as the Rust optics average it, and what such an
+    // average must do.
+    assert_eq!(table.height, FRESNEL_SLOPE_ROWS);
+    for j in 1..table.height {
+        let sigma = j as f32 / (table.height - 1) as f32 * FRESNEL_MAX_SIGMA;
+        for i in 0..table.width {
+            let cos_alpha = i as f32 / (table.width - 1) as f32;
+            let t = table.at(i, j);
+            let rust = optics::mean_fresnel_reflectance(cos_alpha, sigma, AIR_IOR, WATER_IOR);
+            assert!((t[0] - rust).abs() < 1e-4, "({i}, {j}): GPU {} vs Rust {rust}", t[0]);
+            assert!((t[0] + t[1] - 1.0).abs() < 1e-5 && (0.0..=1.0).contains(&t[0]), "({i}, {j}): {t:?}");
+        }
+        // Looking straight down, tilted normals reflect more than the mean
+        // one; at grazing, some slopes face the eye and reflect less than 1.
+        let (down, grazing) = (table.at(table.width - 1, j)[0], table.at(0, j)[0]);
+        assert!(down >= table.at(table.width - 1, j - 1)[0] - 1e-6, "row {j}: straight down {down}");
+        assert!(grazing <= table.at(0, j - 1)[0] + 1e-6, "row {j}: grazing {grazing}");
+    }
+    let last = table.height - 1;
+    let (down, grazing) = (table.at(table.width - 1, last)[0], table.at(0, last)[0]);
+    assert!(down > 0.022 && grazing < 0.9, "at sigma {FRESNEL_MAX_SIGMA}: straight down {down}, grazing {grazing}");
 }
 
 #[test]

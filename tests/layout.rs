@@ -153,7 +153,7 @@ fn height_push_matches_the_waves_block() {
     check("HeightPush", size, &fields, "Waves", &["waves_height.comp"]);
 }
 
-/// The march's pipelines, with every refraction lookup (and the optics
+/// The march's pipelines, with every refraction lookup and wave filter (and the optics
 /// test's, which runs the march's box test) fill every specialization
 /// constant their shaders declare (the boxes
 /// of `march_fixed_constants`, which hold no camera), and no other module
@@ -166,8 +166,11 @@ fn march_constants_fill_the_march_shaders() {
     let with_boxes = [("water_march.frag", 1), ("water_march_analysis.frag", 1), ("optics_test.comp", 0)];
     for (module, bytes) in SHADERS {
         let ids = spirv::specialization_ids(bytes).unwrap_or_else(|e| panic!("{module}: {e}"));
-        // The march with every refraction lookup.
-        let march = module.starts_with("water_march_refraction_").then_some(&("", 1));
+        // The march with every refraction lookup and wave filter.
+        let march = ["water_march_refraction_", "water_march_waves_", "water_march_analysis_waves_"]
+            .iter()
+            .any(|prefix| module.starts_with(prefix))
+            .then_some(&("", 1));
         if let Some((_, more)) = with_boxes.iter().find(|(m, _)| m == module).or(march) {
             assert_eq!(ids, (0..(MARCH_CONSTANTS + more) as u32).collect::<Vec<_>>(), "{module}");
             assert_eq!(spirv::float_specialization_ids(bytes).expect("parses"), ids, "{module}: all floats");

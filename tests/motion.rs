@@ -36,6 +36,7 @@ fn the_animation_is_the_still_renderer_frame_by_frame() {
         start: 0.5,
         scales: Default::default(),
         refraction: Default::default(),
+        waves: Default::default(),
     };
     let mut staged = Staged::protecting(&scene.inputs());
     let mut reported = Vec::new();

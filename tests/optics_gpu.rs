@@ -87,6 +87,12 @@ struct OpticsInput {
     stand: [f32; 4],
     /// x: its top.
     stand_top: [f32; 4],
+    /// Slope moments of filtered waves.
+    moments: [f32; 4],
+    /// x: t, y: the footprint's squared texels, zw: the map's size.
+    lod: [f32; 4],
+    /// The reflection map's Pr V, by columns.
+    lod_view_proj: [[f32; 4]; 4],
 }
 
 /// `shaders-glsl/optics_test.comp`'s `OpticsOutput`.
@@ -113,6 +119,10 @@ struct OpticsOutput {
     stand: [f32; 4],
     /// xyz: refracted_down(E, N', eta), w: depth_of_path(beyond, segment s).
     refraction: [f32; 4],
+    /// xyz: mean_slope_normal(moments), w: slope_variance_along.
+    filtered_normal: [f32; 4],
+    /// xy: slope_variance, z: mean_fresnel_reflectance, w: reflection_lod.
+    filtered: [f32; 4],
 }
 
 fn v4(v: Vec3, w: f32) -> [f32; 4] {
@@ -364,6 +374,45 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32],
     // The depth of a path: one normalisation and a product, a few ulp of s.
     let depth = optics::depth_of_path(beyond, s);
     comparison.check(index, "depth_of_path", &[gpu.refraction[3]], &[depth], s.abs(), |_| false);
+
+    // The filtered waves. The moments' variance is a difference of terms of
+    // the size of the squared slopes: a few ulp of those.
+    let moments = Vec4::from_array(input.moments);
+    let mean_normal = optics::mean_slope_normal(moments);
+    let gpu_normal = xyz(gpu.filtered_normal).to_array();
+    comparison.check(index, "mean_slope_normal", &gpu_normal, &mean_normal.to_array(), 1.0, |_| false);
+    let variance = optics::slope_variance(moments);
+    let moment_scale = moments.z.abs() + moments.w.abs() + moments.x * moments.x + moments.y * moments.y;
+    let gpu_variance = [gpu.filtered[0], gpu.filtered[1]];
+    comparison.check(index, "slope_variance", &gpu_variance, &variance.to_array(), moment_scale, |_| false);
+    let along = optics::slope_variance_along(variance, eye_dir);
+    comparison.check(index, "slope_variance_along", &[gpu.filtered_normal[3]], &[along], moment_scale, |_| false);
+    // The mean reflectance: 64 reflectances, weighted; each as ill-conditioned
+    // as one near the critical angle, so the bound of a reflectance (the
+    // absolute part, 1 here) for their weighted mean.
+    let sigma = input.fresnel[3];
+    let mean = optics::mean_fresnel_reflectance(cos_i, sigma, n1, n2);
+    comparison.check(index, "mean_fresnel_reflectance", &[gpu.filtered[2]], &[mean], 4.0, |_| {
+        near_a_neighbour(gpu.filtered[2], cos_i, n2, |c, n| optics::mean_fresnel_reflectance(c, sigma, n1, n))
+    });
+    // The mip level: lod = 0.5 log2(X), X = footprint + 4 L at least 1, L
+    // the lobe's squared length in texels: differences of map coordinates,
+    // each projected to a few ulp of its size (about 1 + sqrt(L) / size
+    // texels of the map) times the map's size, so L is off by up to
+    // 2 sqrt(2 L) e + 2 e^2 for a coordinate error e, and the level by
+    // 0.73 times 4 times that over X.
+    let view_proj = Mat4::from_cols_array_2d(&input.lod_view_proj);
+    let [t, footprint2, map_w, map_h] = input.lod;
+    let map_size = Vec2::new(map_w, map_h);
+    let lod = optics::reflection_lod(view_proj, p, eye_dir, moments, t, footprint2, map_size);
+    let x = (2.0 * lod).exp2();
+    let lobe2 = ((x - footprint2) / 4.0).max(0.0);
+    let e = SCALE_ULPS * EPS * map_size.max_element() * (1.0 + lobe2.sqrt() / map_size.min_element());
+    let lod_tolerance = 0.73 * 4.0 * (2.0 * (2.0 * lobe2).sqrt() * e + 2.0 * e * e) / x + 1e-4;
+    let gpu_lod = gpu.filtered[3];
+    comparison.check(index, "reflection_lod", &[gpu_lod], &[lod], 1.0, |_| {
+        difference(gpu_lod, lod) <= lod_tolerance.max(1e-5 * lod.abs())
+    });
 }
 
 /// The host structs have the layout the compiled shader gives them.
@@ -371,14 +420,16 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32],
 fn records_match_the_shader_layout() {
     let bytes = waterline::gpu::shaders::spirv(SHADER).expect("optics_test.comp in build.rs");
     for (name, size, members) in [
-        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 12),
-        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 12),
+        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 15),
+        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 14),
     ] {
         let layout = spirv::block_layout(bytes, name).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(layout.size as usize, size, "{name}: size in the SPIR-V vs the host struct");
         assert_eq!(layout.members.len(), members, "{name}: members");
         for (i, member) in layout.members.iter().enumerate() {
-            assert_eq!((member.offset, member.size), (16 * i as u32, 16), "{name}.{}", member.name);
+            // Every member is a vec4 but the last input's, a mat4.
+            let expected = if member.name == "lod_view_proj" { 64 } else { 16 };
+            assert_eq!((member.offset, member.size), (16 * i as u32, expected), "{name}.{}", member.name);
         }
     }
 }

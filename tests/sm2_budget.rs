@@ -5,7 +5,7 @@
 //! loop of waves_height.comp.
 
 use waterline::gpu::shaders;
-use waterline::method::{Method, Refraction};
+use waterline::method::{self, Method, Refraction, WaveFilter};
 use waterline::shader_analysis::sm2::{self, PS_2_0};
 use waterline::shader_analysis::spirv::{self, ShaderStats};
 
@@ -47,6 +47,22 @@ fn every_refraction_fits_ps_2_0_as_its_row_says() {
         let module = refraction.fragment_shader(Method::DBS);
         let violations = PS_2_0.violations(&stats(&module));
         assert_eq!(violations.is_empty(), refraction.row().fits_ps_2_0, "{module}: {violations:?}");
+    }
+}
+
+/// Each row of the wave filter table says whether DBS's shader with it (and
+/// the default refraction) fits ps_2_0; the SPIR-V agrees, either way. The
+/// mean slope is one trilinear read where the normal was one bilinear read:
+/// ps_2_0 still; the lobe's mip level takes derivatives and an explicit
+/// level, which need shader model 3.
+#[test]
+fn every_wave_filter_fits_ps_2_0_as_its_row_says() {
+    for waves in WaveFilter::every() {
+        let module = method::shading_module(Method::DBS, Refraction::default(), waves);
+        let stats = stats(&module);
+        println!("{module}: {stats:?}");
+        let violations = PS_2_0.violations(&stats);
+        assert_eq!(violations.is_empty(), waves.row().fits_ps_2_0, "{module}: {violations:?}");
     }
 }
 

@@ -114,6 +114,7 @@ fn the_animation_output_stays_flat_over_many_frames() {
         start,
         scales: Default::default(),
         refraction: Default::default(),
+        waves: Default::default(),
     };
     // Every tenth of the run, and at least every 500 frames.
     let step = (frames / 10).clamp(1, 500);

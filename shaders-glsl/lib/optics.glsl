@@ -18,6 +18,34 @@ float fresnel_reflectance(float cos_incidence, float n1, float n2) {
     return sin_t2 >= 1.0 ? 1.0 : min(r, 1.0);
 }
 
+// The reflectance averaged over Gaussian slopes of standard deviation sigma
+// on each axis about a mean normal that makes cos_alpha with the direction
+// to the eye: the Fresnel term of a footprint of filtered waves. Each slope
+// s is weighted by its probability alone: the water is a flat plane with
+// normals in a map, so every slope covers the same share of the footprint
+// whatever the eye's angle (there are no facets to foreshorten or hide).
+// Gauss-Hermite quadrature of 8 points per axis; a slope that turns the
+// normal from the eye counts as grazing (reflectance 1), as the lookup's
+// clamp at cos 0 does.
+const float WL_HERMITE_X[4] = float[4](0.38118699, 1.15719371, 1.98165676, 2.93063742);
+const float WL_HERMITE_W[4] = float[4](0.66114701, 0.20780233, 0.01707798, 0.00019960);
+float mean_fresnel_reflectance(float cos_alpha, float sigma, float n1, float n2) {
+    float c = clamp(cos_alpha, 0.0, 1.0);
+    if (sigma <= 0.0) return fresnel_reflectance(c, n1, n2);
+    vec3 to_eye = vec3(sqrt(1.0 - c * c), c, 0.0);
+    float sum = 0.0;
+    for (int i = 0; i < 8; ++i) {
+        float sx = (i < 4 ? -1.0 : 1.0) * WL_HERMITE_X[i % 4] * sqrt(2.0) * sigma;
+        for (int j = 0; j < 8; ++j) {
+            float sz = (j < 4 ? -1.0 : 1.0) * WL_HERMITE_X[j % 4] * sqrt(2.0) * sigma;
+            vec3 n = normalize(vec3(-sx, 1.0, -sz));
+            sum += WL_HERMITE_W[i % 4] * WL_HERMITE_W[j % 4] * fresnel_reflectance(dot(to_eye, n), n1, n2);
+        }
+    }
+    // The weights sum to sqrt(pi) per axis.
+    return sum / 3.14159265;
+}
+
 // The paper's approximated points, for the tests (the lookups project them
 // without forming them: wl_reflection_dbs, wl_reflection_dbp).
 // DBS: the hit along R' is as far as the hit along R.  AP = P + d R'.

@@ -616,4 +616,55 @@ vec3 wl_refraction_march(sampler2D refraction_path, mat4 view_proj, vec4 view_cl
     return vec3(wl_clip_to_uv(view_clip + t_hit * clip_step), t_hit);
 }
 
+// ---------------------------------------------------------------------------
+// Filtered waves, after LEAN mapping (Olano and Baker 2010): a map of the
+// slopes' moments m = (dh/dx, dh/dz, (dh/dx)^2, (dh/dz)^2), mipmapped and
+// read through a trilinear sampler, holds at every level the footprint's
+// mean slope (xy) and mean squared slopes (zw), from which the slopes'
+// variance follows. The cross moment is not kept: the slope lobe is taken
+// to be aligned with x and z.
+
+// The normal of the mean slope, unit: N' = normalize(-m.x, 1, -m.y).
+vec3 wl_mean_slope_normal(vec4 moments) { return normalize(vec3(-moments.x, 1.0, -moments.y)); }
+
+// The slopes' variance along x and along z, kept off negative values that
+// rounding of the moments can give where the footprint is one texel.
+vec2 wl_slope_variance(vec4 moments) { return max(moments.zw - moments.xy * moments.xy, vec2(0.0)); }
+
+// The slopes' variance along the eye's horizontal direction, the tilt that
+// changes the incidence angle to first order (the other only to second);
+// looking straight down, the mean of the two.
+float wl_slope_variance_along(vec2 variance, vec3 eye_dir) {
+    vec2 along = eye_dir.xz * eye_dir.xz;
+    float length2 = along.x + along.y;
+    return length2 > 1e-12 ? dot(along, variance) / length2 : 0.5 * (variance.x + variance.y);
+}
+
+// The mip level of the reflection map at which a lookup is blurred by the
+// slope lobe as well as by the pixel's footprint. The lobe's axes in the
+// map are where DBS would look with the mean slope moved by one standard
+// deviation along x and along z, at the distance t (d at P); they are
+// added to the footprint as variances. A level's bilinear read spreads a
+// texel of level 0 over a standard deviation of about 2^(lod - 1) texels,
+// so lod = log2(2 sqrt(footprint^2 / 4 + lobe^2)), at least 0.
+// footprint_texels2: the squared length, in level-0 texels, of the longer
+// screen derivative of the unperturbed coordinate; map_size: level 0's
+// size in texels.
+float wl_reflection_lod(mat4 reflection_view_proj, vec4 reflection_clip, float weight, vec3 eye_dir, vec4 moments,
+                        float t, float footprint_texels2, vec2 map_size) {
+    vec2 sigma = sqrt(wl_slope_variance(moments));
+    vec2 centre = wl_reflection_along(reflection_view_proj, reflection_clip, weight,
+                                      reflect(eye_dir, wl_mean_slope_normal(moments)), t);
+    vec3 normal_x = normalize(vec3(-(moments.x + sigma.x), 1.0, -moments.y));
+    vec3 normal_z = normalize(vec3(-moments.x, 1.0, -(moments.y + sigma.y)));
+    vec2 lobe_x =
+        (wl_reflection_along(reflection_view_proj, reflection_clip, weight, reflect(eye_dir, normal_x), t) - centre) *
+        map_size;
+    vec2 lobe_z =
+        (wl_reflection_along(reflection_view_proj, reflection_clip, weight, reflect(eye_dir, normal_z), t) - centre) *
+        map_size;
+    float lobe2 = dot(lobe_x, lobe_x) + dot(lobe_z, lobe_z);
+    return 0.5 * log2(max(footprint_texels2 + 4.0 * lobe2, 1.0));
+}
+
 #endif  // WL_LOOKUP_GLSL

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand};
 
 use waterline::gpu::{Gpu, GpuOptions};
+use waterline::method::WaveFilter;
 use waterline::scene::Scene;
 use waterline::views::MapScales;
 use waterline::{Error, Method, Refraction, Result};
@@ -75,6 +76,16 @@ fn refraction_long_help() -> String {
     listed("Refraction lookup", Refraction::every().map(|r| (r.name(), r.row().summary)))
 }
 
+/// The wave filters `--waves` takes.
+fn waves_help() -> String {
+    format!("Wave filter, one of: {}", WaveFilter::names())
+}
+
+/// The same, one line a filter with what it does (`--help`).
+fn waves_long_help() -> String {
+    listed("Wave filter over each pixel's footprint", WaveFilter::every().map(|w| (w.name(), w.row().summary)))
+}
+
 /// The same, one line a method with what it does (`--help`).
 fn method_long_help() -> String {
     listed("Reflection lookup", waterline::method::Method::every().map(|m| (m.name(), m.row().summary)))
@@ -122,6 +133,8 @@ pub enum Command {
         layers: Option<PathBuf>,
         #[arg(long, default_value = "snell", help = refraction_help(), long_help = refraction_long_help())]
         refraction: Refraction,
+        #[arg(long, default_value = "none", help = waves_help(), long_help = waves_long_help())]
+        waves: WaveFilter,
         #[command(flatten)]
         maps: MapArgs,
         #[command(flatten)]
@@ -209,6 +222,11 @@ pub enum Command {
         /// every one).
         #[arg(long, value_delimiter = ',', value_name = "R1,R2,...")]
         refractions: Vec<Refraction>,
+        /// The wave filters to measure against the reference over the
+        /// full-resolution normals, each with DBS (comma-separated; default
+        /// every one: none, mean, lean).
+        #[arg(long = "waves", value_delimiter = ',', value_name = "W1,W2,...")]
+        wave_filters: Vec<WaveFilter>,
         /// Measure every method at each of these reflection-map scales
         /// (comma-separated, e.g. 0.25,0.5,1; each into scale-<s>/), time
         /// them side by side, and plot the Pareto front over method x scale
@@ -223,8 +241,8 @@ pub enum Command {
     /// Open a window and fly over the water, switching methods while it
     /// moves (mouse look with a button held; WASD, Q/E down and up, Shift
     /// faster; P plays the camera path; Space pauses the waves and objects;
-    /// Tab or 1-9, 0 switch the method; C compares two side by side; F12
-    /// saves a screenshot; Escape closes).
+    /// Tab or 1-9, 0 switch the method; F the wave filter; C compares two
+    /// side by side; F12 saves a screenshot; Escape closes).
     View {
         /// Scene file (TOML), e.g. assets/scenes/harbor.toml.
         #[arg(long, value_name = "FILE")]

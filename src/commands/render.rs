@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use waterline::frame::Frame;
+use waterline::method::WaveFilter;
 use waterline::output;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::views::MapScales;
@@ -13,7 +14,7 @@ use super::{load_scene, open_gpu, GpuArgs};
 #[allow(clippy::too_many_arguments)]
 pub fn animate(
     scene_path: &Path,
-    (methods, refraction): (Vec<Method>, Refraction),
+    (methods, refraction, waves): (Vec<Method>, Refraction, WaveFilter),
     out: &Path,
     size: Option<[u32; 2]>,
     time: Option<f64>,
@@ -44,9 +45,10 @@ pub fn animate(
         start: time.unwrap_or(0.0),
         scales,
         refraction,
+        waves,
     })?;
     let (scene, start) = load_scene(scene_path, size, time)?;
-    let options = AnimationOptions { methods, frames, fps, start, scales, refraction };
+    let options = AnimationOptions { methods, frames, fps, start, scales, refraction, waves };
     animation::check(&options)?;
     let gpu = open_gpu(gpu_args)?;
     let mut staged = output::Staged::protecting(&scene.inputs());
@@ -79,7 +81,7 @@ pub fn animate(
 #[allow(clippy::too_many_arguments)]
 pub fn render(
     scene_path: &Path,
-    (methods, refraction): (Vec<Method>, Refraction),
+    (methods, refraction, waves): (Vec<Method>, Refraction, WaveFilter),
     out: &Path,
     size: Option<[u32; 2]>,
     time: Option<f64>,
@@ -112,7 +114,7 @@ pub fn render(
     let mut pictures = Vec::new();
     let mut stats = None;
     for &method in &methods {
-        let frame = Frame::at(&scene, method, time as f32).with_refraction(refraction);
+        let frame = Frame::at(&scene, method, time as f32).with_refraction(refraction).with_waves(waves);
         stats = Some(renderer.render(&gpu, &frame)?);
         let colour = renderer.read_colour(&gpu)?;
         colour.check_finite()?;

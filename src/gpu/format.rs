@@ -26,7 +26,8 @@ pub fn full_range(format: vk::Format) -> vk::ImageSubresourceRange {
     vk::ImageSubresourceRange {
         aspect_mask: aspect_of(format),
         base_mip_level: 0,
-        level_count: 1,
+        // Every level: a view or barrier of the whole image sees its mip chain.
+        level_count: vk::REMAINING_MIP_LEVELS,
         base_array_layer: 0,
         layer_count: 1,
     }

@@ -25,7 +25,13 @@ pub struct Image {
     /// Null until made.
     pub view: vk::ImageView,
     pub format: vk::Format,
+    /// The extent of level 0.
     pub extent: vk::Extent2D,
+    /// Mip levels, 1 but for `Image::with_mips`'s.
+    pub mip_levels: u32,
+    /// A view of level 0 alone, for writing it as a storage image; the
+    /// same as `view` for a single-level image, and not destroyed twice.
+    pub level_zero_view: vk::ImageView,
     pub name: String,
     /// Null until bound.
     allocation: Allocation,
@@ -39,6 +45,23 @@ impl Image {
     }
 
     pub fn new(gpu: &Gpu, desc: &ImageDesc) -> Result<Image> {
+        Image::with_mips(gpu, desc, 1)
+    }
+
+    /// The levels of a full mip chain of `extent`, down to 1x1.
+    pub fn full_chain(extent: vk::Extent2D) -> u32 {
+        32 - extent.width.max(extent.height).max(1).leading_zeros()
+    }
+
+    /// An image of `levels` mip levels (1 to `full_chain`); `view` sees
+    /// every level, `level_zero_view` the first alone.
+    pub fn with_mips(gpu: &Gpu, desc: &ImageDesc, levels: u32) -> Result<Image> {
+        if levels == 0 || levels > Image::full_chain(desc.extent) {
+            return Err(Error::InvalidParameter(format!(
+                "image '{}' of {}x{} cannot have {levels} mip levels",
+                desc.name, desc.extent.width, desc.extent.height
+            )));
+        }
         if desc.extent.width == 0
             || desc.extent.height == 0
             || desc.extent.width > gpu.info.max_image_dimension_2d
@@ -53,7 +76,7 @@ impl Image {
             .image_type(vk::ImageType::TYPE_2D)
             .format(desc.format)
             .extent(vk::Extent3D { width: desc.extent.width, height: desc.extent.height, depth: 1 })
-            .mip_levels(1)
+            .mip_levels(levels)
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
             .tiling(vk::ImageTiling::OPTIMAL)
@@ -71,6 +94,8 @@ impl Image {
             view: vk::ImageView::null(),
             format: desc.format,
             extent: desc.extent,
+            mip_levels: levels,
+            level_zero_view: vk::ImageView::null(),
             name: desc.name.to_string(),
             allocation: Allocation::default(),
             gpu: gpu.clone(),
@@ -100,11 +125,30 @@ impl Image {
         image.view = unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
         gpu.object_made();
         gpu.set_name(image.view, &view_name);
+        image.level_zero_view = image.view;
+        if levels > 1 {
+            let mut range = full_range(desc.format);
+            range.level_count = 1;
+            let view_info = view_info.subresource_range(range);
+            let view_name = format!("{} level 0 view", desc.name);
+            gpu.creating("image view", &view_name)?;
+            // Set to null first: `Drop` destroys it only when it differs from `view`.
+            image.level_zero_view = vk::ImageView::null();
+            // SAFETY: the image is bound to memory.
+            image.level_zero_view = unsafe { device.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
+            gpu.object_made();
+            gpu.set_name(image.level_zero_view, &view_name);
+        }
         Ok(image)
     }
 
     pub fn byte_size(&self) -> usize {
         self.extent.width as usize * self.extent.height as usize * texel_size(self.format)
+    }
+
+    /// The extent of mip level `level`.
+    pub fn level_extent(&self, level: u32) -> vk::Extent2D {
+        vk::Extent2D { width: (self.extent.width >> level).max(1), height: (self.extent.height >> level).max(1) }
     }
 }
 
@@ -113,6 +157,10 @@ impl Drop for Image {
         // SAFETY: made on this device by `new`, owned only here; whoever
         // submitted work that uses them has waited for that work.
         unsafe {
+            if self.level_zero_view != self.view && self.level_zero_view != vk::ImageView::null() {
+                self.gpu.device.destroy_image_view(self.level_zero_view, None);
+                self.gpu.object_freed();
+            }
             if self.view != vk::ImageView::null() {
                 self.gpu.device.destroy_image_view(self.view, None);
                 self.gpu.object_freed();
@@ -122,6 +170,21 @@ impl Drop for Image {
         self.gpu.object_freed();
         self.gpu.free(std::mem::take(&mut self.allocation));
     }
+}
+
+/// A linear sampler that filters between the levels of a mip chain
+/// (trilinear), for the maps that have one.
+pub fn create_mip_sampler(gpu: &Gpu, name: &str, address: vk::SamplerAddressMode) -> Result<Owned<vk::Sampler>> {
+    let info = vk::SamplerCreateInfo::default()
+        .mag_filter(vk::Filter::LINEAR)
+        .min_filter(vk::Filter::LINEAR)
+        .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
+        .address_mode_u(address)
+        .address_mode_v(address)
+        .address_mode_w(address)
+        .max_lod(vk::LOD_CLAMP_NONE);
+    // SAFETY: valid create info; the sampler is new.
+    unsafe { Owned::create(gpu, name, "vkCreateSampler", |device| device.create_sampler(&info, None)) }
 }
 
 /// Samplers used by the passes.

@@ -8,6 +8,7 @@ pub mod device;
 pub mod format;
 pub mod image;
 pub mod labels;
+pub mod mipmaps;
 pub mod owned;
 pub mod pipeline;
 pub mod readback;

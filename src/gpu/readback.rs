@@ -12,12 +12,26 @@ use crate::error::{Error, Result};
 /// Waits for the copy. Each call makes its own buffer and commands; a
 /// `Readback` reuses them, for an image read every frame.
 pub fn read_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<Vec<u8>> {
+    read_image_level(gpu, image, layout, 0)
+}
+
+/// As `read_image`, of mip level `level`.
+pub fn read_image_level(gpu: &Gpu, image: &Image, layout: vk::ImageLayout, level: u32) -> Result<Vec<u8>> {
+    if level >= image.mip_levels {
+        return Err(Error::InvalidParameter(format!(
+            "'{}' has {} mip levels: there is no level {level} to read",
+            image.name, image.mip_levels
+        )));
+    }
     let buffer = readback_buffer(gpu, image)?;
     submit_once(gpu, |cmd| {
-        record_copy(gpu, cmd, image, layout, &buffer);
+        record_copy(gpu, cmd, image, layout, level, &buffer);
         Ok(())
     })?;
-    host_copy(image, &buffer)
+    let extent = image.level_extent(level);
+    let mut bytes = host_copy(image, &buffer)?;
+    bytes.truncate(extent.width as usize * extent.height as usize * texel_size(image.format));
+    Ok(bytes)
 }
 
 /// A buffer and commands kept for reading one image back again and again
@@ -39,7 +53,7 @@ impl Readback {
     /// As `read_image`, for the image this was made for.
     pub fn read(&self, gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<Vec<u8>> {
         let cmd = self.commands.begin(gpu)?;
-        record_copy(gpu, cmd, image, layout, &self.buffer);
+        record_copy(gpu, cmd, image, layout, 0, &self.buffer);
         self.commands.submit_and_wait(gpu)?;
         host_copy(image, &self.buffer)
     }
@@ -61,8 +75,9 @@ fn readback_buffer(gpu: &Gpu, image: &Image) -> Result<Buffer> {
     )
 }
 
-/// Records the copy of `image` (in `layout`, and left in it) into `buffer`.
-fn record_copy(gpu: &Gpu, cmd: vk::CommandBuffer, image: &Image, layout: vk::ImageLayout, buffer: &Buffer) {
+/// Records the copy of `image`'s mip level `level` (every level in
+/// `layout`, and left in it) into `buffer`.
+fn record_copy(gpu: &Gpu, cmd: vk::CommandBuffer, image: &Image, layout: vk::ImageLayout, level: u32, buffer: &Buffer) {
     let _label = super::labels::Label::begin(gpu, cmd, format_args!("readback: {}", image.name));
     // Whatever wrote the image last (a render pass, a compute dispatch)
     // finished in an earlier submission; make its writes visible to the copy.
@@ -74,7 +89,8 @@ fn record_copy(gpu: &Gpu, cmd: vk::CommandBuffer, image: &Image, layout: vk::Ima
             Use::TRANSFER_READ,
         ),
     );
-    let region = super::format::whole_image_copy(image.extent);
+    let mut region = super::format::whole_image_copy(image.level_extent(level));
+    region.image_subresource.mip_level = level;
     // SAFETY: the buffer holds the whole image.
     unsafe {
         gpu.device.cmd_copy_image_to_buffer(
@@ -190,6 +206,13 @@ impl FloatImage {
 
 /// Reads an image back as f32 texels.
 pub fn read_float_image(gpu: &Gpu, image: &Image, layout: vk::ImageLayout) -> Result<FloatImage> {
-    let bytes = read_image(gpu, image, layout)?;
-    FloatImage::from_bytes(&image.name, image.extent.width, image.extent.height, image.format, &bytes)
+    read_float_image_level(gpu, image, layout, 0)
+}
+
+/// As `read_float_image`, of mip level `level` (named for it beyond 0).
+pub fn read_float_image_level(gpu: &Gpu, image: &Image, layout: vk::ImageLayout, level: u32) -> Result<FloatImage> {
+    let bytes = read_image_level(gpu, image, layout, level)?;
+    let extent = image.level_extent(level);
+    let name = if level == 0 { image.name.clone() } else { format!("{} level {level}", image.name) };
+    FloatImage::from_bytes(&name, extent.width, extent.height, image.format, &bytes)
 }

@@ -107,6 +107,9 @@ pub struct FrameInputs {
     pub refraction: crate::method::Refraction,
     /// Whether the analysis output writes what the refraction lookup used.
     pub analyse_refraction: bool,
+    /// The frame's wave filter (which water pipeline it draws with, and
+    /// whether the reflection map's mip chain is made).
+    pub waves: crate::method::WaveFilter,
 }
 
 fn v4(v: glam::Vec3, w: f32) -> [f32; 4] {
@@ -206,6 +209,7 @@ impl FrameInputs {
             moved: moved_count > 0,
             refraction: frame.lookup.refraction,
             analyse_refraction: frame.lookup.analyse_refraction,
+            waves: frame.lookup.waves,
         }
     }
 

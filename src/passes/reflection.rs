@@ -1,7 +1,9 @@
 //! Section 4, step 2: the reflection map. The scene mirrored in the water
 //! plane (M), clipped to what stands above the water, seen through the wider
 //! reflection projection; alpha holds d, and where nothing is hit, the sky
-//! with alpha d_sky.
+//! with alpha d_sky. For the filtered waves that blur the reflection
+//! (`WaveFilter::LEAN`), its colour is also blitted into an image with a
+//! mip chain (`record_mips`).
 
 use ash::vk;
 
@@ -10,8 +12,10 @@ use super::geometry::SceneGeometry;
 use super::shared::{self, Pipelines, SharedResources};
 use super::targets::{RenderTarget, RenderTargetDesc};
 use crate::error::Result;
+use crate::gpu::commands::{image_barrier, Use};
+use crate::gpu::format::COLOUR_LAYER;
 use crate::gpu::pipeline::{GraphicsPipelineDesc, VertexLayout};
-use crate::gpu::Gpu;
+use crate::gpu::{mipmaps, Gpu, Image, ImageDesc};
 use crate::views::MapLayout;
 
 /// Fields are declared in the order they are destroyed: the pipelines
@@ -20,6 +24,9 @@ pub struct ReflectionPass {
     scene_pipeline: Pipelines,
     sky_pipeline: Pipelines,
     pub target: RenderTarget,
+    /// The map's colour with a full mip chain (half floats: it is read for
+    /// colour alone, never for d).
+    pub mips: Image,
 }
 
 impl ReflectionPass {
@@ -33,6 +40,18 @@ impl ReflectionPass {
                 colour_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
                 copied_depth: false,
             },
+        )?;
+        let mips = Image::with_mips(
+            gpu,
+            &ImageDesc {
+                name: "reflection mips",
+                extent: layout.reflection_size,
+                format: vk::Format::R16G16B16A16_SFLOAT,
+                usage: vk::ImageUsageFlags::SAMPLED
+                    | vk::ImageUsageFlags::TRANSFER_SRC
+                    | vk::ImageUsageFlags::TRANSFER_DST,
+            },
+            Image::full_chain(layout.reflection_size),
         )?;
         let scene_pipeline = Pipelines::new(
             gpu,
@@ -69,7 +88,7 @@ impl ReflectionPass {
             },
             with_floor,
         )?;
-        Ok(ReflectionPass { scene_pipeline, sky_pipeline, target })
+        Ok(ReflectionPass { scene_pipeline, sky_pipeline, target, mips })
     }
 
     pub fn record(
@@ -93,5 +112,54 @@ impl ReflectionPass {
         shared.bind_frame(gpu, cmd, *shared.sky_layout);
         shared::draw_fullscreen(gpu, cmd);
         self.target.end(gpu, cmd);
+    }
+}
+
+impl ReflectionPass {
+    /// Records the map's colour into `mips` and its mip chain, after
+    /// `record`: the map's writes made visible to the blit, the map handed
+    /// back to the water's reads, and every level of `mips` left for them
+    /// (an earlier frame's water may still read the levels being remade).
+    pub fn record_mips(&self, gpu: &Gpu, cmd: vk::CommandBuffer) {
+        let map = &self.target.colour;
+        let written = Use::new(
+            self.target.colour_layout,
+            vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT,
+            vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
+        );
+        image_barrier(gpu, cmd, map.barrier(written, Use::TRANSFER_READ));
+        let discarded =
+            Use::new(vk::ImageLayout::UNDEFINED, vk::PipelineStageFlags::FRAGMENT_SHADER, vk::AccessFlags::empty());
+        image_barrier(gpu, cmd, self.mips.barrier(discarded, Use::TRANSFER_WRITE));
+        let corner = vk::Offset3D { x: map.extent.width as i32, y: map.extent.height as i32, z: 1 };
+        let blit = vk::ImageBlit::default()
+            .src_subresource(COLOUR_LAYER)
+            .src_offsets([vk::Offset3D::default(), corner])
+            .dst_subresource(COLOUR_LAYER)
+            .dst_offsets([vk::Offset3D::default(), corner]);
+        // SAFETY: the same extent on both sides, in the layouts the barriers
+        // above left them in; a blit converts the map's format to the mips'.
+        unsafe {
+            gpu.device.cmd_blit_image(
+                cmd,
+                map.image,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                self.mips.image,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &[blit],
+                vk::Filter::NEAREST,
+            )
+        };
+        let copied =
+            Use::new(vk::ImageLayout::TRANSFER_SRC_OPTIMAL, vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::empty());
+        image_barrier(gpu, cmd, map.barrier(copied, Use::FRAGMENT_READ));
+        mipmaps::record_mip_chain(
+            gpu,
+            cmd,
+            &self.mips,
+            Use::TRANSFER_WRITE,
+            vk::PipelineStageFlags::FRAGMENT_SHADER,
+            Use::FRAGMENT_READ,
+        );
     }
 }

@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::pipeline::{self, GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::{image, shaders, Gpu, Image, Owned};
-use crate::method::{Method, Refraction, Shading};
+use crate::method::{self, Method, Refraction, Shading, WaveFilter};
 use crate::passes::frame::{FrameInputs, MARCH_CONSTANTS};
 use crate::shader_analysis::spirv;
 
@@ -23,6 +23,10 @@ pub struct WaterInputs<'a> {
     pub reflection_map: &'a Image,
     pub refraction_map: &'a Image,
     pub normal_map: &'a Image,
+    /// The slope moments' and the reflection map's mip chains, for the
+    /// filtered waves.
+    pub slope_moments: &'a Image,
+    pub reflection_mips: &'a Image,
     pub fresnel_table: &'a Image,
     /// Copies of the main view's objects and sky, and of its depth, for the
     /// screen-space methods.
@@ -42,10 +46,11 @@ pub enum WaterOutput {
 /// Fields are declared in the order they are destroyed: dependents first.
 /// Fields named `_x` are held only to be freed with the pass.
 pub struct WaterPass {
-    /// Each (method, refraction, output, reads moved boxes) made so far (the
-    /// reflection analysis reads no refraction: its key has the default;
-    /// the refraction analysis is DBS's: its key has DBS).
-    pipelines: HashMap<(Method, Refraction, WaterOutput, bool), Owned<vk::Pipeline>>,
+    /// Each pipeline made so far, by what it was made of.
+    pipelines: HashMap<Variant, Owned<vk::Pipeline>>,
+    /// Whether each variant's module (by its key without `moved`) declares
+    /// the march's boxes as specialization constants.
+    declares_boxes: HashMap<Variant, bool>,
     /// The benchmark's floor: the water drawn with a constant colour.
     floor: Option<Owned<vk::Pipeline>>,
     layout: Owned<vk::PipelineLayout>,
@@ -61,6 +66,60 @@ pub struct WaterPass {
     _clamp_sampler: Owned<vk::Sampler>,
     _repeat_sampler: Owned<vk::Sampler>,
     _nearest_sampler: Owned<vk::Sampler>,
+    _repeat_mip_sampler: Owned<vk::Sampler>,
+    _clamp_mip_sampler: Owned<vk::Sampler>,
+}
+
+/// What a water pipeline is made of: the reflection analysis reads no
+/// refraction (its key has the default), and the refraction analysis is
+/// DBS's shader with no wave filter whatever the frame's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct Variant {
+    method: Method,
+    refraction: Refraction,
+    waves: WaveFilter,
+    output: WaterOutput,
+    /// Whether it reads the boxes around what a frame moved.
+    moved: bool,
+}
+
+impl Variant {
+    fn new(method: Method, refraction: Refraction, waves: WaveFilter, output: WaterOutput, moved: bool) -> Variant {
+        let (method, refraction, waves) = match output {
+            WaterOutput::Shade => (method, refraction, waves),
+            WaterOutput::ReflectionAnalysis => (method, Refraction::default(), waves),
+            WaterOutput::RefractionAnalysis => (Method::DBS, refraction, WaveFilter::default()),
+        };
+        Variant { method, refraction, waves, output, moved }
+    }
+
+    fn module(&self) -> String {
+        match self.output {
+            WaterOutput::Shade => method::shading_module(self.method, self.refraction, self.waves),
+            WaterOutput::ReflectionAnalysis => method::analysis_module(self.method, self.waves),
+            WaterOutput::RefractionAnalysis => self.refraction.analysis_shader(),
+        }
+    }
+
+    /// The pipeline's debug name.
+    fn name(&self) -> String {
+        let mut name = format!("water {}", self.method);
+        if self.refraction != Refraction::default() {
+            name.push_str(&format!(" ({} refraction)", self.refraction));
+        }
+        if self.waves != WaveFilter::default() {
+            name.push_str(&format!(" ({} waves)", self.waves));
+        }
+        name.push_str(match self.output {
+            WaterOutput::Shade => "",
+            WaterOutput::ReflectionAnalysis => " analysis",
+            WaterOutput::RefractionAnalysis => " refraction analysis",
+        });
+        if self.moved {
+            name.push_str(" (moved objects)");
+        }
+        name + " pipeline"
+    }
 }
 
 impl WaterPass {
@@ -86,6 +145,8 @@ impl WaterPass {
             (5, sampled, fragment),
             (6, sampled, fragment),
             (7, sampled, fragment),
+            (8, sampled, fragment),
+            (9, sampled, fragment),
         ];
         let set_layout = descriptors::set_layout(gpu, "water set layout", &bindings)?;
         let layout =
@@ -106,6 +167,10 @@ impl WaterPass {
             vk::Filter::NEAREST,
             vk::SamplerAddressMode::CLAMP_TO_EDGE,
         )?;
+        let repeat_mip_sampler =
+            image::create_mip_sampler(gpu, "repeating trilinear sampler", vk::SamplerAddressMode::REPEAT)?;
+        let clamp_mip_sampler =
+            image::create_mip_sampler(gpu, "clamped trilinear sampler", vk::SamplerAddressMode::CLAMP_TO_EDGE)?;
         let read = vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL;
         descriptors::write(
             gpu,
@@ -120,6 +185,9 @@ impl WaterPass {
                 // Read by the screen-space methods only (`passes/screen_space.rs`).
                 (6, Resource::Sampled(inputs.opaque_colour.view, *nearest_sampler, read)),
                 (7, Resource::Sampled(inputs.opaque_depth.view, *nearest_sampler, read)),
+                // Read by the filtered waves only (`WaveFilter`).
+                (8, Resource::Sampled(inputs.slope_moments.view, *repeat_mip_sampler, read)),
+                (9, Resource::Sampled(inputs.reflection_mips.view, *clamp_mip_sampler, read)),
             ],
         );
         let floor = if with_floor {
@@ -144,6 +212,7 @@ impl WaterPass {
         };
         Ok(WaterPass {
             pipelines: HashMap::new(),
+            declares_boxes: HashMap::new(),
             floor,
             layout,
             fixed_boxes,
@@ -155,20 +224,23 @@ impl WaterPass {
             _clamp_sampler: clamp_sampler,
             _repeat_sampler: repeat_sampler,
             _nearest_sampler: nearest_sampler,
+            _repeat_mip_sampler: repeat_mip_sampler,
+            _clamp_mip_sampler: clamp_mip_sampler,
         })
     }
 
-    /// Makes the pipeline of `method` with `refraction` (and its analysis
-    /// variant when the renderer has the analysis output) unless it was
-    /// made before (the analysis variant of the refraction lookup with
-    /// `analyse_refraction`, of the reflection lookup otherwise); with
-    /// `moved`, the variant that also reads the boxes around objects a
-    /// frame moved (the same as the other for a method without boxes).
+    /// Makes the pipeline of `method` with `refraction` and `waves` (and
+    /// its analysis variant when the renderer has the analysis output)
+    /// unless it was made before (the analysis variant of the refraction
+    /// lookup with `analyse_refraction`, of the reflection lookup
+    /// otherwise); with `moved`, the variant that also reads the boxes
+    /// around objects a frame moved (the same as the other for a method
+    /// without boxes).
     pub fn prepare(
         &mut self,
         gpu: &Gpu,
         method: Method,
-        refraction: Refraction,
+        (refraction, waves): (Refraction, WaveFilter),
         analyse_refraction: bool,
         moved: bool,
     ) -> Result<()> {
@@ -188,38 +260,33 @@ impl WaterPass {
             variants.push((output, analysis));
         }
         for (output, render_pass) in variants {
-            let (method, refraction) = variant_key(method, refraction, output);
-            let analysis = output != WaterOutput::Shade;
-            let module = match output {
-                WaterOutput::Shade => refraction.fragment_shader(method),
-                WaterOutput::ReflectionAnalysis => method.fragment_shader(true),
-                WaterOutput::RefractionAnalysis => refraction.analysis_shader(),
-            };
             // Only the modules that declare the boxes are given them, and
-            // only they have a variant for frames that move objects.
-            let bytes = shaders::spirv(&module)
-                .ok_or_else(|| Error::Unsupported(format!("no compiled shader module named {module}")))?;
-            let declares_boxes = !spirv::specialization_ids(bytes)?.is_empty();
-            let key = (method, refraction, output, moved && declares_boxes);
+            // only they have a variant for frames that move objects. What
+            // a module declares is parsed once.
+            let plain = Variant::new(method, refraction, waves, output, false);
+            let declares_boxes = match self.declares_boxes.get(&plain) {
+                Some(&declares) => declares,
+                None => {
+                    let bytes = shaders::spirv(&plain.module()).ok_or_else(|| {
+                        Error::Unsupported(format!("no compiled shader module named {}", plain.module()))
+                    })?;
+                    let declares = !spirv::specialization_ids(bytes)?.is_empty();
+                    self.declares_boxes.insert(plain, declares);
+                    declares
+                }
+            };
+            let key = Variant { moved: moved && declares_boxes, ..plain };
             if self.pipelines.contains_key(&key) {
                 continue;
             }
-            let name = format!(
-                "water {method}{}{}{} pipeline",
-                if refraction == Refraction::default() { String::new() } else { format!(" ({refraction} refraction)") },
-                match output {
-                    WaterOutput::Shade => "",
-                    WaterOutput::ReflectionAnalysis => " analysis",
-                    WaterOutput::RefractionAnalysis => " refraction analysis",
-                },
-                if key.3 { " (moved objects)" } else { "" }
-            );
+            let module = plain.module();
+            let analysis = output != WaterOutput::Shade;
             let mut constants = self.fixed_boxes.to_vec();
-            constants.push(if key.3 { 1.0 } else { 0.0 });
+            constants.push(if key.moved { 1.0 } else { 0.0 });
             let pipeline = pipeline::graphics_pipeline(
                 gpu,
                 &GraphicsPipelineDesc {
-                    name: &name,
+                    name: &key.name(),
                     vertex_shader: "water.vert",
                     fragment_shader: &module,
                     vertex_layout: VertexLayout::WaterGrid,
@@ -229,7 +296,7 @@ impl WaterPass {
                     front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                     // The screen-space methods' water writes no depth: the
                     // main view's stays the opaque scene's, which they sample.
-                    depth_write: !analysis && !method.row().screen_space,
+                    depth_write: !analysis && !key.method.row().screen_space,
                     depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
                     fragment_constants: if declares_boxes { &constants } else { &[] },
                 },
@@ -241,7 +308,7 @@ impl WaterPass {
 
     /// The methods whose pipelines have been made.
     pub fn prepared(&self) -> Vec<Method> {
-        let mut methods: Vec<Method> = self.pipelines.keys().map(|&(m, _, _, _)| m).collect();
+        let mut methods: Vec<Method> = self.pipelines.keys().map(|v| v.method).collect();
         methods.sort();
         methods.dedup();
         methods
@@ -267,14 +334,11 @@ impl WaterPass {
             (true, false) => WaterOutput::ReflectionAnalysis,
             (true, true) => WaterOutput::RefractionAnalysis,
         };
-        let (refraction, moved) = (frame.refraction, frame.moved);
         let pipeline = match shading {
             Shading::Lookup(method) => {
-                let (method, refraction) = variant_key(method, refraction, output);
-                self.pipelines
-                    .get(&(method, refraction, output, moved))
-                    .or_else(|| self.pipelines.get(&(method, refraction, output, false)))
-                    .map(|p| p.raw())
+                let plain = Variant::new(method, frame.refraction, frame.waves, output, false);
+                let moving = Variant { moved: frame.moved, ..plain };
+                self.pipelines.get(&moving).or_else(|| self.pipelines.get(&plain)).map(|p| p.raw())
             }
             Shading::Floor => self.floor.as_ref().map(|p| p.raw()),
         };
@@ -288,16 +352,5 @@ impl WaterPass {
         for _ in 0..repeats {
             geometry.draw_water(gpu, cmd);
         }
-    }
-}
-
-/// The method and refraction a pipeline of `output` is made of: the
-/// reflection analysis reads no refraction, and the refraction analysis is
-/// DBS's shader whatever the frame's reflection method.
-fn variant_key(method: Method, refraction: Refraction, output: WaterOutput) -> (Method, Refraction) {
-    match output {
-        WaterOutput::Shade => (method, refraction),
-        WaterOutput::ReflectionAnalysis => (method, Refraction::default()),
-        WaterOutput::RefractionAnalysis => (Method::DBS, refraction),
     }
 }

@@ -1,13 +1,15 @@
 //! Section 4, step 4: the water's normal map, from a height map animated in
 //! real time. Two compute dispatches per frame: the sum of sines into the
-//! height map, then central differences into the normal map.
+//! height map, then central differences into the normal map and into level
+//! 0 of the slope moments, whose mip chain the filtered waves read
+//! (`WaveFilter`) and blits then make.
 
 use ash::vk;
 
 use crate::error::Result;
 use crate::gpu::commands::{image_barrier, Label, Use};
 use crate::gpu::descriptors::{self, Resource};
-use crate::gpu::{pipeline, Gpu, Image, ImageDesc, Owned};
+use crate::gpu::{mipmaps, pipeline, Gpu, Image, ImageDesc, Owned};
 use crate::scene::{Water, MAX_WAVES};
 
 /// Texels per side of the height and normal maps (one tile of water).
@@ -35,6 +37,9 @@ pub struct WavesPass {
     _set_layout: Owned<vk::DescriptorSetLayout>,
     pub height_map: Image,
     pub normal_map: Image,
+    /// (dh/dx, dh/dz, (dh/dx)^2, (dh/dz)^2), with a full mip chain: each
+    /// level the mean over its texel's footprint (LEAN mapping).
+    pub slope_moments: Image,
     height_push: HeightPush,
     texel_size: f32,
 }
@@ -60,15 +65,33 @@ impl WavesPass {
                 usage: vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC,
             },
         )?;
+        // Half floats hold the moments to about 1e-3 of a squared slope; the
+        // variance, their difference, is kept off negative values where it
+        // is read (`wl_slope_variance`).
+        let moments_desc = ImageDesc {
+            name: "slope moments",
+            extent,
+            format: vk::Format::R16G16B16A16_SFLOAT,
+            usage: vk::ImageUsageFlags::STORAGE
+                | vk::ImageUsageFlags::SAMPLED
+                | vk::ImageUsageFlags::TRANSFER_SRC
+                | vk::ImageUsageFlags::TRANSFER_DST,
+        };
+        let slope_moments = Image::with_mips(gpu, &moments_desc, Image::full_chain(extent))?;
         let stage = vk::ShaderStageFlags::COMPUTE;
-        let bindings = [(0, vk::DescriptorType::STORAGE_IMAGE, stage), (1, vk::DescriptorType::STORAGE_IMAGE, stage)];
+        let storage = vk::DescriptorType::STORAGE_IMAGE;
+        let bindings = [(0, storage, stage), (1, storage, stage), (2, storage, stage)];
         let set_layout = descriptors::set_layout(gpu, "waves set layout", &bindings)?;
         let pool = descriptors::pool(gpu, "waves descriptor pool", 1, &bindings)?;
         let set = descriptors::allocate(gpu, *pool, *set_layout, "waves set")?;
         descriptors::write(
             gpu,
             set,
-            &[(0, Resource::Storage(height_map.view)), (1, Resource::Storage(normal_map.view))],
+            &[
+                (0, Resource::Storage(height_map.view)),
+                (1, Resource::Storage(normal_map.view)),
+                (2, Resource::Storage(slope_moments.level_zero_view)),
+            ],
         );
         let height_layout = pipeline::pipeline_layout(
             gpu,
@@ -105,13 +128,15 @@ impl WavesPass {
             _set_layout: set_layout,
             height_map,
             normal_map,
+            slope_moments,
             height_push,
             texel_size: (water.tile / WAVE_MAP_SIZE as f64) as f32,
         })
     }
 
     /// Records the two dispatches, each inside its debug label (`waves:
-    /// height map`, `waves: normal map`).
+    /// height map`, `waves: normal map`), and the moments' mip chain
+    /// (`waves: slope moments`).
     pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, time: f32) {
         let groups = WAVE_MAP_SIZE.div_ceil(8);
         let mut push = self.height_push;
@@ -141,12 +166,26 @@ impl WavesPass {
         );
         image_barrier(gpu, cmd, self.height_map.barrier(Use::COMPUTE_WRITE, Use::COMPUTE_READ));
         drop(height);
-        let _normal = Label::begin(gpu, cmd, "waves: normal map");
+        let normal = Label::begin(gpu, cmd, "waves: normal map");
         // The normal map: last frame's water pass (and any readback) has read it.
         image_barrier(
             gpu,
             cmd,
             self.normal_map.barrier(
+                Use::new(
+                    vk::ImageLayout::UNDEFINED,
+                    vk::PipelineStageFlags::FRAGMENT_SHADER | vk::PipelineStageFlags::TRANSFER,
+                    vk::AccessFlags::empty(),
+                ),
+                Use::COMPUTE_WRITE,
+            ),
+        );
+        // The moments, every level: last frame's water (and any readback)
+        // has read them.
+        image_barrier(
+            gpu,
+            cmd,
+            self.slope_moments.barrier(
                 Use::new(
                     vk::ImageLayout::UNDEFINED,
                     vk::PipelineStageFlags::FRAGMENT_SHADER | vk::PipelineStageFlags::TRANSFER,
@@ -166,5 +205,16 @@ impl WavesPass {
             [groups, groups, 1],
         );
         image_barrier(gpu, cmd, self.normal_map.barrier(Use::COMPUTE_WRITE, Use::FRAGMENT_READ));
+        drop(normal);
+        let _moments = Label::begin(gpu, cmd, "waves: slope moments");
+        // Levels 1.. were left in GENERAL by the barrier above, unread since.
+        mipmaps::record_mip_chain(
+            gpu,
+            cmd,
+            &self.slope_moments,
+            Use::COMPUTE_WRITE,
+            vk::PipelineStageFlags::COMPUTE_SHADER,
+            Use::FRAGMENT_READ,
+        );
     }
 }

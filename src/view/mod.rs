@@ -5,7 +5,8 @@
 //! Keys: mouse look while a button is held; W A S D, Q and E (down, up),
 //! Shift faster; P plays or pauses the scene's camera path; Space pauses
 //! the waves and the objects; Tab (Shift+Tab) and 1-9, 0 switch the method;
-//! C shows two methods side by side; F12 saves a screenshot; Escape closes.
+//! F switches the wave filter (none, mean, lean); C shows two methods side
+//! by side; F12 saves a screenshot; Escape closes.
 //!
 //! For scripts and tests: `frames` follows the scene's camera path for that
 //! many frames, 1/60 s of scene time apart, and exits; `screenshot_at`
@@ -28,7 +29,7 @@ use crate::fly::{FlyCamera, Held};
 use crate::frame::Frame;
 use crate::gpu::swapchain::{PresentMode, Presented, Presenter};
 use crate::gpu::{Gpu, GpuOptions};
-use crate::method::Method;
+use crate::method::{Method, WaveFilter};
 use crate::output::{self, Staged};
 use crate::renderer::{Renderer, RendererOptions};
 use crate::scene::Scene;
@@ -101,6 +102,8 @@ struct App<'a> {
     looking: bool,
     last_cursor: Option<(f64, f64)>,
     method: Method,
+    /// The wave filter of every frame shown (F switches it).
+    waves: WaveFilter,
     comparing: bool,
     /// Seconds along the camera path, and whether it plays.
     path_time: f64,
@@ -142,6 +145,7 @@ impl<'a> App<'a> {
             path_time: start,
             scene_time: start,
             moving: true,
+            waves: WaveFilter::default(),
             frame: 0,
             last_frame: None,
             gpu_ms: 0.0,
@@ -276,6 +280,12 @@ impl<'a> App<'a> {
                     (self.log)(if self.playing { "camera path playing" } else { "camera path paused" });
                 }
             }
+            KeyCode::KeyF => {
+                let every: Vec<WaveFilter> = WaveFilter::every().collect();
+                let i = every.iter().position(|&w| w == self.waves).unwrap_or(0);
+                self.waves = every[(i + 1) % every.len()];
+                (self.log)(&format!("waves {}", self.waves));
+            }
             KeyCode::Space => {
                 self.moving = !self.moving;
                 (self.log)(if self.moving { "waves and objects moving" } else { "waves and objects paused" });
@@ -367,7 +377,7 @@ impl<'a> App<'a> {
         let Some(live) = self.live.as_mut() else { return Ok(None) };
         let mut gpu_ms = 0.0;
         let half = size[0] / 2;
-        let mut frame = Frame::at(scene, methods[0], time);
+        let mut frame = Frame::at(scene, methods[0], time).with_waves(self.waves);
         frame.camera = camera;
         for (i, &method) in methods.iter().enumerate() {
             frame.lookup.shading = crate::method::Shading::Lookup(method);

@@ -85,6 +85,7 @@ fn key_code(name: &str) -> Option<KeyCode> {
         "KeyE" => KeyCode::KeyE,
         "KeyP" => KeyCode::KeyP,
         "KeyC" => KeyCode::KeyC,
+        "KeyF" => KeyCode::KeyF,
         "Tab" => KeyCode::Tab,
         "Space" => KeyCode::Space,
         "ShiftLeft" => KeyCode::ShiftLeft,

@@ -142,6 +142,20 @@ pub(super) fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Ch
         _ => pixel.h + choices.log(1e-4, 1e5),
     };
 
+    // Filtered waves' slope moments: a mean slope up to 0.5, a variance up
+    // to 0.25 (sometimes none, sometimes rounding below none), and the
+    // Fresnel average's spread from a still mirror to the table's reach.
+    let mean = Vec2::new(choices.unit() - 0.5, choices.unit() - 0.5) * choices.pick(&[0.0, 0.1, 1.0]);
+    let spread = Vec2::new(choices.unit(), choices.unit()) * choices.pick(&[0.0, 0.01, 0.25]);
+    let rounding = choices.pick(&[0.0, 0.0, -1e-7]);
+    let moments = [mean.x, mean.y, mean.x * mean.x + spread.x + rounding, mean.y * mean.y + spread.y];
+    let sigma = choices.pick(&[0.0, 0.01, 0.1, 0.3, 0.5]);
+    // The lobe's level in a reflection map of a 1024 by 768 pixel frame,
+    // from a camera like the clip position's; t up to the sky.
+    let lod_forward = wave_normal(choices.pick(&[80.0, 60.0, 10.0]), choices.unit() * 6.3);
+    let lod_view_proj = reflection_view_proj(Vec3::new(lod_forward.x, -lod_forward.y, lod_forward.z));
+    let lod = [choices.pick(&[0.0, 0.5, 5.0, 50.0, pixel.sky]), choices.pick(&[0.0, 1.0, 16.0, 1e4]), 1008.0, 780.0];
+
     OpticsInput {
         surface: v4(p, pixel.h),
         eye: v4(eye_dir, d),
@@ -151,10 +165,13 @@ pub(super) fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Ch
         beyond: v4(beyond, 0.0),
         clip: clip.to_array(),
         typical: [uv0.x, uv0.y, k.x, k.y],
-        fresnel: [cos_incidence, AIR_IOR, n2, 0.0],
+        fresnel: [cos_incidence, AIR_IOR, n2, sigma],
         segment: [s, far_t, w0, far_w],
         stand: [min_xz.x, min_xz.y, min_xz.x + size.x, min_xz.y + size.y],
         stand_top: [top, 0.0, 0.0, 0.0],
+        moments,
+        lod,
+        lod_view_proj: lod_view_proj.to_cols_array_2d(),
     }
 }
 

@@ -136,16 +136,34 @@ pub(super) struct PictureError {
 impl PictureError {
     /// FLIP of `picture` against `reference` over `pixels`.
     pub(super) fn of(reference: &image::RgbImage, picture: &image::RgbImage, pixels: &[(u32, u32)]) -> PictureError {
+        PictureError::of_each(reference, picture, &[pixels]).pop().expect("one set")
+    }
+
+    /// The same over each set of pixels, from one FLIP of the picture.
+    pub(super) fn of_each(
+        reference: &image::RgbImage,
+        picture: &image::RgbImage,
+        sets: &[&[(u32, u32)]],
+    ) -> Vec<PictureError> {
         let width = reference.width();
         let error = stats::flip_error(reference, picture);
-        let mut result = PictureError { bins: vec![0; PICTURE_BINS], ..Default::default() };
-        for &(x, y) in pixels {
-            let e = error[(y * width + x) as usize] as f64;
-            result.sum += e;
-            result.count += 1;
-            result.bins[((e * PICTURE_BINS as f64) as usize).min(PICTURE_BINS - 1)] += 1;
-        }
-        result
+        sets.iter()
+            .map(|pixels| {
+                let mut result = PictureError { bins: vec![0; PICTURE_BINS], ..Default::default() };
+                for &(x, y) in pixels.iter() {
+                    let e = error[(y * width + x) as usize] as f64;
+                    result.sum += e;
+                    result.count += 1;
+                    result.bins[((e * PICTURE_BINS as f64) as usize).min(PICTURE_BINS - 1)] += 1;
+                }
+                result
+            })
+            .collect()
+    }
+
+    /// How many pixels it is over.
+    pub(super) fn pixels(&self) -> usize {
+        self.count
     }
 
     pub(super) fn add(&mut self, other: &PictureError) {

@@ -21,12 +21,13 @@ use super::stats::Ratio;
 use crate::error::{Error, Result};
 use crate::frame::{Frame, Lookup, DEFAULT_GLOBAL_DISTANCE};
 use crate::gpu::Gpu;
-use crate::method::{LookupParameter, Method, Refraction, Shading};
+use crate::method::{LookupParameter, Method, Refraction, Shading, WaveFilter};
 use crate::output;
 use crate::renderer::{Renderer, RendererOptions};
 use crate::scene::Scene;
 use crate::views::MapScales;
 
+mod filtering;
 mod flicker;
 mod metrics;
 mod refraction;
@@ -35,6 +36,7 @@ pub mod scales;
 mod truth;
 
 use super::reference;
+pub use filtering::{FilterFigures, FAR_TEXELS};
 use flicker::Flicker;
 pub use flicker::FLICKER_STEP_S;
 use metrics::{flip_over, method_errors, rate, PictureError, Tally};
@@ -76,6 +78,9 @@ pub struct TradeoffOptions {
     /// The refraction lookups measured against the truth (with DBS's
     /// reflection); by default every one.
     pub refractions: Vec<Refraction>,
+    /// The wave filters measured against the reference (with DBS); by
+    /// default every one.
+    pub wave_filters: Vec<WaveFilter>,
 }
 
 impl TradeoffOptions {
@@ -95,6 +100,7 @@ impl TradeoffOptions {
             reference_rays: reference::DEFAULT_RAYS,
             flicker_frames: 0,
             refractions: Refraction::every().collect(),
+            wave_filters: WaveFilter::every().collect(),
         }
     }
 
@@ -284,6 +290,8 @@ pub struct TradeoffReport {
     pub path: BTreeMap<String, PathFigures>,
     /// Per refraction lookup, with DBS's reflection, over every viewpoint.
     pub refractions: BTreeMap<String, RefractionFigures>,
+    /// Per wave filter, with DBS, over every viewpoint.
+    pub wave_filters: BTreeMap<String, FilterFigures>,
 }
 
 /// Runs the trade-off measurement of every method on `scene`: at one
@@ -366,11 +374,12 @@ pub fn run(
     let refractions = refraction::figures(gpu, &mut renderer, options, &mut measured)?;
 
     // The figures over every viewpoint's pixels together.
-    let first = &measured[0];
     let mut reference_flicker = [Flicker::default(), Flicker::default()];
     for m in &measured {
         reference_flicker.iter_mut().zip(&m.reference_flicker).for_each(|(total, f)| total.add(f));
     }
+    let wave_filters = filtering::figures(gpu, &mut renderer, options, &mut measured, &reference_flicker[0])?;
+    let first = &measured[0];
     let mut methods = BTreeMap::new();
     for (n, (name, method, k, _)) in first.tallies.iter().enumerate() {
         let mut pooled = Tally::default();
@@ -442,6 +451,7 @@ pub fn run(
         viewpoints,
         path,
         refractions,
+        wave_filters,
     })
 }
 
@@ -551,6 +561,9 @@ struct Measured {
     tallies: Vec<(String, Method, Option<f64>, Tally)>,
     /// Per refraction lookup measured, its errors.
     refractions: Vec<(Refraction, refraction::RefractionTally)>,
+    /// Per wave filter measured, its errors (and its last frame's state,
+    /// for the flicker).
+    filters: Vec<(WaveFilter, filtering::FilterTally, flicker::FrameState)>,
     /// The viewpoint's frame (with DBS).
     frame: Frame,
 }
@@ -634,6 +647,7 @@ fn measure(
         tallies.push((name, method, k, Tally::of(&errors, flip_mean, pixels.len(), [picture, centre, reflection])));
     }
     let refractions = refraction::measure_every(gpu, scene, renderer, &base, &options.refractions, (out, staged))?;
+    let mut filters = filtering::measure_every(gpu, scene, renderer, &base, &options.wave_filters, (out, staged))?;
     staged.png(&out.join("truth-reflection.png"), &truth_image)?;
     staged.png(&out.join("reference.png"), &base.reference)?;
     staged.png(&out.join("reference-reflection.png"), &base.reflection_traced)?;
@@ -657,6 +671,11 @@ fn measure(
             tallies[n].3.flicker.add(&Flicker::between((&classes, &next_classes), &states[n], &state));
             states[n] = state;
         }
+        for (waves, tally, before) in filters.iter_mut() {
+            let (_, state) = filtering::render(gpu, renderer, &next.frame, *waves)?;
+            tally.flicker.add(&Flicker::between((&classes, &next_classes), before, &state));
+            *before = state;
+        }
         (classes, reference_state) = (next_classes, next_reference);
     }
     Ok(Measured {
@@ -672,6 +691,7 @@ fn measure(
         reference_flicker,
         tallies,
         refractions,
+        filters,
         frame: base.frame.clone(),
     })
 }

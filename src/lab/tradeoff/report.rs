@@ -155,6 +155,44 @@ impl TradeoffReport {
                 );
             }
         }
+        if !self.wave_filters.is_empty() {
+            s += &format!(
+                "\nthe wave filters, with DBS, against the reference over the full-resolution normals: the picture's FLIP over the water, over the far water (footprints of {} normal-map texels or more) and the rest, the far water's luminance over the reference's, the flicker over the reference's\n",
+                super::FAR_TEXELS
+            );
+            s += &format!(
+                "{:<8} {:>13} {:>12} {:>9} {:>9} {:>10} {:>11} {:>8} {:>22} {:>22} {:>8}\n",
+                "waves",
+                "picture FLIP",
+                "picture p95",
+                "far FLIP",
+                "near FLIP",
+                "far share",
+                "far energy",
+                "flicker",
+                "water x none",
+                "frame x none",
+                "model"
+            );
+            let interval =
+                |r: &crate::lab::stats::Ratio| format!("{:.3} [{:.3}, {:.3}]", r.median, r.ci95_low, r.ci95_high);
+            for (name, w) in &self.wave_filters {
+                s += &format!(
+                    "{:<8} {:>13.4} {:>12.3} {:>9.4} {:>9.4} {:>10} {:>11.3} {:>8.3} {:>22} {:>22} {:>8}\n",
+                    name,
+                    w.picture_flip_mean,
+                    w.picture_flip_p95,
+                    w.far_flip_mean,
+                    w.near_flip_mean,
+                    percent(w.far_share, 1),
+                    w.far_luminance_ratio,
+                    w.flicker_ratio,
+                    interval(&w.water_ratio_to_none),
+                    interval(&w.frame_ratio_to_none),
+                    w.shader_model
+                );
+            }
+        }
         if !self.path.is_empty() {
             s += &format!(
                 "\nalong the path, {} viewpoints from t = {:.2} s to {:.2} s: per viewpoint, the mean lookup error (px) and FLIP; their mean and the worst viewpoint\n",

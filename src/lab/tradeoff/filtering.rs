@@ -1,0 +1,245 @@
+//! The wave filters against the truth (issue "The surface as engines ship
+//! it", part 2). Each filter is rendered with DBS's reflection and the
+//! default refraction, and its picture judged against the supersampled
+//! reference, which integrates each pixel's footprint over the
+//! full-resolution normal map (its rays each read the level-0 normals where
+//! they meet the water, never a filtered normal):
+//! - the picture's FLIP over all the water, and over the far water alone,
+//!   the pixels whose footprint spans `FAR_TEXELS` texels of the normal map
+//!   or more, where the unfiltered map aliases;
+//! - the far water's mean radiance over the reference's (energy: the mean
+//!   normal alone makes it mirror-bright or dark, the variance should not);
+//! - with `--flicker`, its frame-to-frame change over the reference's;
+//! - its water pass's time over the unfiltered one's, paired by round.
+
+use glam::{Vec2, Vec4};
+use serde::Serialize;
+
+use super::flicker::{Flicker, FrameState};
+use super::metrics::PictureError;
+use super::truth::TracedFrame;
+use crate::error::{Error, Result};
+use crate::frame::Frame;
+use crate::gpu::Gpu;
+use crate::method::{Method, WaveFilter};
+use crate::output;
+use crate::passes::waves::WAVE_MAP_SIZE;
+use crate::renderer::Renderer;
+use crate::scene::Scene;
+
+/// Water pixels whose footprint spans at least this many texels of the
+/// normal map (along its longer axis) are the far water: there the
+/// unfiltered map is read at one point of many texels (mip level 1 and up).
+pub const FAR_TEXELS: f32 = 2.0;
+
+/// One wave filter's errors, pooled over viewpoints.
+#[derive(Default)]
+pub(super) struct FilterTally {
+    picture: PictureError,
+    far: PictureError,
+    near: PictureError,
+    /// Linear luminance summed over the far water: the filter's and the reference's.
+    far_luminance: [f64; 2],
+    far_pixels: usize,
+    pub(super) flicker: Flicker,
+}
+
+/// What the report says of one wave filter.
+#[derive(Clone, Debug, Serialize)]
+pub struct FilterFigures {
+    /// FLIP of the whole picture (DBS) against the reference, over the water.
+    pub picture_flip_mean: f64,
+    pub picture_flip_p95: f64,
+    /// The same over the far water, and over the rest.
+    pub far_flip_mean: f64,
+    pub near_flip_mean: f64,
+    /// The share of the water pixels that are far water.
+    pub far_share: f64,
+    /// The far water's mean linear luminance over the reference's.
+    pub far_luminance_ratio: f64,
+    /// With `--flicker`: the water's frame-to-frame change of luma over the
+    /// reference's (1: as steady as the truth).
+    pub flicker_ratio: f64,
+    /// The water pass's time over the unfiltered one's, paired by round.
+    pub water_ratio_to_none: crate::lab::stats::Ratio,
+    /// The whole frame's GPU time over the unfiltered one's, paired by
+    /// round: `lean` also makes the reflection map's mip chain.
+    pub frame_ratio_to_none: crate::lab::stats::Ratio,
+    /// Whether its water shader (with DBS) fits the ps_2_0 budget.
+    pub shader_model: String,
+}
+
+impl FilterTally {
+    pub(super) fn add(&mut self, other: FilterTally) {
+        self.picture.add(&other.picture);
+        self.far.add(&other.far);
+        self.near.add(&other.near);
+        self.far_luminance[0] += other.far_luminance[0];
+        self.far_luminance[1] += other.far_luminance[1];
+        self.far_pixels += other.far_pixels;
+        self.flicker.add(&other.flicker);
+    }
+}
+
+/// Each pixel's footprint on the water in texels of the normal map: how far
+/// the water points of the next pixel across and down are from its own.
+fn footprint_texels(base: &TracedFrame, scene: &Scene, (x, y): (u32, u32)) -> f32 {
+    let views = &base.views;
+    let inverse = views.view_proj.inverse();
+    let size = views.output_size;
+    let h = views.water_height;
+    let point = |px: f32, py: f32| {
+        let ndc = Vec2::new(px / size.width as f32, py / size.height as f32) * 2.0 - 1.0;
+        let near = inverse * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
+        let dir = (near.truncate() / near.w).normalize();
+        // A neighbour at or above the horizon: the footprint is unbounded.
+        (dir.y < -1e-6).then(|| dir * (h / dir.y))
+    };
+    let texel = (scene.water.tile / WAVE_MAP_SIZE as f64) as f32;
+    let (cx, cy) = (x as f32 + 0.5, y as f32 + 0.5);
+    match (point(cx, cy), point(cx + 1.0, cy), point(cx, cy + 1.0)) {
+        (Some(p), Some(a), Some(b)) => (a - p).length().max((b - p).length()) / texel,
+        _ => f32::INFINITY,
+    }
+}
+
+fn linear_luminance(p: &image::Rgb<u8>) -> f64 {
+    let [r, g, b] = p.0.map(|c| output::srgb8_to_linear(c) as f64);
+    0.2126 * r + 0.7152 * g + 0.0722 * b
+}
+
+/// Every one of `filters` measured at `base`'s frame, each picture staged as
+/// `waves-<name>.png`; and each one's state for the flicker's next frame.
+pub(super) fn measure_every(
+    gpu: &Gpu,
+    scene: &Scene,
+    renderer: &mut Renderer,
+    base: &TracedFrame,
+    filters: &[WaveFilter],
+    (out, staged): (&std::path::Path, &mut output::Staged),
+) -> Result<Vec<(WaveFilter, FilterTally, FrameState)>> {
+    let far: Vec<bool> = base.pixels.iter().map(|&p| footprint_texels(base, scene, p) >= FAR_TEXELS).collect();
+    let split = |keep: bool| -> Vec<(u32, u32)> {
+        base.pixels.iter().zip(&far).filter(|(_, &f)| f == keep).map(|(&p, _)| p).collect()
+    };
+    let (far_pixels, near_pixels) = (split(true), split(false));
+    let mut measured = Vec::new();
+    for &waves in filters {
+        let (picture, state) = render(gpu, renderer, &base.frame, waves)?;
+        let mut far_luminance = [0.0; 2];
+        for &(x, y) in &far_pixels {
+            far_luminance[0] += linear_luminance(picture.get_pixel(x, y));
+            far_luminance[1] += linear_luminance(base.reference.get_pixel(x, y));
+        }
+        let sets: [&[(u32, u32)]; 3] = [&base.pixels, &far_pixels, &near_pixels];
+        let [picture_error, far, near]: [PictureError; 3] =
+            PictureError::of_each(&base.reference, &picture, &sets).try_into().expect("three sets");
+        let tally = FilterTally {
+            picture: picture_error,
+            far,
+            near,
+            far_luminance,
+            far_pixels: far_pixels.len(),
+            flicker: Flicker::default(),
+        };
+        staged.png(&out.join(format!("waves-{waves}.png")), &picture)?;
+        measured.push((waves, tally, state));
+    }
+    Ok(measured)
+}
+
+/// `frame` rendered with DBS and `waves`: its picture, and its state for
+/// the flicker.
+pub(super) fn render(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    frame: &Frame,
+    waves: WaveFilter,
+) -> Result<(image::RgbImage, FrameState)> {
+    let mut frame = frame.clone().with_waves(waves);
+    frame.lookup.shading = crate::method::Shading::Lookup(Method::DBS);
+    renderer.render(gpu, &frame)?;
+    let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
+    analysis.check_finite()?;
+    let picture = output::colour_image(&renderer.read_colour(gpu)?);
+    let state = super::flicker::method_state(&picture, &analysis, renderer.views().sky_distance);
+    Ok((picture, state))
+}
+
+/// Each filter's errors pooled over the viewpoints, and its water pass
+/// timed against the unfiltered one's at the first viewpoint's frame.
+pub(super) fn figures(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    options: &super::TradeoffOptions,
+    measured: &mut [super::Measured],
+    reference_flicker: &Flicker,
+) -> Result<std::collections::BTreeMap<String, FilterFigures>> {
+    let mut figures = std::collections::BTreeMap::new();
+    if options.wave_filters.is_empty() {
+        return Ok(figures);
+    }
+    let ratios = timing(gpu, renderer, &measured[0].frame, &options.wave_filters, options.frames)?;
+    let budgets = crate::shader_analysis::sm2::water_variants()?;
+    for (n, (&w, (water, frame))) in options.wave_filters.iter().zip(ratios).enumerate() {
+        let mut pooled = FilterTally::default();
+        for m in measured.iter_mut() {
+            pooled.add(std::mem::take(&mut m.filters[n].1));
+        }
+        let module = crate::method::shading_module(Method::DBS, Default::default(), w);
+        let verdict = budgets.iter().find(|b| b.module == module).map(|b| b.verdict().to_string());
+        let water_pixels = pooled.picture.pixels();
+        figures.insert(
+            w.name().to_string(),
+            FilterFigures {
+                picture_flip_mean: pooled.picture.mean(),
+                picture_flip_p95: pooled.picture.p95(),
+                far_flip_mean: pooled.far.mean(),
+                near_flip_mean: pooled.near.mean(),
+                far_share: super::metrics::rate(pooled.far_pixels, water_pixels),
+                far_luminance_ratio: pooled.far_luminance[0] / pooled.far_luminance[1],
+                flicker_ratio: pooled.flicker.change() / reference_flicker.change(),
+                water_ratio_to_none: water,
+                frame_ratio_to_none: frame,
+                shader_model: verdict.unwrap_or_else(|| "unknown".into()),
+            },
+        );
+    }
+    Ok(figures)
+}
+
+/// Each filter's water pass and whole frame against the unfiltered one's,
+/// `frames` rounds of every filter at `frame` (after one discarded round):
+/// the per-round ratios' median and 95 % interval.
+fn timing(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    frame: &Frame,
+    filters: &[WaveFilter],
+    frames: usize,
+) -> Result<Vec<(crate::lab::stats::Ratio, crate::lab::stats::Ratio)>> {
+    let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
+    let mut every = vec![WaveFilter::NONE];
+    every.extend(filters.iter().copied().filter(|w| *w != WaveFilter::NONE));
+    let mut times = vec![Vec::new(); every.len()];
+    let frame = frame.clone().with_shading(crate::method::Shading::Lookup(Method::DBS));
+    for round in 0..=frames.max(1) {
+        for (n, &w) in every.iter().enumerate() {
+            let stats = renderer.render(gpu, &frame.clone().with_waves(w))?;
+            if round > 0 {
+                times[n].push((stats.pass_ms[water_pass], stats.gpu_ms));
+            }
+        }
+    }
+    Ok(filters
+        .iter()
+        .map(|w| {
+            let n = every.iter().position(|e| e == w).expect("measured");
+            let paired = |f: fn(&(f64, f64)) -> f64| {
+                let ratios: Vec<f64> = times[n].iter().zip(&times[0]).map(|(a, b)| f(a) / f(b)).collect();
+                crate::lab::stats::paired_ratio(&ratios)
+            };
+            (paired(|t| t.0), paired(|t| t.1))
+        })
+        .collect())
+}
