@@ -9,7 +9,7 @@
 layout(local_size_x = 64) in;
 
 // Every member is a vec4, so std430 and the test's #[repr(C)] structs agree
-// without padding: 18 and 14 vec4s.
+// without padding: 19 and 15 vec4s.
 struct OpticsInput {
     vec4 surface;      // xyz: P on the water plane, w: plane height h
     vec4 eye;          // xyz: E, w: d
@@ -24,8 +24,9 @@ struct OpticsInput {
     vec4 stand;        // a box standing on the water for standing_box_interval: min x, min z, max x, max z
     vec4 stand_top;    // x: its top; the ray is P (surface) along R' (perturbed)
     vec4 moments;      // slope moments (dh/dx, dh/dz, (dh/dx)^2, (dh/dz)^2) of filtered waves
-    vec4 lod;          // x: t, y: the footprint's squared texels, zw: the map's size, for wl_reflection_lod
-    mat4 lod_view_proj;  // the reflection map's Pr V; the lod's P is surface, its E eye
+    vec4 lod;          // x: t, yzw: du.x, dv.x, dv.y (du.y = 0), for wl_reflection_gradients
+    vec4 lod_level;    // x: t, y: the footprint's squared texels, zw: the map's size, for wl_reflection_lod
+    mat4 lod_view_proj;  // the reflection map's Pr V; the gradients' P is surface, their E eye
 };
 
 struct OpticsOutput {
@@ -45,6 +46,7 @@ struct OpticsOutput {
     vec4 filtered_normal; // xyz: wl_mean_slope_normal(moments), w: wl_slope_variance_along(variance, E)
     vec4 filtered;        // xy: wl_slope_variance(moments), z: mean_fresnel_reflectance(cos, fresnel.w, n1, n2),
                           // w: wl_reflection_lod
+    vec4 gradients;       // wl_reflection_gradients
 };
 
 layout(std430, set = 0, binding = 0) readonly buffer Inputs { OpticsInput inputs[]; };
@@ -86,7 +88,9 @@ void main() {
     o.filtered_normal = vec4(wl_mean_slope_normal(r.moments), wl_slope_variance_along(variance, r.eye.xyz));
     vec4 lod_clip = r.lod_view_proj * vec4(r.surface.xyz, 1.0);
     o.filtered = vec4(variance, mean_fresnel_reflectance(cos_alpha, r.fresnel.w, n1, n2),
-                      wl_reflection_lod(r.lod_view_proj, lod_clip, 1.0, r.eye.xyz, r.moments, r.lod.x, r.lod.y,
-                                        r.lod.zw));
+                      wl_reflection_lod(r.lod_view_proj, lod_clip, 1.0, r.eye.xyz, r.moments, r.lod_level.x,
+                                        r.lod_level.y, r.lod_level.zw));
+    o.gradients = wl_reflection_gradients(r.lod_view_proj, lod_clip, 1.0, r.eye.xyz, r.moments, r.lod.x,
+                                          vec2(r.lod.y, 0.0), r.lod.zw);
     outputs[i] = o;
 }

@@ -44,12 +44,15 @@ layout(set = 1, binding = 5) uniform sampler2D refraction_path;
 // The filtered waves (WAVES_MEAN, WAVES_LEAN: the wave filter table in
 // src/method_table.rs): the slope moments' mip chain, read trilinearly over
 // the pixel's footprint; and for WAVES_LEAN the reflection map's colour
-// with a mip chain, read at the level the slope lobe asks for.
+// with a mip chain, read as the slope lobe blurs it.
 #if defined(WAVES_MEAN) || defined(WAVES_LEAN)
 #define FILTERED_WAVES 1
 layout(set = 1, binding = 8) uniform sampler2D slope_moments;  // (dh/dx, dh/dz, (dh/dx)^2, (dh/dz)^2)
 #endif
-#if defined(WAVES_LEAN)
+#if defined(WAVES_ANISOTROPIC)
+// The same through an anisotropic sampler.
+layout(set = 1, binding = 10) uniform sampler2D reflection_mips;  // rgb: the reflection map's, mipmapped
+#elif defined(WAVES_LEAN)
 layout(set = 1, binding = 9) uniform sampler2D reflection_mips;  // rgb: the reflection map's, mipmapped
 #endif
 
@@ -182,16 +185,24 @@ void main() {
 #endif
     }
 #elif defined(WAVES_LEAN) && !defined(ANALYSIS)
-    // The lookup blurred by the slope lobe: the level from the lobe's axes
-    // at d and from the pixel's footprint in the map (the derivatives of
-    // the unperturbed coordinate, which do not jump where the lookup does).
-    vec2 map_size = vec2(textureSize(reflection_mips, 0));
+    // The lookup blurred by the slope lobe as well as by the pixel's
+    // footprint (taken from the unperturbed coordinate, which does not jump
+    // where the lookup does): at the mip level of the two's variances
+    // together, or (WAVES_ANISOTROPIC) along the lobe, which a grazing view
+    // stretches, through the anisotropic sampler.
     vec2 uv0 = wl_clip_to_uv(in_reflection_clip);
+#if defined(WAVES_ANISOTROPIC)
+    vec4 gradients = wl_reflection_gradients(frame.reflection_view_proj, in_reflection_clip, weight, eye_dir,
+                                             moments, mirror_distance, dFdx(uv0), dFdy(uv0));
+    vec4 reflection = vec4(textureGrad(reflection_mips, reflection_uv, gradients.xy, gradients.zw).rgb, 0.0);
+#else
+    vec2 map_size = vec2(textureSize(reflection_mips, 0));
     vec2 du = dFdx(uv0) * map_size;
     vec2 dv = dFdy(uv0) * map_size;
     float lod = wl_reflection_lod(frame.reflection_view_proj, in_reflection_clip, weight, eye_dir, moments,
                                   mirror_distance, max(dot(du, du), dot(dv, dv)), map_size);
     vec4 reflection = vec4(textureLod(reflection_mips, reflection_uv, lod).rgb, 0.0);
+#endif
 #else
     vec4 reflection = texture(reflection_map, reflection_uv);
 #endif

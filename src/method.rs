@@ -203,7 +203,7 @@ impl WaveFilter {
 
     /// Whether the water reads the reflection map's mip chain.
     pub fn blurs_reflection(self) -> bool {
-        self == WaveFilter::LEAN
+        self.row().defines.contains(&"WAVES_LEAN")
     }
 }
 
@@ -279,6 +279,6 @@ mod tests {
         assert!("x"
             .parse::<WaveFilter>()
             .unwrap_err()
-            .contains("unknown wave filter 'x' (expected one of none, mean, lean)"));
+            .contains("unknown wave filter 'x' (expected one of none, mean, lean, lean-aniso)"));
     }
 }

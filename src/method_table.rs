@@ -298,6 +298,18 @@ pub const WAVE_FILTER_TABLE: &[WaveFilterRow] = &[
         summary:
             "mean and variance of the slopes (LEAN): the reflection blurred by the slope lobe, Fresnel averaged over it",
     },
+    WaveFilterRow {
+        // On harbor (1024x768, DBS) the anisotropic read kept the distant
+        // posts' reflections, which lean's one level blurs away, but scored
+        // worse against the reference (picture FLIP 0.1101 against lean's
+        // 0.1081, the far water's 0.1871 against 0.1763, the flicker 1.149
+        // of the reference's against 0.956) for 2.5 times the unfiltered
+        // water pass on lavapipe (lean: 1.27).
+        name: "lean-aniso",
+        defines: &["WAVES_LEAN", "WAVES_ANISOTROPIC"],
+        fits_ps_2_0: false,
+        summary: "lean, the reflection read anisotropically along the slope lobe (16 times, where the device can)",
+    },
 ];
 
 /// The shading module of the method named `name` with the refraction

@@ -180,6 +180,34 @@ pub fn slope_variance_along(variance: Vec2, eye_dir: Vec3) -> f32 {
     }
 }
 
+/// `R'` with the mean slope moved by one standard deviation along x (axis
+/// 0) or z (axis 1), mirrored back up where it dips into the water
+/// (`wl_lobe_ray`).
+pub fn lobe_ray(eye_dir: Vec3, moments: Vec4, axis: usize) -> Vec3 {
+    let step = if axis == 0 { Vec2::X } else { Vec2::Y };
+    let slope = Vec2::new(moments.x, moments.y) + step * slope_variance(moments).map(f32::sqrt);
+    let ray = reflect(eye_dir, Vec3::new(-slope.x, 1.0, -slope.y).normalize());
+    Vec3::new(ray.x, ray.y.abs(), ray.z)
+}
+
+/// Where DBS at distance `t` looks with the mean slope (uv), and the slope
+/// lobe's two axes from there (uv): through `reflection_view_proj` (the
+/// map's Pr V, which sees the mirrored scene) from `surface_point` on the
+/// plane, which is its own mirror; the direction projected apart from P,
+/// as wl_reflection_along does it.
+fn lobe_axes(
+    reflection_view_proj: glam::Mat4,
+    surface_point: Vec3,
+    eye_dir: Vec3,
+    moments: Vec4,
+    t: f32,
+) -> (Vec2, Vec2, Vec2) {
+    let clip = reflection_view_proj * Vec4::from((surface_point, 1.0));
+    let uv = |dir: Vec3| clip_to_uv(clip + reflection_view_proj * Vec4::from((mirror_direction(dir) * t, 0.0)));
+    let centre = uv(reflect(eye_dir, mean_slope_normal(moments)));
+    (centre, uv(lobe_ray(eye_dir, moments, 0)) - centre, uv(lobe_ray(eye_dir, moments, 1)) - centre)
+}
+
 /// The reflection map's mip level at which a lookup is blurred by the
 /// slope lobe as well as by the pixel's footprint (`wl_reflection_lod`,
 /// which says why): the lobe's axes are DBS's lookups at distance `t`
@@ -195,20 +223,39 @@ pub fn reflection_lod(
     footprint_texels2: f32,
     map_size: Vec2,
 ) -> f32 {
-    let sigma = slope_variance(moments).map(f32::sqrt);
-    // The map sees the mirrored scene: P on the plane is its own mirror,
-    // and the direction is projected apart from P, as wl_reflection_along
-    // does it.
-    let clip = reflection_view_proj * Vec4::from((surface_point, 1.0));
-    let uv = |normal: Vec3| {
-        let offset = mirror_direction(reflect(eye_dir, normal)) * t;
-        clip_to_uv(clip + reflection_view_proj * Vec4::from((offset, 0.0)))
-    };
-    let centre = uv(mean_slope_normal(moments));
-    let lobe_x = (uv(Vec3::new(-(moments.x + sigma.x), 1.0, -moments.y).normalize()) - centre) * map_size;
-    let lobe_z = (uv(Vec3::new(-moments.x, 1.0, -(moments.y + sigma.y)).normalize()) - centre) * map_size;
+    let (_, lx, lz) = lobe_axes(reflection_view_proj, surface_point, eye_dir, moments, t);
+    let (lobe_x, lobe_z) = (lx * map_size, lz * map_size);
     let lobe2 = lobe_x.length_squared() + lobe_z.length_squared();
     0.5 * (footprint_texels2 + 4.0 * lobe2).max(1.0).log2()
+}
+
+/// The gradients to read the reflection map's mip chain with, so that the
+/// read is blurred by the slope lobe as well as by the pixel's footprint
+/// (`wl_reflection_gradients`, which says how): C's principal axes, major
+/// then minor, in map uv. `reflection_view_proj` is the map's Pr V, which
+/// sees the mirrored scene, `surface_point` P on the plane, `du` and `dv`
+/// the screen derivatives of uv(P).
+#[allow(clippy::too_many_arguments)]
+pub fn reflection_gradients(
+    reflection_view_proj: glam::Mat4,
+    surface_point: Vec3,
+    eye_dir: Vec3,
+    moments: Vec4,
+    t: f32,
+    du: Vec2,
+    dv: Vec2,
+) -> (Vec2, Vec2) {
+    let (_, lx, lz) = lobe_axes(reflection_view_proj, surface_point, eye_dir, moments, t);
+    let a = du.x * du.x + dv.x * dv.x + 4.0 * (lx.x * lx.x + lz.x * lz.x);
+    let b = du.x * du.y + dv.x * dv.y + 4.0 * (lx.x * lx.y + lz.x * lz.y);
+    let c = du.y * du.y + dv.y * dv.y + 4.0 * (lx.y * lx.y + lz.y * lz.y);
+    let mean = 0.5 * (a + c);
+    let spread = (0.25 * (a - c) * (a - c) + b * b).sqrt();
+    let (major, minor) = (mean + spread, (mean - spread).max(0.0));
+    let (e1, e2) = (Vec2::new(b, major - a), Vec2::new(major - c, b));
+    let axis = if e1.length_squared() >= e2.length_squared() { e1 } else { e2 };
+    let axis = if axis.length_squared() > 0.0 { axis.normalize() } else { Vec2::X };
+    (axis * major.sqrt(), Vec2::new(-axis.y, axis.x) * minor.sqrt())
 }
 
 /// DBS: `AP = P + d R'`.

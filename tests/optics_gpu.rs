@@ -89,8 +89,10 @@ struct OpticsInput {
     stand_top: [f32; 4],
     /// Slope moments of filtered waves.
     moments: [f32; 4],
-    /// x: t, y: the footprint's squared texels, zw: the map's size.
+    /// x: t, yzw: du.x, dv.x, dv.y (du.y = 0), for reflection_gradients.
     lod: [f32; 4],
+    /// x: t, y: the footprint's squared texels, zw: the map's size, for reflection_lod.
+    lod_level: [f32; 4],
     /// The reflection map's Pr V, by columns.
     lod_view_proj: [[f32; 4]; 4],
 }
@@ -123,6 +125,8 @@ struct OpticsOutput {
     filtered_normal: [f32; 4],
     /// xy: slope_variance, z: mean_fresnel_reflectance, w: reflection_lod.
     filtered: [f32; 4],
+    /// reflection_gradients: the major axis, then the minor.
+    gradients: [f32; 4],
 }
 
 fn v4(v: Vec3, w: f32) -> [f32; 4] {
@@ -402,7 +406,7 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32],
     // 2 sqrt(2 L) e + 2 e^2 for a coordinate error e, and the level by
     // 0.73 times 4 times that over X.
     let view_proj = Mat4::from_cols_array_2d(&input.lod_view_proj);
-    let [t, footprint2, map_w, map_h] = input.lod;
+    let [t, footprint2, map_w, map_h] = input.lod_level;
     let map_size = Vec2::new(map_w, map_h);
     let lod = optics::reflection_lod(view_proj, p, eye_dir, moments, t, footprint2, map_size);
     let x = (2.0 * lod).exp2();
@@ -413,6 +417,38 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32],
     comparison.check(index, "reflection_lod", &[gpu_lod], &[lod], 1.0, |_| {
         difference(gpu_lod, lod) <= lod_tolerance.max(1e-5 * lod.abs())
     });
+
+    // The gradients: compared as the covariance they stand for, g1 g1' +
+    // g2 g2' (an axis and its opposite are the same gradient). Its terms
+    // are squares of differences of map coordinates, each projected to a
+    // few ulp of its size: off by up to 2 |l| e + e^2 for a coordinate error
+    // e, l the largest term's root.
+    let view_proj = Mat4::from_cols_array_2d(&input.lod_view_proj);
+    let [t, du_x, dv_x, dv_y] = input.lod;
+    let (du, dv) = (Vec2::new(du_x, 0.0), Vec2::new(dv_x, dv_y));
+    let (g1, g2) = optics::reflection_gradients(view_proj, p, eye_dir, moments, t, du, dv);
+    let covariance =
+        |g1: Vec2, g2: Vec2| [g1.x * g1.x + g2.x * g2.x, g1.x * g1.y + g2.x * g2.y, g1.y * g1.y + g2.y * g2.y];
+    let gpu_gradients = gpu.gradients;
+    let gpu_covariance =
+        covariance(Vec2::new(gpu_gradients[0], gpu_gradients[1]), Vec2::new(gpu_gradients[2], gpu_gradients[3]));
+    let rust_covariance = covariance(g1, g2);
+    let clip = view_proj * p.extend(1.0);
+    let centre = optics::clip_to_uv(
+        clip + view_proj
+            * (optics::mirror_direction(optics::reflect(eye_dir, optics::mean_slope_normal(moments))) * t).extend(0.0),
+    );
+    // The lobe's ends are as far from the map as the centre plus the lobe.
+    let root = (rust_covariance[0] + rust_covariance[2]).sqrt();
+    let e = SCALE_ULPS * EPS * (centre.abs().max_element() + root + 1.0);
+    let bound = 2.0 * root * e + e * e + 1e-5 * root * root;
+    // A lobe that ends far outside the map (over ten maps across) was
+    // projected from a point near the map's eye plane, where a few ulp of
+    // clip w move the coordinate by any amount; such a read takes the
+    // map's coarsest level on either side.
+    comparison.check(index, "reflection_gradients", &gpu_covariance, &rust_covariance, 0.0, |i| {
+        root > 10.0 || difference(gpu_covariance[i], rust_covariance[i]) <= bound
+    });
 }
 
 /// The host structs have the layout the compiled shader gives them.
@@ -420,8 +456,8 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32],
 fn records_match_the_shader_layout() {
     let bytes = waterline::gpu::shaders::spirv(SHADER).expect("optics_test.comp in build.rs");
     for (name, size, members) in [
-        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 15),
-        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 14),
+        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 16),
+        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 15),
     ] {
         let layout = spirv::block_layout(bytes, name).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(layout.size as usize, size, "{name}: size in the SPIR-V vs the host struct");

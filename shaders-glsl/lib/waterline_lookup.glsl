@@ -640,6 +640,16 @@ float wl_slope_variance_along(vec2 variance, vec3 eye_dir) {
     return length2 > 1e-12 ? dot(along, variance) / length2 : 0.5 * (variance.x + variance.y);
 }
 
+// R' with the mean slope moved by one standard deviation along x (axis 0)
+// or z (axis 1): an axis of the slope lobe. A ray that dips into the water
+// counts as mirrored back up, as the reference takes it (it meets the
+// water again at a grazing angle), not as one shooting across the map.
+vec3 wl_lobe_ray(vec3 eye_dir, vec4 moments, int axis) {
+    vec2 slope = moments.xy + (axis == 0 ? vec2(1.0, 0.0) : vec2(0.0, 1.0)) * sqrt(wl_slope_variance(moments));
+    vec3 ray = reflect(eye_dir, normalize(vec3(-slope.x, 1.0, -slope.y)));
+    return vec3(ray.x, abs(ray.y), ray.z);
+}
+
 // The mip level of the reflection map at which a lookup is blurred by the
 // slope lobe as well as by the pixel's footprint. The lobe's axes in the
 // map are where DBS would look with the mean slope moved by one standard
@@ -652,19 +662,51 @@ float wl_slope_variance_along(vec2 variance, vec3 eye_dir) {
 // size in texels.
 float wl_reflection_lod(mat4 reflection_view_proj, vec4 reflection_clip, float weight, vec3 eye_dir, vec4 moments,
                         float t, float footprint_texels2, vec2 map_size) {
-    vec2 sigma = sqrt(wl_slope_variance(moments));
     vec2 centre = wl_reflection_along(reflection_view_proj, reflection_clip, weight,
                                       reflect(eye_dir, wl_mean_slope_normal(moments)), t);
-    vec3 normal_x = normalize(vec3(-(moments.x + sigma.x), 1.0, -moments.y));
-    vec3 normal_z = normalize(vec3(-moments.x, 1.0, -(moments.y + sigma.y)));
-    vec2 lobe_x =
-        (wl_reflection_along(reflection_view_proj, reflection_clip, weight, reflect(eye_dir, normal_x), t) - centre) *
-        map_size;
-    vec2 lobe_z =
-        (wl_reflection_along(reflection_view_proj, reflection_clip, weight, reflect(eye_dir, normal_z), t) - centre) *
-        map_size;
+    vec2 lobe_x = (wl_reflection_along(reflection_view_proj, reflection_clip, weight, wl_lobe_ray(eye_dir, moments, 0),
+                                       t) - centre) * map_size;
+    vec2 lobe_z = (wl_reflection_along(reflection_view_proj, reflection_clip, weight, wl_lobe_ray(eye_dir, moments, 1),
+                                       t) - centre) * map_size;
     float lobe2 = dot(lobe_x, lobe_x) + dot(lobe_z, lobe_z);
     return 0.5 * log2(max(footprint_texels2 + 4.0 * lobe2, 1.0));
+}
+
+// The gradients to read the reflection map's colour through a mip chain
+// with (textureGrad, best with an anisotropic sampler), so that the read
+// is blurred by the slope lobe as well as by the pixel's footprint. The
+// lobe's axes are where DBS would look with the mean slope moved by one
+// standard deviation along x and along z, at the distance t (d at P). They
+// are added to the footprint as covariances, C = du du' + dv dv' +
+// 4 (lx lx' + lz lz'): a footprint's gradient g filters with a standard
+// deviation of about |g| / 2, so a lobe of standard deviation l counts as
+// a gradient 2 l. Returned: C's principal axes, each as long as the square
+// root of its variance, xy the major and zw the minor, in map uv. du, dv:
+// the screen derivatives of the unperturbed coordinate uv(P), which do
+// not jump where the lookup does.
+vec4 wl_reflection_gradients(mat4 reflection_view_proj, vec4 reflection_clip, float weight, vec3 eye_dir,
+                             vec4 moments, float t, vec2 du, vec2 dv) {
+    vec2 centre = wl_reflection_along(reflection_view_proj, reflection_clip, weight,
+                                      reflect(eye_dir, wl_mean_slope_normal(moments)), t);
+    vec2 lx = wl_reflection_along(reflection_view_proj, reflection_clip, weight, wl_lobe_ray(eye_dir, moments, 0), t) -
+              centre;
+    vec2 lz = wl_reflection_along(reflection_view_proj, reflection_clip, weight, wl_lobe_ray(eye_dir, moments, 1), t) -
+              centre;
+    float a = du.x * du.x + dv.x * dv.x + 4.0 * (lx.x * lx.x + lz.x * lz.x);
+    float b = du.x * du.y + dv.x * dv.y + 4.0 * (lx.x * lx.y + lz.x * lz.y);
+    float c = du.y * du.y + dv.y * dv.y + 4.0 * (lx.y * lx.y + lz.y * lz.y);
+    float mean = 0.5 * (a + c);
+    float spread = sqrt(0.25 * (a - c) * (a - c) + b * b);
+    float major = mean + spread;
+    float minor = max(mean - spread, 0.0);
+    // The major axis: (b, major - a) or (major - c, b), the longer of the
+    // two (they are parallel; one vanishes where C is diagonal).
+    vec2 e1 = vec2(b, major - a);
+    vec2 e2 = vec2(major - c, b);
+    vec2 axis = dot(e1, e1) >= dot(e2, e2) ? e1 : e2;
+    float length2 = dot(axis, axis);
+    axis = length2 > 0.0 ? axis * inversesqrt(length2) : vec2(1.0, 0.0);
+    return vec4(axis * sqrt(major), vec2(-axis.y, axis.x) * sqrt(minor));
 }
 
 #endif  // WL_LOOKUP_GLSL

@@ -105,6 +105,7 @@ pub fn info(args: &GpuArgs) -> Result<()> {
     println!("max image size:       {}", i.max_image_dimension_2d);
     println!("max push constants:   {} bytes", i.max_push_constants_size);
     println!("max colour targets:   {}", i.max_color_attachments);
+    println!("sampler anisotropy:   {}", i.max_anisotropy);
     println!("timestamp period:     {} ns ({} valid bits)", i.timestamp_period_ns, i.timestamp_valid_bits);
     println!("validation:           {}", if i.validation { "on (with synchronization validation)" } else { "off" });
     if let Ok(threads) = std::env::var("LP_NUM_THREADS") {

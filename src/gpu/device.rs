@@ -61,6 +61,10 @@ pub struct DeviceInfo {
     /// Whether the device is the CPU (lavapipe): its memory is the host's.
     pub is_cpu: bool,
     pub validation: bool,
+    /// The anisotropy samplers may ask for: the device's limit, at most 16;
+    /// 1 where it lacks samplerAnisotropy (the feature is enabled where it
+    /// has it).
+    pub max_anisotropy: f32,
 }
 
 /// A shared handle to the context: cloning it is cheap, and the context is
@@ -323,7 +327,8 @@ impl Context {
         let (physical_device, properties, name, queue_family, timestamp_valid_bits) = chosen;
 
         // The passes need one optional feature: gl_ClipDistance for the water
-        // clip plane. Nothing else is enabled.
+        // clip plane. Anisotropic filtering, for the filtered waves'
+        // reflection, is enabled where the device has it.
         // SAFETY: query on a physical device of this instance.
         let supported = unsafe { instance.get_physical_device_features(physical_device) };
         if supported.shader_clip_distance == vk::FALSE {
@@ -334,7 +339,9 @@ impl Context {
         if properties.limits.timestamp_compute_and_graphics == vk::FALSE {
             return Err(Error::Unsupported(format!("device '{name}' cannot write timestamps on its graphics queue")));
         }
-        let features = vk::PhysicalDeviceFeatures::default().shader_clip_distance(true);
+        let anisotropic = supported.sampler_anisotropy == vk::TRUE;
+        let features = vk::PhysicalDeviceFeatures::default().shader_clip_distance(true).sampler_anisotropy(anisotropic);
+        let max_anisotropy = if anisotropic { properties.limits.max_sampler_anisotropy.clamp(1.0, 16.0) } else { 1.0 };
         let priorities = [1.0f32];
         let queue_infos =
             [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
@@ -409,6 +416,7 @@ impl Context {
             max_image_dimension_2d: properties.limits.max_image_dimension2_d,
             max_push_constants_size: properties.limits.max_push_constants_size,
             max_color_attachments: properties.limits.max_color_attachments,
+            max_anisotropy,
             device_local_bytes: {
                 // SAFETY: a query on a physical device of this instance.
                 let memory = unsafe { instance.get_physical_device_memory_properties(physical_device) };

@@ -173,9 +173,18 @@ impl Drop for Image {
 }
 
 /// A linear sampler that filters between the levels of a mip chain
-/// (trilinear), for the maps that have one.
-pub fn create_mip_sampler(gpu: &Gpu, name: &str, address: vk::SamplerAddressMode) -> Result<Owned<vk::Sampler>> {
+/// (trilinear), for the maps that have one; with `anisotropy` above 1 (at
+/// most the device's `max_anisotropy`), anisotropic.
+pub fn create_mip_sampler(
+    gpu: &Gpu,
+    name: &str,
+    address: vk::SamplerAddressMode,
+    anisotropy: f32,
+) -> Result<Owned<vk::Sampler>> {
+    let anisotropy = anisotropy.clamp(1.0, gpu.info.max_anisotropy);
     let info = vk::SamplerCreateInfo::default()
+        .anisotropy_enable(anisotropy > 1.0)
+        .max_anisotropy(anisotropy)
         .mag_filter(vk::Filter::LINEAR)
         .min_filter(vk::Filter::LINEAR)
         .mipmap_mode(vk::SamplerMipmapMode::LINEAR)

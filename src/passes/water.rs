@@ -34,6 +34,10 @@ pub struct WaterInputs<'a> {
     pub opaque_depth: &'a Image,
 }
 
+/// The anisotropy `lean-aniso` reads the reflection with, where the device
+/// offers it (`lean` reads at an explicit level, isotropic).
+pub const REFLECTION_ANISOTROPY: f32 = 16.0;
+
 /// What a water draw writes: the shaded water, or into the analysis image
 /// what the reflection lookup used, or what the refraction lookup used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -68,6 +72,7 @@ pub struct WaterPass {
     _nearest_sampler: Owned<vk::Sampler>,
     _repeat_mip_sampler: Owned<vk::Sampler>,
     _clamp_mip_sampler: Owned<vk::Sampler>,
+    _anisotropic_sampler: Owned<vk::Sampler>,
 }
 
 /// What a water pipeline is made of: the reflection analysis reads no
@@ -147,6 +152,7 @@ impl WaterPass {
             (7, sampled, fragment),
             (8, sampled, fragment),
             (9, sampled, fragment),
+            (10, sampled, fragment),
         ];
         let set_layout = descriptors::set_layout(gpu, "water set layout", &bindings)?;
         let layout =
@@ -167,10 +173,23 @@ impl WaterPass {
             vk::Filter::NEAREST,
             vk::SamplerAddressMode::CLAMP_TO_EDGE,
         )?;
+        // The slope moments are read trilinearly, as LEAN mapping reads them;
+        // the reflection's mip chain at an explicit level (`lean`) or
+        // anisotropically along the slope lobe (`lean-aniso`), where the
+        // device can.
+        // An anisotropic sampler is not used for the explicit level: lavapipe
+        // still stretches such a read along the implicit derivatives, which
+        // jump where the lookup does (harbor's near water was blurred flat).
         let repeat_mip_sampler =
-            image::create_mip_sampler(gpu, "repeating trilinear sampler", vk::SamplerAddressMode::REPEAT)?;
+            image::create_mip_sampler(gpu, "repeating trilinear sampler", vk::SamplerAddressMode::REPEAT, 1.0)?;
         let clamp_mip_sampler =
-            image::create_mip_sampler(gpu, "clamped trilinear sampler", vk::SamplerAddressMode::CLAMP_TO_EDGE)?;
+            image::create_mip_sampler(gpu, "clamped trilinear sampler", vk::SamplerAddressMode::CLAMP_TO_EDGE, 1.0)?;
+        let anisotropic_sampler = image::create_mip_sampler(
+            gpu,
+            "clamped anisotropic sampler",
+            vk::SamplerAddressMode::CLAMP_TO_EDGE,
+            REFLECTION_ANISOTROPY,
+        )?;
         let read = vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL;
         descriptors::write(
             gpu,
@@ -188,6 +207,7 @@ impl WaterPass {
                 // Read by the filtered waves only (`WaveFilter`).
                 (8, Resource::Sampled(inputs.slope_moments.view, *repeat_mip_sampler, read)),
                 (9, Resource::Sampled(inputs.reflection_mips.view, *clamp_mip_sampler, read)),
+                (10, Resource::Sampled(inputs.reflection_mips.view, *anisotropic_sampler, read)),
             ],
         );
         let floor = if with_floor {
@@ -226,6 +246,7 @@ impl WaterPass {
             _nearest_sampler: nearest_sampler,
             _repeat_mip_sampler: repeat_mip_sampler,
             _clamp_mip_sampler: clamp_mip_sampler,
+            _anisotropic_sampler: anisotropic_sampler,
         })
     }
 

@@ -150,11 +150,19 @@ pub(super) fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Ch
     let rounding = choices.pick(&[0.0, 0.0, -1e-7]);
     let moments = [mean.x, mean.y, mean.x * mean.x + spread.x + rounding, mean.y * mean.y + spread.y];
     let sigma = choices.pick(&[0.0, 0.01, 0.1, 0.3, 0.5]);
-    // The lobe's level in a reflection map of a 1024 by 768 pixel frame,
-    // from a camera like the clip position's; t up to the sky.
+    // The lobe's gradients in a reflection map from a camera like the clip
+    // position's, t up to the sky, the pixel's footprint from none to a
+    // tenth of the map.
     let lod_forward = wave_normal(choices.pick(&[80.0, 60.0, 10.0]), choices.unit() * 6.3);
     let lod_view_proj = reflection_view_proj(Vec3::new(lod_forward.x, -lod_forward.y, lod_forward.z));
-    let lod = [choices.pick(&[0.0, 0.5, 5.0, 50.0, pixel.sky]), choices.pick(&[0.0, 1.0, 16.0, 1e4]), 1008.0, 780.0];
+    let footprint = choices.pick(&[0.0, 1e-3, 0.1]);
+    let lod = [
+        choices.pick(&[0.0, 0.5, 5.0, 50.0, pixel.sky]),
+        footprint * choices.unit(),
+        footprint * (choices.unit() - 0.5),
+        footprint * choices.unit(),
+    ];
+    let lod_level = [lod[0], choices.pick(&[0.0, 1.0, 16.0, 1e4]), 1008.0, 780.0];
 
     OpticsInput {
         surface: v4(p, pixel.h),
@@ -171,6 +179,7 @@ pub(super) fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Ch
         stand_top: [top, 0.0, 0.0, 0.0],
         moments,
         lod,
+        lod_level,
         lod_view_proj: lod_view_proj.to_cols_array_2d(),
     }
 }
