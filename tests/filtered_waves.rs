@@ -134,7 +134,7 @@ horizon = [1.0, 1.0, 1.0]
 
 /// The water's mean radiance with each filter over the reference's, within
 /// this: measured here (lavapipe, 64 rays) 0.9995 with none, 0.9975 with
-/// mean (the mean slope's Fresnel) and 0.9998 with lean.
+/// mean (the mean slope's Fresnel) and 0.9998 with lean and lean-aniso.
 const ENERGY_TOLERANCE: f64 = 0.01;
 
 #[test]

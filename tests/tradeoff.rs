@@ -240,6 +240,48 @@ fn tradeoff_measures_the_refraction_lookups() {
     assert_eq!(json["refractions"]["snell"]["shader_model"].as_str(), Some("ps_2_0"));
 }
 
+/// The wave filters against the reference over the full-resolution
+/// normals, on harbor's far water at 256x192 (measured here: far FLIP 0.174
+/// unfiltered, 0.155 lean, 0.147 lean-aniso; flicker 1.93, 0.79 and 0.95
+/// times the reference's).
+#[test]
+fn tradeoff_measures_the_wave_filters() {
+    let (stdout, out) = run_scene(
+        "tradeoff-waves",
+        "assets/scenes/harbor.toml",
+        &["--size", "256x192", "--frames", "2", "--methods", "dbs", "--refractions", "snell", "--flicker", "1"],
+    );
+    assert!(stdout.contains("the wave filters"), "the table has no wave filter section");
+    let json = read_json(&out.join("tradeoff.json"));
+    let figure = |name: &str, key: &str| json["wave_filters"][name][key].as_f64().unwrap_or(f64::NAN);
+    for name in ["none", "mean", "lean", "lean-aniso"] {
+        for key in ["picture_flip_mean", "far_flip_mean", "near_flip_mean", "far_luminance_ratio", "flicker_ratio"] {
+            assert!(figure(name, key).is_finite(), "{name}: no {key}");
+        }
+        assert!(out.join(format!("waves-{name}.png")).exists(), "{name}: no picture");
+    }
+    assert!(figure("none", "far_share") > 0.2, "far share {}", figure("none", "far_share"));
+    // The unfiltered picture is DBS's own.
+    let dbs = json["methods"]["dbs"]["picture_flip_mean"].as_f64().unwrap_or(f64::NAN);
+    assert!((figure("none", "picture_flip_mean") - dbs).abs() < 1e-9, "none against DBS {dbs}");
+    for name in ["lean", "lean-aniso"] {
+        assert!(
+            figure(name, "far_flip_mean") < figure("none", "far_flip_mean"),
+            "{name}'s far water FLIP {} against the unfiltered {}",
+            figure(name, "far_flip_mean"),
+            figure("none", "far_flip_mean")
+        );
+        assert!(
+            figure(name, "flicker_ratio") < 0.75 * figure("none", "flicker_ratio"),
+            "{name}'s flicker {} against the unfiltered {}",
+            figure(name, "flicker_ratio"),
+            figure("none", "flicker_ratio")
+        );
+    }
+    assert_eq!(json["wave_filters"]["mean"]["shader_model"].as_str(), Some("ps_2_0"));
+    assert_ne!(json["wave_filters"]["lean"]["shader_model"].as_str(), Some("ps_2_0"));
+}
+
 /// `--methods` measures the methods named, and DBS, which the costs are
 /// reported against; a typical method brings its sweep.
 #[test]
