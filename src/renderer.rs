@@ -634,8 +634,12 @@ fn check_memory(gpu: &Gpu, scene: &Scene, layout: &MapLayout, options: &Renderer
     };
     // The main view's colour and depth, their copies for the screen-space
     // methods.
+    // The reflection map's colour with its mip chain (half floats, a third
+    // more for the levels below), for the filtered waves.
+    let reflection_mips = reflection * 8 * 4 / 3;
     let device = output * (2 * (8 + depth) + if options.analysis { 16 } else { 0 })
         + (reflection + refraction) * (distance + depth)
+        + reflection_mips
         + meshes
         + textures;
     // A readback: its buffer, the host copy, the float image and an RGB8 image.

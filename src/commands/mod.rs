@@ -224,7 +224,7 @@ pub enum Command {
         refractions: Vec<Refraction>,
         /// The wave filters to measure against the reference over the
         /// full-resolution normals, each with DBS (comma-separated; default
-        /// every one: none, mean, lean).
+        /// every one).
         #[arg(long = "waves", value_delimiter = ',', value_name = "W1,W2,...")]
         wave_filters: Vec<WaveFilter>,
         /// Measure every method at each of these reflection-map scales

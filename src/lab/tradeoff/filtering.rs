@@ -218,28 +218,10 @@ fn timing(
     filters: &[WaveFilter],
     frames: usize,
 ) -> Result<Vec<(crate::lab::stats::Ratio, crate::lab::stats::Ratio)>> {
-    let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
     let mut every = vec![WaveFilter::NONE];
     every.extend(filters.iter().copied().filter(|w| *w != WaveFilter::NONE));
-    let mut times = vec![Vec::new(); every.len()];
     let frame = frame.clone().with_shading(crate::method::Shading::Lookup(Method::DBS));
-    for round in 0..=frames.max(1) {
-        for (n, &w) in every.iter().enumerate() {
-            let stats = renderer.render(gpu, &frame.clone().with_waves(w))?;
-            if round > 0 {
-                times[n].push((stats.pass_ms[water_pass], stats.gpu_ms));
-            }
-        }
-    }
-    Ok(filters
-        .iter()
-        .map(|w| {
-            let n = every.iter().position(|e| e == w).expect("measured");
-            let paired = |f: fn(&(f64, f64)) -> f64| {
-                let ratios: Vec<f64> = times[n].iter().zip(&times[0]).map(|(a, b)| f(a) / f(b)).collect();
-                crate::lab::stats::paired_ratio(&ratios)
-            };
-            (paired(|t| t.0), paired(|t| t.1))
-        })
-        .collect())
+    let variants: Vec<Frame> = every.iter().map(|&w| frame.clone().with_waves(w)).collect();
+    let ratios = super::timing::against_first(gpu, renderer, &variants, frames)?;
+    Ok(filters.iter().map(|w| ratios[every.iter().position(|e| e == w).expect("measured")].clone()).collect())
 }

@@ -33,6 +33,7 @@ mod metrics;
 mod refraction;
 mod report;
 pub mod scales;
+mod timing;
 mod truth;
 
 use super::reference;

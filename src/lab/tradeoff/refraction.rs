@@ -245,24 +245,9 @@ fn timing(
     refractions: &[Refraction],
     frames: usize,
 ) -> Result<Vec<crate::lab::stats::Ratio>> {
-    let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
     let mut every = vec![Refraction::BEND];
     every.extend(refractions.iter().copied().filter(|r| *r != Refraction::BEND));
-    let mut times = vec![Vec::new(); every.len()];
-    for round in 0..=frames.max(1) {
-        for (n, &r) in every.iter().enumerate() {
-            let stats = renderer.render(gpu, &frame.clone().with_refraction(r))?;
-            if round > 0 {
-                times[n].push(stats.pass_ms[water_pass]);
-            }
-        }
-    }
-    Ok(refractions
-        .iter()
-        .map(|r| {
-            let n = every.iter().position(|e| e == r).expect("measured");
-            let ratios: Vec<f64> = times[n].iter().zip(&times[0]).map(|(a, b)| a / b).collect();
-            crate::lab::stats::paired_ratio(&ratios)
-        })
-        .collect())
+    let variants: Vec<Frame> = every.iter().map(|&r| frame.clone().with_refraction(r)).collect();
+    let ratios = super::timing::against_first(gpu, renderer, &variants, frames)?;
+    Ok(refractions.iter().map(|r| ratios[every.iter().position(|e| e == r).expect("measured")].0.clone()).collect())
 }

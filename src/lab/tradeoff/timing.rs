@@ -1,0 +1,41 @@
+//! Costs measured side by side: variants of one frame rendered in turn,
+//! round after round, and each one's time over the first's paired by round
+//! (steadier on a shared machine than the ratio of two medians).
+
+use crate::error::Result;
+use crate::frame::Frame;
+use crate::gpu::Gpu;
+use crate::lab::stats::{paired_ratio, Ratio};
+use crate::renderer::Renderer;
+
+/// Each of `frames` against the first, `rounds` rounds of every one in
+/// turn after one discarded round: its water pass's and its whole frame's
+/// GPU time over the first's, the per-round ratios' median and 95 %
+/// interval.
+pub(super) fn against_first(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    frames: &[Frame],
+    rounds: usize,
+) -> Result<Vec<(Ratio, Ratio)>> {
+    let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
+    let mut times = vec![Vec::new(); frames.len()];
+    for round in 0..=rounds.max(1) {
+        for (n, frame) in frames.iter().enumerate() {
+            let stats = renderer.render(gpu, frame)?;
+            if round > 0 {
+                times[n].push((stats.pass_ms[water_pass], stats.gpu_ms));
+            }
+        }
+    }
+    Ok(times
+        .iter()
+        .map(|variant| {
+            let paired = |f: fn(&(f64, f64)) -> f64| {
+                let ratios: Vec<f64> = variant.iter().zip(&times[0]).map(|(a, b)| f(a) / f(b)).collect();
+                paired_ratio(&ratios)
+            };
+            (paired(|t| t.0), paired(|t| t.1))
+        })
+        .collect())
+}
