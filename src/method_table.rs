@@ -303,8 +303,8 @@ pub const WAVE_FILTER_TABLE: &[WaveFilterRow] = &[
         // posts' reflections, which lean's one level blurs away, but scored
         // worse against the reference (picture FLIP 0.1101 against lean's
         // 0.1081, the far water's 0.1871 against 0.1763, the flicker 1.149
-        // of the reference's against 0.956) for 2.5 times the unfiltered
-        // water pass on lavapipe (lean: 1.27).
+        // of the reference's against 0.956) for 2.5 to 2.6 times the
+        // unfiltered water pass on lavapipe (lean: 1.27 to 1.43).
         name: "lean-aniso",
         defines: &["WAVES_LEAN", "WAVES_ANISOTROPIC"],
         fits_ps_2_0: false,

@@ -190,8 +190,8 @@ pub fn lobe_ray(eye_dir: Vec3, moments: Vec4, axis: usize) -> Vec3 {
     Vec3::new(ray.x, ray.y.abs(), ray.z)
 }
 
-/// Where DBS at distance `t` looks with the mean slope (uv), and the slope
-/// lobe's two axes from there (uv): through `reflection_view_proj` (the
+/// The slope lobe's two axes (uv) from where DBS at distance `t` looks with
+/// the mean slope: through `reflection_view_proj` (the
 /// map's Pr V, which sees the mirrored scene) from `surface_point` on the
 /// plane, which is its own mirror; the direction projected apart from P,
 /// as wl_reflection_along does it.
@@ -201,11 +201,11 @@ fn lobe_axes(
     eye_dir: Vec3,
     moments: Vec4,
     t: f32,
-) -> (Vec2, Vec2, Vec2) {
+) -> (Vec2, Vec2) {
     let clip = reflection_view_proj * Vec4::from((surface_point, 1.0));
     let uv = |dir: Vec3| clip_to_uv(clip + reflection_view_proj * Vec4::from((mirror_direction(dir) * t, 0.0)));
     let centre = uv(reflect(eye_dir, mean_slope_normal(moments)));
-    (centre, uv(lobe_ray(eye_dir, moments, 0)) - centre, uv(lobe_ray(eye_dir, moments, 1)) - centre)
+    (uv(lobe_ray(eye_dir, moments, 0)) - centre, uv(lobe_ray(eye_dir, moments, 1)) - centre)
 }
 
 /// The reflection map's mip level at which a lookup is blurred by the
@@ -223,7 +223,7 @@ pub fn reflection_lod(
     footprint_texels2: f32,
     map_size: Vec2,
 ) -> f32 {
-    let (_, lx, lz) = lobe_axes(reflection_view_proj, surface_point, eye_dir, moments, t);
+    let (lx, lz) = lobe_axes(reflection_view_proj, surface_point, eye_dir, moments, t);
     let (lobe_x, lobe_z) = (lx * map_size, lz * map_size);
     let lobe2 = lobe_x.length_squared() + lobe_z.length_squared();
     0.5 * (footprint_texels2 + 4.0 * lobe2).max(1.0).log2()
@@ -245,7 +245,7 @@ pub fn reflection_gradients(
     du: Vec2,
     dv: Vec2,
 ) -> (Vec2, Vec2) {
-    let (_, lx, lz) = lobe_axes(reflection_view_proj, surface_point, eye_dir, moments, t);
+    let (lx, lz) = lobe_axes(reflection_view_proj, surface_point, eye_dir, moments, t);
     let a = du.x * du.x + dv.x * dv.x + 4.0 * (lx.x * lx.x + lz.x * lz.x);
     let b = du.x * du.y + dv.x * dv.y + 4.0 * (lx.x * lx.y + lz.x * lz.y);
     let c = du.y * du.y + dv.y * dv.y + 4.0 * (lx.y * lx.y + lz.y * lz.y);

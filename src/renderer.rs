@@ -460,9 +460,10 @@ impl Renderer {
         // 2. The reflection map: mirrored scene above the water, wider field
         //    of view, the distance d in alpha.
         label(gpu, cmd, "reflection map", || self.reflection.record(gpu, cmd, frame, shared, geometry, floor));
-        //    For filtered waves that blur it by the slopes (`WaveFilter::LEAN`),
-        //    its colour's mip chain.
-        if frame.waves.blurs_reflection() && !floor {
+        //    For filtered waves that blur it by the slopes (`lean`,
+        //    `lean-aniso`), its colour's mip chain (the screen-space methods
+        //    read their own reflection, unblurred).
+        if frame.waves.blurs_reflection() && !floor && !is_screen_space(shading) {
             label(gpu, cmd, "reflection mips", || self.reflection.record_mips(gpu, cmd));
         }
         timestamps.write(gpu, cmd, 1);
@@ -470,9 +471,9 @@ impl Renderer {
         label(gpu, cmd, "refraction map", || self.refraction.record(gpu, cmd, frame, shared, geometry, floor));
         timestamps.write(gpu, cmd, 2);
         // 4. The normal map, from the height map animated at this time
-        //    (labelled `waves: height map` and `waves: normal map`), and the
-        //    slope moments' mip chain the filtered waves read.
-        self.waves.record(gpu, cmd, frame.time);
+        //    (labelled `waves: height map` and `waves: normal map`), and for
+        //    filtered waves the slope moments' mip chain.
+        self.waves.record(gpu, cmd, frame.time, frame.waves.filters() && !floor);
         timestamps.write(gpu, cmd, 3);
 
         // 5. The rest of the scene, 6. the water surface with the chosen
@@ -632,11 +633,11 @@ fn check_memory(gpu: &Gpu, scene: &Scene, layout: &MapLayout, options: &Renderer
             .map(|t| t.width() as u64 * t.height() as u64 * 4)
             .sum()
     };
-    // The main view's colour and depth, their copies for the screen-space
-    // methods.
     // The reflection map's colour with its mip chain (half floats, a third
     // more for the levels below), for the filtered waves.
     let reflection_mips = reflection * 8 * 4 / 3;
+    // The main view's colour and depth, their copies for the screen-space
+    // methods.
     let device = output * (2 * (8 + depth) + if options.analysis { 16 } else { 0 })
         + (reflection + refraction) * (distance + depth)
         + reflection_mips

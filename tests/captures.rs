@@ -13,13 +13,12 @@ use waterline::Method;
 
 /// The labels of one frame with the analysis output, outermost first: the
 /// main view in two render passes, the objects and the sky, then the water.
-const FRAME_LABELS: [&str; 12] = [
+const FRAME_LABELS: [&str; 11] = [
     "frame (dbs)",
     "reflection map",
     "refraction map",
     "waves: height map",
     "waves: normal map",
-    "waves: slope moments",
     "main view",
     "main view: objects",
     "main view: sky",
@@ -30,13 +29,12 @@ const FRAME_LABELS: [&str; 12] = [
 
 /// The same for a screen-space method: with the copy of the opaque scene
 /// between the two render passes.
-const SCREEN_SPACE_FRAME_LABELS: [&str; 13] = [
+const SCREEN_SPACE_FRAME_LABELS: [&str; 12] = [
     "frame (ssr)",
     "reflection map",
     "refraction map",
     "waves: height map",
     "waves: normal map",
-    "waves: slope moments",
     "main view",
     "main view: objects",
     "main view: sky",
@@ -72,12 +70,15 @@ fn a_frame_is_recorded_inside_balanced_labels_named_as_section_4() {
     for name in SCREEN_SPACE_FRAME_LABELS {
         assert!(screen_space.names.iter().any(|n| n == name), "no label '{name}' in {:?}", screen_space.names);
     }
-    // The filtered waves that blur the reflection make its mip chain too.
+    // Filtered waves make the slope moments' mip chain, and those that blur
+    // the reflection its mip chain too.
     let lean = Frame::at(&scene, Method::DBS, 1.0).with_waves(waterline::method::WaveFilter::LEAN);
     renderer.render(&gpu, &lean).expect("a frame with filtered waves renders");
     let filtered = gpu.label_stats();
-    assert_eq!(filtered.begun - screen_space.begun, FRAME_LABELS.len() + 1, "{filtered:?}");
-    assert!(filtered.names.iter().any(|n| n == "reflection mips"), "no reflection mips in {:?}", filtered.names);
+    assert_eq!(filtered.begun - screen_space.begun, FRAME_LABELS.len() + 2, "{filtered:?}");
+    for name in ["waves: slope moments", "reflection mips"] {
+        assert!(filtered.names.iter().any(|n| n == name), "no label '{name}' in {:?}", filtered.names);
+    }
     renderer.read_colour(&gpu).expect("colour reads back");
     let stats = gpu.label_stats();
     for name in ["fresnel table", "readback: main view colour"] {

@@ -1,7 +1,10 @@
-//! A mip chain made on the GPU: each level the 2x2 box average of the one
-//! above, by linear blits at exactly half the size (a blit's linear filter
-//! at a texel centre of the half-size level reads the four texels around
-//! it with equal weights).
+//! A mip chain made on the GPU: each level from the one above by a linear
+//! blit at half the size (rounded down). Where a side is even, a blit's
+//! linear filter at a texel centre of the half-size level reads the four
+//! texels around it with equal weights: the 2x2 box average (the slope
+//! moments' 256 x 256). Where it is odd (a reflection map's), the texels
+//! are resampled with bilinear weights and the last row or column weighs
+//! less.
 
 use ash::vk;
 

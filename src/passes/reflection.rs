@@ -2,7 +2,7 @@
 //! plane (M), clipped to what stands above the water, seen through the wider
 //! reflection projection; alpha holds d, and where nothing is hit, the sky
 //! with alpha d_sky. For the filtered waves that blur the reflection
-//! (`WaveFilter::LEAN`), its colour is also blitted into an image with a
+//! (`lean`, `lean-aniso`), its colour is also blitted into an image with a
 //! mip chain (`record_mips`).
 
 use ash::vk;
@@ -153,12 +153,15 @@ impl ReflectionPass {
         let copied =
             Use::new(vk::ImageLayout::TRANSFER_SRC_OPTIMAL, vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::empty());
         image_barrier(gpu, cmd, map.barrier(copied, Use::FRAGMENT_READ));
+        // The barrier above has waited for the earlier frame's reads of
+        // every level and left them for the transfer: the chain's own
+        // barriers come after it.
         mipmaps::record_mip_chain(
             gpu,
             cmd,
             &self.mips,
             Use::TRANSFER_WRITE,
-            vk::PipelineStageFlags::FRAGMENT_SHADER,
+            vk::PipelineStageFlags::TRANSFER,
             Use::FRAGMENT_READ,
         );
     }

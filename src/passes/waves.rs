@@ -135,9 +135,12 @@ impl WavesPass {
     }
 
     /// Records the two dispatches, each inside its debug label (`waves:
-    /// height map`, `waves: normal map`), and the moments' mip chain
-    /// (`waves: slope moments`).
-    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, time: f32) {
+    /// height map`, `waves: normal map`), and, for a frame that filters the
+    /// waves (`filtered`), the moments' mip chain (`waves: slope moments`).
+    /// Without it, the moments are left for the fragment shader unfiltered
+    /// (no unfiltered pipeline reads them), and the frame does the paper's
+    /// work.
+    pub fn record(&self, gpu: &Gpu, cmd: vk::CommandBuffer, time: f32, filtered: bool) {
         let groups = WAVE_MAP_SIZE.div_ceil(8);
         let mut push = self.height_push;
         push.params[1] = time;
@@ -206,6 +209,10 @@ impl WavesPass {
         );
         image_barrier(gpu, cmd, self.normal_map.barrier(Use::COMPUTE_WRITE, Use::FRAGMENT_READ));
         drop(normal);
+        if !filtered {
+            image_barrier(gpu, cmd, self.slope_moments.barrier(Use::COMPUTE_WRITE, Use::FRAGMENT_READ));
+            return;
+        }
         let _moments = Label::begin(gpu, cmd, "waves: slope moments");
         // Levels 1.. were left in GENERAL by the barrier above, unread since.
         mipmaps::record_mip_chain(

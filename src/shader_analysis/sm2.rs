@@ -153,13 +153,18 @@ pub fn water_variants() -> Result<Vec<VariantBudget>> {
 
 /// The table of [`water_variants`]: one line a variant with its counts and
 /// whether it fits ps_2_0, and if not, why. A dependent depth of "loop" is a
-/// read that feeds its own coordinate round a loop. Of the methods with a
-/// refraction lookup other than the default, DBS's alone are listed.
+/// read that feeds its own coordinate round a loop. Of the variants with a
+/// refraction lookup or a wave filter other than the default, DBS's alone
+/// are listed, with one of the two other than the default at a time.
 pub fn report() -> Result<String> {
-    let variants: Vec<VariantBudget> = water_variants()?
-        .into_iter()
-        .filter(|v| !v.module.contains("_refraction_") || v.module.starts_with("water_dbs_refraction_"))
-        .collect();
+    let listed = |module: &str| {
+        let (refraction, waves) = (module.contains("_refraction_"), module.contains("_waves_"));
+        let dbs = ["water_dbs_refraction_", "water_dbs_waves_", "water_dbs_analysis_waves_"]
+            .iter()
+            .any(|prefix| module.starts_with(prefix));
+        !(refraction || waves) || (dbs && !(refraction && waves))
+    };
+    let variants: Vec<VariantBudget> = water_variants()?.into_iter().filter(|v| listed(v.module)).collect();
     Ok(table(&variants))
 }
 

@@ -5,8 +5,8 @@
 //! Keys: mouse look while a button is held; W A S D, Q and E (down, up),
 //! Shift faster; P plays or pauses the scene's camera path; Space pauses
 //! the waves and the objects; Tab (Shift+Tab) and 1-9, 0 switch the method;
-//! F switches the wave filter (none, mean, lean); C shows two methods side
-//! by side; F12 saves a screenshot; Escape closes.
+//! F switches the wave filter (none, mean, lean, lean-aniso); C shows two
+//! methods side by side; F12 saves a screenshot; Escape closes.
 //!
 //! For scripts and tests: `frames` follows the scene's camera path for that
 //! many frames, 1/60 s of scene time apart, and exits; `screenshot_at`

@@ -63,7 +63,8 @@ pub struct FilterFigures {
     /// The water pass's time over the unfiltered one's, paired by round.
     pub water_ratio_to_none: crate::lab::stats::Ratio,
     /// The whole frame's GPU time over the unfiltered one's, paired by
-    /// round: `lean` also makes the reflection map's mip chain.
+    /// round: the filters also make the slope moments' mip chain, and
+    /// `lean` and `lean-aniso` the reflection map's.
     pub frame_ratio_to_none: crate::lab::stats::Ratio,
     /// Whether its water shader (with DBS) fits the ps_2_0 budget.
     pub shader_model: String,

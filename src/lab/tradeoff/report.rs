@@ -161,7 +161,7 @@ impl TradeoffReport {
                 super::FAR_TEXELS
             );
             s += &format!(
-                "{:<8} {:>13} {:>12} {:>9} {:>9} {:>10} {:>11} {:>8} {:>22} {:>22} {:>8}\n",
+                "{:<10} {:>13} {:>12} {:>9} {:>9} {:>10} {:>11} {:>8} {:>22} {:>22} {:>8}\n",
                 "waves",
                 "picture FLIP",
                 "picture p95",
@@ -178,7 +178,7 @@ impl TradeoffReport {
                 |r: &crate::lab::stats::Ratio| format!("{:.3} [{:.3}, {:.3}]", r.median, r.ci95_low, r.ci95_high);
             for (name, w) in &self.wave_filters {
                 s += &format!(
-                    "{:<8} {:>13.4} {:>12.3} {:>9.4} {:>9.4} {:>10} {:>11.3} {:>8.3} {:>22} {:>22} {:>8}\n",
+                    "{:<10} {:>13.4} {:>12.3} {:>9.4} {:>9.4} {:>10} {:>11.3} {:>8.3} {:>22} {:>22} {:>8}\n",
                     name,
                     w.picture_flip_mean,
                     w.picture_flip_p95,
