@@ -299,6 +299,14 @@ fn unknown_refraction() {
     assert_usage_error(&run, &["--refraction", "foo", "snell"]);
 }
 
+/// `--waves` with a wave filter that does not exist: a usage error naming
+/// the option, the value and the filters there are.
+#[test]
+fn unknown_wave_filter() {
+    let run = render("unknown_wave_filter", &["--scene", VALID, "--size", "64x48", "--waves", "foo"]);
+    assert_usage_error(&run, &["--waves", "foo", "lean-aniso"]);
+}
+
 /// `tradeoff --methods` with a method that does not exist: a usage error
 /// naming it, before any work, and no output directory.
 #[test]
