@@ -179,6 +179,16 @@ pub struct ImageBarrier {
 }
 
 pub fn image_barrier(gpu: &Gpu, cmd: vk::CommandBuffer, b: ImageBarrier) {
+    barrier_over(gpu, cmd, b, full_range(b.format));
+}
+
+/// The same transition for mip level `level` of the image alone.
+pub fn image_level_barrier(gpu: &Gpu, cmd: vk::CommandBuffer, b: ImageBarrier, level: u32) {
+    let range = vk::ImageSubresourceRange { base_mip_level: level, level_count: 1, ..full_range(b.format) };
+    barrier_over(gpu, cmd, b, range);
+}
+
+fn barrier_over(gpu: &Gpu, cmd: vk::CommandBuffer, b: ImageBarrier, range: vk::ImageSubresourceRange) {
     let barrier = vk::ImageMemoryBarrier::default()
         .image(b.image)
         .old_layout(b.from.layout)
@@ -187,7 +197,7 @@ pub fn image_barrier(gpu: &Gpu, cmd: vk::CommandBuffer, b: ImageBarrier) {
         .dst_access_mask(b.to.access)
         .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
         .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .subresource_range(full_range(b.format));
+        .subresource_range(range);
     // SAFETY: recording into a command buffer of this device.
     unsafe {
         gpu.device.cmd_pipeline_barrier(

@@ -8,29 +8,9 @@
 
 use ash::vk;
 
-use super::commands::Use;
+use super::commands::{image_level_barrier, Use};
 use super::format::COLOUR_LAYER;
 use super::{Gpu, Image};
-
-/// One level's barrier, from one use to the next.
-fn level_barrier(gpu: &Gpu, cmd: vk::CommandBuffer, image: &Image, level: u32, from: Use, to: Use) {
-    let mut range = super::format::full_range(image.format);
-    range.base_mip_level = level;
-    range.level_count = 1;
-    let barrier = vk::ImageMemoryBarrier::default()
-        .image(image.image)
-        .old_layout(from.layout)
-        .new_layout(to.layout)
-        .src_access_mask(from.access)
-        .dst_access_mask(to.access)
-        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .subresource_range(range);
-    // SAFETY: recording into a command buffer of this device.
-    unsafe {
-        gpu.device.cmd_pipeline_barrier(cmd, from.stage, to.stage, vk::DependencyFlags::empty(), &[], &[], &[barrier])
-    };
-}
 
 /// Records the levels 1.. of `image` from its level 0, which `level_zero`
 /// last wrote (its contents are kept); the levels below are discarded and
@@ -44,10 +24,10 @@ pub fn record_mip_chain(
     readers: vk::PipelineStageFlags,
     then: Use,
 ) {
-    level_barrier(gpu, cmd, image, 0, level_zero, Use::TRANSFER_READ);
+    image_level_barrier(gpu, cmd, image.barrier(level_zero, Use::TRANSFER_READ), 0);
     let discarded = Use::new(vk::ImageLayout::UNDEFINED, readers, vk::AccessFlags::empty());
     for level in 1..image.mip_levels {
-        level_barrier(gpu, cmd, image, level, discarded, Use::TRANSFER_WRITE);
+        image_level_barrier(gpu, cmd, image.barrier(discarded, Use::TRANSFER_WRITE), level);
         let corner = |extent: vk::Extent2D| vk::Offset3D { x: extent.width as i32, y: extent.height as i32, z: 1 };
         let blit = vk::ImageBlit::default()
             .src_subresource(vk::ImageSubresourceLayers { mip_level: level - 1, ..COLOUR_LAYER })
@@ -66,7 +46,7 @@ pub fn record_mip_chain(
                 vk::Filter::LINEAR,
             )
         };
-        level_barrier(gpu, cmd, image, level, Use::TRANSFER_WRITE, Use::TRANSFER_READ);
+        image_level_barrier(gpu, cmd, image.barrier(Use::TRANSFER_WRITE, Use::TRANSFER_READ), level);
     }
     super::commands::image_barrier(gpu, cmd, image.barrier(Use::TRANSFER_READ, then));
 }

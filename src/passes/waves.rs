@@ -170,33 +170,16 @@ impl WavesPass {
         image_barrier(gpu, cmd, self.height_map.barrier(Use::COMPUTE_WRITE, Use::COMPUTE_READ));
         drop(height);
         let normal = Label::begin(gpu, cmd, "waves: normal map");
-        // The normal map: last frame's water pass (and any readback) has read it.
-        image_barrier(
-            gpu,
-            cmd,
-            self.normal_map.barrier(
-                Use::new(
-                    vk::ImageLayout::UNDEFINED,
-                    vk::PipelineStageFlags::FRAGMENT_SHADER | vk::PipelineStageFlags::TRANSFER,
-                    vk::AccessFlags::empty(),
-                ),
-                Use::COMPUTE_WRITE,
-            ),
+        // The normal map and the moments (every level): last frame's water
+        // pass (and any readback) has read them; their contents are remade.
+        let read_last_frame = Use::new(
+            vk::ImageLayout::UNDEFINED,
+            vk::PipelineStageFlags::FRAGMENT_SHADER | vk::PipelineStageFlags::TRANSFER,
+            vk::AccessFlags::empty(),
         );
-        // The moments, every level: last frame's water (and any readback)
-        // has read them.
-        image_barrier(
-            gpu,
-            cmd,
-            self.slope_moments.barrier(
-                Use::new(
-                    vk::ImageLayout::UNDEFINED,
-                    vk::PipelineStageFlags::FRAGMENT_SHADER | vk::PipelineStageFlags::TRANSFER,
-                    vk::AccessFlags::empty(),
-                ),
-                Use::COMPUTE_WRITE,
-            ),
-        );
+        for image in [&self.normal_map, &self.slope_moments] {
+            image_barrier(gpu, cmd, image.barrier(read_last_frame, Use::COMPUTE_WRITE));
+        }
         let params = [self.texel_size, 0.0f32, 0.0, 0.0];
         pipeline::dispatch(
             gpu,

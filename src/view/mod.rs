@@ -209,7 +209,7 @@ impl<'a> App<'a> {
         let presenter = unsafe { Presenter::new(&gpu, display, handle, self.size, self.options.present_mode)? };
         let renderer = self.renderer(&gpu)?;
         (self.log)(&format!(
-            "window {}x{} on {} ({:?}); keys: mouse+button look, WASD QE Shift fly, P path, Space pause, Tab/1-9 method, C compare, F12 screenshot",
+            "window {}x{} on {} ({:?}); keys: mouse+button look, WASD QE Shift fly, P path, Space pause, Tab/1-9 method, F waves, C compare, F12 screenshot",
             self.size[0], self.size[1], gpu.info.name, presenter.present_mode
         ));
         Ok(Live { renderer, presenter, gpu, window })
