@@ -6,10 +6,11 @@
 #include "lib/optics.glsl"
 // The march's boxes, as specialization constants: the test sets harbor's, eye-relative.
 #include "lib/reflected_bounds.glsl"
+#include "lib/waves.glsl"
 layout(local_size_x = 64) in;
 
 // Every member is a vec4, so std430 and the test's #[repr(C)] structs agree
-// without padding: 19 and 15 vec4s.
+// without padding: 21 and 16 vec4s.
 struct OpticsInput {
     vec4 surface;      // xyz: P on the water plane, w: plane height h
     vec4 eye;          // xyz: E, w: d
@@ -26,6 +27,8 @@ struct OpticsInput {
     vec4 moments;      // slope moments (dh/dx, dh/dz, (dh/dx)^2, (dh/dz)^2) of filtered waves
     vec4 lod;          // x: t, yzw: du.x, dv.x, dv.y (du.y = 0), for wl_reflection_gradients
     vec4 lod_level;    // x: t, y: the footprint's squared texels, zw: the map's size, for wl_reflection_lod
+    vec4 wave;         // one Gerstner wave: kx, kz, amplitude, angular frequency
+    vec4 gerstner;     // xy: the rest position, z: the time, w: the choppiness
     mat4 lod_view_proj;  // the reflection map's Pr V; the gradients' P is surface, their E eye
 };
 
@@ -47,6 +50,7 @@ struct OpticsOutput {
     vec4 filtered;        // xy: wl_slope_variance(moments), z: mean_fresnel_reflectance(cos, fresnel.w, n1, n2),
                           // w: wl_reflection_lod
     vec4 gradients;       // wl_reflection_gradients
+    vec4 gerstner;        // xyz: wl_gerstner
 };
 
 layout(std430, set = 0, binding = 0) readonly buffer Inputs { OpticsInput inputs[]; };
@@ -92,5 +96,6 @@ void main() {
                                         r.lod_level.y, r.lod_level.zw));
     o.gradients = wl_reflection_gradients(r.lod_view_proj, lod_clip, 1.0, r.eye.xyz, r.moments, r.lod.x,
                                           vec2(r.lod.y, 0.0), r.lod.zw);
+    o.gerstner = vec4(wl_gerstner(r.wave, r.gerstner.w, r.gerstner.xy, r.gerstner.z), 0.0);
     outputs[i] = o;
 }

@@ -109,7 +109,7 @@ mod tests {
         let expected = (DVec3::new(0.0, 0.8, 0.0) - DVec3::new(0.0, 3.0, 22.0)).normalize();
         assert!((fly.forward() - expected).length() < 1e-12, "{} against {expected}", fly.forward());
         let camera = fly.camera();
-        assert!(camera.problem(0.0).is_none());
+        assert!(camera.problem(0.0, 0.0).is_none());
     }
 
     #[test]
@@ -136,7 +136,7 @@ mod tests {
             assert!(fly.position.y >= WATER_MARGIN - 1e-12, "{}", fly.position.y);
         }
         assert!((fly.position.y - WATER_MARGIN).abs() < 1e-12);
-        assert!(fly.camera().problem(0.0).is_none());
+        assert!(fly.camera().problem(0.0, 0.0).is_none());
     }
 
     #[test]
@@ -144,7 +144,7 @@ mod tests {
         let mut fly = harbor_like();
         fly.look(0.0, 1e6);
         assert!((fly.pitch + MAX_PITCH).abs() < 1e-12);
-        assert!(fly.camera().problem(0.0).is_none(), "a camera looking down is still valid");
+        assert!(fly.camera().problem(0.0, 0.0).is_none(), "a camera looking down is still valid");
         fly.look(0.0, -2e6);
         assert!((fly.pitch - MAX_PITCH).abs() < 1e-12);
         let yaw = fly.yaw;

@@ -108,6 +108,8 @@ fn run(cli: Cli) -> Result<()> {
             refractions,
             wave_filters,
             scales,
+            amplitudes,
+            slopes,
             maps,
             gpu,
         } => {
@@ -122,7 +124,8 @@ fn run(cli: Cli) -> Result<()> {
                 options.wave_filters = wave_filters;
             }
             options.scales = maps.scales()?;
-            tradeoff::tradeoff(&scene, &out, &options, &scales, size, &gpu)
+            let sweeps = tradeoff::Sweeps { scales, amplitudes, slopes };
+            tradeoff::tradeoff(&scene, &out, &options, &sweeps, size, &gpu)
         }
         Command::View { scene, method, compare, size, mailbox, frames, screenshot_at, script, gpu } => {
             view::view(&scene, method, compare, size, mailbox, frames, screenshot_at, script.as_deref(), &gpu)

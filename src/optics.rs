@@ -297,6 +297,18 @@ pub fn typical_uv(uv0: Vec2, wave_normal: Vec3, k: Vec2) -> Vec2 {
     uv0 + k * Vec2::new(wave_normal.x, wave_normal.z)
 }
 
+/// One Gerstner wave at the water point at rest at `position` (metres, the
+/// scene's xz) at `time`: its horizontal displacement and height, (dx,
+/// height, dz). `wave` is (kx, kz, amplitude, angular frequency), as the
+/// height map's push constants hold it. lib/waves.glsl's `wl_gerstner`.
+pub fn gerstner(wave: Vec4, choppiness: f32, position: Vec2, time: f32) -> Vec3 {
+    let theta = Vec2::new(wave.x, wave.y).dot(position) - wave.w * time;
+    let k = Vec2::new(wave.x, wave.y).length();
+    let along = if k > 0.0 { Vec2::new(wave.x, wave.y) / k } else { Vec2::ZERO };
+    let c = theta.cos();
+    Vec3::new(along.x * (choppiness * wave.z * c), wave.z * theta.sin(), along.y * (choppiness * wave.z * c))
+}
+
 /// Angle (radians) by which a perturbed reflection ray can leave the mirror
 /// ray for a surface whose steepest slope is `max_slope`: a normal tilted by
 /// `atan(slope)` turns the reflected ray by twice that.

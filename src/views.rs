@@ -163,7 +163,7 @@ impl MapLayout {
         // that moves an object under the water of such a scene shows deep
         // water there; a scene whose objects move says so by placing one
         // below.)
-        let anything_below = scene.objects.iter().any(|o| o.bounds.min.y < scene.water.height);
+        let anything_below = scene.objects.iter().any(|o| o.bounds.min.y < scene.water.height + scene.water.crest());
         let side = scales.refraction.sqrt();
         let refraction_size = if anything_below {
             vk::Extent2D {
@@ -240,7 +240,7 @@ impl Views {
     /// error naming the scene when the camera cannot be used (on or under
     /// the water, no direction, NaN) or is wider than the layout allows.
     pub fn for_camera(layout: &MapLayout, scene: &Scene, camera: &Camera) -> Result<Views> {
-        if let Some(problem) = camera.problem(scene.water.height) {
+        if let Some(problem) = camera.problem(scene.water.height, scene.water.crest()) {
             return Err(Error::input(&scene.path, problem));
         }
         if camera.fov_y > layout.max_fov_y * (1.0 + 1e-9) {
@@ -317,6 +317,63 @@ impl Views {
         }
     }
 
+    /// The projected grid's extent for displaced water whose surface rises
+    /// and falls `crest` about the rest height and moves up to `choppiness`
+    /// times that sideways: the grid's rows `rows` (`water_rows`) with the
+    /// first moved beyond its screen edge, and how far the grid reaches
+    /// beyond the screen's sides (in normalized-device x past 1). A vertex
+    /// at rest beyond the edge can be lifted onto the screen; the grid
+    /// starts where the highest, furthest-moved such vertex reaches the edge
+    /// (Johanson 2004 bounds the displaced volume the same way), so no gap
+    /// opens along the screen's edges. Unchanged for flat water.
+    pub fn grid_margins(&self, rows: [f32; 2], crest: f64, choppiness: f64) -> ([f32; 2], f32) {
+        if crest <= 0.0 {
+            return (rows, 0.0);
+        }
+        let view_proj = self.view_proj.as_dmat4();
+        let inverse = view_proj.inverse();
+        let h = self.water_height as f64;
+        let sideways = crest * choppiness.max(0.0) * 1.1;
+        let [first, last] = [rows[0] as f64, rows[1] as f64];
+        let beyond = if first >= last { 1.0 } else { -1.0 };
+        let (mut first_out, mut widen) = (first, 0.0f64);
+        for x in [-1.0, 0.0, 1.0] {
+            let near = inverse * glam::DVec4::new(x, first, 1.0, 1.0);
+            let d = (near.truncate() / near.w).normalize();
+            if d.y >= -1e-9 {
+                continue;
+            }
+            // Where the edge's eye ray meets the crests' plane, and the rest
+            // point whose displaced vertex can reach it.
+            let on_crests = d * ((h + crest) / d.y);
+            let ahead = glam::DVec3::new(d.x, 0.0, d.z).normalize_or_zero();
+            let outward = glam::DVec3::new(-ahead.z, 0.0, ahead.x) * -x;
+            let rest = on_crests - glam::DVec3::Y * crest - ahead * sideways + outward * (sideways + crest);
+            let clip = view_proj * rest.extend(1.0);
+            if clip.w <= 1e-9 {
+                continue;
+            }
+            let (ndc_x, ndc_y) = (clip.x / clip.w, clip.y / clip.w);
+            first_out = if beyond > 0.0 { first_out.max(ndc_y) } else { first_out.min(ndc_y) };
+            if x != 0.0 {
+                widen = widen.max(ndc_x.abs() - 1.0);
+            }
+        }
+        let first_out = first_out.clamp(first - 1.0, first + 1.0);
+        ([first_out as f32, rows[1]], widen.clamp(0.0, 1.0) as f32)
+    }
+
+    /// The widest angle (radians) between neighbouring vertices of a
+    /// projected grid of `grid` quads over `rows` (normalized-device y),
+    /// `widen` past the screen's sides: the displaced mesh fades the waves
+    /// its vertices are too far apart to follow (water.vert).
+    pub fn grid_quad_angle(&self, grid: [u32; 2], rows: [f32; 2], widen: f32) -> f64 {
+        let (half_y, half_x) = self.half_fov;
+        let across = 2.0 * (1.0 + widen as f64) * (half_x as f64).tan() / grid[0].max(1) as f64;
+        let up = (rows[0] - rows[1]).abs() as f64 * (half_y as f64).tan() / grid[1].max(1) as f64;
+        across.max(up)
+    }
+
     /// Object-to-eye-relative-world for an object's world transform (in f64,
     /// so the subtraction of the eye loses nothing).
     pub fn eye_relative(&self, transform: &DMat4) -> Mat4 {
@@ -343,11 +400,13 @@ impl Views {
 
     /// The part of `bounds` above the water, mirrored below it, or None if
     /// nothing of it stands above the water.
-    pub fn mirrored_above_water(&self, bounds: &Bounds, water_height: f64) -> Option<Bounds> {
-        if bounds.max.y <= water_height {
+    pub fn mirrored_above_water(&self, bounds: &Bounds, water_height: f64, crest: f64) -> Option<Bounds> {
+        // Over displaced water the clip plane is the lowest trough's.
+        let clip = water_height - crest;
+        if bounds.max.y <= clip {
             return None;
         }
-        let above_min_y = bounds.min.y.max(water_height);
+        let above_min_y = bounds.min.y.max(clip);
         Some(Bounds {
             min: DVec3::new(bounds.min.x, 2.0 * water_height - bounds.max.y, bounds.min.z),
             max: DVec3::new(bounds.max.x, 2.0 * water_height - above_min_y, bounds.max.z),

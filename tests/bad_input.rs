@@ -227,6 +227,38 @@ fn camera_under_the_water() {
     assert_error(&run, &["camera_under_water.toml", "on or under the water"]);
 }
 
+#[test]
+fn camera_under_the_displaced_crests() {
+    let run = render_scene("camera_under_the_displaced_crests", "camera_under_crest.toml");
+    assert_error(&run, &["camera_under_crest.toml", "under the displaced waves' highest crest", "y = 0.06"]);
+}
+
+// 9b. Displaced water.
+
+#[test]
+fn unknown_displacement() {
+    let run = render_scene("unknown_displacement", "unknown_displacement.toml");
+    assert_error(&run, &["unknown_displacement.toml", "line 25", "water.displacement", "\"fft\"", "gerstner"]);
+}
+
+#[test]
+fn choppiness_of_flat_water() {
+    let run = render_scene("choppiness_of_flat_water", "choppiness_flat.toml");
+    assert_error(&run, &["choppiness_flat.toml", "line 25", "water.choppiness", "only displaced water"]);
+}
+
+#[test]
+fn choppiness_above_one() {
+    let run = render_scene("choppiness_above_one", "choppiness_range.toml");
+    assert_error(&run, &["choppiness_range.toml", "line 26", "water.choppiness = 1.5", "outside 0..1"]);
+}
+
+#[test]
+fn gerstner_waves_that_fold() {
+    let run = render_scene("gerstner_waves_that_fold", "gerstner_folds.toml");
+    assert_error(&run, &["gerstner_folds.toml", "water.choppiness", "folds over itself"]);
+}
+
 // 10. Output sizes.
 
 #[test]

@@ -135,7 +135,7 @@ proptest! {
                     let times: Vec<f64> = camera_path.keys.iter().map(|k| k.time).collect();
                     for (_, t) in waterline::scene::path::sample_times(&times) {
                         let camera = scene.camera_at(t);
-                        prop_assert!(camera.problem(scene.water.height).is_none(), "t = {t}: {camera:?}");
+                        prop_assert!(camera.problem(scene.water.height, scene.water.crest()).is_none(), "t = {t}: {camera:?}");
                     }
                 }
                 for object in scene.objects.iter().filter(|o| o.path.is_some()) {

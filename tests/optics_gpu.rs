@@ -93,6 +93,10 @@ struct OpticsInput {
     lod: [f32; 4],
     /// x: t, y: the footprint's squared texels, zw: the map's size, for reflection_lod.
     lod_level: [f32; 4],
+    /// One Gerstner wave: kx, kz, amplitude, angular frequency.
+    wave: [f32; 4],
+    /// xy: the rest position, z: the time, w: the choppiness.
+    gerstner: [f32; 4],
     /// The reflection map's Pr V, by columns.
     lod_view_proj: [[f32; 4]; 4],
 }
@@ -127,6 +131,8 @@ struct OpticsOutput {
     filtered: [f32; 4],
     /// reflection_gradients: the major axis, then the minor.
     gradients: [f32; 4],
+    /// xyz: gerstner.
+    gerstner: [f32; 4],
 }
 
 fn v4(v: Vec3, w: f32) -> [f32; 4] {
@@ -449,6 +455,18 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32],
     comparison.check(index, "reflection_gradients", &gpu_covariance, &rust_covariance, 0.0, |i| {
         root > 10.0 || difference(gpu_covariance[i], rust_covariance[i]) <= bound
     });
+
+    // The wave's phase k.x - w t is formed in f32 from terms up to |k| |x|
+    // and w t; its rounding, a few ulp of their size, moves the sine and
+    // cosine by as much times the amplitude.
+    let [px, pz, time, choppiness] = input.gerstner;
+    let wave = Vec4::from(input.wave);
+    let rust = optics::gerstner(wave, choppiness, Vec2::new(px, pz), time);
+    let phase_size = wave.x.abs() * px.abs() + wave.y.abs() * pz.abs() + wave.w * time + 1.0;
+    let phase_bound = SCALE_ULPS * EPS * phase_size * wave.z;
+    comparison.check(index, "gerstner", &gpu.gerstner[..3], &rust.to_array(), 0.0, |i| {
+        difference(gpu.gerstner[i], rust[i]) <= phase_bound + 1e-5 * wave.z
+    });
 }
 
 /// The host structs have the layout the compiled shader gives them.
@@ -456,8 +474,8 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32],
 fn records_match_the_shader_layout() {
     let bytes = waterline::gpu::shaders::spirv(SHADER).expect("optics_test.comp in build.rs");
     for (name, size, members) in [
-        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 16),
-        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 15),
+        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 18),
+        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 16),
     ] {
         let layout = spirv::block_layout(bytes, name).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(layout.size as usize, size, "{name}: size in the SPIR-V vs the host struct");

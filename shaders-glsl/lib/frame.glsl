@@ -10,7 +10,7 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     mat4 inverse_reflection_view_proj;
     vec4 water_colour;   // rgb: deep-water colour, a: density (attenuation per metre)
     vec4 water_grid;     // xy: screen y (NDC) of the projected grid's first and last rows, zw: wave-map coordinate under the eye
-    vec4 wave_params;    // x: 1 / tile size, y: ior, z: 1 / ior, w: unused
+    vec4 wave_params;    // x: 1 / tile size, y: ior, z: 1 / ior, w: how far the grid reaches past the screen's sides (NDC x past 1)
     vec4 sun_direction;  // xyz: towards the sun
     vec4 sun_colour;
     vec4 ambient;
@@ -25,6 +25,12 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 eye_from_origin;
     vec4 moved_box[4];
     vec4 moved_top;
+    // The waves as the height map takes them, (kx, kz, amplitude, angular
+    // frequency), for the displaced mesh (lib/waves.glsl), and
+    // displacement: x choppiness, y the wave count, z the projected grid's
+    // widest angle per quad (radians), w the crest (0: flat water).
+    vec4 waves[6];
+    vec4 displacement;
     float water_height;    // h - C.y
     float sky_distance;    // d_sky
     float time;            // seconds
@@ -33,4 +39,7 @@ layout(set = 0, binding = 0, std140) uniform Frame {
 } frame;
 
 float water_height() { return frame.water_height; }
+// How far the displaced surface rises above (and falls below) the rest
+// height; 0 for the paper's flat water.
+float water_crest() { return frame.displacement.w; }
 float sky_distance() { return frame.sky_distance; }

@@ -233,6 +233,17 @@ pub enum Command {
         /// (scales.json, pareto-scales.svg/png). Replaces --reflection-scale.
         #[arg(long, value_name = "S1,S2,...", value_delimiter = ',', allow_negative_numbers = true)]
         scales: Vec<f64>,
+        /// Displace the water (Gerstner waves, the scene's choppiness or 0)
+        /// and measure every method with the waves F times as high and as
+        /// long, the slopes kept (comma-separated, e.g. 1,2,4,8; each into
+        /// amplitudes-<F>/), until the scene check or the reflection map
+        /// refuses them (sweep-amplitudes.json names the limit).
+        #[arg(long, value_name = "F1,F2,...", value_delimiter = ',', allow_negative_numbers = true)]
+        amplitudes: Vec<f64>,
+        /// The same with the waves F times as high at the same lengths, so
+        /// the slopes grow F times (slopes-<F>/, sweep-slopes.json).
+        #[arg(long, value_name = "F1,F2,...", value_delimiter = ',', allow_negative_numbers = true)]
+        slopes: Vec<f64>,
         #[command(flatten)]
         maps: MapArgs,
         #[command(flatten)]

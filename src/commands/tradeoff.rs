@@ -8,15 +8,31 @@ use waterline::{Error, Result};
 
 use super::{check_time, open_gpu, GpuArgs};
 
+/// What the trade-off sweeps, if anything: the reflection map's scale, or
+/// the waves' size (at most one of them).
+pub struct Sweeps {
+    pub scales: Vec<f64>,
+    pub amplitudes: Vec<f64>,
+    pub slopes: Vec<f64>,
+}
+
 pub fn tradeoff(
     scene_path: &Path,
     out: &Path,
     options: &waterline::lab::tradeoff::TradeoffOptions,
-    scales: &[f64],
+    sweeps: &Sweeps,
     size: Option<[u32; 2]>,
     gpu_args: &GpuArgs,
 ) -> Result<()> {
     use waterline::lab::tradeoff::scales as joint;
+    use waterline::lab::tradeoff::sweep::{self, SweepKind};
+    let scales = &sweeps.scales;
+    let given = [!scales.is_empty(), !sweeps.amplitudes.is_empty(), !sweeps.slopes.is_empty()];
+    if given.iter().filter(|g| **g).count() > 1 {
+        return Err(Error::InvalidParameter(
+            "--scales, --amplitudes and --slopes each sweep a trade-off of their own: give one of them".into(),
+        ));
+    }
     for &s in scales {
         waterline::views::MapScales { reflection: s, refraction: options.scales.refraction }
             .check("--scales", "--refraction-scale")?;
@@ -34,6 +50,21 @@ pub fn tradeoff(
     }
     let gpu = open_gpu(gpu_args)?;
     let mut staged = output::Staged::protecting(&scene.inputs());
+    for (kind, factors) in [(SweepKind::Amplitudes, &sweeps.amplitudes), (SweepKind::Slopes, &sweeps.slopes)] {
+        if factors.is_empty() {
+            continue;
+        }
+        let (reports, report) = sweep::run(&gpu, &scene, options, kind, factors, out, &mut staged)?;
+        sweep::write_report(&report, out, &mut staged)?;
+        gpu.check_validation()?;
+        staged.commit()?;
+        for r in &reports {
+            println!("{}", r.table());
+        }
+        print!("{}", report.table());
+        println!("\nwrote {}/{{sweep-{}.json, {}-<F>/}}", out.display(), kind.name(), kind.name());
+        return Ok(());
+    }
     if !scales.is_empty() {
         let (reports, report) = joint::run(&gpu, &scene, options, scales, out, &mut staged)?;
         joint::write_report(&report, out, &mut staged)?;

@@ -12,4 +12,5 @@ pub mod raytrace;
 pub mod reference;
 pub mod ssr;
 pub mod stats;
+pub mod surface;
 pub mod tradeoff;

@@ -3,7 +3,8 @@
 //! final picture is judged against it end to end.
 //!
 //! Per ray through the pixel: the first front face (shaded as the scene
-//! shader shades it, `SceneTracer::shade`), the water plane, or the sky
+//! shader shades it, `SceneTracer::shade`), the water (the plane, or the
+//! displaced surface, `lab::surface`), or the sky
 //! (`sky_radiance`, lib/sky.glsl's). At the water point P, with the wave
 //! normal N' read from the normal map as the GPU filters it:
 //! - the reflected ray R' = reflect(E, N') is traced to its true hit or
@@ -17,10 +18,11 @@
 //! It shares no lookup, map or table with the renderer: only the scene,
 //! the camera's matrices and the normal map the frame's waves made.
 
-use glam::{DVec3, Vec2, Vec3, Vec4};
+use glam::{DVec2, DVec3, Vec2, Vec3, Vec4};
 use rayon::prelude::*;
 
 use super::raytrace::SceneTracer;
+use super::surface::{SurfacePoint, WaterSurface};
 use crate::error::{Error, Result};
 use crate::gpu::readback::FloatImage;
 use crate::optics;
@@ -40,9 +42,8 @@ pub struct ReferenceFrame<'a> {
     pub views: &'a Views,
     /// The frame's normal map, read back from the GPU.
     pub normals: &'a FloatImage,
-    /// The normal-map coordinate under the eye, and 1 / the tile's size.
-    pub wave_origin: Vec2,
-    pub inverse_tile: f32,
+    /// The water's surface: the plane, or the displaced waves.
+    pub surface: &'a WaterSurface,
 }
 
 /// What a refracted ray met (`ReferenceFrame::refracted`).
@@ -150,11 +151,11 @@ impl ReferenceFrame<'_> {
         }
     }
 
-    /// The wave normal N' at the water point P (eye-relative), read from the
-    /// normal map as the GPU filters it.
-    pub fn wave_normal_at(&self, point: DVec3) -> Vec3 {
-        let wave_uv = self.wave_origin + Vec2::new(point.x as f32, point.z as f32) * self.inverse_tile;
-        self.normals.bilinear(wave_uv, true).truncate().normalize()
+    /// The wave normal N' at the water point at rest at `rest` (eye-relative
+    /// xz; P's own for flat water), read from the normal map as the GPU
+    /// filters it.
+    pub fn wave_normal_at(&self, rest: DVec2) -> Vec3 {
+        self.normals.bilinear(self.surface.wave_uv(rest), true).truncate().normalize()
     }
 
     /// What the refracted ray T' = refract(E, N', 1/n) from the water point
@@ -178,11 +179,12 @@ impl ReferenceFrame<'_> {
         }
     }
 
-    /// The water's radiance at P (eye-relative) seen along the unit eye
-    /// direction `eye_dir`, and the reflected radiance alone.
-    fn water(&self, point: DVec3, eye_dir: DVec3) -> (Vec3, Vec3) {
+    /// The water's radiance at `met` seen along the unit eye direction
+    /// `eye_dir`, and the reflected radiance alone.
+    fn water(&self, met: SurfacePoint, eye_dir: DVec3) -> (Vec3, Vec3) {
         let scene = self.scene;
-        let wave_normal = self.wave_normal_at(point);
+        let point = met.point;
+        let wave_normal = self.wave_normal_at(met.rest);
         let e = eye_dir.as_vec3();
         let mut reflect_dir = optics::reflect(e, wave_normal);
         // A reflected ray that points into the water meets the surface again
@@ -212,14 +214,14 @@ impl ReferenceFrame<'_> {
     /// where that is water, the reflected radiance alone.
     fn ray(&self, inverse_view_proj: glam::Mat4, pixel: Vec2) -> (Vec3, Seen, Option<Vec3>) {
         let dir = self.eye_direction(inverse_view_proj, pixel);
-        let h = self.views.water_height as f64;
-        let water_t = if dir.y < 0.0 { h / dir.y } else { f64::INFINITY };
+        let met = self.surface.meet(dir);
+        let water_t = met.map_or(f64::INFINITY, |m| m.point.length());
         let max = (self.views.sky_distance as f64).min(water_t);
         if let Some(hit) = self.tracer.trace(DVec3::ZERO, dir, max) {
             return (self.tracer.shade(self.scene, &hit), Seen::Object(hit.object as u32), None);
         }
-        if water_t.is_finite() {
-            let (radiance, reflected) = self.water(dir * water_t, dir);
+        if let Some(met) = met {
+            let (radiance, reflected) = self.water(met, dir);
             (radiance, Seen::Water, Some(reflected))
         } else {
             (sky_radiance(self.scene, dir.as_vec3()), Seen::Sky, None)
@@ -300,13 +302,7 @@ pub fn trace_rendered(
     let placements = crate::frame::place_objects(scene, &frame.transforms)?;
     let uniforms = crate::passes::FrameInputs::new(scene, views, &placements, frame).uniforms;
     let tracer = SceneTracer::new(scene, &placements, views.eye)?;
-    let traced = ReferenceFrame {
-        scene,
-        tracer: &tracer,
-        views,
-        normals: &normals,
-        wave_origin: Vec2::new(uniforms.water_grid[2], uniforms.water_grid[3]),
-        inverse_tile: uniforms.wave_params[0],
-    };
+    let surface = WaterSurface::new(&scene.water, &uniforms);
+    let traced = ReferenceFrame { scene, tracer: &tracer, views, normals: &normals, surface: &surface };
     Ok(traced.render(rays, progress))
 }

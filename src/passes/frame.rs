@@ -4,7 +4,7 @@
 use glam::{DVec3, Mat3};
 
 use crate::frame::{Frame, Placement};
-use crate::scene::{cover, Bounds, Scene, Water};
+use crate::scene::{cover, Bounds, Scene, Water, MAX_WAVES};
 use crate::views::Views;
 
 /// How many boxes around where the scene places its objects the march's
@@ -36,7 +36,8 @@ pub struct FrameUniforms {
     pub water_colour: [f32; 4],
     /// xy: the normalized-device y of the projected grid's first and last rows, zw: the wave-map coordinate under the eye.
     pub water_grid: [f32; 4],
-    /// x: 1 / tile, y: ior, z: 1 / ior.
+    /// x: 1 / tile, y: ior, z: 1 / ior, w: how far the projected grid
+    /// reaches past the screen's sides (normalized-device x past 1).
     pub wave_params: [f32; 4],
     pub sun_direction: [f32; 4],
     pub sun_colour: [f32; 4],
@@ -51,6 +52,12 @@ pub struct FrameUniforms {
     pub moved_box: [[f32; 4]; MOVED_BOXES],
     /// Their tops.
     pub moved_top: [f32; MOVED_BOXES],
+    /// The waves, for the displaced mesh (`wave_constants`).
+    pub waves: [[f32; 4]; MAX_WAVES],
+    /// x: choppiness, y: the wave count, z: the projected grid's widest
+    /// angle per quad (radians), w: the crest, how far the displaced
+    /// surface rises above the rest height (0: the water is flat).
+    pub displacement: [f32; 4],
     /// h - C.y.
     pub water_height: f32,
     /// d_sky.
@@ -128,7 +135,11 @@ impl FrameInputs {
         let water_height = views.water_height;
         // The water's rows on screen, for the projected grid.
         let water_rows = views.water_rows();
-        let [first_row, last_row] = water_rows.unwrap_or([1.0, 1.0]);
+        // Displaced water: the grid reaches beyond the screen's edges as far
+        // as a wave can lift a vertex onto it.
+        let (grid_rows, grid_widen) =
+            views.grid_margins(water_rows.unwrap_or([1.0, 1.0]), water.crest(), water.choppiness());
+        let [first_row, last_row] = grid_rows;
         // The wave-map coordinate under the eye, reduced to one tile in f64
         // so it stays precise far from the origin.
         let wave_origin = (glam::DVec2::new(views.eye.x, views.eye.z) / water.tile).fract_gl();
@@ -148,7 +159,7 @@ impl FrameInputs {
             inverse_reflection_view_proj: views.reflection_view_proj.inverse().to_cols_array_2d(),
             water_colour: v4(water.colour, water.density as f32),
             water_grid: [first_row, last_row, wave_origin.x as f32, wave_origin.y as f32],
-            wave_params: [(1.0 / water.tile) as f32, water.ior as f32, (1.0 / water.ior) as f32, 0.0],
+            wave_params: [(1.0 / water.tile) as f32, water.ior as f32, (1.0 / water.ior) as f32, grid_widen],
             sun_direction: v4(scene.sun.direction, 0.0),
             sun_colour: v4(scene.sun.colour, 0.0),
             ambient: v4(scene.sun.ambient, 0.0),
@@ -157,6 +168,13 @@ impl FrameInputs {
             eye_from_origin: v4((views.eye - march_origin(scene)).as_vec3(), 0.0),
             moved_box,
             moved_top,
+            waves: super::waves::wave_constants(water),
+            displacement: [
+                water.choppiness() as f32,
+                water.waves.len() as f32,
+                views.grid_quad_angle(water.grid, grid_rows, grid_widen) as f32,
+                water.crest() as f32,
+            ],
             water_height,
             sky_distance: views.sky_distance,
             time: frame.time,
@@ -191,7 +209,7 @@ impl FrameInputs {
         let mut main_draws = Vec::new();
         for (i, placement) in placements.iter().enumerate() {
             let seen = views.may_see(&views.view_proj, &placement.bounds);
-            if placement.bounds.min.y < h && seen {
+            if placement.bounds.min.y < h + water.crest() && seen {
                 refraction_draws.push(i);
             }
             if seen && !hidden_under_water(&placement.bounds, water) {
@@ -229,7 +247,7 @@ pub fn reflection_draws(scene: &Scene, views: &Views, placements: &[Placement]) 
     (0..placements.len())
         .filter(|&i| {
             views
-                .mirrored_above_water(&placements[i].bounds, h)
+                .mirrored_above_water(&placements[i].bounds, h, scene.water.crest())
                 .is_some_and(|mirrored| views.may_see(&views.reflection_view_proj, &mirrored))
         })
         .collect()
@@ -327,10 +345,11 @@ fn padded(
     out
 }
 
-/// Whether `bounds` lies wholly under the water's surface, which reaches
-/// the horizon: the opaque surface hides it from the main view.
+/// Whether `bounds` lies wholly under the water's surface (its lowest
+/// trough, when displaced), which reaches the horizon: the opaque surface
+/// hides it from the main view.
 fn hidden_under_water(bounds: &Bounds, water: &Water) -> bool {
-    bounds.max.y < water.height
+    bounds.max.y < water.height - water.crest()
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! Section 4, step 4: the water's normal map, from a height map animated in
-//! real time. Two compute dispatches per frame: the sum of sines into the
-//! height map, then central differences into the normal map and into level
+//! real time. Two compute dispatches per frame: the sum of waves into the
+//! height map (Gerstner waves, `lib/waves.glsl`: a sum of sines when the
+//! water is not displaced), then central differences into the normal map and into level
 //! 0 of the slope moments, whose mip chain the filtered waves read
 //! (`WaveFilter`) and blits then make.
 
@@ -21,8 +22,24 @@ pub const WAVE_MAP_SIZE: u32 = 256;
 struct HeightPush {
     /// Per wave: kx, kz, amplitude, angular frequency.
     waves: [[f32; 4]; MAX_WAVES],
-    /// x: tile size, y: time, z: wave count.
+    /// x: tile size, y: time, z: wave count, w: choppiness.
     params: [f32; 4],
+}
+
+/// The waves as the shaders take them (the height map's push constants and
+/// the frame's uniforms, for the displaced mesh): per wave kx, kz,
+/// amplitude, angular frequency.
+pub fn wave_constants(water: &Water) -> [[f32; 4]; MAX_WAVES] {
+    let mut waves = [[0.0; 4]; MAX_WAVES];
+    for (slot, wave) in waves.iter_mut().zip(&water.waves) {
+        *slot = [
+            wave.wave_vector.x as f32,
+            wave.wave_vector.y as f32,
+            wave.amplitude as f32,
+            wave.angular_frequency as f32,
+        ];
+    }
+    waves
 }
 
 /// GPU fields are declared in the order they are destroyed: dependents first.
@@ -52,7 +69,9 @@ impl WavesPass {
             &ImageDesc {
                 name: "height map",
                 extent,
-                format: vk::Format::R32_SFLOAT,
+                // (dx, height, dz): the water point's displacement, in f32
+                // for the central differences of the normal map.
+                format: vk::Format::R32G32B32A32_SFLOAT,
                 usage: vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC,
             },
         )?;
@@ -106,18 +125,10 @@ impl WavesPass {
         let normal_pipeline =
             pipeline::compute_pipeline(gpu, "normal map pipeline", "waves_normal.comp", *normal_layout)?;
 
-        let mut height_push = HeightPush {
-            waves: [[0.0; 4]; MAX_WAVES],
-            params: [water.tile as f32, 0.0, water.waves.len() as f32, 0.0],
+        let height_push = HeightPush {
+            waves: wave_constants(water),
+            params: [water.tile as f32, 0.0, water.waves.len() as f32, water.choppiness() as f32],
         };
-        for (slot, wave) in height_push.waves.iter_mut().zip(&water.waves) {
-            *slot = [
-                wave.wave_vector.x as f32,
-                wave.wave_vector.y as f32,
-                wave.amplitude as f32,
-                wave.angular_frequency as f32,
-            ];
-        }
         Ok(WavesPass {
             height_pipeline,
             normal_pipeline,

@@ -47,6 +47,9 @@ pub struct WaterSettings {
     pub density: f64,
     pub ior: f64,
     pub typical_k: f64,
+    /// None: the paper's flat water; Some(c): Gerstner waves of choppiness
+    /// c displace the mesh (`water.displacement = "gerstner"`).
+    pub gerstner_choppiness: Option<f64>,
 }
 
 impl Default for WaterSettings {
@@ -59,6 +62,7 @@ impl Default for WaterSettings {
             density: 0.35,
             ior: 1.333,
             typical_k: 1.2,
+            gerstner_choppiness: None,
         }
     }
 }
@@ -202,6 +206,8 @@ fn water_file(water: WaterSettings, waves: Vec<WaveFile>) -> WaterFile {
         ior: water.ior,
         typical_k: water.typical_k,
         waves,
+        displacement: water.gerstner_choppiness.map(|_| "gerstner".to_string()),
+        choppiness: water.gerstner_choppiness,
     }
 }
 

@@ -109,6 +109,10 @@ pub(super) struct WaterFile {
     pub(super) typical_k: f64,
     #[serde(default)]
     pub(super) waves: Vec<WaveFile>,
+    /// "flat" (the default) or "gerstner".
+    pub(super) displacement: Option<String>,
+    /// Gerstner's horizontal motion over the amplitude, 0..1 (0 unless given).
+    pub(super) choppiness: Option<f64>,
 }
 
 #[derive(Deserialize)]

@@ -47,7 +47,7 @@ impl Camera {
     /// What makes this camera unusable over water at `water_height`, if
     /// anything: the checks the scene file's camera passes, for cameras
     /// given frame by frame.
-    pub fn problem(&self, water_height: f64) -> Option<String> {
+    pub fn problem(&self, water_height: f64, crest: f64) -> Option<String> {
         let finite = self.position.is_finite() && self.target.is_finite() && self.fov_y.is_finite();
         if !finite {
             return Some("the camera has a NaN or infinite position, target or field of view".into());
@@ -65,18 +65,29 @@ impl Camera {
         if self.position.abs().max_element() > MAX_COORDINATE || self.target.abs().max_element() > MAX_COORDINATE {
             return Some(format!("the camera reaches beyond the {MAX_COORDINATE:.0e} m waterline renders"));
         }
-        self.height_problem(water_height)
+        self.height_problem(water_height, crest)
     }
 
-    /// What is wrong with the camera's height over water at `water_height`:
-    /// on, under, or within `MIN_CAMERA_HEIGHT` of it.
-    fn height_problem(&self, water_height: f64) -> Option<String> {
-        (self.position.y - water_height < MIN_CAMERA_HEIGHT).then(|| {
-            format!(
-                "the camera (y = {}) is on or under the water (y = {water_height}), or less than {MIN_CAMERA_HEIGHT:e} m \
-                 above it; waterline renders from above the water",
-                self.position.y
-            )
+    /// What is wrong with the camera's height over water at `water_height`
+    /// whose waves rise up to `crest` above it (0 for flat water): on,
+    /// under, or within `MIN_CAMERA_HEIGHT` of the highest crest.
+    fn height_problem(&self, water_height: f64, crest: f64) -> Option<String> {
+        (self.position.y - water_height - crest < MIN_CAMERA_HEIGHT).then(|| {
+            if crest > 0.0 {
+                format!(
+                    "the camera (y = {}) is under the displaced waves' highest crest (y = {}), or less than \
+                     {MIN_CAMERA_HEIGHT:e} m above it; waterline renders from above the water: raise the camera or \
+                     lower the waves' amplitudes",
+                    self.position.y,
+                    water_height + crest
+                )
+            } else {
+                format!(
+                    "the camera (y = {}) is on or under the water (y = {water_height}), or less than \
+                     {MIN_CAMERA_HEIGHT:e} m above it; waterline renders from above the water",
+                    self.position.y
+                )
+            }
         })
     }
 }
@@ -105,6 +116,18 @@ pub struct Wave {
     pub angular_frequency: f64,
 }
 
+/// How the water's surface moves (`water.displacement` in a scene file).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Displacement {
+    /// The paper's water: a flat plane at the rest height, the waves in the
+    /// normal map alone.
+    Flat,
+    /// The mesh moves with the waves, each a Gerstner wave
+    /// (`shaders-glsl/lib/waves.glsl`) whose horizontal motion is
+    /// `choppiness` (0..1) times its amplitude.
+    Gerstner { choppiness: f64 },
+}
+
 #[derive(Clone, Debug)]
 pub struct Water {
     /// The plane y = height, to the horizon every way.
@@ -117,6 +140,7 @@ pub struct Water {
     pub ior: f64,
     pub typical_k: f64,
     pub waves: Vec<Wave>,
+    pub displacement: Displacement,
 }
 
 /// The most waves the height-map shader takes (its push constants).
@@ -124,12 +148,90 @@ pub const MAX_WAVES: usize = 6;
 const GRAVITY: f64 = 9.81;
 
 impl Water {
-    /// The steepest slope the waves can reach: the sum of `A |k|`, a bound on
-    /// the height map's gradient. The reflection field of view follows from it.
+    /// The steepest slope the waves can reach, a bound on the surface's
+    /// gradient: the sum of `A |k|`, over 1 - choppiness times that where
+    /// the Gerstner crests sharpen (the normal's horizontal part is at most
+    /// the sum, its vertical part at least 1 - choppiness times it). The
+    /// reflection field of view follows from it.
     pub fn max_slope(&self) -> f64 {
+        let sines = self.sine_slope();
+        sines / (1.0 - self.choppiness() * sines).max(1e-9)
+    }
+
+    /// The sum of `A |k|`: the steepest slope of the waves as sines.
+    pub fn sine_slope(&self) -> f64 {
         self.waves.iter().map(|w| w.amplitude * w.wave_vector.length()).sum()
     }
+
+    /// The Gerstner waves' horizontal motion over their amplitude; 0 when the
+    /// water is flat.
+    pub fn choppiness(&self) -> f64 {
+        match self.displacement {
+            Displacement::Flat => 0.0,
+            Displacement::Gerstner { choppiness } => choppiness,
+        }
+    }
+
+    /// How far the surface rises above (and falls below) the rest height:
+    /// the sum of the amplitudes when the mesh is displaced, else 0. The
+    /// clip planes and the culling keep what lies within it of the water.
+    pub fn crest(&self) -> f64 {
+        match self.displacement {
+            Displacement::Flat => 0.0,
+            Displacement::Gerstner { .. } => self.waves.iter().map(|w| w.amplitude).sum(),
+        }
+    }
+
+    /// The waves `height` times as high and `length` times as long, the
+    /// tile with them (so each wave keeps its place on the tile's lattice),
+    /// the frequencies from deep-water dispersion again: the trade-off's
+    /// sweeps. Equal factors keep every slope; `length` 1 multiplies the
+    /// slopes by `height`.
+    pub fn scaled(&self, height: f64, length: f64) -> Water {
+        let mut water = self.clone();
+        water.tile *= length;
+        for w in &mut water.waves {
+            w.amplitude *= height;
+            w.wave_vector /= length;
+            w.angular_frequency = (GRAVITY * w.wave_vector.length()).sqrt();
+        }
+        water
+    }
+
+    /// This water displaced by Gerstner waves: its own choppiness if it is
+    /// displaced already, else 0 (the waves move the mesh up and down only).
+    pub fn displaced(&self) -> Water {
+        let choppiness = self.choppiness();
+        Water { displacement: Displacement::Gerstner { choppiness }, ..self.clone() }
+    }
+
+    /// What cannot be rendered of these waves, named: a slope beyond what
+    /// the reflection can be widened to, or Gerstner waves that fold over
+    /// themselves.
+    pub fn wave_problem(&self) -> Option<String> {
+        let folding = self.choppiness() * self.sine_slope();
+        if folding >= 1.0 {
+            return Some(format!(
+                "water.choppiness = {} times the waves' summed slope sum(A |k|) = {:.3} is {folding:.3}: at 1 and above \
+                 the Gerstner surface folds over itself; lower the choppiness or the amplitudes",
+                self.choppiness(),
+                self.sine_slope()
+            ));
+        }
+        if self.max_slope() > MAX_SLOPE {
+            return Some(format!(
+                "the waves' steepest slope ({:.2}) is beyond {MAX_SLOPE} (63 degrees): the reflection cannot be widened \
+                 that far",
+                self.max_slope()
+            ));
+        }
+        None
+    }
 }
+
+/// The steepest wave slope waterline renders: the reflection map's field of
+/// view is widened by twice its angle (`views::MapLayout`).
+pub const MAX_SLOPE: f64 = 2.0;
 
 /// Vertex of a scene mesh as the GPU reads it.
 #[repr(C)]
@@ -232,6 +334,28 @@ pub const MAX_TEXTURE_SIDE: u32 = 8192;
 pub const MAX_COORDINATE: f64 = 1.0e9;
 
 impl Scene {
+    /// This scene over other water (the trade-off's wave sweeps), checked as
+    /// a scene file's is: the waves' limits (`Water::wave_problem`) and the
+    /// camera's height over the highest crest, along its path too.
+    pub fn with_water(&self, water: Water) -> Result<Scene> {
+        let bad = |message: String| Error::input(&self.path, message);
+        if let Some(problem) = water.wave_problem() {
+            return Err(bad(problem));
+        }
+        if let Some(problem) = self.camera.height_problem(water.height, water.crest()) {
+            return Err(bad(problem));
+        }
+        if let Some(camera_path) = &self.camera_path {
+            let times: Vec<f64> = camera_path.keys.iter().map(|k| k.time).collect();
+            for (i, t) in path::sample_times(&times) {
+                if let Some(problem) = camera_path.at(t).problem(water.height, water.crest()) {
+                    return Err(bad(format!("{}: at t = {t:.3} s, {problem}", interval("camera.path", &times, i))));
+                }
+            }
+        }
+        Ok(Scene { water, ..self.clone() })
+    }
+
     /// Every file the scene was read from: the scene file, its models and
     /// its textures (outputs must never replace one).
     pub fn inputs(&self) -> Vec<PathBuf> {
@@ -398,12 +522,31 @@ impl Scene {
                 k
             },
             waves,
+            displacement: match w.displacement.as_deref() {
+                None | Some("flat") => {
+                    if let Some(c) = w.choppiness {
+                        return Err(bad(format!(
+                            "water.choppiness = {c}: only displaced water has it; set water.displacement = \"gerstner\""
+                        )));
+                    }
+                    Displacement::Flat
+                }
+                Some("gerstner") => {
+                    let choppiness = finite(path, "water.choppiness", w.choppiness.unwrap_or(0.0))?;
+                    if !(0.0..=1.0).contains(&choppiness) {
+                        return Err(bad(format!("water.choppiness = {choppiness} is outside 0..1")));
+                    }
+                    Displacement::Gerstner { choppiness }
+                }
+                Some(other) => {
+                    return Err(bad(format!(
+                        "water.displacement = \"{other}\" is not one waterline knows: \"flat\" (the default) or \"gerstner\""
+                    )))
+                }
+            },
         };
-        if water.max_slope() > 2.0 {
-            return Err(bad(format!(
-                "the waves' steepest slope ({:.2}) is beyond 2 (63 degrees): the reflection cannot be widened that far",
-                water.max_slope()
-            )));
+        if let Some(problem) = water.wave_problem() {
+            return Err(bad(problem));
         }
         for (what, magnitude) in [
             ("camera.position", camera.position.abs().max_element()),
@@ -417,7 +560,7 @@ impl Scene {
                 )));
             }
         }
-        if let Some(problem) = camera.height_problem(water.height) {
+        if let Some(problem) = camera.height_problem(water.height, water.crest()) {
             return Err(bad(problem));
         }
         // The path as it will be sampled: every keyframe and points between.
@@ -426,7 +569,7 @@ impl Scene {
             let times: Vec<f64> = camera_path.keys.iter().map(|k| k.time).collect();
             for (i, t) in path::sample_times(&times) {
                 let sampled = camera_path.at(t);
-                if let Some(problem) = sampled.problem(water.height) {
+                if let Some(problem) = sampled.problem(water.height, water.crest()) {
                     return Err(bad(format!("{}: at t = {t:.3} s, {problem}", interval("camera.path", &times, i))));
                 }
                 path_bounds.include(DVec3::new(sampled.position.x, water.height, sampled.position.z));

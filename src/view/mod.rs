@@ -422,7 +422,7 @@ impl<'a> App<'a> {
         }
         self.last_frame = Some(now);
         if !self.playing {
-            self.fly.fly(self.held, seconds, self.scene.water.height);
+            self.fly.fly(self.held, seconds, self.scene.water.height + self.scene.water.crest());
         }
         let capture = self.options.screenshot_at.as_ref().is_some_and(|(k, _)| *k == self.frame);
         let shown = self.draw(capture)?;

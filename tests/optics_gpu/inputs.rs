@@ -153,6 +153,20 @@ pub(super) fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Ch
     // The lobe's gradients in a reflection map from a camera like the clip
     // position's, t up to the sky, the pixel's footprint from none to a
     // tenth of the map.
+    // One Gerstner wave, from the sweeps' ripples to swell, at a rest
+    // position up to 200 m out and a time up to 10 minutes on, with a
+    // choppiness from none to the folding limit.
+    let wavenumber = choices.log(0.05, 60.0);
+    let direction = choices.unit() * 6.3;
+    let amplitude = choices.log(1e-3, 0.9) / wavenumber;
+    let gerstner_wave =
+        [wavenumber * direction.cos(), wavenumber * direction.sin(), amplitude, (9.81 * wavenumber).sqrt()];
+    let gerstner_at = [
+        (choices.unit() * 2.0 - 1.0) * choices.log(0.1, 200.0),
+        (choices.unit() * 2.0 - 1.0) * choices.log(0.1, 200.0),
+        choices.log(1e-3, 600.0),
+        choices.pick(&[0.0, 0.3, 0.7, 1.0]),
+    ];
     let lod_forward = wave_normal(choices.pick(&[80.0, 60.0, 10.0]), choices.unit() * 6.3);
     let lod_view_proj = reflection_view_proj(Vec3::new(lod_forward.x, -lod_forward.y, lod_forward.z));
     let footprint = choices.pick(&[0.0, 1e-3, 0.1]);
@@ -180,6 +194,8 @@ pub(super) fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Ch
         moments,
         lod,
         lod_level,
+        wave: gerstner_wave,
+        gerstner: gerstner_at,
         lod_view_proj: lod_view_proj.to_cols_array_2d(),
     }
 }

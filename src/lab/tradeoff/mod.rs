@@ -34,6 +34,7 @@ mod path;
 mod refraction;
 mod report;
 pub mod scales;
+pub mod sweep;
 mod timing;
 mod truth;
 

@@ -42,17 +42,15 @@ fn truths(base: &TracedFrame, scene: &Scene) -> Vec<RefractionTruth> {
     let whole = base.whole(scene);
     let views = &base.views;
     let inverse_view_proj = views.view_proj.inverse();
-    let h = views.water_height as f64;
     base.pixels
         .par_iter()
         .map(|&(x, y)| {
             let dir = whole.eye_direction(inverse_view_proj, Vec2::new(x as f32 + 0.5, y as f32 + 0.5));
-            if dir.y >= 0.0 {
+            let Some(met) = base.surface.meet(dir) else {
                 return RefractionTruth { hit: None, radiance: scene.water.colour };
-            }
-            let point = dir * (h / dir.y);
-            let wave_normal = whole.wave_normal_at(point);
-            let refracted = whole.refracted(point, dir.as_vec3(), wave_normal);
+            };
+            let wave_normal = whole.wave_normal_at(met.rest);
+            let refracted = whole.refracted(met.point, dir.as_vec3(), wave_normal);
             let hit = refracted
                 .hit
                 .map(|(at, path)| (optics::clip_to_uv(views.view_proj * Vec4::from((at.as_vec3(), 1.0))), path as f32));

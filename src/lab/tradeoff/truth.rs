@@ -12,6 +12,7 @@ use crate::gpu::readback::FloatImage;
 use crate::gpu::Gpu;
 use crate::lab::raytrace::{Hit, SceneTracer};
 use crate::lab::reference::ReferenceFrame;
+use crate::lab::surface::WaterSurface;
 use crate::optics;
 use crate::passes::FrameInputs;
 use crate::renderer::Renderer;
@@ -38,8 +39,7 @@ pub(super) struct MapFrame<'a> {
     pub(super) reflection: &'a FloatImage,
     pub(super) normals: &'a FloatImage,
     pub(super) inverse_reflection_view_proj: Mat4,
-    pub(super) wave_origin: Vec2,
-    pub(super) inverse_tile: f32,
+    pub(super) surface: &'a WaterSurface,
 }
 
 /// A distance in the map within 0.1 % of d_sky reads as the sky (the
@@ -98,13 +98,9 @@ impl MapFrame<'_> {
         let ndc = Vec2::new((x as f32 + 0.5) / size.width as f32, (y as f32 + 0.5) / size.height as f32) * 2.0 - 1.0;
         let near = self.views.view_proj.inverse() * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
         let dir = (near.truncate() / near.w).as_dvec3().normalize();
-        if dir.y >= 0.0 {
-            return None;
-        }
-        let h = self.views.water_height as f64;
-        let surface_point = dir * (h / dir.y);
-        let wave_uv = self.wave_origin + Vec2::new(surface_point.x as f32, surface_point.z as f32) * self.inverse_tile;
-        let wave_normal = self.normals.bilinear(wave_uv, true).truncate().as_dvec3().normalize();
+        let met = self.surface.meet(dir)?;
+        let surface_point = met.point;
+        let wave_normal = self.normals.bilinear(self.surface.wave_uv(met.rest), true).truncate().as_dvec3().normalize();
         let reflect_dir = dir - 2.0 * wave_normal.dot(dir) * wave_normal;
         if reflect_dir.y <= 0.0 {
             return None;
@@ -159,8 +155,7 @@ pub(super) struct TracedFrame {
     pub(super) reflection: FloatImage,
     pub(super) refraction: FloatImage,
     pub(super) normals: FloatImage,
-    pub(super) wave_origin: Vec2,
-    pub(super) inverse_tile: f32,
+    pub(super) surface: WaterSurface,
     pub(super) tracer: SceneTracer,
     /// The water pixels (where DBS's analysis wrote), row by row, and the
     /// truth at each.
@@ -208,8 +203,7 @@ impl TracedFrame {
             reflection,
             refraction,
             normals,
-            wave_origin: Vec2::new(u.water_grid[2], u.water_grid[3]),
-            inverse_tile: u.wave_params[0],
+            surface: WaterSurface::new(&scene.water, &u),
             tracer,
             pixels,
             truths: Vec::new(),
@@ -240,8 +234,7 @@ impl TracedFrame {
             tracer: &self.tracer,
             views: &self.views,
             normals: &self.normals,
-            wave_origin: self.wave_origin,
-            inverse_tile: self.inverse_tile,
+            surface: &self.surface,
         }
     }
 
@@ -251,8 +244,7 @@ impl TracedFrame {
             reflection: &self.reflection,
             normals: &self.normals,
             inverse_reflection_view_proj: self.views.reflection_view_proj.inverse(),
-            wave_origin: self.wave_origin,
-            inverse_tile: self.inverse_tile,
+            surface: &self.surface,
         }
     }
 }
