@@ -33,15 +33,17 @@ void main() {
     out_vertex_colour = vertex_colour;
 #if defined(PASS_REFLECTION)
     // The clip plane keeps what stands above the water; M mirrors it below.
-    // Over displaced water the mirror stays the rest plane (the lookups find
-    // each point's distance from it) and the clip plane drops to the
-    // lowest trough, whose water sees what stands above it there.
-    gl_ClipDistance[0] = world.y - (water_height() - water_crest());
+    // Over displaced water both stay the rest plane, as the paper's: keeping
+    // what stands above the lowest trough instead put the objects' wet
+    // parts into the map, which the lookups then read around every water
+    // line (measured on harbor-swell: docs/measurements-2026-12-17.md).
+    gl_ClipDistance[0] = world.y - water_height();
     vec3 mirrored = wl_mirror_point(world, water_height());
     out_position = mirrored;
     gl_Position = frame.reflection_view_proj * vec4(mirrored, 1.0);
 #elif defined(PASS_REFRACTION)
-    // Over displaced water, up to the highest crest: what is under it there.
+    // Over displaced water, up to the highest crest: what is under the
+    // water there, which the refracted rays from a crest meet.
     gl_ClipDistance[0] = water_height() + water_crest() - world.y;
     out_position = world;
     gl_Position = frame.view_proj * vec4(world, 1.0);

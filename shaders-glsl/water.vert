@@ -31,19 +31,24 @@ layout(location = 3) out vec4 out_view_clip;         // Pm V P W
 // spacing of an eighth of its wavelength and gone at a quarter (a quarter
 // wavelength is already a crude polyline); the normal map keeps every wave.
 // The reference traces the unfaded surface, so the fade is measured.
+//
+// The six waves are summed in straight code, each slot's (an unused slot
+// is all zeros and adds nothing): Mesa 22.3's llvmpipe leaked host memory
+// on every frame drawn with a vertex shader that looped over them, whether
+// or not the loop ran (tests/soak.rs: 0.3 MiB a frame).
+vec3 displaced_by(vec4 wave, vec2 position, float spacing) {
+    float wavelength = 6.28318531 / max(length(wave.xy), 1e-6);
+    float kept = clamp(2.0 - 8.0 * spacing / wavelength, 0.0, 1.0);
+    return kept * wl_gerstner(wave, frame.displacement.x, position, frame.time);
+}
+
 vec3 displaced(vec3 p) {
     float reach = length(p);
     float spacing = frame.displacement.z * reach * max(1.0, reach / max(-water_height(), 1e-6));
     vec2 position = frame.water_grid.zw / frame.wave_params.x + p.xz;
-    vec3 moved = vec3(0.0);
-    int count = int(frame.displacement.y);
-    for (int i = 0; i < count; ++i) {
-        vec4 wave = frame.waves[i];
-        float wavelength = 6.28318531 / max(length(wave.xy), 1e-6);
-        float kept = clamp(2.0 - 8.0 * spacing / wavelength, 0.0, 1.0);
-        moved += kept * wl_gerstner(wave, frame.displacement.x, position, frame.time);
-    }
-    return p + moved;
+    return p + displaced_by(frame.waves[0], position, spacing) + displaced_by(frame.waves[1], position, spacing)
+             + displaced_by(frame.waves[2], position, spacing) + displaced_by(frame.waves[3], position, spacing)
+             + displaced_by(frame.waves[4], position, spacing) + displaced_by(frame.waves[5], position, spacing);
 }
 
 void main() {

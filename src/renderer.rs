@@ -588,6 +588,9 @@ impl Renderer {
         self.waves.slope_moments.mip_levels
     }
 
+    /// The height map: per rest position on the tile, (dx, height, dz),
+    /// the water point's displacement (dx = dz = 0 unless the water is
+    /// displaced with choppiness).
     pub fn read_height_map(&self, gpu: &Gpu) -> Result<FloatImage> {
         read_float_image(gpu, &self.waves.height_map, vk::ImageLayout::GENERAL)
     }

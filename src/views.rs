@@ -347,7 +347,7 @@ impl Views {
             // point whose displaced vertex can reach it.
             let on_crests = d * ((h + crest) / d.y);
             let ahead = glam::DVec3::new(d.x, 0.0, d.z).normalize_or_zero();
-            let outward = glam::DVec3::new(-ahead.z, 0.0, ahead.x) * -x;
+            let outward = glam::DVec3::new(-ahead.z, 0.0, ahead.x) * x;
             let rest = on_crests - glam::DVec3::Y * crest - ahead * sideways + outward * (sideways + crest);
             let clip = view_proj * rest.extend(1.0);
             if clip.w <= 1e-9 {
@@ -400,13 +400,11 @@ impl Views {
 
     /// The part of `bounds` above the water, mirrored below it, or None if
     /// nothing of it stands above the water.
-    pub fn mirrored_above_water(&self, bounds: &Bounds, water_height: f64, crest: f64) -> Option<Bounds> {
-        // Over displaced water the clip plane is the lowest trough's.
-        let clip = water_height - crest;
-        if bounds.max.y <= clip {
+    pub fn mirrored_above_water(&self, bounds: &Bounds, water_height: f64) -> Option<Bounds> {
+        if bounds.max.y <= water_height {
             return None;
         }
-        let above_min_y = bounds.min.y.max(clip);
+        let above_min_y = bounds.min.y.max(water_height);
         Some(Bounds {
             min: DVec3::new(bounds.min.x, 2.0 * water_height - bounds.max.y, bounds.min.z),
             max: DVec3::new(bounds.max.x, 2.0 * water_height - above_min_y, bounds.max.z),

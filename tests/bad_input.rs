@@ -394,6 +394,35 @@ fn tradeoff_flicker_too_many() {
     assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
 }
 
+/// `tradeoff` with one bad sweep: a factor that is not positive, or two
+/// sweeps at once.
+#[test]
+fn tradeoff_bad_wave_sweeps() {
+    for (test, args, fragments) in [
+        ("tradeoff_amplitude_zero", &["--amplitudes", "1,0"][..], &["--amplitudes 0", "(0, 1000]"][..]),
+        ("tradeoff_slope_nan", &["--slopes", "NaN"][..], &["--slopes NaN", "(0, 1000]"][..]),
+        (
+            "tradeoff_two_sweeps",
+            &["--scales", "1", "--slopes", "2"][..],
+            &["--scales, --amplitudes and --slopes", "give one"][..],
+        ),
+    ] {
+        let dir = fresh_dir(test);
+        let out = dir.join("tradeoff");
+        let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(["tradeoff", "--scene", VALID])
+            .args(args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
+        let run = Run { dir, out: out.clone(), output };
+        assert_error(&run, fragments);
+        assert!(!out.exists(), "{test}: tradeoff made its output directory\n{}", run.context());
+    }
+}
+
 // 12. No Vulkan driver at all: the loader finds no ICD.
 
 #[test]

@@ -112,6 +112,8 @@ fn frame_uniforms_match_the_frame_block() {
         eye_from_origin,
         moved_box,
         moved_top,
+        waves,
+        displacement,
         water_height,
         sky_distance,
         time,
@@ -127,6 +129,8 @@ fn frame_uniforms_match_the_frame_block() {
         "water_dbp_analysis.frag",
         "scene_main.vert",
         "sky_main.frag",
+        // The displaced mesh reads the waves.
+        "water.vert",
     ];
     let size = std::mem::size_of::<FrameUniforms>();
     check("FrameUniforms", size, &fields, "Frame", &expected);

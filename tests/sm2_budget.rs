@@ -136,7 +136,8 @@ fn the_paper_variants_have_no_flow_control() {
 
 /// The height map's `for` over the waves is a loop and its test a branch;
 /// the early return outside the map is two more, one for `||`'s short
-/// circuit and one for the `if`. (The optimiser also wraps the body in a
+/// circuit and one for the `if`; `wl_gerstner`'s guard of a still wave
+/// (no wave vector) is the fourth. (The optimiser also wraps the body in a
 /// switch with only a default, for the early return: no branch.) It writes
 /// the map and reads no texture.
 #[test]
@@ -144,7 +145,7 @@ fn sees_the_loop_of_waves_height() {
     let stats = stats("waves_height.comp");
     println!("waves_height.comp: {stats:?}");
     assert_eq!(stats.loops, 1, "{stats:?}");
-    assert_eq!(stats.branches, 3, "{stats:?}");
+    assert_eq!(stats.branches, 4, "{stats:?}");
     assert_eq!(stats.texture_samples, 0, "{stats:?}");
     assert_eq!(stats.dependent_read_depth, 0, "{stats:?}");
     assert!(!PS_2_0.violations(&stats).is_empty());

@@ -247,7 +247,7 @@ pub fn reflection_draws(scene: &Scene, views: &Views, placements: &[Placement]) 
     (0..placements.len())
         .filter(|&i| {
             views
-                .mirrored_above_water(&placements[i].bounds, h, scene.water.crest())
+                .mirrored_above_water(&placements[i].bounds, h)
                 .is_some_and(|mirrored| views.may_see(&views.reflection_view_proj, &mirrored))
         })
         .collect()

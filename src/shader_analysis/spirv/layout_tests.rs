@@ -26,6 +26,8 @@ fn finds_the_frame_uniform_block() {
         ("eye_from_origin", 16),
         ("moved_box", 4 * 16),
         ("moved_top", 16),
+        ("waves", 6 * 16),
+        ("displacement", 16),
         ("water_height", 4),
         ("sky_distance", 4),
         ("time", 4),
@@ -43,7 +45,7 @@ fn finds_the_frame_uniform_block() {
         .collect();
     assert_eq!(layout.name, "Frame");
     assert_eq!(layout.members, expected);
-    assert_eq!(layout.size, 504);
+    assert_eq!(layout.size, 616);
 }
 
 #[test]

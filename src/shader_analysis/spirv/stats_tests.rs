@@ -280,9 +280,10 @@ fn measures_the_water_shaders() {
 #[test]
 fn sees_the_loop_of_the_height_map() {
     let stats = shader_stats(compiled("waves_height.comp")).unwrap();
-    // The `for` over the waves, its test, and the early return's two
-    // conditions; the merge-return pass's one-way switch is no branch.
-    assert_eq!((stats.loops, stats.branches), (1, 3), "{stats:?}");
+    // The `for` over the waves, its test, the early return's two
+    // conditions and wl_gerstner's guard of a still wave (no wave vector);
+    // the merge-return pass's one-way switch is no branch.
+    assert_eq!((stats.loops, stats.branches), (1, 4), "{stats:?}");
     assert_eq!(stats.texture_samples, 0);
 }
 
