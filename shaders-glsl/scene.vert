@@ -33,7 +33,7 @@ void main() {
     out_vertex_colour = vertex_colour;
 #if defined(PASS_REFLECTION)
     // The clip plane keeps what stands above the water; M mirrors it below.
-    // Over displaced water both stay the rest plane, as the paper's: keeping
+    // Over displaced water it stays the rest plane, as the paper's: keeping
     // what stands above the lowest trough instead put the objects' wet
     // parts into the map, which the lookups then read around every water
     // line (measured on harbor-swell: docs/measurements-2026-12-17.md).
@@ -42,9 +42,10 @@ void main() {
     out_position = mirrored;
     gl_Position = frame.reflection_view_proj * vec4(mirrored, 1.0);
 #elif defined(PASS_REFRACTION)
-    // Over displaced water, up to the highest crest: what is under the
-    // water there, which the refracted rays from a crest meet.
-    gl_ClipDistance[0] = water_height() + water_crest() - world.y;
+    // Over displaced water this too stays the rest plane: keeping what is
+    // under the highest crest instead put the objects' dry parts into the
+    // map, seen through every trough before them (the same measurement).
+    gl_ClipDistance[0] = water_height() - world.y;
     out_position = world;
     gl_Position = frame.view_proj * vec4(world, 1.0);
 #else

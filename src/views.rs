@@ -163,7 +163,7 @@ impl MapLayout {
         // that moves an object under the water of such a scene shows deep
         // water there; a scene whose objects move says so by placing one
         // below.)
-        let anything_below = scene.objects.iter().any(|o| o.bounds.min.y < scene.water.height + scene.water.crest());
+        let anything_below = scene.objects.iter().any(|o| o.bounds.min.y < scene.water.height);
         let side = scales.refraction.sqrt();
         let refraction_size = if anything_below {
             vk::Extent2D {

@@ -209,7 +209,7 @@ impl FrameInputs {
         let mut main_draws = Vec::new();
         for (i, placement) in placements.iter().enumerate() {
             let seen = views.may_see(&views.view_proj, &placement.bounds);
-            if placement.bounds.min.y < h + water.crest() && seen {
+            if placement.bounds.min.y < h && seen {
                 refraction_draws.push(i);
             }
             if seen && !hidden_under_water(&placement.bounds, water) {

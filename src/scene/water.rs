@@ -71,7 +71,8 @@ impl Water {
 
     /// How far the surface rises above (and falls below) the rest height:
     /// the sum of the amplitudes when the mesh is displaced, else 0. The
-    /// clip planes and the culling keep what lies within it of the water.
+    /// camera must be above it, the projected grid reaches past the screen
+    /// by it, and the main view draws what rises above the troughs.
     pub fn crest(&self) -> f64 {
         match self.displacement {
             Displacement::Flat => 0.0,
