@@ -319,13 +319,16 @@ impl Views {
 
     /// The projected grid's extent for displaced water whose surface rises
     /// and falls `crest` about the rest height and moves up to `choppiness`
-    /// times that sideways: the grid's rows `rows` (`water_rows`) with the
-    /// first moved beyond its screen edge, and how far the grid reaches
-    /// beyond the screen's sides (in normalized-device x past 1). A vertex
-    /// at rest beyond the edge can be lifted onto the screen; the grid
-    /// starts where the highest, furthest-moved such vertex reaches the edge
-    /// (Johanson 2004 bounds the displaced volume the same way), so no gap
-    /// opens along the screen's edges. Unchanged for flat water.
+    /// times that sideways: the grid's rows `rows` (`water_rows`) moved
+    /// beyond their screen edges, and how far the grid reaches beyond the
+    /// screen's sides (in normalized-device x past 1). A vertex at rest
+    /// beyond an edge can be moved onto the screen; each edge row moves to
+    /// where the vertex that can reach the edge rests (Johanson 2004 bounds
+    /// the displaced volume the same way): beyond the near edge, one a
+    /// crest lifts and pushes away; beyond a far edge (the view shows no
+    /// horizon), one a trough lowers and pulls near. A row moves by at most
+    /// a screen's height, and by that where the resting vertex would be
+    /// behind the eye. The horizon's row stays. Unchanged for flat water.
     pub fn grid_margins(&self, rows: [f32; 2], crest: f64, choppiness: f64) -> ([f32; 2], f32) {
         if crest <= 0.0 {
             return (rows, 0.0);
@@ -335,32 +338,45 @@ impl Views {
         let h = self.water_height as f64;
         let sideways = crest * choppiness.max(0.0) * 1.1;
         let [first, last] = [rows[0] as f64, rows[1] as f64];
+        let mut widen = 0.0f64;
+        // `edge`: the row's screen y; `beyond`: the direction past it on
+        // screen; `lift`: +1 for the near edge (crests), -1 for a far one.
+        let mut moved = |edge: f64, beyond: f64, lift: f64| -> f64 {
+            let mut out = edge;
+            for x in [-1.0, 0.0, 1.0] {
+                let near = inverse * glam::DVec4::new(x, edge, 1.0, 1.0);
+                let d = (near.truncate() / near.w).normalize();
+                if d.y >= -1e-9 {
+                    continue;
+                }
+                // Where the edge's eye ray meets the plane the surface reaches
+                // there, and the rest point whose moved vertex can be on it.
+                let on_surface = d * ((h + lift * crest) / d.y);
+                let ahead = glam::DVec3::new(d.x, 0.0, d.z).normalize_or_zero();
+                let outward = glam::DVec3::new(-ahead.z, 0.0, ahead.x) * x;
+                let rest = on_surface - glam::DVec3::Y * (lift * crest) - ahead * (lift * sideways)
+                    + outward * (sideways + crest);
+                let clip = view_proj * rest.extend(1.0);
+                if clip.w <= 1e-9 {
+                    out = edge + beyond;
+                    continue;
+                }
+                let (ndc_x, ndc_y) = (clip.x / clip.w, clip.y / clip.w);
+                out = if beyond > 0.0 { out.max(ndc_y) } else { out.min(ndc_y) };
+                if x != 0.0 {
+                    widen = widen.max(ndc_x.abs() - 1.0);
+                }
+            }
+            out.clamp(edge - 1.0, edge + 1.0)
+        };
         let beyond = if first >= last { 1.0 } else { -1.0 };
-        let (mut first_out, mut widen) = (first, 0.0f64);
-        for x in [-1.0, 0.0, 1.0] {
-            let near = inverse * glam::DVec4::new(x, first, 1.0, 1.0);
-            let d = (near.truncate() / near.w).normalize();
-            if d.y >= -1e-9 {
-                continue;
-            }
-            // Where the edge's eye ray meets the crests' plane, and the rest
-            // point whose displaced vertex can reach it.
-            let on_crests = d * ((h + crest) / d.y);
-            let ahead = glam::DVec3::new(d.x, 0.0, d.z).normalize_or_zero();
-            let outward = glam::DVec3::new(-ahead.z, 0.0, ahead.x) * x;
-            let rest = on_crests - glam::DVec3::Y * crest - ahead * sideways + outward * (sideways + crest);
-            let clip = view_proj * rest.extend(1.0);
-            if clip.w <= 1e-9 {
-                continue;
-            }
-            let (ndc_x, ndc_y) = (clip.x / clip.w, clip.y / clip.w);
-            first_out = if beyond > 0.0 { first_out.max(ndc_y) } else { first_out.min(ndc_y) };
-            if x != 0.0 {
-                widen = widen.max(ndc_x.abs() - 1.0);
-            }
-        }
-        let first_out = first_out.clamp(first - 1.0, first + 1.0);
-        ([first_out as f32, rows[1]], widen.clamp(0.0, 1.0) as f32)
+        let first_out = moved(first, beyond, 1.0);
+        // The last row is a far screen edge when the view shows no horizon:
+        // its eye ray falls to the water.
+        let far = inverse * glam::DVec4::new(0.0, last, 1.0, 1.0);
+        let last_falls = last.abs() == 1.0 && (far.truncate() / far.w).normalize().y < -1e-6;
+        let last_out = if last_falls { moved(last, -beyond, -1.0) } else { last };
+        ([first_out as f32, last_out as f32], widen.clamp(0.0, 1.0) as f32)
     }
 
     /// The widest angle (radians) between neighbouring vertices of a

@@ -399,8 +399,9 @@ fn tradeoff_flicker_too_many() {
 #[test]
 fn tradeoff_bad_wave_sweeps() {
     for (test, args, fragments) in [
-        ("tradeoff_amplitude_zero", &["--amplitudes", "1,0"][..], &["--amplitudes 0", "(0, 1000]"][..]),
-        ("tradeoff_slope_nan", &["--slopes", "NaN"][..], &["--slopes NaN", "(0, 1000]"][..]),
+        ("tradeoff_amplitude_zero", &["--amplitudes", "1,0"][..], &["--amplitudes 0", "from 0.001 to 1000"][..]),
+        ("tradeoff_amplitude_tiny", &["--amplitudes", "1e-40"][..], &["--amplitudes 0.0000", "from 0.001 to 1000"][..]),
+        ("tradeoff_slope_nan", &["--slopes", "NaN"][..], &["--slopes NaN", "from 0.001 to 1000"][..]),
         (
             "tradeoff_two_sweeps",
             &["--scales", "1", "--slopes", "2"][..],

@@ -141,18 +141,25 @@ fn every_method_is_finite_at_every_amplitude_the_check_lets_through() {
     let gpu = common::gpu();
     let methods: Vec<Method> = Method::paper().chain([Method::MARCH]).collect();
     let base = scene("displaced-amplitudes", 1.0, Some(0.8));
-    let mut measured = 0;
+    let mut measured = Vec::new();
     for factor in [0.0, 0.5, 1.0, 1.5, 2.0, 100.0] {
         let water = base.water.scaled(factor, 1.0);
-        let Ok(scene) = base.with_water(water) else {
-            assert!(factor > 1.0, "the scene check refuses harbor's waves x{factor}");
-            continue;
+        let scene = match base.with_water(water) {
+            Ok(scene) => scene,
+            Err(e) => {
+                // x100 folds over itself.
+                assert!(factor > 2.0 && e.to_string().contains("folds over itself"), "x{factor}: {e}");
+                continue;
+            }
         };
         let options = RendererOptions { methods: methods.clone(), ..Default::default() };
-        let Ok(mut renderer) = Renderer::new(&gpu, &scene, options) else {
-            // The reflection map cannot cover the waves' deviation.
-            assert!(factor > 1.0, "harbor's waves x{factor} are refused");
-            continue;
+        let mut renderer = match Renderer::new(&gpu, &scene, options) {
+            Ok(renderer) => renderer,
+            Err(e) => {
+                // x2: the reflection map cannot cover the waves' deviation.
+                assert!(factor > 1.5 && e.to_string().contains("beyond the 80 deg"), "x{factor}: {e}");
+                continue;
+            }
         };
         for &method in &methods {
             for time in [0.0, 2.9] {
@@ -163,10 +170,12 @@ fn every_method_is_finite_at_every_amplitude_the_check_lets_through() {
         }
         renderer.read_normal_map(&gpu).expect("normals").check_finite().expect("finite normals");
         renderer.read_height_map(&gpu).expect("heights").check_finite().expect("finite heights");
-        measured += 1;
+        measured.push(factor);
     }
     common::finish(&gpu);
-    assert!(measured >= 4, "only {measured} amplitudes were rendered");
+    // Up to the largest the checks let through: x1.5 (its slope bound 0.45,
+    // a deviation of 53 degrees on a half-angle of 13).
+    assert_eq!(measured, [0.0, 0.5, 1.0, 1.5], "the amplitudes rendered");
 }
 
 fn sweep_options() -> TradeoffOptions {

@@ -37,6 +37,11 @@ pub fn tradeoff(
         waterline::views::MapScales { reflection: s, refraction: options.scales.refraction }
             .check("--scales", "--refraction-scale")?;
     }
+    for (kind, factors) in [(SweepKind::Amplitudes, &sweeps.amplitudes), (SweepKind::Slopes, &sweeps.slopes)] {
+        if !factors.is_empty() {
+            sweep::check_factors(kind, factors)?;
+        }
+    }
     check_time(options.time)?;
     if options.flicker_frames > 100 {
         return Err(Error::InvalidParameter(format!("--flicker {}: give 0..100 frames", options.flicker_frames)));

@@ -215,7 +215,7 @@ impl ReferenceFrame<'_> {
     fn ray(&self, inverse_view_proj: glam::Mat4, pixel: Vec2) -> (Vec3, Seen, Option<Vec3>) {
         let dir = self.eye_direction(inverse_view_proj, pixel);
         let met = self.surface.meet(dir);
-        let water_t = met.map_or(f64::INFINITY, |m| m.point.length());
+        let water_t = met.map_or(f64::INFINITY, |m| m.distance);
         let max = (self.views.sky_distance as f64).min(water_t);
         if let Some(hit) = self.tracer.trace(DVec3::ZERO, dir, max) {
             return (self.tracer.shade(self.scene, &hit), Seen::Object(hit.object as u32), None);

@@ -21,6 +21,8 @@ use crate::scene::Water;
 pub struct SurfacePoint {
     /// The point, eye-relative.
     pub point: DVec3,
+    /// Its distance along the eye ray.
+    pub distance: f64,
     /// The rest position it was moved from, eye-relative xz: where the
     /// normal map is read.
     pub rest: DVec2,
@@ -92,24 +94,37 @@ impl WaterSurface {
             .as_dvec3()
     }
 
-    /// The rest position whose displaced point lies over `xz`, starting the
-    /// fixed point from `guess`; and the surface's height there (eye-relative).
+    /// The rest position whose displaced point lies over `xz`, starting
+    /// from `guess`; and the surface's height there (eye-relative). The
+    /// fixed point contracts by choppiness x sum(A |k|), slowly near the
+    /// folding limit, so after 16 steps Newton's method takes over, with the
+    /// Jacobian of x0 + D(x0) by central differences.
     fn under(&self, xz: DVec2, guess: DVec2) -> (DVec2, f64) {
         // Without choppiness the water moves only up and down.
-        let mut rest = if self.choppiness > 0.0 { guess } else { xz };
-        let mut d = self.displacement(rest);
-        if self.choppiness > 0.0 {
-            for _ in 0..64 {
-                let next = xz - DVec2::new(d.x, d.z);
-                let moved = (next - rest).length();
-                rest = next;
-                d = self.displacement(rest);
-                if moved < 1e-7 {
-                    break;
-                }
-            }
+        if self.choppiness == 0.0 {
+            return (xz, self.height + self.displacement(xz).y);
         }
-        (rest, self.height + d.y)
+        let moved = |rest: DVec2| {
+            let d = self.displacement(rest);
+            rest + DVec2::new(d.x, d.z)
+        };
+        const CLOSE: f64 = 1e-7;
+        let mut rest = guess;
+        for step in 0..48 {
+            let miss = moved(rest) - xz;
+            if miss.length() < CLOSE {
+                break;
+            }
+            rest = if step < 16 {
+                rest - miss
+            } else {
+                let e = self.shortest * 1e-4;
+                let column = |axis: DVec2| (moved(rest + axis * e) - moved(rest - axis * e)) / (2.0 * e);
+                let jacobian = glam::DMat2::from_cols(column(DVec2::X), column(DVec2::Y));
+                rest - jacobian.inverse() * miss
+            };
+        }
+        (rest, self.height + self.displacement(rest).y)
     }
 
     /// Where the eye ray along the unit direction `dir` first meets the
@@ -119,8 +134,9 @@ impl WaterSurface {
             return None;
         }
         if !self.displaced() {
-            let point = dir * (self.height / dir.y);
-            return Some(SurfacePoint { point, rest: DVec2::new(point.x, point.z) });
+            let distance = self.height / dir.y;
+            let point = dir * distance;
+            return Some(SurfacePoint { point, distance, rest: DVec2::new(point.x, point.z) });
         }
         // From the crests' plane down to the troughs': the camera is above
         // the highest crest (the scene check), so the ray starts above the
@@ -128,7 +144,10 @@ impl WaterSurface {
         // the fastest the gap can close (the ray's fall plus the steepest
         // slope times its run), so no crest is stepped over, and at least a
         // 64th of the shortest wavelength's run, past which only a sliver
-        // of a crest can hide; the crossing is then bisected.
+        // of a crest can hide; the crossing is then bisected. A ray that has
+        // not crossed in 4096 steps (one grazing the horizon) is bisected
+        // between where it got to and the troughs' plane, where it is under
+        // the water.
         let run = (dir.x * dir.x + dir.z * dir.z).sqrt();
         let closing = -dir.y + self.max_slope * run;
         let smallest = self.shortest / 64.0 / run.max(1e-9);
@@ -140,33 +159,34 @@ impl WaterSurface {
         };
         let mut t = start;
         let (mut gap, mut rest) = at(t, DVec2::new(dir.x, dir.z) * t);
-        for _ in 0..4096 {
-            if gap <= 0.0 || t >= end {
-                break;
-            }
-            let next = (t + (gap / closing).max(smallest)).min(end);
+        if gap <= 0.0 {
+            return Some(SurfacePoint { point: dir * t, distance: t, rest });
+        }
+        let mut steps = 0;
+        let (below, below_rest) = loop {
+            let next = if steps < 4096 { (t + (gap / closing).max(smallest)).min(end) } else { end };
             let (next_gap, next_rest) = at(next, rest);
-            if next_gap <= 0.0 {
-                // Bisect [t, next], above at t and under at next.
-                let (mut above, mut below) = (t, next);
-                let mut below_rest = next_rest;
-                for _ in 0..40 {
-                    let mid = 0.5 * (above + below);
-                    let (g, r) = at(mid, below_rest);
-                    if g > 0.0 {
-                        above = mid;
-                    } else {
-                        below = mid;
-                        below_rest = r;
-                    }
-                }
-                let (_, r) = at(below, below_rest);
-                return Some(SurfacePoint { point: dir * below, rest: r });
+            if next_gap <= 0.0 || next >= end {
+                break (next, next_rest);
             }
             (t, gap, rest) = (next, next_gap, next_rest);
+            steps += 1;
+        };
+        // Bisect [t, below]: above the water at t, under it (or at the
+        // troughs' plane) at below.
+        let (mut above, mut below, mut below_rest) = (t, below, below_rest);
+        for _ in 0..40 {
+            let mid = 0.5 * (above + below);
+            let (g, r) = at(mid, below_rest);
+            if g > 0.0 {
+                above = mid;
+            } else {
+                below = mid;
+                below_rest = r;
+            }
         }
-        let (_, r) = at(t, rest);
-        Some(SurfacePoint { point: dir * t, rest: r })
+        let (_, r) = at(below, below_rest);
+        Some(SurfacePoint { point: dir * below, distance: below, rest: r })
     }
 }
 
@@ -175,14 +195,16 @@ mod tests {
     use super::*;
 
     fn surface(choppiness: f32) -> WaterSurface {
+        let waves = vec![Vec4::new(1.0, 0.3, 0.2, 3.0), Vec4::new(-0.4, 2.0, 0.1, 4.0)];
+        let sines: f64 = waves.iter().map(|w| (w.z * Vec2::new(w.x, w.y).length()) as f64).sum();
         WaterSurface {
             height: -3.0,
             crest: 0.3,
-            waves: vec![Vec4::new(1.0, 0.3, 0.2, 3.0), Vec4::new(-0.4, 2.0, 0.1, 4.0)],
+            waves,
             choppiness,
             time: 1.5,
             origin: Vec2::new(2.0, 5.0),
-            max_slope: 0.6 / (1.0 - choppiness as f64 * 0.6),
+            max_slope: sines / (1.0 - choppiness as f64 * sines),
             shortest: std::f64::consts::TAU / 2.04,
             wave_origin: Vec2::ZERO,
             inverse_tile: 1.0 / 24.0,
@@ -191,12 +213,17 @@ mod tests {
 
     #[test]
     fn the_met_point_lies_on_the_displaced_surface() {
-        for choppiness in [0.0, 0.5, 0.9] {
+        // Up to 0.96 of the folding limit (sum(A |k|) is 0.413 here).
+        for choppiness in [0.0, 0.5, 0.9, 2.33] {
             let s = surface(choppiness);
-            for (i, dir) in [DVec3::new(0.1, -0.5, -1.0), DVec3::new(-0.3, -0.08, -1.0), DVec3::new(0.7, -0.02, 0.4)]
-                .into_iter()
-                .enumerate()
-            {
+            let rays = [
+                DVec3::new(0.1, -0.5, -1.0),
+                DVec3::new(-0.3, -0.08, -1.0),
+                DVec3::new(0.7, -0.02, 0.4),
+                // Grazing the horizon: thousands of steps to the crossing.
+                DVec3::new(0.2, -1e-4, -1.0),
+            ];
+            for (i, dir) in rays.into_iter().enumerate() {
                 let dir = dir.normalize();
                 let met = s.meet(dir).expect("a falling ray meets the water");
                 // The rest position's displaced point is the met point.

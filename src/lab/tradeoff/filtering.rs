@@ -88,13 +88,17 @@ fn footprint_texels(base: &TracedFrame, scene: &Scene, (x, y): (u32, u32)) -> f3
     let views = &base.views;
     let inverse = views.view_proj.inverse();
     let size = views.output_size;
-    let h = views.water_height;
+    // Where each neighbour's eye ray meets the water, at rest: the normal
+    // map is indexed by the rest position (the point's own on flat water).
     let point = |px: f32, py: f32| {
         let ndc = Vec2::new(px / size.width as f32, py / size.height as f32) * 2.0 - 1.0;
         let near = inverse * Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
         let dir = (near.truncate() / near.w).normalize();
         // A neighbour at or above the horizon: the footprint is unbounded.
-        (dir.y < -1e-6).then(|| dir * (h / dir.y))
+        if dir.y >= -1e-6 {
+            return None;
+        }
+        base.surface.meet(dir.as_dvec3().normalize()).map(|m| Vec2::new(m.rest.x as f32, m.rest.y as f32))
     };
     let texel = (scene.water.tile / WAVE_MAP_SIZE as f64) as f32;
     let (cx, cy) = (x as f32 + 0.5, y as f32 + 0.5);

@@ -22,6 +22,7 @@ use crate::gpu::Gpu;
 use crate::optics;
 use crate::output;
 use crate::scene::{Scene, Water};
+use crate::views::MapLayout;
 
 /// The layout of sweep-<kind>.json (its `schema_version`).
 pub const SWEEP_SCHEMA_VERSION: u32 = 1;
@@ -134,6 +135,18 @@ pub fn wave_size(water: &Water, factor: f64, time: f32) -> WaveSize {
     }
 }
 
+/// The factors a sweep takes: some, each from a thousandth to a thousand.
+pub fn check_factors(kind: SweepKind, factors: &[f64]) -> Result<()> {
+    let flag = format!("--{}", kind.name());
+    if factors.is_empty() {
+        return Err(Error::InvalidParameter(format!("{flag} names no factor")));
+    }
+    if let Some(f) = factors.iter().find(|f| !(f.is_finite() && (0.001..=1000.0).contains(*f))) {
+        return Err(Error::InvalidParameter(format!("{flag} {f}: each factor must be a number from 0.001 to 1000")));
+    }
+    Ok(())
+}
+
 /// Measures every method of `options` over the scene's water displaced and
 /// grown by each of `factors` in turn (each into `out/<kind>-<f>/`, with its
 /// own report), until one is refused. Returns the per-step reports and the
@@ -147,13 +160,8 @@ pub fn run(
     out: &Path,
     staged: &mut output::Staged,
 ) -> Result<(Vec<TradeoffReport>, SweepReport)> {
+    check_factors(kind, factors)?;
     let flag = format!("--{}", kind.name());
-    if factors.is_empty() {
-        return Err(Error::InvalidParameter(format!("{flag} names no factor")));
-    }
-    if let Some(f) = factors.iter().find(|f| !(f.is_finite() && **f > 0.0 && **f <= 1000.0)) {
-        return Err(Error::InvalidParameter(format!("{flag} {f}: each factor must be a number in (0, 1000]")));
-    }
     let displaced = scene.water.displaced();
     let mut reports = Vec::new();
     let mut points = Vec::new();
@@ -162,16 +170,14 @@ pub fn run(
         let (height, length) = kind.factors(f);
         let water = displaced.scaled(height, length);
         let size = wave_size(&water, f, options.time);
-        // The scene check, then the renderer's (the reflection map's
-        // coverage), each refuses in the scene's name.
-        let measured = scene.with_water(water).and_then(|swept| {
-            let dir = out.join(format!("{}-{f}", kind.name()));
-            let report = super::run(gpu, &swept, options, &dir, staged)?;
-            super::write_report(&report, &dir, staged)?;
-            Ok(report)
+        // The limits: the scene check's, then the reflection map's coverage
+        // (the renderer's layout). Any other error is the run's.
+        let checked = scene.with_water(water).and_then(|swept| {
+            MapLayout::for_scene(&swept, swept.size, options.scales)?;
+            Ok(swept)
         });
-        let report = match measured {
-            Ok(report) => report,
+        let swept = match checked {
+            Ok(swept) => swept,
             Err(Error::Input { message, .. }) => {
                 if points.is_empty() {
                     return Err(Error::input(
@@ -184,6 +190,9 @@ pub fn run(
             }
             Err(e) => return Err(e),
         };
+        let dir = out.join(format!("{}-{f}", kind.name()));
+        let report = super::run(gpu, &swept, options, &dir, staged)?;
+        super::write_report(&report, &dir, staged)?;
         let methods = report
             .methods
             .iter()
