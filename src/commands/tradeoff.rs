@@ -61,26 +61,14 @@ pub fn tradeoff(
         }
         let (reports, report) = sweep::run(&gpu, &scene, options, kind, factors, out, &mut staged)?;
         sweep::write_report(&report, out, &mut staged)?;
-        gpu.check_validation()?;
-        staged.commit()?;
-        for r in &reports {
-            println!("{}", r.table());
-        }
-        print!("{}", report.table());
-        println!("\nwrote {}/{{sweep-{}.json, {}-<F>/}}", out.display(), kind.name(), kind.name());
-        return Ok(());
+        let wrote = format!("sweep-{}.json, {}-<F>/", kind.name(), kind.name());
+        return finish_sweep(&gpu, staged, &reports, &report.table(), out, &wrote);
     }
     if !scales.is_empty() {
         let (reports, report) = joint::run(&gpu, &scene, options, scales, out, &mut staged)?;
         joint::write_report(&report, out, &mut staged)?;
-        gpu.check_validation()?;
-        staged.commit()?;
-        for r in &reports {
-            println!("{}", r.table());
-        }
-        print!("{}", report.table());
-        println!("\nwrote {}/{{scales.json, pareto-scales.svg, pareto-scales.png, scale-<s>/}}", out.display());
-        return Ok(());
+        let wrote = "scales.json, pareto-scales.svg, pareto-scales.png, scale-<s>/";
+        return finish_sweep(&gpu, staged, &reports, &report.table(), out, wrote);
     }
     let report = waterline::lab::tradeoff::run(&gpu, &scene, options, out, &mut staged)?;
     waterline::lab::tradeoff::write_report(&report, out, &mut staged)?;
@@ -95,5 +83,25 @@ pub fn tradeoff(
         "heat-<method>.png, truth-reflection.png, reference.png"
     };
     println!("\nwrote {}/{{tradeoff.json, pareto.svg, pareto.png, {images}}}", out.display());
+    Ok(())
+}
+
+/// A sweep's end: the validation checked, the staged files committed, each
+/// step's table, the sweep's, and what was written.
+fn finish_sweep(
+    gpu: &waterline::gpu::Gpu,
+    staged: output::Staged,
+    reports: &[waterline::lab::tradeoff::TradeoffReport],
+    table: &str,
+    out: &Path,
+    wrote: &str,
+) -> Result<()> {
+    gpu.check_validation()?;
+    staged.commit()?;
+    for r in reports {
+        println!("{}", r.table());
+    }
+    print!("{table}");
+    println!("\nwrote {}/{{{wrote}}}", out.display());
     Ok(())
 }
