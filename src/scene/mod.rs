@@ -414,9 +414,11 @@ impl Scene {
                     }
                     Displacement::Gerstner { choppiness }
                 }
-                Some(other) => return Err(bad(format!(
+                Some(other) => {
+                    return Err(bad(format!(
                     "water.displacement = {other:?} is not one waterline knows: \"flat\" (the default) or \"gerstner\""
-                ))),
+                )))
+                }
             },
         };
         if let Some(problem) = water.wave_problem() {
