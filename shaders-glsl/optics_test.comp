@@ -7,10 +7,11 @@
 // The march's boxes, as specialization constants: the test sets harbor's, eye-relative.
 #include "lib/reflected_bounds.glsl"
 #include "lib/waves.glsl"
+#include "lib/picture.glsl"
 layout(local_size_x = 64) in;
 
 // Every member is a vec4, so std430 and the test's #[repr(C)] structs agree
-// without padding: 21 and 16 vec4s.
+// without padding: 24 and 20 vec4s.
 struct OpticsInput {
     vec4 surface;      // xyz: P on the water plane, w: plane height h
     vec4 eye;          // xyz: E, w: d
@@ -29,6 +30,9 @@ struct OpticsInput {
     vec4 lod_level;    // x: t, y: the footprint's squared texels, zw: the map's size, for wl_reflection_lod
     vec4 wave;         // one Gerstner wave: kx, kz, amplitude, angular frequency
     vec4 gerstner;     // xy: the rest position, z: the time, w: the choppiness
+    vec4 sun;          // xyz: towards the sun, for wl_sun_glint (the eye's direction is -E)
+    vec4 glint;        // xy: the mean slope, zw: the slopes' variance along x and z
+    vec4 picture;      // xyz: linear radiance, w: the exposure's multiplier
     mat4 lod_view_proj;  // the reflection map's Pr V; the gradients' P is surface, their E eye
 };
 
@@ -51,6 +55,10 @@ struct OpticsOutput {
                           // w: wl_reflection_lod
     vec4 gradients;       // wl_reflection_gradients
     vec4 gerstner;        // xyz: wl_gerstner
+    vec4 glint;           // x: wl_sun_glint, y: wl_erfc(|glint.x| * 4), z: wl_cos_times_smith_lambda(-E.y, glint.z)
+    vec4 half_vector;     // xyz: wl_glint_half_vector
+    vec4 picture_clamp;   // xyz: wl_picture with the clamp
+    vec4 picture_aces;    // xyz: wl_picture with ACES
 };
 
 layout(std430, set = 0, binding = 0) readonly buffer Inputs { OpticsInput inputs[]; };
@@ -97,5 +105,11 @@ void main() {
     o.gradients = wl_reflection_gradients(r.lod_view_proj, lod_clip, 1.0, r.eye.xyz, r.moments, r.lod.x,
                                           vec2(r.lod.y, 0.0), r.lod.zw);
     o.gerstner = vec4(wl_gerstner(r.wave, r.gerstner.w, r.gerstner.xy, r.gerstner.z), 0.0);
+    vec3 to_eye = -r.eye.xyz;
+    o.glint = vec4(wl_sun_glint(to_eye, r.sun.xyz, r.glint.xy, r.glint.zw), wl_erfc(abs(r.glint.x) * 4.0),
+                   wl_cos_times_smith_lambda(max(to_eye.y, 0.0), r.glint.z), 0.0);
+    o.half_vector = vec4(wl_glint_half_vector(to_eye, r.sun.xyz), 0.0);
+    o.picture_clamp = vec4(wl_picture(r.picture.xyz, r.picture.w, 0.0), 0.0);
+    o.picture_aces = vec4(wl_picture(r.picture.xyz, r.picture.w, 1.0), 0.0);
     outputs[i] = o;
 }

@@ -114,7 +114,7 @@ pub fn render(
             )?;
             let colour = renderer.read_colour(gpu)?;
             colour.check_finite()?;
-            images.push(output::colour_image(&colour));
+            images.push(output::picture_image(&colour, &scene.picture));
         }
         let image = match images.as_slice() {
             [left, right] => output::side_by_side(left, right),

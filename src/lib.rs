@@ -29,6 +29,7 @@ pub mod method;
 pub mod optics;
 pub mod output;
 pub mod passes;
+pub mod picture;
 pub mod renderer;
 pub mod scene;
 pub mod shader_analysis;

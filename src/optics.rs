@@ -180,6 +180,53 @@ pub fn slope_variance_along(variance: Vec2, eye_dir: Vec3) -> f32 {
     }
 }
 
+/// The least slope variance of the glint's lobe, per axis: the sky's sun
+/// disc (an angular radius of 0.0095 rad) mirrored by facets spread over
+/// half its angle (`WL_MIN_GLINT_VARIANCE`).
+pub const MIN_GLINT_VARIANCE: f32 = 5.6e-6;
+
+/// erfc(x) for x >= 0, Abramowitz and Stegun 7.1.26 (`wl_erfc`).
+pub fn erfc(x: f32) -> f32 {
+    let t = 1.0 / (1.0 + 0.3275911 * x);
+    t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429)))) * (-x * x).exp()
+}
+
+/// Smith's Lambda for Gaussian slopes of variance `var` along a direction
+/// whose cosine to the vertical is `mu`, times `mu`
+/// (`wl_cos_times_smith_lambda`).
+pub fn cos_times_smith_lambda(mu: f32, var: f32) -> f32 {
+    let spread = (1.0 - mu * mu).max(0.0).sqrt() * (2.0 * var).sqrt();
+    let nu = (mu / spread.max(1e-20)).min(1e4);
+    0.5 * (spread * (-nu * nu).exp() * 0.56418958 - mu * erfc(nu))
+}
+
+/// The sun's glint over the sun's irradiance and the Fresnel reflectance at
+/// V.H: Gaussian slopes of mean `mean_slope` and per-axis `variance`
+/// mirroring the sun (`to_sun`) to the eye (`to_eye`), with Smith's
+/// shadowing (`wl_sun_glint`, which says more).
+pub fn sun_glint(to_eye: Vec3, to_sun: Vec3, mean_slope: Vec2, variance: Vec2) -> f32 {
+    let var = variance.max(Vec2::splat(MIN_GLINT_VARIANCE));
+    // Both kept above the horizontal, so that H never vanishes.
+    let vy = to_eye.y.max(0.0);
+    let ly = to_sun.y.max(1e-6);
+    let h = glint_half_vector(to_eye, to_sun);
+    let hy = h.y.max(1e-4);
+    let off = Vec2::new(-h.x, -h.z) / hy - mean_slope;
+    let density = (-0.5 * (off * off).dot(Vec2::ONE / var)).exp() / (std::f32::consts::TAU * (var.x * var.y).sqrt());
+    let shadowed = vy
+        + cos_times_smith_lambda(vy, slope_variance_along(var, to_eye))
+        + vy * cos_times_smith_lambda(ly, slope_variance_along(var, to_sun)) / ly;
+    let lit = if to_sun.y >= 1e-6 { 1.0 } else { 0.0 };
+    lit * density / (4.0 * hy.powi(4) * shadowed.max(1e-30))
+}
+
+/// The half vector of the glint, `normalize(to_eye + to_sun)` with both
+/// kept above the horizontal (so that it never vanishes), whose cosine
+/// with `to_eye` the Fresnel term is read at (`wl_glint_half_vector`).
+pub fn glint_half_vector(to_eye: Vec3, to_sun: Vec3) -> Vec3 {
+    Vec3::new(to_eye.x + to_sun.x, to_eye.y.max(0.0) + to_sun.y.max(1e-6), to_eye.z + to_sun.z).normalize()
+}
+
 /// `R'` with the mean slope moved by one standard deviation along x (axis
 /// 0) or z (axis 1), mirrored back up where it dips into the water
 /// (`wl_lobe_ray`).

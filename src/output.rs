@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use crate::error::{Error, Result};
 use crate::gpu::readback::FloatImage;
 
-/// Linear to sRGB-encoded 8 bits, clamped to [0, 1] (no tone mapping: the
-/// scenes are lit to stay within range, and the sun's disc saturates).
+/// Linear to sRGB-encoded 8 bits, clamped to [0, 1]: the last step of
+/// every picture, after its exposure and tone mapping (`picture::Picture`).
 pub fn srgb8(linear: f32) -> u8 {
     let c = linear.clamp(0.0, 1.0);
     let s = if c <= 0.0031308 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
@@ -23,11 +23,18 @@ pub fn srgb8_to_linear(level: u8) -> f32 {
     }
 }
 
-/// The rgb of a float image as an sRGB PNG image.
+/// The rgb of a float image as an sRGB PNG image, clamped, at 0 stops:
+/// the default `Picture` (a scene's own is `picture_image`).
 pub fn colour_image(image: &FloatImage) -> image::RgbImage {
+    picture_image(image, &crate::picture::Picture::default())
+}
+
+/// The rgb of a float image of radiance as `picture` shows it, an sRGB
+/// PNG image.
+pub fn picture_image(image: &FloatImage, picture: &crate::picture::Picture) -> image::RgbImage {
     image::RgbImage::from_fn(image.width, image.height, |x, y| {
         let t = image.at(x, y);
-        image::Rgb([srgb8(t[0]), srgb8(t[1]), srgb8(t[2])])
+        image::Rgb(picture.encode(glam::Vec3::new(t[0], t[1], t[2])))
     })
 }
 

@@ -259,6 +259,24 @@ fn gerstner_waves_that_fold() {
     assert_error(&run, &["gerstner_folds.toml", "water.choppiness", "folds over itself"]);
 }
 
+#[test]
+fn tone_mapping_unknown() {
+    let run = render_scene("tone_mapping_unknown", "tone_mapping_unknown.toml");
+    assert_error(&run, &["tone_mapping_unknown.toml", "line 19", "picture.tone_mapping = \"filmic\"", "\"aces\""]);
+}
+
+#[test]
+fn exposure_out_of_range() {
+    let run = render_scene("exposure_out_of_range", "exposure_range.toml");
+    assert_error(&run, &["exposure_range.toml", "line 18", "picture.exposure = 64", "outside -30..30"]);
+}
+
+#[test]
+fn wind_speed_negative() {
+    let run = render_scene("wind_speed_negative", "wind_negative.toml");
+    assert_error(&run, &["wind_negative.toml", "line 25", "water.wind_speed = -3", "outside 0..30"]);
+}
+
 // 10. Output sizes.
 
 #[test]

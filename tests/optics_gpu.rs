@@ -40,6 +40,7 @@ use waterline::gpu::pipeline::{compute_pipeline_with, pipeline_layout};
 use waterline::gpu::{Buffer, BufferDesc, Gpu, GpuOptions, Owned};
 use waterline::optics::{self, AIR_IOR, WATER_IOR};
 use waterline::passes::frame::{march_fixed_constants, MARCH_CONSTANTS};
+use waterline::picture::{Picture, ToneMapping};
 use waterline::scene::Scene;
 use waterline::shader_analysis::spirv;
 use waterline::views::Views;
@@ -97,6 +98,12 @@ struct OpticsInput {
     wave: [f32; 4],
     /// xy: the rest position, z: the time, w: the choppiness.
     gerstner: [f32; 4],
+    /// xyz: towards the sun (the eye's direction is -E).
+    sun: [f32; 4],
+    /// xy: the mean slope, zw: the slopes' variance along x and z.
+    glint: [f32; 4],
+    /// xyz: linear radiance, w: the exposure's multiplier.
+    picture: [f32; 4],
     /// The reflection map's Pr V, by columns.
     lod_view_proj: [[f32; 4]; 4],
 }
@@ -133,6 +140,13 @@ struct OpticsOutput {
     gradients: [f32; 4],
     /// xyz: gerstner.
     gerstner: [f32; 4],
+    /// x: sun_glint, y: erfc(|glint.x| * 4), z: cos_times_smith_lambda(-E.y, glint.z).
+    glint: [f32; 4],
+    /// xyz: glint_half_vector.
+    half_vector: [f32; 4],
+    /// xyz: the picture with the clamp, and with ACES.
+    picture_clamp: [f32; 4],
+    picture_aces: [f32; 4],
 }
 
 fn v4(v: Vec3, w: f32) -> [f32; 4] {
@@ -467,6 +481,38 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32],
     comparison.check(index, "gerstner", &gpu.gerstner[..3], &rust.to_array(), 0.0, |i| {
         difference(gpu.gerstner[i], rust[i]) <= phase_bound + 1e-5 * wave.z
     });
+
+    // The glint: its Gaussian's exponent x is rounded by a few ulp of its
+    // size, and exp(x) then by |x| times as many (GLSL's exp is good to
+    // 3 + 2|x| ulp), hence the relative bound.
+    let to_eye = -eye_dir;
+    let to_sun = xyz(input.sun);
+    let [mx, mz, vx, vz] = input.glint;
+    let (mean, variance) = (Vec2::new(mx, mz), Vec2::new(vx, vz));
+    let glint = optics::sun_glint(to_eye, to_sun, mean, variance);
+    let half = optics::glint_half_vector(to_eye, to_sun);
+    let var = variance.max(Vec2::splat(optics::MIN_GLINT_VARIANCE));
+    let off = Vec2::new(-half.x, -half.z) / half.y.max(1e-4) - mean;
+    let exponent = 0.5 * (off * off).dot(Vec2::ONE / var);
+    comparison.check(index, "sun_glint", &gpu.glint[..1], &[glint], 0.0, |_| {
+        difference(gpu.glint[0], glint) <= (1e-4 + 8.0 * EPS * exponent) * glint.abs() + 1e-30
+    });
+    comparison.check(index, "glint_half_vector", &gpu.half_vector[..3], &half.to_array(), 1.0, |_| false);
+    let erfc = optics::erfc(mx.abs() * 4.0);
+    comparison.check(index, "erfc", &gpu.glint[1..2], &[erfc], 1.0, |_| false);
+    let lambda = optics::cos_times_smith_lambda(to_eye.y.max(0.0), vx);
+    comparison.check(index, "cos_times_smith_lambda", &gpu.glint[2..3], &[lambda], 1.0, |_| false);
+
+    // The picture: values in 0..1.
+    let radiance = xyz(input.picture);
+    for (name, tone_mapping, out) in [
+        ("picture clamp", ToneMapping::Clamp, gpu.picture_clamp),
+        ("picture aces", ToneMapping::Aces, gpu.picture_aces),
+    ] {
+        let picture = Picture { exposure: input.picture[3].log2(), tone_mapping };
+        let rust = picture.map(radiance);
+        comparison.check(index, name, &out[..3], &rust.to_array(), 1.0, |_| false);
+    }
 }
 
 /// The host structs have the layout the compiled shader gives them.
@@ -474,8 +520,8 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32],
 fn records_match_the_shader_layout() {
     let bytes = waterline::gpu::shaders::spirv(SHADER).expect("optics_test.comp in build.rs");
     for (name, size, members) in [
-        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 18),
-        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 16),
+        ("OpticsInput", std::mem::size_of::<OpticsInput>(), 21),
+        ("OpticsOutput", std::mem::size_of::<OpticsOutput>(), 20),
     ] {
         let layout = spirv::block_layout(bytes, name).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(layout.size as usize, size, "{name}: size in the SPIR-V vs the host struct");

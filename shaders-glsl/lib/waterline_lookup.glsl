@@ -709,4 +709,61 @@ vec4 wl_reflection_gradients(mat4 reflection_view_proj, vec4 reflection_clip, fl
     return vec4(axis * sqrt(major), vec2(-axis.y, axis.x) * sqrt(minor));
 }
 
+// ---------------------------------------------------------------------------
+// The sun's glint, after Cox and Munk (1954) as Bruneton, Neyret and
+// Holzschuch (2010) shade it. The slopes under a pixel are taken to be
+// Gaussian, of mean mean_slope and variance `variance` along x and z. The
+// sun, the unit direction to_sun, is mirrored to the eye (to_eye, unit) by
+// the facets whose normal is the half vector H = normalize(V + L), and the
+// radiance is E F(V.H) p(slope of H) G / (4 H.y^4 V.y), with Smith's
+// shadowing of Gaussian slopes G = 1 / (1 + Lambda(V) + Lambda(L)). E is
+// the sun's irradiance and F the Fresnel reflectance, which the caller
+// multiplies in (the water shader reads F from the Fresnel table at V.H).
+// Straight code, no branches: finite for every pair of directions, zero
+// where the sun is below the horizon.
+
+// The least slope variance of the lobe, per axis: a uniform disc of the
+// sky's sun (an angular radius of 0.0095 rad, lib/sky.glsl) is mirrored by
+// facets spread over half its angle, a variance of (0.0095 / 2)^2 / 4.
+const float WL_MIN_GLINT_VARIANCE = 5.6e-6;
+
+// erfc(x) for x >= 0 (Abramowitz and Stegun 7.1.26, within 1.5e-7).
+float wl_erfc(float x) {
+    float t = 1.0 / (1.0 + 0.3275911 * x);
+    return t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429)))) *
+           exp(-x * x);
+}
+
+// mu Lambda(mu): Smith's Lambda for Gaussian slopes of variance var along
+// the direction, times the direction's cosine to the vertical mu, which
+// stays finite as mu goes to 0. Lambda = (exp(-nu^2) / (nu sqrt(pi)) -
+// erfc(nu)) / 2 with nu = mu / (sin sqrt(2 var)), and mu / nu = sin sqrt(2 var).
+float wl_cos_times_smith_lambda(float mu, float var) {
+    float spread = sqrt(max(1.0 - mu * mu, 0.0)) * sqrt(2.0 * var);
+    float nu = min(mu / max(spread, 1e-20), 1e4);
+    return 0.5 * (spread * exp(-nu * nu) * 0.56418958 - mu * wl_erfc(nu));
+}
+
+// The glint's half vector H, both directions kept above the horizontal so
+// that it never vanishes; F is read at V.H.
+vec3 wl_glint_half_vector(vec3 to_eye, vec3 to_sun) {
+    return normalize(vec3(to_eye.x + to_sun.x, max(to_eye.y, 0.0) + max(to_sun.y, 1e-6), to_eye.z + to_sun.z));
+}
+
+// The glint's radiance over E F (see above).
+float wl_sun_glint(vec3 to_eye, vec3 to_sun, vec2 mean_slope, vec2 variance) {
+    vec2 var = max(variance, vec2(WL_MIN_GLINT_VARIANCE));
+    // Both kept above the horizontal, so that H never vanishes.
+    float vy = max(to_eye.y, 0.0);
+    float ly = max(to_sun.y, 1e-6);
+    vec3 h = wl_glint_half_vector(to_eye, to_sun);
+    float hy = max(h.y, 1e-4);
+    vec2 off = -h.xz / hy - mean_slope;
+    float density = exp(-0.5 * dot(off * off, 1.0 / var)) / (6.2831853 * sqrt(var.x * var.y));
+    float shadowed = vy + wl_cos_times_smith_lambda(vy, wl_slope_variance_along(var, to_eye)) +
+                     vy * wl_cos_times_smith_lambda(ly, wl_slope_variance_along(var, to_sun)) / ly;
+    float hy2 = hy * hy;
+    return step(1e-6, to_sun.y) * density / (4.0 * hy2 * hy2 * max(shadowed, 1e-30));
+}
+
 #endif  // WL_LOOKUP_GLSL

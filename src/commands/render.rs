@@ -118,7 +118,7 @@ pub fn render(
         stats = Some(renderer.render(&gpu, &frame)?);
         let colour = renderer.read_colour(&gpu)?;
         colour.check_finite()?;
-        pictures.push(output::colour_image(&colour));
+        pictures.push(output::picture_image(&colour, &scene.picture));
     }
     let stats = stats.expect("a method");
     let picture = match pictures.as_slice() {
@@ -137,9 +137,9 @@ pub fn render(
             image.check_finite()?;
         }
         layer_images = vec![
-            ("reflection-colour.png", output::colour_image(&reflection)),
+            ("reflection-colour.png", output::picture_image(&reflection, &scene.picture)),
             ("reflection-distance.png", output::distance_image(&reflection, sky)),
-            ("refraction-colour.png", output::colour_image(&refraction)),
+            ("refraction-colour.png", output::picture_image(&refraction, &scene.picture)),
             ("refraction-path.png", output::distance_image(&refraction, sky)),
             ("normal-map.png", output::normal_image(&normals)),
             ("fresnel-table.png", output::fresnel_plot(&fresnel)),

@@ -138,6 +138,11 @@ pub struct FloatImage {
 }
 
 impl FloatImage {
+    /// The rgb of every texel, row by row from the top.
+    pub fn rgb(&self) -> Vec<glam::Vec3> {
+        self.texels.iter().map(|t| glam::Vec3::new(t[0], t[1], t[2])).collect()
+    }
+
     pub fn from_bytes(name: &str, width: u32, height: u32, format: vk::Format, bytes: &[u8]) -> Result<FloatImage> {
         let n = width as usize * height as usize;
         let stride = texel_size(format);

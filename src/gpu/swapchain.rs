@@ -422,10 +422,11 @@ impl Presenter {
         );
     }
 
-    /// Encodes `source.rect` of a finished frame to 8-bit sRGB, into the
-    /// same rectangle of what the next `present` shows (an image of the
-    /// frame's size, made anew when the size changes), and waits for it.
-    pub fn encode(&mut self, source: &BlitSource) -> Result<()> {
+    /// Encodes `source.rect` of a finished frame to 8-bit sRGB through
+    /// `picture`'s exposure and tone mapping, into the same rectangle of
+    /// what the next `present` shows (an image of the frame's size, made
+    /// anew when the size changes), and waits for it.
+    pub fn encode(&mut self, source: &BlitSource, picture: &crate::picture::Picture) -> Result<()> {
         let gpu = self.gpu.clone();
         if self.encoded.as_ref().is_none_or(|e| e.extent != source.extent) {
             self.encoded = None;
@@ -452,7 +453,10 @@ impl Presenter {
         let (image, format) = (encoded.image, encoded.format);
         let first = !self.encoded_ready;
         let [x, y, w, h] = source.rect;
-        let push: [i32; 4] = [x as i32, y as i32, w as i32, h as i32];
+        // `Encode` in present_encode.comp: the rectangle, then the exposure's
+        // multiplier and the tone mapping's index.
+        let push: [u32; 8] =
+            [x, y, w, h, picture.scale().to_bits(), (picture.tone_mapping.index() as f32).to_bits(), 0, 0];
         submit_once(&gpu, |cmd| {
             let _label = super::labels::Label::begin(&gpu, cmd, "window: sRGB encode");
             // The frame finished in a submission the host waited for.
@@ -557,7 +561,7 @@ fn encode_pass(
     let set_layout = super::descriptors::set_layout(gpu, "window picture set layout", &bindings)?;
     let pool = super::descriptors::pool(gpu, "window picture descriptor pool", 1, &bindings)?;
     let set = super::descriptors::allocate(gpu, *pool, *set_layout, "window picture set")?;
-    let layout = super::pipeline::pipeline_layout(gpu, "window picture layout", &[*set_layout], 16, stage)?;
+    let layout = super::pipeline::pipeline_layout(gpu, "window picture layout", &[*set_layout], 32, stage)?;
     let pipeline = super::pipeline::compute_pipeline(gpu, "window picture pipeline", "present_encode.comp", *layout)?;
     let sampler = super::image::create_sampler(
         gpu,

@@ -528,7 +528,7 @@ pub fn write_outputs(gpu: &Gpu, run: &mut BenchRun, dir: &Path, staged: &mut out
             run.renderer.render(gpu, &frame)?;
             let colour = run.renderer.read_colour(gpu)?;
             colour.check_finite()?;
-            images.push(output::colour_image(&colour));
+            images.push(output::picture_image(&colour, &run.renderer.scene().picture));
         }
         staged.png(&dir.join("figure7.png"), &output::side_by_side(&images[0], &images[1]))?;
     }

@@ -2,11 +2,13 @@
 //! by side; [`tradeoff`] measures each one's error against [`raytrace`],
 //! a CPU ray tracer of the scene's triangles, and against [`reference`],
 //! the whole picture traced by it; [`ssr`] reads where the screen-space
-//! methods had no answer; [`stats`] holds the
+//! methods had no answer; [`hdr_flip`] compares pictures of radiance over
+//! the exposures a viewer might choose; [`stats`] holds the
 //! statistics both report with, and [`plot`] draws their figures from
 //! plain data (it knows neither report).
 
 pub mod bench;
+pub mod hdr_flip;
 pub mod plot;
 pub mod raytrace;
 pub mod reference;

@@ -69,21 +69,24 @@ pub struct Reference {
     pub width: u32,
     pub height: u32,
     pub rays: u32,
-    /// Linear RGB per pixel, the mean of its rays' radiance each clamped
-    /// to 0..1.
+    /// Linear RGB radiance per pixel, the mean of its rays' (HDR: nothing
+    /// is clamped before the picture's tone mapping).
     pub colour: Vec<Vec3>,
     /// The radiance along the reflected rays R' alone (before Fresnel),
     /// each clamped so, averaged over the pixel's rays that met the water
     /// (zero where none did): what a reflection lookup should read.
     pub reflection: Vec<Vec3>,
     pub seen: Vec<Seen>,
+    /// The scene's exposure and tone mapping, which `image` applies as the
+    /// renderer's output does.
+    pub picture: crate::picture::Picture,
 }
 
 impl Reference {
-    /// As an 8-bit sRGB picture, encoded as the renderer's output is.
+    /// As an 8-bit sRGB picture, exposed, tone mapped and encoded as the
+    /// renderer's output is.
     pub fn image(&self) -> image::RgbImage {
-        let bytes: Vec<u8> = self.colour.iter().flat_map(|c| c.to_array().map(output::srgb8)).collect();
-        image::RgbImage::from_raw(self.width, self.height, bytes).expect("sized buffer")
+        self.picture.image(self.width, self.height, &self.colour)
     }
 
     /// The reflection alone as an 8-bit sRGB picture.
@@ -255,11 +258,12 @@ impl ReferenceFrame<'_> {
                                 reflection += r.clamp(Vec3::ZERO, Vec3::ONE);
                                 water_rays += 1;
                             }
-                            // The output is 8-bit with no tone mapping: each ray is
-                            // clamped to what a pixel can show before they are
-                            // averaged, so the reference is the antialiased version
-                            // of the picture the renderer means to show.
-                            sum += radiance.clamp(Vec3::ZERO, Vec3::ONE);
+                            // Radiance is averaged as it is, HDR, and the picture's
+                            // tone mapping applied to the mean (as a camera's
+                            // pixel integrates light); it was clamped per ray when
+                            // the output had no tone mapping, which kept a sun's
+                            // disc from bleeding over its edge pixels.
+                            sum += radiance;
                             seen = match seen {
                                 None => Some(what),
                                 Some(s) if s == what => Some(s),
@@ -280,7 +284,7 @@ impl ReferenceFrame<'_> {
             seen.push(s);
             reflection.push(r);
         }
-        Reference { width, height, rays: side * side, colour, seen, reflection }
+        Reference { width, height, rays: side * side, colour, seen, reflection, picture: self.scene.picture }
     }
 }
 

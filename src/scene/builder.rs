@@ -50,6 +50,9 @@ pub struct WaterSettings {
     /// None: the paper's flat water; Some(c): Gerstner waves of choppiness
     /// c displace the mesh (`water.displacement = "gerstner"`).
     pub gerstner_choppiness: Option<f64>,
+    /// The wind speed in m/s that spreads the sun's glint (`water.wind_speed`);
+    /// None: no glint.
+    pub wind_speed: Option<f64>,
 }
 
 impl Default for WaterSettings {
@@ -63,6 +66,7 @@ impl Default for WaterSettings {
             ior: 1.333,
             typical_k: 1.2,
             gerstner_choppiness: None,
+            wind_speed: None,
         }
     }
 }
@@ -99,6 +103,7 @@ impl SceneBuilder {
             sun: SunFile { direction: [0.45, 0.65, 0.6], colour: [1.0, 0.95, 0.85], ambient: [0.25, 0.3, 0.35] },
             sky: SkyFile { zenith: [0.18, 0.35, 0.7], horizon: [0.7, 0.8, 0.9] },
             water: water_file(WaterSettings::default(), Vec::new()),
+            picture: None,
             geometry: None,
             objects: Vec::new(),
         };
@@ -132,6 +137,16 @@ impl SceneBuilder {
     /// The sun: the direction towards it, its colour and the ambient light.
     pub fn sun(mut self, direction: DVec3, colour: Vec3, ambient: Vec3) -> SceneBuilder {
         self.file.sun = SunFile { direction: array(direction), colour: array_f32(colour), ambient: array_f32(ambient) };
+        self
+    }
+
+    /// The exposure in stops and the tone mapping of the scene's pictures
+    /// (`[picture]`).
+    pub fn picture(mut self, picture: crate::picture::Picture) -> SceneBuilder {
+        self.file.picture = Some(super::file::PictureFile {
+            exposure: Some(picture.exposure as f64),
+            tone_mapping: Some(picture.tone_mapping.name().to_string()),
+        });
         self
     }
 
@@ -208,6 +223,7 @@ fn water_file(water: WaterSettings, waves: Vec<WaveFile>) -> WaterFile {
         waves,
         displacement: water.gerstner_choppiness.map(|_| "gerstner".to_string()),
         choppiness: water.gerstner_choppiness,
+        wind_speed: water.wind_speed,
     }
 }
 

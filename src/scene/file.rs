@@ -17,6 +17,8 @@ pub(super) struct SceneFile {
     pub(super) sun: SunFile,
     pub(super) sky: SkyFile,
     pub(super) water: WaterFile,
+    /// The exposure and the tone mapping (none: the clamp at 0 stops).
+    pub(super) picture: Option<PictureFile>,
     /// A glTF file whose whole scene is geometry, beside or instead of
     /// `objects`.
     pub(super) geometry: Option<GeometryFile>,
@@ -86,6 +88,15 @@ pub(super) struct SunFile {
     pub(super) ambient: [f64; 3],
 }
 
+#[derive(Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+pub(super) struct PictureFile {
+    /// Stops (0 unless given).
+    pub(super) exposure: Option<f64>,
+    /// "clamp" (the default) or "aces".
+    pub(super) tone_mapping: Option<String>,
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct SkyFile {
@@ -113,6 +124,9 @@ pub(super) struct WaterFile {
     pub(super) displacement: Option<String>,
     /// Gerstner's horizontal motion over the amplitude, 0..1 (0 unless given).
     pub(super) choppiness: Option<f64>,
+    /// The wind speed, m/s, whose unresolved ripples spread the sun's glint
+    /// (Cox and Munk); no glint unless given.
+    pub(super) wind_speed: Option<f64>,
 }
 
 #[derive(Deserialize)]

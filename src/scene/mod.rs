@@ -32,7 +32,7 @@ pub use models::{
 };
 use path::{CameraPath, ObjectPath};
 use water::GRAVITY;
-pub use water::{Displacement, Water, Wave, MAX_SLOPE, MAX_WAVES};
+pub use water::{Displacement, Water, Wave, MAX_SLOPE, MAX_WAVES, MAX_WIND_SPEED};
 
 // ---------------------------------------------------------------------------
 // The checked scene.
@@ -165,6 +165,8 @@ pub struct Scene {
     pub sun: Sun,
     pub sky: Sky,
     pub water: Water,
+    /// The exposure and tone mapping its pictures are shown with.
+    pub picture: crate::picture::Picture,
     pub meshes: Vec<Mesh>,
     pub objects: Vec<Object>,
     /// The other files the scene was read from: textures, material
@@ -420,6 +422,34 @@ impl Scene {
                 )))
                 }
             },
+            wind_speed: match w.wind_speed {
+                None => None,
+                Some(v) => {
+                    let v = finite(path, "water.wind_speed", v)?;
+                    if !(0.0..=MAX_WIND_SPEED).contains(&v) {
+                        return Err(bad(format!("water.wind_speed = {v} m/s is outside 0..{MAX_WIND_SPEED}")));
+                    }
+                    Some(v)
+                }
+            },
+        };
+        let picture = match &file.picture {
+            None => crate::picture::Picture::default(),
+            Some(p) => {
+                let exposure = finite(path, "picture.exposure", p.exposure.unwrap_or(0.0))?;
+                if !(-30.0..=30.0).contains(&exposure) {
+                    return Err(bad(format!("picture.exposure = {exposure} stops is outside -30..30")));
+                }
+                let tone_mapping = match p.tone_mapping.as_deref() {
+                    None => crate::picture::ToneMapping::default(),
+                    Some(name) => crate::picture::ToneMapping::from_name(name).ok_or_else(|| {
+                        bad(format!(
+                            "picture.tone_mapping = {name:?} is not one waterline knows: \"clamp\" (the default) or \"aces\""
+                        ))
+                    })?,
+                };
+                crate::picture::Picture { exposure: exposure as f32, tone_mapping }
+            }
         };
         if let Some(problem) = water.wave_problem() {
             return Err(bad(problem));
@@ -469,6 +499,7 @@ impl Scene {
             sun,
             sky,
             water,
+            picture,
             meshes,
             objects,
             files,

@@ -38,7 +38,16 @@ pub struct Water {
     pub typical_k: f64,
     pub waves: Vec<Wave>,
     pub displacement: Displacement,
+    /// The wind speed (m/s, as Cox and Munk measured it, 12.5 m up) whose
+    /// ripples, too small for the height map, spread the sun's glint; None:
+    /// no glint, the sun only a disc in the reflected sky (the paper's).
+    pub wind_speed: Option<f64>,
 }
+
+/// The fastest wind the glint takes, m/s: Cox and Munk measured up to
+/// about 14 m/s; beyond a gale the sea is foam, which waterline does not
+/// model.
+pub const MAX_WIND_SPEED: f64 = 30.0;
 
 /// The most waves the height-map shader takes (its push constants).
 pub const MAX_WAVES: usize = 6;
@@ -53,6 +62,26 @@ impl Water {
     pub fn max_slope(&self) -> f64 {
         let sines = self.sine_slope();
         sines / (1.0 - self.choppiness() * sines).max(1e-9)
+    }
+
+    /// The mean square slope of the height map's waves, the sum of
+    /// `(A |k|)^2 / 2` (Gerstner's sharpening aside).
+    pub fn resolved_mean_square_slope(&self) -> f64 {
+        self.waves.iter().map(|w| (w.amplitude * w.wave_vector.length()).powi(2) / 2.0).sum()
+    }
+
+    /// The slopes' variance per axis that the glint adds to what the normal
+    /// map resolves, None without wind. Cox and Munk's clean sea has a mean
+    /// square slope of 0.003 + 5.12e-3 W (both axes together); what the
+    /// height map's waves already hold is taken off it, and the rest is
+    /// split evenly between x and z (their up- and crosswind difference,
+    /// 3.16e-3 W against 0.003 + 1.92e-3 W, is not modelled). Never below
+    /// the sun disc's own spread (`optics::MIN_GLINT_VARIANCE`).
+    pub fn unresolved_slope_variance(&self) -> Option<f64> {
+        self.wind_speed.map(|w| {
+            let total = 0.003 + 5.12e-3 * w;
+            ((total - self.resolved_mean_square_slope()) / 2.0).max(crate::optics::MIN_GLINT_VARIANCE as f64)
+        })
     }
 
     /// The sum of `A |k|`: the steepest slope of the waves as sines.

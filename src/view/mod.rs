@@ -389,7 +389,7 @@ impl<'a> App<'a> {
                 (_, 0) => [0, 0, half, size[1]],
                 _ => [half, 0, size[0] - half, size[1]],
             };
-            live.presenter.encode(&live.renderer.colour_source(rect))?;
+            live.presenter.encode(&live.renderer.colour_source(rect), &scene.picture)?;
         }
         let shown = match live.presenter.present(size, capture)? {
             Presented::Shown(image) => image,

@@ -177,6 +177,22 @@ pub(super) fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Ch
         footprint * choices.unit(),
     ];
     let lod_level = [lod[0], choices.pick(&[0.0, 1.0, 16.0, 1e4]), 1008.0, 780.0];
+    // The sun: at every elevation from straight down to straight up, the
+    // horizon's neighbourhood among them, and sometimes just where the wave
+    // normal mirrors it to the eye (the glint's peak). The slopes' variance
+    // from none (the lobe's floor) to a slope of 1 per axis.
+    let elevation = choices.pick(&[-90.0f32, -10.0, -1e-3, 0.0, 1e-5, 0.5, 5.0, 30.0, 60.0, 89.99, 90.0]).to_radians();
+    let azimuth = choices.unit() * 6.3;
+    let sun = match choices.next() % 4 {
+        0 => optics::reflect(eye_dir, pixel.wave_normal).normalize(),
+        _ => Vec3::new(elevation.cos() * azimuth.cos(), elevation.sin(), elevation.cos() * azimuth.sin()),
+    };
+    let glint_variance = [0.0f32, 1e-8, optics::MIN_GLINT_VARIANCE, 1e-3, 0.01, 0.1, 1.0];
+    let glint = [mean.x, mean.y, choices.pick(&glint_variance), choices.pick(&glint_variance)];
+    // Radiance from none to a sun's, at exposures of -10 to +10 stops.
+    let brightness = choices.pick(&[0.0, 1e-4, 0.5, 1.0, 30.0, 1e6]);
+    let radiance = Vec3::new(choices.unit(), choices.unit(), choices.unit()) * brightness;
+    let exposure = choices.pick(&[1.0f32, 0.25, 4.0, (-10.0f32).exp2(), 10.0f32.exp2()]);
 
     OpticsInput {
         surface: v4(p, pixel.h),
@@ -196,6 +212,9 @@ pub(super) fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Ch
         lod_level,
         wave: gerstner_wave,
         gerstner: gerstner_at,
+        sun: v4(sun, 0.0),
+        glint,
+        picture: v4(radiance, exposure),
         lod_view_proj: lod_view_proj.to_cols_array_2d(),
     }
 }

@@ -166,7 +166,7 @@ pub(super) fn render(
     renderer.render(gpu, &frame)?;
     let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
     analysis.check_finite()?;
-    let picture = output::colour_image(&renderer.read_colour(gpu)?);
+    let picture = output::picture_image(&renderer.read_colour(gpu)?, &renderer.scene().picture);
     let state = super::flicker::method_state(&picture, &analysis, renderer.views().sky_distance);
     Ok((picture, state))
 }

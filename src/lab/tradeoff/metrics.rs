@@ -31,6 +31,9 @@ pub(super) struct Tally {
     /// pixels, and against the reference of one ray per pixel centre.
     pub(super) picture: PictureError,
     pub(super) centre: PictureError,
+    /// HDR-FLIP of the final picture's radiance against the reference's,
+    /// over the water pixels (`lab::hdr_flip`).
+    pub(super) picture_hdr: PictureError,
     /// The reflected colour the lookup read against the traced reflection.
     pub(super) reflection: PictureError,
     /// Whether the lookup reads the reflection map, so that the figures of
@@ -81,6 +84,7 @@ impl Tally {
         self.angles_deg.extend_from_slice(&other.angles_deg);
         self.picture.add(&other.picture);
         self.centre.add(&other.centre);
+        self.picture_hdr.add(&other.picture_hdr);
         self.reflection.add(&other.reflection);
         self.in_map = other.in_map;
         self.ssr_water += other.ssr_water;
@@ -145,8 +149,24 @@ impl PictureError {
         picture: &image::RgbImage,
         sets: &[&[(u32, u32)]],
     ) -> Vec<PictureError> {
-        let width = reference.width();
-        let error = stats::flip_error(reference, picture);
+        PictureError::of_error_map(&stats::flip_error(reference, picture), reference.width(), sets)
+    }
+
+    /// HDR-FLIP of `radiance` against the reference's (`width` wide) over
+    /// `pixels`.
+    pub(super) fn of_radiance(
+        reference: &[glam::Vec3],
+        radiance: &[glam::Vec3],
+        width: u32,
+        pixels: &[(u32, u32)],
+    ) -> PictureError {
+        let height = reference.len() as u32 / width.max(1);
+        let (error, _) = crate::lab::hdr_flip::hdr_flip_error(reference, radiance, width, height);
+        PictureError::of_error_map(&error, width, &[pixels]).pop().expect("one set")
+    }
+
+    /// An error map (`width` wide, row by row) over each set of pixels.
+    fn of_error_map(error: &[f32], width: u32, sets: &[&[(u32, u32)]]) -> Vec<PictureError> {
         sets.iter()
             .map(|pixels| {
                 let mut result = PictureError { bins: vec![0; PICTURE_BINS], ..Default::default() };

@@ -167,6 +167,11 @@ pub struct MethodFigures {
     /// frame traced), over the water pixels: mean and 95th percentile.
     pub picture_flip_mean: f64,
     pub picture_flip_p95: f64,
+    /// HDR-FLIP of the picture's radiance against the reference's, before
+    /// either is tone mapped, over the water pixels: mean and 95th
+    /// percentile (`lab::hdr_flip`).
+    pub picture_hdr_flip_mean: f64,
+    pub picture_hdr_flip_p95: f64,
     /// The same against the reference traced with one ray through each
     /// pixel's centre, as the renderer samples: it shares the renderer's
     /// aliasing of the waves, and so measures the optics alone.
@@ -238,6 +243,9 @@ pub struct TradeoffReport {
     pub timing_frames: usize,
     /// Rays per pixel of the reference picture.
     pub reference_rays: u32,
+    /// How the pictures compared by FLIP were shown: the scene's exposure
+    /// (stops) and tone mapping, as "aces at +0.5 stops".
+    pub picture: String,
     /// Frames after each viewpoint's over which the change is measured
     /// (`--flicker`; 0: none), `flicker_step_s` apart; the reference's mean
     /// change of the water's luma per frame (sRGB levels), and the share
@@ -377,6 +385,8 @@ pub fn run(
                 ssr_miss_rate: rate(pooled.ssr_misses, pooled.ssr_water),
                 picture_flip_mean: pooled.picture.mean(),
                 picture_flip_p95: pooled.picture.p95(),
+                picture_hdr_flip_mean: pooled.picture_hdr.mean(),
+                picture_hdr_flip_p95: pooled.picture_hdr.p95(),
                 centre_flip_mean: pooled.centre.mean(),
                 centre_flip_p95: pooled.centre.p95(),
                 lookup_angle_deg: in_map_summary(pooled.angles()),
@@ -409,6 +419,7 @@ pub fn run(
         global_distance: global_distance as f64,
         timing_frames: options.frames,
         reference_rays: options.reference_rays,
+        picture: format!("{} at {:+} stops", scene.picture.tone_mapping.name(), scene.picture.exposure),
         flicker_frames: options.flicker_frames,
         flicker_step_s: FLICKER_STEP_S as f64,
         reference_flicker_levels: reference_flicker[0].change(),
@@ -513,15 +524,17 @@ fn measure(
         renderer.render(gpu, &Frame { lookup, ..frame.clone() })?;
         let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
         analysis.check_finite()?;
-        let picture = output::colour_image(&renderer.read_colour(gpu)?);
-        Ok((analysis, picture))
+        let radiance = renderer.read_colour(gpu)?;
+        let picture = output::picture_image(&radiance, &scene.picture);
+        Ok((analysis, picture, radiance.rgb()))
     };
     let map = base.map_frame();
     let mut tallies = Vec::new();
     let mut states = Vec::new();
     for (name, method, k) in entries.iter().cloned() {
-        let (analysis, picture) = render_variant(renderer, &base.frame, method, k)?;
+        let (analysis, picture, radiance) = render_variant(renderer, &base.frame, method, k)?;
         let pictures = [&base.reference, &base.centre].map(|r| PictureError::of(r, &picture, pixels));
+        let picture_hdr = PictureError::of_radiance(&base.reference_radiance, &radiance, width, pixels);
         if options.flicker_frames > 0 {
             states.push(flicker::method_state(&picture, &analysis, views.sky_distance));
         }
@@ -529,7 +542,7 @@ fn measure(
             // Its analysis holds where the march went, not a lookup into the
             // reflection map: only the pictures' figures and its coverage.
             let coverage = crate::lab::ssr::coverage(&analysis)?;
-            tallies.push((name, method, k, Tally::screen_space(pictures, coverage)));
+            tallies.push((name, method, k, Tally { picture_hdr, ..Tally::screen_space(pictures, coverage) }));
             continue;
         }
         let errors = method_errors(&map, &base.tracer, &analysis, pixels, truths);
@@ -538,7 +551,8 @@ fn measure(
         let reflection = PictureError::of(&base.reflection_traced, &method_image, pixels);
         let [picture, centre] = pictures;
         staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
-        tallies.push((name, method, k, Tally::of(&errors, flip_mean, pixels.len(), [picture, centre, reflection])));
+        let tally = Tally::of(&errors, flip_mean, pixels.len(), [picture, centre, reflection]);
+        tallies.push((name, method, k, Tally { picture_hdr, ..tally }));
     }
     let refractions = refraction::measure_every(gpu, scene, renderer, &base, &options.refractions, (out, staged))?;
     let mut filters = filtering::measure_every(gpu, scene, renderer, &base, &options.wave_filters, (out, staged))?;
@@ -560,7 +574,7 @@ fn measure(
             total.add(&Flicker::between((&classes, &next_classes), &reference_state[i], &next_reference[i]));
         }
         for (n, (_, method, k)) in entries.iter().enumerate() {
-            let (analysis, picture) = render_variant(renderer, &next.frame, *method, *k)?;
+            let (analysis, picture, _) = render_variant(renderer, &next.frame, *method, *k)?;
             let state = flicker::method_state(&picture, &analysis, next.views.sky_distance);
             tallies[n].3.flicker.add(&Flicker::between((&classes, &next_classes), &states[n], &state));
             states[n] = state;

@@ -190,7 +190,7 @@ fn measure(
     renderer.render(gpu, &frame)?;
     let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
     analysis.check_finite()?;
-    let picture = output::colour_image(&renderer.read_colour(gpu)?);
+    let picture = output::picture_image(&renderer.read_colour(gpu)?, &scene.picture);
     let views = &base.views;
     let (width, height) = (views.output_size.width, views.output_size.height);
     let size = Vec2::new(width as f32, height as f32);

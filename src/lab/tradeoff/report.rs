@@ -43,19 +43,21 @@ impl TradeoffReport {
         s += &format!("global distance: {:.2} m (the median d)\n", self.global_distance);
         s += "+us/MP: the water pass's time over typical's, paired round by round, in microseconds per megapixel of the output\n";
         s += &format!(
-            "picture: FLIP of the final picture against the reference, the whole frame traced with {} rays per pixel (mean / p95 over the water pixels), and centre: against one ray through each pixel's centre, which aliases the waves as the renderer does; refl: the reflected colour the lookup read against the reflection traced; no answer: of a screen-space method's water pixels, where its march found nothing; angle: at P, between the point looked up and the true reflected ray (degrees); lookup px and FLIP of the reflection: in the reflection map, diagnostics\n",
-            self.reference_rays
+            "picture: FLIP of the final picture against the reference, the whole frame traced with {} rays per pixel (mean / p95 over the water pixels), shown with the scene's exposure and tone mapping ({}); HDR-FLIP: the same pictures' radiance, before tone mapping, over the exposures FLIP chooses for the reference; centre: against one ray through each pixel's centre, which aliases the waves as the renderer does; refl: the reflected colour the lookup read against the reflection traced; no answer: of a screen-space method's water pixels, where its march found nothing; angle: at P, between the point looked up and the true reflected ray (degrees); lookup px and FLIP of the reflection: in the reflection map, diagnostics\n",
+            self.reference_rays,
+            self.picture
         );
         s += &format!(
             "gap: in the band, lookups that sample sky or another object; contact: of the pixels whose unperturbed lookup sees geometry within {CONTACT_DISTANCE} m of the water, lookups that sample sky\n\n"
         );
         s += &format!(
-            "{:<16} {:>9} {:>21} {:>12} {:>15} {:>15} {:>15} {:>9} {:>13} {:>22} {:>8} {:>8} {:>7} {:>8} {:>8}  {}\n",
+            "{:<16} {:>9} {:>21} {:>12} {:>15} {:>15} {:>15} {:>15} {:>9} {:>13} {:>22} {:>8} {:>8} {:>7} {:>8} {:>8}  {}\n",
             "method",
             "water ms",
             "x dbs [95% CI]",
             "+us/MP",
             "picture FLIP",
+            "HDR-FLIP",
             "centre FLIP",
             "refl FLIP",
             "no answer",
@@ -81,12 +83,13 @@ impl TradeoffReport {
             let e = &m.lookup_error_px;
             let r = &m.water_ratio_to_dbs;
             s += &format!(
-                "{:<16} {:>9.2} {:>21} {:>12.0} {:>15} {:>15} {:>15} {:>9} {:>13} {:>22} {:>8} {:>8} {:>7.4} {:>8} {:>8}  {}\n",
+                "{:<16} {:>9.2} {:>21} {:>12.0} {:>15} {:>15} {:>15} {:>15} {:>9} {:>13} {:>22} {:>8} {:>8} {:>7.4} {:>8} {:>8}  {}\n",
                 name,
                 m.water_ms,
                 format!("{:.3} [{:.3}, {:.3}]", r.median, r.ci95_low, r.ci95_high),
                 m.added_water_us_per_megapixel.median,
                 format!("{:.4} / {:.3}", m.picture_flip_mean, m.picture_flip_p95),
+                format!("{:.4} / {:.3}", m.picture_hdr_flip_mean, m.picture_hdr_flip_p95),
                 format!("{:.4} / {:.3}", m.centre_flip_mean, m.centre_flip_p95),
                 format!("{:.4} / {:.3}", m.reflection_flip_mean, m.reflection_flip_p95),
                 percent(m.ssr_miss_rate, 1),

@@ -164,6 +164,8 @@ pub(super) struct TracedFrame {
     /// The supersampled reference, its reflection alone, and the
     /// reference of a ray per pixel centre.
     pub(super) reference: image::RgbImage,
+    /// The supersampled reference's radiance, for HDR-FLIP.
+    pub(super) reference_radiance: Vec<glam::Vec3>,
     pub(super) reflection_traced: image::RgbImage,
     pub(super) centre: image::RgbImage,
 }
@@ -208,6 +210,7 @@ impl TracedFrame {
             pixels,
             truths: Vec::new(),
             reference: image::RgbImage::new(1, 1),
+            reference_radiance: Vec::new(),
             reflection_traced: image::RgbImage::new(1, 1),
             centre: image::RgbImage::new(1, 1),
         };
@@ -223,6 +226,7 @@ impl TracedFrame {
         traced.truths = truths;
         traced.reference = supersampled.image();
         traced.reflection_traced = supersampled.reflection_image();
+        traced.reference_radiance = supersampled.colour;
         traced.centre = centre;
         Ok(traced)
     }
