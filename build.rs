@@ -43,11 +43,13 @@ mod methods {
     include!("src/method_table.rs");
 }
 use methods::{
-    water_module_name, water_refraction_analysis_module_name, METHOD_TABLE, REFRACTION_TABLE, WAVE_FILTER_TABLE,
+    glint_module_name, water_module_name, water_refraction_analysis_module_name, METHOD_TABLE, REFRACTION_TABLE,
+    WAVE_FILTER_TABLE,
 };
 
 /// Every module: `MODULES`, then each water lookup shading, with each
-/// refraction lookup and wave filter, then each one's analysis variant.
+/// refraction lookup and wave filter, then each one's analysis variant and
+/// the glint with each wave filter.
 fn modules() -> Vec<(String, &'static str, Vec<&'static str>)> {
     let mut all: Vec<_> =
         MODULES.iter().map(|(name, source, defines)| (name.to_string(), *source, defines.to_vec())).collect();
@@ -66,6 +68,8 @@ fn modules() -> Vec<(String, &'static str, Vec<&'static str>)> {
             let analysis = row.defines.iter().chain(waves.defines).copied().chain(["ANALYSIS"]).collect();
             all.push((water_module_name(row.name, 0, w, true), "water.frag", analysis));
         }
+        // The sun's glint, read as this filter reads the waves.
+        all.push((glint_module_name(w), "glint.frag", waves.defines.to_vec()));
     }
     // Each refraction lookup's analysis, with DBS's reflection.
     let dbs = METHOD_TABLE.iter().find(|row| row.name == "dbs").expect("a dbs row");

@@ -9,8 +9,8 @@ layout(location = 0) out vec4 out_colour;
 
 void main() {
 #if defined(MIRRORED)
-    out_colour = vec4(sky_radiance(in_direction), sky_distance());
+    out_colour = vec4(sky_radiance(in_direction, 1.0 - frame.sun_colour.w), sky_distance());
 #else
-    out_colour = vec4(sky_radiance(in_direction), 1.0);
+    out_colour = vec4(sky_radiance(in_direction, 1.0), 1.0);
 #endif
 }

@@ -181,7 +181,7 @@ void main() {
 #if defined(METHOD_SSR_DBS)
         reflection = texture(reflection_map, reflection_uv);
 #else
-        reflection = vec4(sky_radiance(reflect_dir), sky_distance());
+        reflection = vec4(sky_radiance(reflect_dir, 1.0 - frame.sun_colour.w), sky_distance());
 #endif
     }
 #elif defined(WAVES_LEAN) && !defined(ANALYSIS)

@@ -213,6 +213,11 @@ pub fn shading_module(method: Method, refraction: Refraction, waves: WaveFilter)
     water_module_name(method.name(), refraction.index(), waves.index(), false)
 }
 
+/// The compiled module of the sun's glint with `waves`.
+pub fn glint_module(waves: WaveFilter) -> String {
+    glint_module_name(waves.index())
+}
+
 /// The compiled module that writes what `method`'s reflection lookup used,
 /// with `waves`.
 pub fn analysis_module(method: Method, waves: WaveFilter) -> String {

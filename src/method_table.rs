@@ -329,6 +329,16 @@ pub fn water_module_name(name: &str, refraction: usize, waves: usize, analysis: 
     module + ".frag"
 }
 
+/// The sun glint's module with the wave filter of row `waves` (row 0 adds
+/// no suffix).
+pub fn glint_module_name(waves: usize) -> String {
+    if waves == 0 {
+        "glint.frag".to_string()
+    } else {
+        format!("glint_waves_{}.frag", WAVE_FILTER_TABLE[waves].name.replace('-', "_"))
+    }
+}
+
 /// The analysis module of the refraction lookup `refraction`: DBS's water
 /// shader writing what the refraction lookup used.
 pub fn water_refraction_analysis_module_name(refraction: usize) -> String {

@@ -185,7 +185,9 @@ pub fn slope_variance_along(variance: Vec2, eye_dir: Vec3) -> f32 {
 /// half its angle (`WL_MIN_GLINT_VARIANCE`).
 pub const MIN_GLINT_VARIANCE: f32 = 5.6e-6;
 
-/// erfc(x) for x >= 0, Abramowitz and Stegun 7.1.26 (`wl_erfc`).
+/// erfc(x) for x >= 0, Abramowitz and Stegun 7.1.26 (`wl_erfc`), its
+/// constants as the book prints them (f32 rounds them, as GLSL does).
+#[allow(clippy::excessive_precision)]
 pub fn erfc(x: f32) -> f32 {
     let t = 1.0 / (1.0 + 0.3275911 * x);
     t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429)))) * (-x * x).exp()

@@ -239,6 +239,7 @@ impl Renderer {
             analysis_view.as_ref().map(|a| *a.render_pass),
             options.floor,
             march_fixed_constants(scene, march_origin(scene)),
+            scene.water.wind_speed.is_some(),
         )?;
         for &method in &options.methods {
             water.prepare(gpu, method, Default::default(), false, false)?;

@@ -12,9 +12,19 @@ use waterline::Method;
 #[test]
 fn every_bundled_scene_renders_with_every_method() {
     let gpu = common::gpu();
-    for name in
-        ["harbor", "pillars", "grazing", "marina", "gltf", "quay", "pier", "shore", "harbour-dense", "harbor-swell"]
-    {
+    for name in [
+        "harbor",
+        "pillars",
+        "grazing",
+        "marina",
+        "gltf",
+        "quay",
+        "pier",
+        "shore",
+        "harbour-dense",
+        "harbor-swell",
+        "harbor-sunset",
+    ] {
         let scene = common::bundled(name);
         let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() })
             .expect("renderer builds");

@@ -171,6 +171,10 @@ pub struct GraphicsPipelineDesc<'a> {
     /// The fragment shader's float specialization constants, constant_id 0,
     /// 1, ... in order (empty: none).
     pub fragment_constants: &'a [f32],
+    /// Whether the colour is added to what the target holds (ONE, ONE)
+    /// rather than replacing it, over a surface drawn before (its depth
+    /// biased a little towards the eye).
+    pub additive: bool,
 }
 
 /// A graphics pipeline; its shader modules are freed once it is made.
@@ -238,19 +242,37 @@ pub fn graphics_pipeline(gpu: &Gpu, desc: &GraphicsPipelineDesc) -> Result<Owned
     let input_assembly =
         vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
     let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
-    let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
+    let mut rasterization = vk::PipelineRasterizationStateCreateInfo::default()
         .polygon_mode(vk::PolygonMode::FILL)
         .cull_mode(desc.cull_mode)
         .front_face(desc.front_face)
         .line_width(1.0);
+    if desc.additive {
+        // What is added lies on a surface drawn before it (a decal): moved
+        // towards the eye (reverse Z: up) by a few of depth's least units,
+        // so that it passes at that surface's depth however the two
+        // pipelines round their positions.
+        rasterization = rasterization.depth_bias_enable(true).depth_bias_constant_factor(16.0);
+    }
     let multisample =
         vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
         .depth_test_enable(true)
         .depth_write_enable(desc.depth_write)
         .depth_compare_op(desc.depth_compare);
-    let blend_attachments =
-        [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+    let mut attachment =
+        vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA);
+    if desc.additive {
+        attachment = attachment
+            .blend_enable(true)
+            .src_color_blend_factor(vk::BlendFactor::ONE)
+            .dst_color_blend_factor(vk::BlendFactor::ONE)
+            .color_blend_op(vk::BlendOp::ADD)
+            .src_alpha_blend_factor(vk::BlendFactor::ZERO)
+            .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+            .alpha_blend_op(vk::BlendOp::ADD);
+    }
+    let blend_attachments = [attachment];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);

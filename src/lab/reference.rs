@@ -134,23 +134,47 @@ fn smoothstep(edge0: f32, edge1: f32, x: f32) -> f32 {
 /// The sky's radiance along a direction: lib/sky.glsl's `sky_radiance`,
 /// the gradient from horizon to zenith and the sun's disc and halo.
 pub fn sky_radiance(scene: &Scene, dir: Vec3) -> Vec3 {
+    sky_radiance_with_disc(scene, dir, 1.0)
+}
+
+/// The sky's radiance along a reflected ray: without the sun's disc when
+/// the scene has a glint, which reflects the sun instead (`sun_glint`).
+pub fn reflected_sky_radiance(scene: &Scene, dir: Vec3) -> Vec3 {
+    sky_radiance_with_disc(scene, dir, if scene.water.wind_speed.is_some() { 0.0 } else { 1.0 })
+}
+
+/// The sun's glint at a water point whose full-resolution normal is
+/// `wave_normal`, seen along `eye_dir` (`glint.frag`): the unresolved
+/// ripples' lobe around that normal's slope, which the reference's rays,
+/// many per pixel, spread over the footprint; zero without wind.
+pub fn sun_glint(scene: &Scene, eye_dir: Vec3, wave_normal: Vec3) -> Vec3 {
+    let Some(variance) = scene.water.unresolved_slope_variance() else { return Vec3::ZERO };
+    let to_eye = -eye_dir;
+    let to_sun = scene.sun.direction;
+    let slope = glam::Vec2::new(-wave_normal.x, -wave_normal.z) / wave_normal.y.max(1e-4);
+    let cos_h = to_eye.dot(optics::glint_half_vector(to_eye, to_sun)).clamp(0.0, 1.0);
+    let fresnel = optics::fresnel_reflectance(cos_h, optics::AIR_IOR, scene.water.ior as f32);
+    let lobe = optics::sun_glint(to_eye, to_sun, slope, glam::Vec2::splat(variance as f32));
+    std::f32::consts::PI * scene.sun.colour * (fresnel * lobe)
+}
+
+fn sky_radiance_with_disc(scene: &Scene, dir: Vec3, disc: f32) -> Vec3 {
     let d = dir.normalize();
     let up = d.y.clamp(0.0, 1.0);
     let mut colour = scene.sky.horizon.lerp(scene.sky.zenith, up.sqrt());
     let sun = d.dot(scene.sun.direction).max(0.0);
     let halo = sun.powi(400);
-    colour += scene.sun.colour * (smoothstep(0.99994, 0.99997, sun) * 20.0 + halo * 0.6);
+    colour += scene.sun.colour * (smoothstep(0.99994, 0.99997, sun) * 20.0 * disc + halo * 0.6);
     colour
 }
 
 impl ReferenceFrame<'_> {
-    /// The radiance along a ray from `origin` that leaves the water upwards
-    /// or starts at the eye, ignoring the water: the first front face, or
-    /// the sky.
+    /// The radiance along a ray from `origin` that leaves the water upwards,
+    /// ignoring the water: the first front face, or the sky as reflected.
     fn above_water(&self, origin: DVec3, dir: DVec3) -> Vec3 {
         match self.tracer.trace(origin, dir, self.views.sky_distance as f64) {
             Some(hit) => self.tracer.shade(self.scene, &hit),
-            None => sky_radiance(self.scene, dir.as_vec3()),
+            None => reflected_sky_radiance(self.scene, dir.as_vec3()),
         }
     }
 
@@ -200,7 +224,8 @@ impl ReferenceFrame<'_> {
         let underwater = self.refracted(point, e, wave_normal).radiance;
         let cos_alpha = (-e).dot(wave_normal).clamp(0.0, 1.0);
         let reflectance = optics::fresnel_reflectance(cos_alpha, optics::AIR_IOR, scene.water.ior as f32);
-        (reflected * reflectance + underwater * (1.0 - reflectance), reflected)
+        let glint = sun_glint(scene, e, wave_normal);
+        (reflected * reflectance + underwater * (1.0 - reflectance) + glint, reflected)
     }
 
     /// The eye-relative unit direction of the ray through the output

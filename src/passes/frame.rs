@@ -39,7 +39,10 @@ pub struct FrameUniforms {
     /// x: 1 / tile, y: ior, z: 1 / ior, w: how far the projected grid
     /// reaches past the screen's sides (normalized-device x past 1).
     pub wave_params: [f32; 4],
+    /// xyz: towards the sun; w: the sun glint's unresolved slope variance
+    /// per axis (0 without a glint).
     pub sun_direction: [f32; 4],
+    /// rgb: the sun's colour; w: 1 when the scene has a glint.
     pub sun_colour: [f32; 4],
     pub ambient: [f32; 4],
     pub sky_zenith: [f32; 4],
@@ -160,8 +163,10 @@ impl FrameInputs {
             water_colour: v4(water.colour, water.density as f32),
             water_grid: [first_row, last_row, wave_origin.x as f32, wave_origin.y as f32],
             wave_params: [(1.0 / water.tile) as f32, water.ior as f32, (1.0 / water.ior) as f32, grid_widen],
-            sun_direction: v4(scene.sun.direction, 0.0),
-            sun_colour: v4(scene.sun.colour, 0.0),
+            // w: the glint's unresolved slope variance per axis, and whether
+            // the scene has a glint (the reflected sky then has no disc).
+            sun_direction: v4(scene.sun.direction, water.unresolved_slope_variance().unwrap_or(0.0) as f32),
+            sun_colour: v4(scene.sun.colour, water.wind_speed.is_some() as u32 as f32),
             ambient: v4(scene.sun.ambient, 0.0),
             sky_zenith: v4(scene.sky.zenith, 0.0),
             sky_horizon: v4(scene.sky.horizon, 0.0),

@@ -34,6 +34,7 @@ impl ObjectsPass {
                 depth_write: true,
                 depth_compare: vk::CompareOp::GREATER,
                 fragment_constants: &[],
+                additive: false,
             },
             with_floor,
         )?;

@@ -68,6 +68,7 @@ impl ReflectionPass {
                 depth_write: true,
                 depth_compare: vk::CompareOp::GREATER,
                 fragment_constants: &[],
+                additive: false,
             },
             with_floor,
         )?;
@@ -85,6 +86,7 @@ impl ReflectionPass {
                 depth_write: false,
                 depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
                 fragment_constants: &[],
+                additive: false,
             },
             with_floor,
         )?;

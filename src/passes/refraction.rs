@@ -54,6 +54,7 @@ impl RefractionPass {
                 depth_write: true,
                 depth_compare: vk::CompareOp::GREATER,
                 fragment_constants: &[],
+                additive: false,
             },
             with_floor,
         )?;

@@ -111,6 +111,7 @@ impl Pipelines {
                 name: &name,
                 fragment_shader: FLOOR_FRAGMENT_SHADER,
                 fragment_constants: &[],
+                additive: false,
                 ..*desc
             };
             Some(pipeline::graphics_pipeline(gpu, &floor_desc)?)

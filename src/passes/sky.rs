@@ -28,6 +28,7 @@ impl SkyPass {
                 // Drawn at the far plane (depth 0 with reverse Z): only where the depth is still clear.
                 depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
                 fragment_constants: &[],
+                additive: false,
             },
             with_floor,
         )?;

@@ -57,6 +57,10 @@ pub struct WaterPass {
     declares_boxes: HashMap<Variant, bool>,
     /// The benchmark's floor: the water drawn with a constant colour.
     floor: Option<Owned<vk::Pipeline>>,
+    /// Whether the scene has a sun glint, and its pipeline per wave filter
+    /// made so far (`glint.frag`, drawn over the shaded water).
+    glint: bool,
+    glint_pipelines: HashMap<WaveFilter, Owned<vk::Pipeline>>,
     layout: Owned<vk::PipelineLayout>,
     /// The march's fixed boxes (`frame::march_fixed_constants`), for the
     /// modules that declare specialization constants.
@@ -129,7 +133,9 @@ impl Variant {
 
 impl WaterPass {
     /// `main_pass` is the render pass of the shaded image, `analysis_pass`
-    /// that of the analysis image, when one is wanted.
+    /// that of the analysis image, when one is wanted; `glint`: whether the
+    /// scene has a sun glint to draw over the shaded water.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         gpu: &Gpu,
         shared: &SharedResources,
@@ -138,6 +144,7 @@ impl WaterPass {
         analysis_pass: Option<vk::RenderPass>,
         with_floor: bool,
         fixed_boxes: [f32; MARCH_CONSTANTS],
+        glint: bool,
     ) -> Result<WaterPass> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
         let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
@@ -225,6 +232,7 @@ impl WaterPass {
                     depth_write: true,
                     depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
                     fragment_constants: &[],
+                    additive: false,
                 },
             )?)
         } else {
@@ -234,6 +242,8 @@ impl WaterPass {
             pipelines: HashMap::new(),
             declares_boxes: HashMap::new(),
             floor,
+            glint,
+            glint_pipelines: HashMap::new(),
             layout,
             fixed_boxes,
             main_pass,
@@ -274,6 +284,30 @@ impl WaterPass {
         // the main pass's depth: the water shows where its own depth is at
         // least what the main pass kept (for the screen-space methods,
         // whose water writes no depth, the opaque scene's: the same pixels).
+        if self.glint && !self.glint_pipelines.contains_key(&waves) {
+            // The glint adds to the shaded water where the water's own depth
+            // is (the same vertex shader, its depth biased to pass at a tie
+            // whatever the rounding), writing none.
+            let module = method::glint_module(waves);
+            let pipeline = pipeline::graphics_pipeline(
+                gpu,
+                &GraphicsPipelineDesc {
+                    name: &format!("sun glint ({waves} waves) pipeline"),
+                    vertex_shader: "water.vert",
+                    fragment_shader: &module,
+                    vertex_layout: VertexLayout::WaterGrid,
+                    layout: *self.layout,
+                    render_pass: self.main_pass,
+                    cull_mode: vk::CullModeFlags::NONE,
+                    front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+                    depth_write: false,
+                    depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
+                    fragment_constants: &[],
+                    additive: true,
+                },
+            )?;
+            self.glint_pipelines.insert(waves, pipeline);
+        }
         let mut variants = vec![(WaterOutput::Shade, self.main_pass)];
         if let Some(analysis) = self.analysis_pass {
             let output =
@@ -320,6 +354,7 @@ impl WaterPass {
                     depth_write: !analysis && !key.method.row().screen_space,
                     depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
                     fragment_constants: if declares_boxes { &constants } else { &[] },
+                    additive: false,
                 },
             )?;
             self.pipelines.insert(key, pipeline);
@@ -372,6 +407,15 @@ impl WaterPass {
         };
         for _ in 0..repeats {
             geometry.draw_water(gpu, cmd);
+        }
+        // The sun's glint over the shaded water (not the floor's, nor the
+        // analysis image).
+        let glint = self.glint_pipelines.get(&frame.waves).filter(|_| output == WaterOutput::Shade);
+        if let (Shading::Lookup(_), Some(glint)) = (shading, glint) {
+            shared::bind(gpu, cmd, **glint);
+            for _ in 0..repeats {
+                geometry.draw_water(gpu, cmd);
+            }
         }
     }
 }

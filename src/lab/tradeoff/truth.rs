@@ -136,7 +136,7 @@ impl MapFrame<'_> {
                 let colour = if shown {
                     self.reflection.bilinear(uv, false).truncate()
                 } else {
-                    crate::lab::reference::sky_radiance(scene, reflect_dir.as_vec3())
+                    crate::lab::reference::reflected_sky_radiance(scene, reflect_dir.as_vec3())
                 };
                 Truth { uv: shown.then_some(uv), hit: None, colour, surface_point, reflect_dir }
             }

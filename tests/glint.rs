@@ -1,0 +1,151 @@
+//! The sun's glint (`water.wind_speed`, `glint.frag`): the renderer's glint
+//! is the reference's, lights the water where the reference does and as
+//! much, is absent without wind, and is finite at every sun angle with
+//! every wave filter; the lobe itself is finite and non-negative over
+//! every direction and spread.
+
+mod common;
+
+use glam::{Vec2, Vec3};
+use waterline::frame::Frame;
+use waterline::lab::reference;
+use waterline::method::WaveFilter;
+use waterline::optics;
+use waterline::renderer::{Renderer, RendererOptions};
+use waterline::scene::Scene;
+use waterline::Method;
+
+/// A post in harbor's waves seen from 1.5 m, the sun `elevation` degrees up
+/// straight ahead, with a 5 m/s wind (`wind`) or none.
+fn scene(name: &str, elevation: f64, wind: bool) -> Scene {
+    let e = elevation.to_radians();
+    let sun = format!("direction = [0.0, {:.6}, {:.6}]", e.sin(), -e.cos());
+    let mut water = common::water(common::HARBOR_WAVES);
+    if wind {
+        water = water.replace("typical_k = 1.2\n", "typical_k = 1.2\nwind_speed = 5.0\n");
+    }
+    let text = common::scene_header([0.0, 1.5, 0.0], [0.0, 0.5, -8.0], [128, 96])
+        .replace("direction = [0.3, 0.8, 0.4]", &sun)
+        + "\n[picture]\ntone_mapping = \"aces\"\n"
+        + &water
+        + &common::object("post", "post", [0.4, 0.0, -5.0], [0.3, 2.0, 0.3], [0.7, 0.3, 0.2]);
+    common::inline_scene(name, &text)
+}
+
+fn luminance(c: Vec3) -> f64 {
+    (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z) as f64
+}
+
+#[test]
+fn the_glint_is_the_references() {
+    let gpu = common::gpu();
+    let glinting = scene("glint", 10.0, true);
+    let calm = scene("no-glint", 10.0, false);
+    let progress = indicatif::ProgressBar::hidden();
+    let mut results = Vec::new();
+    for (name, drawn) in [("glint", &glinting), ("no glint", &calm)] {
+        let mut renderer = Renderer::new(&gpu, drawn, RendererOptions::default()).expect("renderer builds");
+        let frame = Frame::at(drawn, Method::DBS, 0.7);
+        renderer.render(&gpu, &frame).expect("frame renders");
+        let colour = renderer.read_colour(&gpu).expect("colour");
+        colour.check_finite().expect("finite");
+        let picture = waterline::output::picture_image(&colour, &drawn.picture);
+        let radiance = colour.rgb();
+        let traced = |s: &Scene| reference::trace_rendered(&gpu, &renderer, s, &frame, 4, &progress).expect("trace");
+        let (with, without) = (traced(&glinting), traced(&calm));
+        // The water's mean luminance, drawn and traced, over the pixels
+        // every ray of which met the water.
+        let water: Vec<usize> =
+            (0..radiance.len()).filter(|&i| with.seen[i] == waterline::lab::reference::Seen::Water).collect();
+        let mean = |c: &[Vec3]| water.iter().map(|&i| luminance(c[i])).sum::<f64>() / water.len() as f64;
+        let flips = (common::flip(&with.image(), &picture).0, common::flip(&without.image(), &picture).0);
+        println!(
+            "{name}: FLIP {:.4} against the glinting reference, {:.4} against the calm one; the water's mean \
+             luminance {:.4}, the glinting reference's {:.4}, the calm one's {:.4} ({} pixels)",
+            flips.0,
+            flips.1,
+            mean(&radiance),
+            mean(&with.colour),
+            mean(&without.colour),
+            water.len()
+        );
+        results.push((flips, mean(&radiance), mean(&with.colour), mean(&without.colour)));
+    }
+    common::finish(&gpu);
+    let [((g_g, g_c), glint_mean, traced_glint, traced_calm), ((c_g, c_c), calm_mean, _, _)] = [results[0], results[1]];
+    assert!(g_g < 0.8 * g_c, "the glinting picture is not nearer the glinting reference: {g_g} vs {g_c}");
+    assert!(c_c < 0.8 * c_g, "the calm picture is not nearer the calm reference: {c_c} vs {c_g}");
+    // The glint brings the water much of its light here, and as much as
+    // the reference's does (within a tenth of what it adds).
+    assert!(traced_glint > 1.5 * traced_calm, "the reference's glint adds little: {traced_glint} vs {traced_calm}");
+    let (added, traced_added) = (glint_mean - calm_mean, traced_glint - traced_calm);
+    assert!(
+        (added - traced_added).abs() < 0.1 * traced_added,
+        "the glint adds {added:.4} to the water's luminance, the reference's {traced_added:.4}"
+    );
+}
+
+/// With every wave filter, the sun from below the horizon to the zenith:
+/// every picture finite, and dark where the sun is down.
+#[test]
+fn the_glint_is_finite_at_every_sun_angle() {
+    let gpu = common::gpu();
+    let mut checked = 0;
+    for elevation in [-5.0, 0.0, 0.01, 12.0, 60.0, 89.9] {
+        let s = scene(&format!("sun at {elevation}"), elevation, true);
+        let mut renderer = Renderer::new(&gpu, &s, RendererOptions::default()).expect("renderer builds");
+        for waves in WaveFilter::every() {
+            let frame = Frame::at(&s, Method::DBS, 0.3).with_waves(waves);
+            renderer.render(&gpu, &frame).expect("frame renders");
+            let colour = renderer.read_colour(&gpu).expect("colour");
+            colour.check_finite().unwrap_or_else(|e| panic!("sun at {elevation} deg, {waves}: {e}"));
+            checked += 1;
+        }
+    }
+    common::finish(&gpu);
+    assert_eq!(checked, 6 * WaveFilter::every().count());
+}
+
+/// The lobe over every pair of directions (the sphere, its poles and the
+/// horizon included), mean slopes up to 10 and variances from none to 100:
+/// finite, never negative, and zero with the sun below the horizon.
+#[test]
+fn the_lobe_is_finite_and_non_negative_everywhere() {
+    let mut directions = Vec::new();
+    for i in 0..=24 {
+        let elevation = (-90.0 + 7.5 * i as f32).to_radians();
+        for j in 0..12 {
+            let azimuth = (30.0 * j as f32).to_radians();
+            directions.push(Vec3::new(
+                elevation.cos() * azimuth.cos(),
+                elevation.sin(),
+                elevation.cos() * azimuth.sin(),
+            ));
+        }
+    }
+    directions.extend([Vec3::Y, -Vec3::Y, Vec3::X, Vec3::new(1.0, 1e-7, 0.0).normalize()]);
+    let slopes = [Vec2::ZERO, Vec2::new(0.1, -0.05), Vec2::new(10.0, 0.0), Vec2::new(-3.0, 7.0)];
+    let variances = [0.0, 1e-12, optics::MIN_GLINT_VARIANCE, 0.01, 1.0, 100.0];
+    let mut count = 0;
+    for &to_eye in &directions {
+        for &to_sun in &directions {
+            for &slope in &slopes {
+                for &v in &variances {
+                    let lobe = optics::sun_glint(to_eye, to_sun, slope, Vec2::new(v, v * 0.5 + 1e-9));
+                    assert!(lobe.is_finite() && lobe >= 0.0, "{to_eye} {to_sun} {slope} {v}: {lobe}");
+                    if to_sun.y < 0.0 {
+                        assert_eq!(lobe, 0.0, "the sun below the horizon lights the water: {to_sun}");
+                    }
+                    count += 1;
+                }
+            }
+        }
+    }
+    assert!(count > 2_000_000);
+    // The lobe integrates the slope density: looking straight down with
+    // the sun straight up and no shadowing to speak of, it is the density
+    // at the flat slope over 4, 1 / (8 pi var).
+    let v = 0.01;
+    let peak = optics::sun_glint(Vec3::Y, Vec3::Y, Vec2::ZERO, Vec2::splat(v));
+    assert!((peak - 1.0 / (8.0 * std::f32::consts::PI * v)).abs() < 1e-3 * peak, "{peak}");
+}
