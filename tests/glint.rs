@@ -18,18 +18,20 @@ use waterline::Method;
 /// A post in harbor's waves seen from 1.5 m, the sun `elevation` degrees up
 /// straight ahead, with a 5 m/s wind (`wind`) or none.
 fn scene(name: &str, elevation: f64, wind: bool) -> Scene {
+    common::inline_scene(name, &scene_text(elevation, wind))
+}
+
+fn scene_text(elevation: f64, wind: bool) -> String {
     let e = elevation.to_radians();
     let sun = format!("direction = [0.0, {:.6}, {:.6}]", e.sin(), -e.cos());
     let mut water = common::water(common::HARBOR_WAVES);
     if wind {
         water = water.replace("typical_k = 1.2\n", "typical_k = 1.2\nwind_speed = 5.0\n");
     }
-    let text = common::scene_header([0.0, 1.5, 0.0], [0.0, 0.5, -8.0], [128, 96])
-        .replace("direction = [0.3, 0.8, 0.4]", &sun)
+    common::scene_header([0.0, 1.5, 0.0], [0.0, 0.5, -8.0], [128, 96]).replace("direction = [0.3, 0.8, 0.4]", &sun)
         + "\n[picture]\ntone_mapping = \"aces\"\n"
         + &water
-        + &common::object("post", "post", [0.4, 0.0, -5.0], [0.3, 2.0, 0.3], [0.7, 0.3, 0.2]);
-    common::inline_scene(name, &text)
+        + &common::object("post", "post", [0.4, 0.0, -5.0], [0.3, 2.0, 0.3], [0.7, 0.3, 0.2])
 }
 
 fn luminance(c: Vec3) -> f64 {
@@ -82,6 +84,44 @@ fn the_glint_is_the_references() {
     assert!(
         (added - traced_added).abs() < 0.1 * traced_added,
         "the glint adds {added:.4} to the water's luminance, the reference's {traced_added:.4}"
+    );
+}
+
+/// A wall 10 m high across the whole view, 6 m out, hides the sun (10
+/// degrees up behind it) from all the water before it: the reference's
+/// glint is none, and the renderer's (found by DBS's lookup along the sun's
+/// direction in the reflection map) adds nothing to the calm picture.
+#[test]
+fn an_object_between_the_water_and_the_sun_hides_the_glint() {
+    let gpu = common::gpu();
+    let wall = common::object("wall", "wall", [0.0, -1.0, -6.0], [200.0, 11.0, 1.0], [0.5, 0.5, 0.5]);
+    let with_wall = |name: &str, wind: bool| common::inline_scene(name, &(scene_text(10.0, wind) + &wall));
+    let (glinting, calm) = (with_wall("walled glint", true), with_wall("walled calm", false));
+    let progress = indicatif::ProgressBar::hidden();
+    let mut water_means = Vec::new();
+    let mut traced_glint = 0.0;
+    for drawn in [&glinting, &calm] {
+        let mut renderer = Renderer::new(&gpu, drawn, RendererOptions::default()).expect("renderer builds");
+        let frame = Frame::at(drawn, Method::DBS, 0.7);
+        renderer.render(&gpu, &frame).expect("frame renders");
+        let radiance = renderer.read_colour(&gpu).expect("colour").rgb();
+        let traced = reference::trace_rendered(&gpu, &renderer, drawn, &frame, 1, &progress).expect("trace");
+        let water: Vec<usize> = (0..radiance.len()).filter(|&i| traced.seen[i] == reference::Seen::Water).collect();
+        assert!(water.len() > 1000, "only {} water pixels before the wall", water.len());
+        water_means.push(water.iter().map(|&i| luminance(radiance[i])).sum::<f64>() / water.len() as f64);
+        traced_glint += traced.glint.iter().map(|&g| luminance(g)).sum::<f64>();
+    }
+    common::finish(&gpu);
+    println!(
+        "behind a wall: the water's mean luminance {:.4} with wind, {:.4} without",
+        water_means[0], water_means[1]
+    );
+    assert_eq!(traced_glint, 0.0, "the reference's glint shows through the wall");
+    assert!(
+        (water_means[0] - water_means[1]).abs() < 0.01 * water_means[1],
+        "the glint shows through the wall: {:.4} against {:.4}",
+        water_means[0],
+        water_means[1]
     );
 }
 

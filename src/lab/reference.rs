@@ -76,6 +76,9 @@ pub struct Reference {
     /// each clamped so, averaged over the pixel's rays that met the water
     /// (zero where none did): what a reflection lookup should read.
     pub reflection: Vec<Vec3>,
+    /// The sun's glint alone (`sun_glint`), the mean over all the pixel's
+    /// rays (zero where none met the water, and without wind).
+    pub glint: Vec<Vec3>,
     pub seen: Vec<Seen>,
     /// The scene's exposure and tone mapping, which `image` applies as the
     /// renderer's output does.
@@ -146,7 +149,8 @@ pub fn reflected_sky_radiance(scene: &Scene, dir: Vec3) -> Vec3 {
 /// The sun's glint at a water point whose full-resolution normal is
 /// `wave_normal`, seen along `eye_dir` (`glint.frag`): the unresolved
 /// ripples' lobe around that normal's slope, which the reference's rays,
-/// many per pixel, spread over the footprint; zero without wind.
+/// many per pixel, spread over the footprint; zero without wind. (The
+/// caller hides it where an object stands between the point and the sun.)
 pub fn sun_glint(scene: &Scene, eye_dir: Vec3, wave_normal: Vec3) -> Vec3 {
     let Some(variance) = scene.water.unresolved_slope_variance() else { return Vec3::ZERO };
     let to_eye = -eye_dir;
@@ -207,8 +211,9 @@ impl ReferenceFrame<'_> {
     }
 
     /// The water's radiance at `met` seen along the unit eye direction
-    /// `eye_dir`, and the reflected radiance alone.
-    fn water(&self, met: SurfacePoint, eye_dir: DVec3) -> (Vec3, Vec3) {
+    /// `eye_dir`, the reflected radiance alone, and the glint alone (which
+    /// the radiance includes).
+    fn water(&self, met: SurfacePoint, eye_dir: DVec3) -> (Vec3, Vec3, Vec3) {
         let scene = self.scene;
         let point = met.point;
         let wave_normal = self.wave_normal_at(met.rest);
@@ -224,8 +229,11 @@ impl ReferenceFrame<'_> {
         let underwater = self.refracted(point, e, wave_normal).radiance;
         let cos_alpha = (-e).dot(wave_normal).clamp(0.0, 1.0);
         let reflectance = optics::fresnel_reflectance(cos_alpha, optics::AIR_IOR, scene.water.ior as f32);
-        let glint = sun_glint(scene, e, wave_normal);
-        (reflected * reflectance + underwater * (1.0 - reflectance) + glint, reflected)
+        // The sun is hidden where an object stands between P and it.
+        let to_sun = scene.sun.direction.as_dvec3();
+        let sunlit = self.tracer.trace(point + to_sun * 1e-6, to_sun, self.views.sky_distance as f64).is_none();
+        let glint = if sunlit { sun_glint(scene, e, wave_normal) } else { Vec3::ZERO };
+        (reflected * reflectance + underwater * (1.0 - reflectance) + glint, reflected, glint)
     }
 
     /// The eye-relative unit direction of the ray through the output
@@ -239,8 +247,8 @@ impl ReferenceFrame<'_> {
 
     /// One ray through the main view at the output position `pixel`
     /// (in pixels from the top left): its radiance, what it saw first, and
-    /// where that is water, the reflected radiance alone.
-    fn ray(&self, inverse_view_proj: glam::Mat4, pixel: Vec2) -> (Vec3, Seen, Option<Vec3>) {
+    /// where that is water, the reflected radiance and the glint alone.
+    fn ray(&self, inverse_view_proj: glam::Mat4, pixel: Vec2) -> (Vec3, Seen, Option<(Vec3, Vec3)>) {
         let dir = self.eye_direction(inverse_view_proj, pixel);
         let met = self.surface.meet(dir);
         let water_t = met.map_or(f64::INFINITY, |m| m.distance);
@@ -249,8 +257,8 @@ impl ReferenceFrame<'_> {
             return (self.tracer.shade(self.scene, &hit), Seen::Object(hit.object as u32), None);
         }
         if let Some(met) = met {
-            let (radiance, reflected) = self.water(met, dir);
-            (radiance, Seen::Water, Some(reflected))
+            let (radiance, reflected, glint) = self.water(met, dir);
+            (radiance, Seen::Water, Some((reflected, glint)))
         } else {
             (sky_radiance(self.scene, dir.as_vec3()), Seen::Sky, None)
         }
@@ -263,13 +271,13 @@ impl ReferenceFrame<'_> {
         let (width, height) = (size.width, size.height);
         let side = (rays as f64).sqrt().round() as u32;
         let inverse_view_proj = self.views.view_proj.inverse();
-        let rows: Vec<Vec<(Vec3, Seen, Vec3)>> = (0..height)
+        let rows: Vec<Vec<(Vec3, Seen, Vec3, Vec3)>> = (0..height)
             .into_par_iter()
             .map(|y| {
                 let row = (0..width)
                     .map(|x| {
                         let mut sum = Vec3::ZERO;
-                        let (mut reflection, mut water_rays) = (Vec3::ZERO, 0);
+                        let (mut reflection, mut water_rays, mut glint) = (Vec3::ZERO, 0, Vec3::ZERO);
                         let mut seen: Option<Seen> = None;
                         for ray in 0..side * side {
                             let (i, j) = (ray % side, ray / side);
@@ -279,8 +287,9 @@ impl ReferenceFrame<'_> {
                             let offset = (Vec2::new(i as f32, j as f32) + within) / side as f32;
                             let (radiance, what, reflected) =
                                 self.ray(inverse_view_proj, Vec2::new(x as f32, y as f32) + offset);
-                            if let Some(r) = reflected {
+                            if let Some((r, g)) = reflected {
                                 reflection += r.clamp(Vec3::ZERO, Vec3::ONE);
+                                glint += g;
                                 water_rays += 1;
                             }
                             // Radiance is averaged as it is, HDR, and the picture's
@@ -296,20 +305,22 @@ impl ReferenceFrame<'_> {
                             };
                         }
                         let reflection = if water_rays > 0 { reflection / water_rays as f32 } else { Vec3::ZERO };
-                        (sum / (side * side) as f32, seen.unwrap_or(Seen::Mixed), reflection)
+                        let rays = (side * side) as f32;
+                        (sum / rays, seen.unwrap_or(Seen::Mixed), reflection, glint / rays)
                     })
                     .collect();
                 progress.inc(1);
                 row
             })
             .collect();
-        let (mut colour, mut seen, mut reflection) = (Vec::new(), Vec::new(), Vec::new());
-        for (c, s, r) in rows.into_iter().flatten() {
+        let (mut colour, mut seen, mut reflection, mut glint) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for (c, s, r, g) in rows.into_iter().flatten() {
             colour.push(c);
             seen.push(s);
             reflection.push(r);
+            glint.push(g);
         }
-        Reference { width, height, rays: side * side, colour, seen, reflection, picture: self.scene.picture }
+        Reference { width, height, rays: side * side, colour, seen, reflection, glint, picture: self.scene.picture }
     }
 }
 

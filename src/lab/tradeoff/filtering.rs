@@ -9,10 +9,15 @@
 //!   or more, where the unfiltered map aliases;
 //! - the far water's mean radiance over the reference's (energy: the mean
 //!   normal alone makes it mirror-bright or dark, the variance should not);
+//! - the picture's HDR-FLIP over the water (`lab::hdr_flip`);
+//! - where the scene has a sun glint, over the glint's pixels (where the
+//!   reference's glint is at least `GLINT_SHARE` of its radiance), the
+//!   HDR-FLIP and the radiance's luminance over the reference's: how much
+//!   of the glint's light and shape the filter keeps;
 //! - with `--flicker`, its frame-to-frame change over the reference's;
 //! - its water pass's time over the unfiltered one's, paired by round.
 
-use glam::{Vec2, Vec4};
+use glam::{Vec2, Vec3, Vec4};
 use serde::Serialize;
 
 use super::flicker::{Flicker, FrameState};
@@ -32,6 +37,10 @@ use crate::scene::Scene;
 /// unfiltered map is read at one point of many texels (mip level 1 and up).
 pub const FAR_TEXELS: f32 = 2.0;
 
+/// Water pixels where the reference's glint is at least this share of its
+/// radiance are the glint's.
+pub const GLINT_SHARE: f32 = 0.1;
+
 /// One wave filter's errors, pooled over viewpoints.
 #[derive(Default)]
 pub(super) struct FilterTally {
@@ -41,6 +50,12 @@ pub(super) struct FilterTally {
     /// Linear luminance summed over the far water: the filter's and the reference's.
     far_luminance: [f64; 2],
     far_pixels: usize,
+    /// HDR-FLIP over the water, and over the glint's pixels.
+    picture_hdr: PictureError,
+    glint_hdr: PictureError,
+    /// Radiance's luminance summed over the glint's pixels: the filter's
+    /// and the reference's.
+    glint_luminance: [f64; 2],
     pub(super) flicker: Flicker,
 }
 
@@ -57,6 +72,16 @@ pub struct FilterFigures {
     pub far_share: f64,
     /// The far water's mean linear luminance over the reference's.
     pub far_luminance_ratio: f64,
+    /// HDR-FLIP of the picture's radiance against the reference's, over
+    /// the water: mean and 95th percentile.
+    pub picture_hdr_flip_mean: f64,
+    pub picture_hdr_flip_p95: f64,
+    /// The share of the water pixels that are the sun glint's (0 without
+    /// a glint), and over them the HDR-FLIP and the radiance's mean
+    /// luminance over the reference's (NaN without a glint).
+    pub glint_share: f64,
+    pub glint_hdr_flip_mean: f64,
+    pub glint_luminance_ratio: f64,
     /// With `--flicker`: the water's frame-to-frame change of luma over the
     /// reference's (1: as steady as the truth).
     pub flicker_ratio: f64,
@@ -78,6 +103,10 @@ impl FilterTally {
         self.far_luminance[0] += other.far_luminance[0];
         self.far_luminance[1] += other.far_luminance[1];
         self.far_pixels += other.far_pixels;
+        self.picture_hdr.add(&other.picture_hdr);
+        self.glint_hdr.add(&other.glint_hdr);
+        self.glint_luminance[0] += other.glint_luminance[0];
+        self.glint_luminance[1] += other.glint_luminance[1];
         self.flicker.add(&other.flicker);
     }
 }
@@ -108,6 +137,10 @@ fn footprint_texels(base: &TracedFrame, scene: &Scene, (x, y): (u32, u32)) -> f3
     }
 }
 
+fn radiance_luminance(c: Vec3) -> f64 {
+    crate::lab::hdr_flip::luminance(c) as f64
+}
+
 fn linear_luminance(p: &image::Rgb<u8>) -> f64 {
     let [r, g, b] = p.0.map(|c| output::srgb8_to_linear(c) as f64);
     0.2126 * r + 0.7152 * g + 0.0722 * b
@@ -128,9 +161,29 @@ pub(super) fn measure_every(
         base.pixels.iter().zip(&far).filter(|(_, &f)| f == keep).map(|(&p, _)| p).collect()
     };
     let (far_pixels, near_pixels) = (split(true), split(false));
+    let width = base.views.output_size.width;
+    let at = |(x, y): (u32, u32)| (y * width + x) as usize;
+    let glint_pixels: Vec<(u32, u32)> = base
+        .pixels
+        .iter()
+        .copied()
+        .filter(|&p| {
+            let glint = radiance_luminance(base.reference_glint[at(p)]);
+            glint > 0.0 && glint >= GLINT_SHARE as f64 * radiance_luminance(base.reference_radiance[at(p)])
+        })
+        .collect();
     let mut measured = Vec::new();
     for &waves in filters {
-        let (picture, state) = render(gpu, renderer, &base.frame, waves)?;
+        let (picture, radiance, state) = render(gpu, renderer, &base.frame, waves)?;
+        let [picture_hdr, glint_hdr]: [PictureError; 2] =
+            PictureError::of_radiance_each(&base.reference_radiance, &radiance, width, &[&base.pixels, &glint_pixels])
+                .try_into()
+                .expect("two sets");
+        let mut glint_luminance = [0.0; 2];
+        for &p in &glint_pixels {
+            glint_luminance[0] += radiance_luminance(radiance[at(p)]);
+            glint_luminance[1] += radiance_luminance(base.reference_radiance[at(p)]);
+        }
         let mut far_luminance = [0.0; 2];
         for &(x, y) in &far_pixels {
             far_luminance[0] += linear_luminance(picture.get_pixel(x, y));
@@ -145,6 +198,9 @@ pub(super) fn measure_every(
             near,
             far_luminance,
             far_pixels: far_pixels.len(),
+            picture_hdr,
+            glint_hdr,
+            glint_luminance,
             flicker: Flicker::default(),
         };
         staged.png(&out.join(format!("waves-{waves}.png")), &picture)?;
@@ -153,22 +209,23 @@ pub(super) fn measure_every(
     Ok(measured)
 }
 
-/// `frame` rendered with DBS and `waves`: its picture, and its state for
-/// the flicker.
+/// `frame` rendered with DBS and `waves`: its picture, its radiance, and
+/// its state for the flicker.
 pub(super) fn render(
     gpu: &Gpu,
     renderer: &mut Renderer,
     frame: &Frame,
     waves: WaveFilter,
-) -> Result<(image::RgbImage, FrameState)> {
+) -> Result<(image::RgbImage, Vec<Vec3>, FrameState)> {
     let mut frame = frame.clone().with_waves(waves);
     frame.lookup.shading = crate::method::Shading::Lookup(Method::DBS);
     renderer.render(gpu, &frame)?;
     let analysis = renderer.read_analysis(gpu)?.ok_or_else(|| Error::Unsupported("no analysis target".into()))?;
     analysis.check_finite()?;
-    let picture = output::picture_image(&renderer.read_colour(gpu)?, &renderer.scene().picture);
+    let colour = renderer.read_colour(gpu)?;
+    let picture = output::picture_image(&colour, &renderer.scene().picture);
     let state = super::flicker::method_state(&picture, &analysis, renderer.views().sky_distance);
-    Ok((picture, state))
+    Ok((picture, colour.rgb(), state))
 }
 
 /// Each filter's errors pooled over the viewpoints, and its water pass
@@ -203,6 +260,11 @@ pub(super) fn figures(
                 near_flip_mean: pooled.near.mean(),
                 far_share: super::metrics::rate(pooled.far_pixels, water_pixels),
                 far_luminance_ratio: pooled.far_luminance[0] / pooled.far_luminance[1],
+                picture_hdr_flip_mean: pooled.picture_hdr.mean(),
+                picture_hdr_flip_p95: pooled.picture_hdr.p95(),
+                glint_share: super::metrics::rate(pooled.glint_hdr.pixels(), water_pixels),
+                glint_hdr_flip_mean: pooled.glint_hdr.mean(),
+                glint_luminance_ratio: pooled.glint_luminance[0] / pooled.glint_luminance[1],
                 flicker_ratio: pooled.flicker.change() / reference_flicker.change(),
                 water_ratio_to_none: water,
                 frame_ratio_to_none: frame,

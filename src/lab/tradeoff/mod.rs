@@ -39,7 +39,7 @@ mod timing;
 mod truth;
 
 use super::reference;
-pub use filtering::{FilterFigures, FAR_TEXELS};
+pub use filtering::{FilterFigures, FAR_TEXELS, GLINT_SHARE};
 use flicker::Flicker;
 pub use flicker::FLICKER_STEP_S;
 use metrics::{flip_over, method_errors, rate, PictureError, Tally};
@@ -580,7 +580,7 @@ fn measure(
             states[n] = state;
         }
         for (waves, tally, before) in filters.iter_mut() {
-            let (_, state) = filtering::render(gpu, renderer, &next.frame, *waves)?;
+            let (_, _, state) = filtering::render(gpu, renderer, &next.frame, *waves)?;
             tally.flicker.add(&Flicker::between((&classes, &next_classes), before, &state));
             *before = state;
         }

@@ -160,11 +160,12 @@ impl TradeoffReport {
         }
         if !self.wave_filters.is_empty() {
             s += &format!(
-                "\nthe wave filters, with DBS, against the reference over the full-resolution normals: the picture's FLIP over the water, over the far water (footprints of {} normal-map texels or more) and the rest, the far water's luminance over the reference's, the flicker over the reference's\n",
-                super::FAR_TEXELS
+                "\nthe wave filters, with DBS, against the reference over the full-resolution normals: the picture's FLIP over the water, over the far water (footprints of {} normal-map texels or more) and the rest, the far water's luminance over the reference's, HDR-FLIP over the water; where the sun glints (the reference's glint at least {}% of its radiance: glint share of the water), HDR-FLIP there and the radiance's luminance over the reference's; the flicker over the reference's\n",
+                super::FAR_TEXELS,
+                100.0 * super::filtering::GLINT_SHARE
             );
             s += &format!(
-                "{:<10} {:>13} {:>12} {:>9} {:>9} {:>10} {:>11} {:>8} {:>22} {:>22} {:>8}\n",
+                "{:<10} {:>13} {:>12} {:>9} {:>9} {:>10} {:>11} {:>9} {:>12} {:>14} {:>13} {:>8} {:>22} {:>22} {:>8}\n",
                 "waves",
                 "picture FLIP",
                 "picture p95",
@@ -172,6 +173,10 @@ impl TradeoffReport {
                 "near FLIP",
                 "far share",
                 "far energy",
+                "HDR-FLIP",
+                "glint share",
+                "glint HDR-FLIP",
+                "glint energy",
                 "flicker",
                 "water x none",
                 "frame x none",
@@ -181,7 +186,7 @@ impl TradeoffReport {
                 |r: &crate::lab::stats::Ratio| format!("{:.3} [{:.3}, {:.3}]", r.median, r.ci95_low, r.ci95_high);
             for (name, w) in &self.wave_filters {
                 s += &format!(
-                    "{:<10} {:>13.4} {:>12.3} {:>9.4} {:>9.4} {:>10} {:>11.3} {:>8.3} {:>22} {:>22} {:>8}\n",
+                    "{:<10} {:>13.4} {:>12.3} {:>9.4} {:>9.4} {:>10} {:>11.3} {:>9.4} {:>12} {:>14.4} {:>13.3} {:>8.3} {:>22} {:>22} {:>8}\n",
                     name,
                     w.picture_flip_mean,
                     w.picture_flip_p95,
@@ -189,6 +194,10 @@ impl TradeoffReport {
                     w.near_flip_mean,
                     percent(w.far_share, 1),
                     w.far_luminance_ratio,
+                    w.picture_hdr_flip_mean,
+                    percent(w.glint_share, 1),
+                    w.glint_hdr_flip_mean,
+                    w.glint_luminance_ratio,
                     w.flicker_ratio,
                     interval(&w.water_ratio_to_none),
                     interval(&w.frame_ratio_to_none),

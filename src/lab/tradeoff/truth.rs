@@ -164,8 +164,10 @@ pub(super) struct TracedFrame {
     /// The supersampled reference, its reflection alone, and the
     /// reference of a ray per pixel centre.
     pub(super) reference: image::RgbImage,
-    /// The supersampled reference's radiance, for HDR-FLIP.
+    /// The supersampled reference's radiance, for HDR-FLIP, and its sun
+    /// glint alone.
     pub(super) reference_radiance: Vec<glam::Vec3>,
+    pub(super) reference_glint: Vec<glam::Vec3>,
     pub(super) reflection_traced: image::RgbImage,
     pub(super) centre: image::RgbImage,
 }
@@ -211,6 +213,7 @@ impl TracedFrame {
             truths: Vec::new(),
             reference: image::RgbImage::new(1, 1),
             reference_radiance: Vec::new(),
+            reference_glint: Vec::new(),
             reflection_traced: image::RgbImage::new(1, 1),
             centre: image::RgbImage::new(1, 1),
         };
@@ -227,6 +230,7 @@ impl TracedFrame {
         traced.reference = supersampled.image();
         traced.reflection_traced = supersampled.reflection_image();
         traced.reference_radiance = supersampled.colour;
+        traced.reference_glint = supersampled.glint;
         traced.centre = centre;
         Ok(traced)
     }
