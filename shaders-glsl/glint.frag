@@ -4,8 +4,14 @@
 // time, with the water's vertex shader, additive blending and the depth the
 // water left (biased a little towards the eye, so that it passes there). A draw of its own, so that the paper's water
 // shaders keep their ps_2_0 budget; its time is the water pass's.
-// Where an object stands between the water and the sun, the sun is hidden:
-// DBS's lookup along the sun's direction says so (see below).
+// The sun is not hidden where an object stands between the water and it
+// (the reference hides it, with a shadow ray). DBS's lookup along the sun's
+// direction in the reflection map was tried and dropped: it reads at the
+// distance of what P reflects to the eye, not where the sun's ray meets
+// anything, so it missed the low sun's long shadows and hid the sun behind
+// walls it rose above (picture FLIP on harbor-sunset 0.1163 with it, 0.1265
+// without; on marina-sunset 0.2072 with it, 0.1103 without:
+// docs/measurements-2026-12-17.md).
 // The slopes' lobe is the unresolved ripples' (frame.sun_direction.w, from
 // the scene's wind) around the mean slope the water shader reads: the
 // normal map's bilinear normal, or (WAVES_MEAN, WAVES_LEAN) the slope
@@ -14,17 +20,14 @@
 #include "lib/frame.glsl"
 #include "lib/waterline_lookup.glsl"
 
-layout(set = 1, binding = 0) uniform sampler2D reflection_map;  // a: d, filtered
-layout(set = 1, binding = 2) uniform sampler2D normal_map;      // xyz: wave normal N'
-layout(set = 1, binding = 3) uniform sampler2D fresnel_table;   // r: air-to-water R
-layout(set = 1, binding = 4) uniform sampler2D reflection_distance;  // a: d, nearest
+layout(set = 1, binding = 2) uniform sampler2D normal_map;     // xyz: wave normal N'
+layout(set = 1, binding = 3) uniform sampler2D fresnel_table;  // r: air-to-water R
 #if defined(WAVES_MEAN) || defined(WAVES_LEAN)
 layout(set = 1, binding = 8) uniform sampler2D slope_moments;  // (dh/dx, dh/dz, (dh/dx)^2, (dh/dz)^2)
 #endif
 
 layout(location = 0) in vec4 in_eye_vector;  // (P - C) W, W
 layout(location = 1) in vec3 in_wave_uv;     // (normal-map coordinate) W, W
-layout(location = 2) in vec4 in_reflection_clip;
 layout(location = 0) out vec4 out_colour;
 
 const float FRESNEL_TABLE_SIZE = 256.0;
@@ -51,19 +54,6 @@ void main() {
     // The sun's irradiance is pi times its colour: the objects are lit as
     // albedo (ambient + colour N.L) (scene.frag), a Lambertian albedo / pi
     // under an irradiance of pi colour.
-    // The sun is hidden where something stands between P and it: DBS's
-    // lookup along L (at the distance d of P's own coordinate) finds what
-    // the reflection map shows that way, and the sun shows where that is
-    // sky. Its filtered distance over d_sky is about the share of sky in
-    // the texels read (an object's d is a small part of d_sky): lit from
-    // all sky, dark from half. A lookup beyond the map's edge, where the
-    // map shows nothing of that direction, counts as sky.
-    float weight = in_eye_vector.w;
-    float mirror_distance = wl_mirror_distance(reflection_distance, in_reflection_clip);
-    vec2 sun_uv = wl_reflection_dbs(frame.reflection_view_proj, in_reflection_clip, weight, to_sun, mirror_distance);
-    float sky_share = texture(reflection_map, sun_uv).a / sky_distance();
-    vec2 inside = step(vec2(0.0), sun_uv) * step(sun_uv, vec2(1.0));
-    float visible = mix(1.0, clamp(2.0 * sky_share - 1.0, 0.0, 1.0), inside.x * inside.y);
     float glint = wl_sun_glint(to_eye, to_sun, mean_slope, variance);
-    out_colour = vec4(3.14159265 * frame.sun_colour.rgb * (fresnel * glint * visible), 0.0);
+    out_colour = vec4(3.14159265 * frame.sun_colour.rgb * (fresnel * glint), 0.0);
 }

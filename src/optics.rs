@@ -172,12 +172,7 @@ pub fn slope_variance(moments: Vec4) -> Vec2 {
 /// down, the mean of the two (`wl_slope_variance_along`).
 pub fn slope_variance_along(variance: Vec2, eye_dir: Vec3) -> f32 {
     let along = Vec2::new(eye_dir.x * eye_dir.x, eye_dir.z * eye_dir.z);
-    let length2 = along.x + along.y;
-    if length2 > 1e-12 {
-        along.dot(variance) / length2
-    } else {
-        0.5 * (variance.x + variance.y)
-    }
+    (along.dot(variance) + 0.5e-12 * (variance.x + variance.y)) / (along.x + along.y + 1e-12)
 }
 
 /// The least slope variance of the glint's lobe, per axis: the sky's sun

@@ -157,3 +157,22 @@ fn every_compiled_module_can_be_measured() {
         spirv::shader_stats(bytes).unwrap_or_else(|e| panic!("{module}: {e}"));
     }
 }
+
+/// The sun's glint is a draw of its own so that the paper's water shaders
+/// keep their budget. Its shaders' counts are printed (the README reports
+/// them); each has no flow control and stays within ps_2_0's texture reads.
+#[test]
+fn the_glint_shaders_have_no_flow_control() {
+    for waves in WaveFilter::every() {
+        let module = method::glint_module(waves);
+        let stats = stats(&module);
+        let violations = PS_2_0.violations(&stats);
+        println!("{module}: {stats:?}: {violations:?}");
+        assert_eq!((stats.branches, stats.loops), (0, 0), "{module} branches or loops");
+        assert!(
+            stats.texture_samples <= PS_2_0.texture_instructions,
+            "{module}: {} texture reads",
+            stats.texture_samples
+        );
+    }
+}

@@ -447,6 +447,35 @@ fn run_post_scene(name: &str, args: &[&str]) -> (String, std::path::PathBuf) {
     run_scene(name, "tests/data/tradeoff-post.toml", args)
 }
 
+/// The sun and the picture on harbor-sunset (the sun low ahead, a 5 m/s
+/// wind, ACES): every method's picture has an HDR-FLIP beside its FLIP,
+/// the table says how the pictures were shown, and each wave filter
+/// reports the glint's pixels, their HDR-FLIP and their light against the
+/// reference's, which the renderer's glint matches within a fifth.
+#[test]
+fn tradeoff_measures_the_glint_in_hdr() {
+    let (stdout, out) = run_scene(
+        "tradeoff-glint",
+        "assets/scenes/harbor-sunset.toml",
+        &["--size", "128x96", "--frames", "2", "--methods", "dbs", "--refractions", "snell", "--waves", "none,lean"],
+    );
+    assert!(stdout.contains("HDR-FLIP"), "the table has no HDR-FLIP");
+    assert!(stdout.contains("aces at +0 stops"), "the table does not say how the pictures were shown");
+    let json = read_json(&out.join("tradeoff.json"));
+    assert_eq!(json["picture"].as_str(), Some("aces at +0 stops"));
+    for name in ["typical", "dbs"] {
+        let hdr = json["methods"][name]["picture_hdr_flip_mean"].as_f64().unwrap_or(f64::NAN);
+        assert!(hdr > 0.0 && hdr < 1.0, "{name}: picture_hdr_flip_mean {hdr}");
+    }
+    for waves in ["none", "lean"] {
+        let figure = |key: &str| json["wave_filters"][waves][key].as_f64().unwrap_or(f64::NAN);
+        assert!(figure("glint_share") > 0.05, "{waves}: glint_share {}", figure("glint_share"));
+        assert!(figure("glint_hdr_flip_mean") > 0.0 && figure("glint_hdr_flip_mean") < 1.0, "{waves}: glint HDR-FLIP");
+        let energy = figure("glint_luminance_ratio");
+        assert!((0.8..1.25).contains(&energy), "{waves}: the glint's light over the reference's {energy}");
+    }
+}
+
 fn run_scene(name: &str, scene: &str, args: &[&str]) -> (String, std::path::PathBuf) {
     let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&out);

@@ -633,11 +633,11 @@ vec2 wl_slope_variance(vec4 moments) { return max(moments.zw - moments.xy * mome
 
 // The slopes' variance along the eye's horizontal direction, the tilt that
 // changes the incidence angle to first order (the other only to second);
-// looking straight down, the mean of the two.
+// looking straight down, the mean of the two. Without a branch: the mean
+// is blended in with a weight of 1e-12 of the horizontal part's square.
 float wl_slope_variance_along(vec2 variance, vec3 eye_dir) {
     vec2 along = eye_dir.xz * eye_dir.xz;
-    float length2 = along.x + along.y;
-    return length2 > 1e-12 ? dot(along, variance) / length2 : 0.5 * (variance.x + variance.y);
+    return (dot(along, variance) + 0.5e-12 * (variance.x + variance.y)) / (along.x + along.y + 1e-12);
 }
 
 // R' with the mean slope moved by one standard deviation along x (axis 0)

@@ -229,7 +229,8 @@ impl ReferenceFrame<'_> {
         let underwater = self.refracted(point, e, wave_normal).radiance;
         let cos_alpha = (-e).dot(wave_normal).clamp(0.0, 1.0);
         let reflectance = optics::fresnel_reflectance(cos_alpha, optics::AIR_IOR, scene.water.ior as f32);
-        // The sun is hidden where an object stands between P and it.
+        // The sun is hidden where an object stands between P and it (the
+        // renderer's glint does not know of this: glint.frag says why).
         let to_sun = scene.sun.direction.as_dvec3();
         let sunlit = self.tracer.trace(point + to_sun * 1e-6, to_sun, self.views.sky_distance as f64).is_none();
         let glint = if sunlit { sun_glint(scene, e, wave_normal) } else { Vec3::ZERO };
