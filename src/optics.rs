@@ -180,6 +180,10 @@ pub fn slope_variance_along(variance: Vec2, eye_dir: Vec3) -> f32 {
 /// half its angle (`WL_MIN_GLINT_VARIANCE`).
 pub const MIN_GLINT_VARIANCE: f32 = 5.6e-6;
 
+/// The most the glint's lobe gives: a mirror's, the sun's radiance E over
+/// the sky's sun disc's solid angle, 2.83e-4 sr (`WL_MAX_GLINT_LOBE`).
+pub const MAX_GLINT_LOBE: f32 = 3530.0;
+
 /// erfc(x) for x >= 0, Abramowitz and Stegun 7.1.26 (`wl_erfc`), its
 /// constants as the book prints them (f32 rounds them, as GLSL does).
 #[allow(clippy::excessive_precision)]
@@ -214,7 +218,7 @@ pub fn sun_glint(to_eye: Vec3, to_sun: Vec3, mean_slope: Vec2, variance: Vec2) -
         + cos_times_smith_lambda(vy, slope_variance_along(var, to_eye))
         + vy * cos_times_smith_lambda(ly, slope_variance_along(var, to_sun)) / ly;
     let lit = if to_sun.y >= 1e-6 { 1.0 } else { 0.0 };
-    lit * density / (4.0 * hy.powi(4) * shadowed.max(1e-30))
+    lit * (density / (4.0 * hy.powi(4) * shadowed.max(1e-30))).min(MAX_GLINT_LOBE)
 }
 
 /// The half vector of the glint, `normalize(to_eye + to_sun)` with both

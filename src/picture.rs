@@ -4,9 +4,9 @@
 //! would see them. The GLSL copy is `shaders-glsl/lib/picture.glsl`
 //! (`tests/optics_gpu.rs` holds the two together).
 //!
-//! The renderer's targets hold linear radiance in floats (16 bits per
-//! channel in the maps, 32 in the main view), so nothing is clamped before
-//! this last step.
+//! The renderer's colour targets hold linear radiance in half floats (16
+//! bits per channel, up to 65504), so nothing is clamped before this last
+//! step.
 
 use glam::Vec3;
 
@@ -39,7 +39,7 @@ impl ToneMapping {
         ToneMapping::ALL.into_iter().find(|t| t.name() == name)
     }
 
-    /// The operator's index in the GLSL copy (`wl_tone_map`'s `operator`).
+    /// The operator's index in the GLSL copy (`wl_picture`'s `tone_mapping`).
     pub fn index(self) -> u32 {
         self as u32
     }

@@ -120,25 +120,31 @@ fn an_object_between_the_water_and_the_sun_hides_the_references_glint() {
     assert!(water_means[0] > water_means[1], "the renderer's glint is gone without its shadow test");
 }
 
-/// With every wave filter, the sun from below the horizon to the zenith:
-/// every picture finite, and dark where the sun is down.
+/// With every wave filter, the sun from below the horizon to the zenith,
+/// in a 5 m/s wind and in none (the lobe at its floor, the sharpest): every
+/// picture finite, within the half-float target's range.
 #[test]
 fn the_glint_is_finite_at_every_sun_angle() {
     let gpu = common::gpu();
     let mut checked = 0;
-    for elevation in [-5.0, 0.0, 0.01, 12.0, 60.0, 89.9] {
-        let s = scene(&format!("sun at {elevation}"), elevation, true);
+    for (elevation, wind) in [-5.0, 0.0, 0.01, 12.0, 60.0, 89.9].into_iter().map(|e| (e, "5.0")).chain([
+        (0.01, "0.0"),
+        (3.0, "0.0"),
+        (12.0, "0.0"),
+    ]) {
+        let text = scene_text(elevation, true).replace("wind_speed = 5.0", &format!("wind_speed = {wind}"));
+        let s = common::inline_scene(&format!("sun at {elevation}, wind {wind}"), &text);
         let mut renderer = Renderer::new(&gpu, &s, RendererOptions::default()).expect("renderer builds");
         for waves in WaveFilter::every() {
             let frame = Frame::at(&s, Method::DBS, 0.3).with_waves(waves);
             renderer.render(&gpu, &frame).expect("frame renders");
             let colour = renderer.read_colour(&gpu).expect("colour");
-            colour.check_finite().unwrap_or_else(|e| panic!("sun at {elevation} deg, {waves}: {e}"));
+            colour.check_finite().unwrap_or_else(|e| panic!("sun at {elevation} deg, wind {wind}, {waves}: {e}"));
             checked += 1;
         }
     }
     common::finish(&gpu);
-    assert_eq!(checked, 6 * WaveFilter::every().count());
+    assert_eq!(checked, 9 * WaveFilter::every().count());
 }
 
 /// The lobe over every pair of directions (the sphere, its poles and the
@@ -167,7 +173,10 @@ fn the_lobe_is_finite_and_non_negative_everywhere() {
             for &slope in &slopes {
                 for &v in &variances {
                     let lobe = optics::sun_glint(to_eye, to_sun, slope, Vec2::new(v, v * 0.5 + 1e-9));
-                    assert!(lobe.is_finite() && lobe >= 0.0, "{to_eye} {to_sun} {slope} {v}: {lobe}");
+                    assert!(
+                        lobe.is_finite() && (0.0..=optics::MAX_GLINT_LOBE).contains(&lobe),
+                        "{to_eye} {to_sun} {slope} {v}: {lobe}"
+                    );
                     if to_sun.y < 0.0 {
                         assert_eq!(lobe, 0.0, "the sun below the horizon lights the water: {to_sun}");
                     }

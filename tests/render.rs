@@ -24,6 +24,7 @@ fn every_bundled_scene_renders_with_every_method() {
         "harbour-dense",
         "harbor-swell",
         "harbor-sunset",
+        "marina-sunset",
     ] {
         let scene = common::bundled(name);
         let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() })

@@ -159,7 +159,7 @@ fn every_compiled_module_can_be_measured() {
 }
 
 /// The sun's glint is a draw of its own so that the paper's water shaders
-/// keep their budget. Its shaders' counts are printed (the README reports
+/// keep their budget. Its shaders' counts are printed (the measurements report
 /// them); each has no flow control and stays within ps_2_0's texture reads.
 #[test]
 fn the_glint_shaders_have_no_flow_control() {

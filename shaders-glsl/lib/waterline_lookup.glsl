@@ -727,6 +727,13 @@ vec4 wl_reflection_gradients(mat4 reflection_view_proj, vec4 reflection_clip, fl
 // facets spread over half its angle, a variance of (0.0095 / 2)^2 / 4.
 const float WL_MIN_GLINT_VARIANCE = 5.6e-6;
 
+// The most the lobe can give: no spread of facets reflects more than a
+// mirror, which shows the sun's radiance E / Omega, Omega the sky's sun
+// disc's solid angle, 2 pi (1 - cos 0.0095) = 2.83e-4 sr. It bounds the
+// glint where a light wind leaves the lobe at its floor and the view
+// grazes (without it, over 1e6 times E: past a half-float target's range).
+const float WL_MAX_GLINT_LOBE = 3530.0;
+
 // erfc(x) for x >= 0 (Abramowitz and Stegun 7.1.26, within 1.5e-7).
 float wl_erfc(float x) {
     float t = 1.0 / (1.0 + 0.3275911 * x);
@@ -763,7 +770,7 @@ float wl_sun_glint(vec3 to_eye, vec3 to_sun, vec2 mean_slope, vec2 variance) {
     float shadowed = vy + wl_cos_times_smith_lambda(vy, wl_slope_variance_along(var, to_eye)) +
                      vy * wl_cos_times_smith_lambda(ly, wl_slope_variance_along(var, to_sun)) / ly;
     float hy2 = hy * hy;
-    return step(1e-6, to_sun.y) * density / (4.0 * hy2 * hy2 * max(shadowed, 1e-30));
+    return step(1e-6, to_sun.y) * min(density / (4.0 * hy2 * hy2 * max(shadowed, 1e-30)), WL_MAX_GLINT_LOBE);
 }
 
 #endif  // WL_LOOKUP_GLSL

@@ -73,7 +73,8 @@ pub struct Reference {
     /// is clamped before the picture's tone mapping).
     pub colour: Vec<Vec3>,
     /// The radiance along the reflected rays R' alone (before Fresnel),
-    /// each clamped so, averaged over the pixel's rays that met the water
+    /// each clamped to 0..1 (as the lookup's 8-bit colour it is compared
+    /// with), averaged over the pixel's rays that met the water
     /// (zero where none did): what a reflection lookup should read.
     pub reflection: Vec<Vec3>,
     /// The sun's glint alone (`sun_glint`), the mean over all the pixel's
@@ -231,9 +232,12 @@ impl ReferenceFrame<'_> {
         let reflectance = optics::fresnel_reflectance(cos_alpha, optics::AIR_IOR, scene.water.ior as f32);
         // The sun is hidden where an object stands between P and it (the
         // renderer's glint does not know of this: glint.frag says why).
+        // Traced only where there is a glint to hide.
         let to_sun = scene.sun.direction.as_dvec3();
-        let sunlit = self.tracer.trace(point + to_sun * 1e-6, to_sun, self.views.sky_distance as f64).is_none();
-        let glint = if sunlit { sun_glint(scene, e, wave_normal) } else { Vec3::ZERO };
+        let glint = sun_glint(scene, e, wave_normal);
+        let sunlit = glint == Vec3::ZERO
+            || self.tracer.trace(point + to_sun * 1e-6, to_sun, self.views.sky_distance as f64).is_none();
+        let glint = if sunlit { glint } else { Vec3::ZERO };
         (reflected * reflectance + underwater * (1.0 - reflectance) + glint, reflected, glint)
     }
 

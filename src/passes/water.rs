@@ -409,13 +409,13 @@ impl WaterPass {
             geometry.draw_water(gpu, cmd);
         }
         // The sun's glint over the shaded water (not the floor's, nor the
-        // analysis image).
+        // analysis image), once: added again with each of the benchmark's
+        // repeats, it would brighten the picture (a repeated water draw
+        // replaces its colour).
         let glint = self.glint_pipelines.get(&frame.waves).filter(|_| output == WaterOutput::Shade);
         if let (Shading::Lookup(_), Some(glint)) = (shading, glint) {
             shared::bind(gpu, cmd, **glint);
-            for _ in 0..repeats {
-                geometry.draw_water(gpu, cmd);
-            }
+            geometry.draw_water(gpu, cmd);
         }
     }
 }
