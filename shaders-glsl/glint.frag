@@ -19,6 +19,7 @@
 // variance, so that far water's glint widens as its waves blur.
 #include "lib/frame.glsl"
 #include "lib/waterline_lookup.glsl"
+#include "lib/fresnel_table.glsl"
 
 layout(set = 1, binding = 2) uniform sampler2D normal_map;     // xyz: wave normal N'
 layout(set = 1, binding = 3) uniform sampler2D fresnel_table;  // r: air-to-water R
@@ -30,8 +31,6 @@ layout(location = 0) in vec4 in_eye_vector;  // (P - C) W, W
 layout(location = 1) in vec3 in_wave_uv;     // (normal-map coordinate) W, W
 layout(location = 0) out vec4 out_colour;
 
-const float FRESNEL_TABLE_SIZE = 256.0;
-const float FRESNEL_SLOPE_ROWS = 32.0;
 
 void main() {
     vec3 to_eye = -normalize(in_eye_vector.xyz);
@@ -49,8 +48,7 @@ void main() {
     vec3 to_sun = frame.sun_direction.xyz;
     float cos_h = clamp(dot(to_eye, wl_glint_half_vector(to_eye, to_sun)), 0.0, 1.0);
     // The still mirror's row of the Fresnel table, at V.H: each facet is a mirror.
-    float fresnel = texture(fresnel_table, vec2((cos_h * (FRESNEL_TABLE_SIZE - 1.0) + 0.5) / FRESNEL_TABLE_SIZE,
-                                                0.5 / FRESNEL_SLOPE_ROWS)).r;
+    float fresnel = texture(fresnel_table, fresnel_table_uv(cos_h, 0.0)).r;
     // The sun's irradiance is pi times its colour: the objects are lit as
     // albedo (ambient + colour N.L) (scene.frag), a Lambertian albedo / pi
     // under an irradiance of pi colour.

@@ -67,11 +67,7 @@ layout(location = 2) in vec4 in_reflection_clip;
 layout(location = 3) in vec4 in_view_clip;
 layout(location = 0) out vec4 out_colour;
 
-const float FRESNEL_TABLE_SIZE = 256.0;
-// The table's rows: the slopes' standard deviation from 0 to FRESNEL_MAX_SIGMA
-// (src/passes/fresnel.rs).
-const float FRESNEL_SLOPE_ROWS = 32.0;
-const float FRESNEL_MAX_SIGMA = 0.5;
+#include "lib/fresnel_table.glsl"
 
 #if defined(METHOD_SSR) || defined(METHOD_SSR_DBS)
 #define SCREEN_SPACE 1
@@ -268,8 +264,7 @@ void main() {
 #else
     float row = 0.0;
 #endif
-    vec2 fresnel = texture(fresnel_table, vec2((cos_alpha * (FRESNEL_TABLE_SIZE - 1.0) + 0.5) / FRESNEL_TABLE_SIZE,
-                                               (row + 0.5) / FRESNEL_SLOPE_ROWS)).rg;
+    vec2 fresnel = texture(fresnel_table, fresnel_table_uv(cos_alpha, row)).rg;
 
     // Exponential attenuation of the refracted light (the fog equation).
     float transmitted = exp(-frame.water_colour.a * underwater_path);

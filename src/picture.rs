@@ -67,6 +67,13 @@ pub struct Picture {
     pub tone_mapping: ToneMapping,
 }
 
+impl std::fmt::Display for Picture {
+    /// As reports name it: "aces at +0.5 stops".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} at {:+} stops", self.tone_mapping.name(), self.exposure)
+    }
+}
+
 impl Picture {
     /// The multiplier of the exposure.
     pub fn scale(&self) -> f32 {

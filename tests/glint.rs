@@ -35,7 +35,7 @@ fn scene_text(elevation: f64, wind: bool) -> String {
 }
 
 fn luminance(c: Vec3) -> f64 {
-    (0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z) as f64
+    waterline::lab::hdr_flip::luminance(c) as f64
 }
 
 #[test]

@@ -453,10 +453,10 @@ impl Presenter {
         let (image, format) = (encoded.image, encoded.format);
         let first = !self.encoded_ready;
         let [x, y, w, h] = source.rect;
-        // `Encode` in present_encode.comp: the rectangle, then the exposure's
-        // multiplier and the tone mapping's index.
-        let push: [u32; 8] =
-            [x, y, w, h, picture.scale().to_bits(), (picture.tone_mapping.index() as f32).to_bits(), 0, 0];
+        let push = EncodePush {
+            rect: [x as i32, y as i32, w as i32, h as i32],
+            picture: [picture.scale(), picture.tone_mapping.index() as f32, 0.0, 0.0],
+        };
         submit_once(&gpu, |cmd| {
             let _label = super::labels::Label::begin(&gpu, cmd, "window: sRGB encode");
             // The frame finished in a submission the host waited for.
@@ -542,6 +542,15 @@ impl Drop for Presenter {
     }
 }
 
+/// `Encode`, present_encode.comp's push constants: the rectangle, then the
+/// exposure's multiplier and the tone mapping's index.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct EncodePush {
+    rect: [i32; 4],
+    picture: [f32; 4],
+}
+
 /// The encode pass's pipeline, its layout, one descriptor set with its pool
 /// and layout, and the sampler it reads the frame through.
 #[allow(clippy::type_complexity)]
@@ -561,7 +570,13 @@ fn encode_pass(
     let set_layout = super::descriptors::set_layout(gpu, "window picture set layout", &bindings)?;
     let pool = super::descriptors::pool(gpu, "window picture descriptor pool", 1, &bindings)?;
     let set = super::descriptors::allocate(gpu, *pool, *set_layout, "window picture set")?;
-    let layout = super::pipeline::pipeline_layout(gpu, "window picture layout", &[*set_layout], 32, stage)?;
+    let layout = super::pipeline::pipeline_layout(
+        gpu,
+        "window picture layout",
+        &[*set_layout],
+        std::mem::size_of::<EncodePush>() as u32,
+        stage,
+    )?;
     let pipeline = super::pipeline::compute_pipeline(gpu, "window picture pipeline", "present_encode.comp", *layout)?;
     let sampler = super::image::create_sampler(
         gpu,

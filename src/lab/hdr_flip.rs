@@ -24,7 +24,7 @@ use crate::picture::{aces, ACES};
 pub const MAX_EXPOSURES: usize = 32;
 
 /// The exposures (stops) HDR-FLIP compared the pictures at.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct Exposures {
     pub start: f32,
     pub stop: f32,
@@ -89,22 +89,45 @@ fn exposed(width: u32, height: u32, radiance: &[Vec3], exposure: f32) -> image::
     image::RgbImage::from_raw(width, height, bytes).expect("one colour per pixel")
 }
 
+/// A reference picture made ready for HDR-FLIP once: its exposure range
+/// and its picture at each exposure, against which any number of test
+/// pictures are compared (the default: an empty picture).
+#[derive(Default)]
+pub struct HdrFlipReference {
+    width: u32,
+    height: u32,
+    pub range: Exposures,
+    exposed: Vec<image::RgbImage>,
+}
+
+impl HdrFlipReference {
+    /// `reference`: linear radiance, `width` by `height`, row by row from the top.
+    pub fn new(reference: &[Vec3], width: u32, height: u32) -> HdrFlipReference {
+        assert_eq!(reference.len(), (width * height) as usize, "one colour per pixel");
+        let range = exposures(reference);
+        let exposed = (0..range.count).map(|i| exposed(width, height, reference, range.at(i))).collect();
+        HdrFlipReference { width, height, range, exposed }
+    }
+
+    /// HDR-FLIP of `test` (linear radiance of the reference's size) against
+    /// the reference: each pixel's error.
+    pub fn error(&self, test: &[Vec3]) -> Vec<f32> {
+        assert_eq!(test.len(), (self.width * self.height) as usize, "two pictures of one size");
+        let mut worst = vec![0.0f32; test.len()];
+        for (i, reference) in self.exposed.iter().enumerate() {
+            let error = super::stats::flip_error(reference, &exposed(self.width, self.height, test, self.range.at(i)));
+            worst.iter_mut().zip(error).for_each(|(w, e)| *w = w.max(e));
+        }
+        worst
+    }
+}
+
 /// HDR-FLIP of `test` against `reference` (linear radiance, `width` by
 /// `height`, row by row from the top): each pixel's error, and the
 /// exposures it was the worst of.
 pub fn hdr_flip_error(reference: &[Vec3], test: &[Vec3], width: u32, height: u32) -> (Vec<f32>, Exposures) {
-    assert_eq!(reference.len(), test.len(), "two pictures of one size");
-    let range = exposures(reference);
-    let mut worst = vec![0.0f32; reference.len()];
-    for i in 0..range.count {
-        let exposure = range.at(i);
-        let error = super::stats::flip_error(
-            &exposed(width, height, reference, exposure),
-            &exposed(width, height, test, exposure),
-        );
-        worst.iter_mut().zip(error).for_each(|(w, e)| *w = w.max(e));
-    }
-    (worst, range)
+    let prepared = HdrFlipReference::new(reference, width, height);
+    (prepared.error(test), prepared.range)
 }
 
 #[cfg(test)]

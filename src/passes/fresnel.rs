@@ -12,9 +12,9 @@ use crate::gpu::commands::{image_barrier, submit_once, Label, Use};
 use crate::gpu::descriptors::{self, Resource};
 use crate::gpu::{pipeline, Gpu, Image, ImageDesc};
 
-/// Entries of the table across; `water.frag` has the same constant.
+/// Entries of the table across; `shaders-glsl/lib/fresnel_table.glsl` has the same constant.
 pub const FRESNEL_TABLE_SIZE: u32 = 256;
-/// Rows of the table, from sigma 0 to `FRESNEL_MAX_SIGMA`; `water.frag`
+/// Rows of the table, from sigma 0 to `FRESNEL_MAX_SIGMA`; `lib/fresnel_table.glsl`
 /// has the same constants.
 pub const FRESNEL_SLOPE_ROWS: u32 = 32;
 /// The slopes' standard deviation of the last row: the table's reach.

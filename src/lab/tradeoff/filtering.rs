@@ -176,7 +176,7 @@ pub(super) fn measure_every(
     for &waves in filters {
         let (picture, radiance, state) = render(gpu, renderer, &base.frame, waves)?;
         let [picture_hdr, glint_hdr]: [PictureError; 2] =
-            PictureError::of_radiance_each(&base.reference_radiance, &radiance, width, &[&base.pixels, &glint_pixels])
+            PictureError::of_radiance_each(&base.reference_hdr, &radiance, width, &[&base.pixels, &glint_pixels])
                 .try_into()
                 .expect("two sets");
         let mut glint_luminance = [0.0; 2];

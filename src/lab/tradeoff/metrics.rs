@@ -152,27 +152,15 @@ impl PictureError {
         PictureError::of_error_map(&stats::flip_error(reference, picture), reference.width(), sets)
     }
 
-    /// HDR-FLIP of `radiance` against the reference's (`width` wide) over
-    /// `pixels`.
-    pub(super) fn of_radiance(
-        reference: &[glam::Vec3],
-        radiance: &[glam::Vec3],
-        width: u32,
-        pixels: &[(u32, u32)],
-    ) -> PictureError {
-        PictureError::of_radiance_each(reference, radiance, width, &[pixels]).pop().expect("one set")
-    }
-
-    /// The same over each set of pixels, from one HDR-FLIP of the picture.
+    /// HDR-FLIP of `radiance` against the reference over each set of
+    /// pixels, from one HDR-FLIP of the picture.
     pub(super) fn of_radiance_each(
-        reference: &[glam::Vec3],
+        reference: &crate::lab::hdr_flip::HdrFlipReference,
         radiance: &[glam::Vec3],
         width: u32,
         sets: &[&[(u32, u32)]],
     ) -> Vec<PictureError> {
-        let height = reference.len() as u32 / width.max(1);
-        let (error, _) = crate::lab::hdr_flip::hdr_flip_error(reference, radiance, width, height);
-        PictureError::of_error_map(&error, width, sets)
+        PictureError::of_error_map(&reference.error(radiance), width, sets)
     }
 
     /// An error map (`width` wide, row by row) over each set of pixels.

@@ -419,7 +419,7 @@ pub fn run(
         global_distance: global_distance as f64,
         timing_frames: options.frames,
         reference_rays: options.reference_rays,
-        picture: format!("{} at {:+} stops", scene.picture.tone_mapping.name(), scene.picture.exposure),
+        picture: scene.picture.to_string(),
         flicker_frames: options.flicker_frames,
         flicker_step_s: FLICKER_STEP_S as f64,
         reference_flicker_levels: reference_flicker[0].change(),
@@ -534,7 +534,8 @@ fn measure(
     for (name, method, k) in entries.iter().cloned() {
         let (analysis, picture, radiance) = render_variant(renderer, &base.frame, method, k)?;
         let pictures = [&base.reference, &base.centre].map(|r| PictureError::of(r, &picture, pixels));
-        let picture_hdr = PictureError::of_radiance(&base.reference_radiance, &radiance, width, pixels);
+        let picture_hdr =
+            PictureError::of_radiance_each(&base.reference_hdr, &radiance, width, &[pixels]).pop().expect("one set");
         if options.flicker_frames > 0 {
             states.push(flicker::method_state(&picture, &analysis, views.sky_distance));
         }

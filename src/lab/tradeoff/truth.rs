@@ -164,10 +164,11 @@ pub(super) struct TracedFrame {
     /// The supersampled reference, its reflection alone, and the
     /// reference of a ray per pixel centre.
     pub(super) reference: image::RgbImage,
-    /// The supersampled reference's radiance, for HDR-FLIP, and its sun
-    /// glint alone.
+    /// The supersampled reference's radiance and its sun glint alone, and
+    /// the reference made ready for HDR-FLIP (once for every method).
     pub(super) reference_radiance: Vec<glam::Vec3>,
     pub(super) reference_glint: Vec<glam::Vec3>,
+    pub(super) reference_hdr: crate::lab::hdr_flip::HdrFlipReference,
     pub(super) reflection_traced: image::RgbImage,
     pub(super) centre: image::RgbImage,
 }
@@ -214,6 +215,7 @@ impl TracedFrame {
             reference: image::RgbImage::new(1, 1),
             reference_radiance: Vec::new(),
             reference_glint: Vec::new(),
+            reference_hdr: Default::default(),
             reflection_traced: image::RgbImage::new(1, 1),
             centre: image::RgbImage::new(1, 1),
         };
@@ -229,6 +231,7 @@ impl TracedFrame {
         traced.truths = truths;
         traced.reference = supersampled.image();
         traced.reflection_traced = supersampled.reflection_image();
+        traced.reference_hdr = crate::lab::hdr_flip::HdrFlipReference::new(&supersampled.colour, width, height);
         traced.reference_radiance = supersampled.colour;
         traced.reference_glint = supersampled.glint;
         traced.centre = centre;
