@@ -1,8 +1,8 @@
 //! A soak: one renderer, many frames of a camera that moves and a boat
 //! that moves with it, two frames in flight. Memory is sampled every tenth
-//! of the run after a tenth of warm-up: the resident set never grows more
-//! than 2 % past its first sample, and the gpu layer holds the same
-//! objects throughout. CI runs 300 frames with validation on.
+//! of the run after a tenth of warm-up: Rust's heap, counted exactly, and
+//! the gpu layer's objects stay as they were, and the resident set does not
+//! grow past 4 % (`assert_flat`). CI runs 300 frames with validation on.
 //!
 //! The long run is `WATERLINE_SOAK_FRAMES=10000 WATERLINE_SOAK_VALIDATE=0`:
 //! over that many frames the validation layer's own bookkeeping grows the
@@ -19,6 +19,68 @@ use waterline::Method;
 /// The soaks measure the whole process's resident set: they run one at a time.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
+/// The bytes Rust holds on the heap, counted exactly: every allocation of
+/// this test binary, the renderer's included, goes through `Counting`.
+static HEAP_BYTES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+struct Counting;
+
+// SAFETY: each call goes to the system allocator unchanged; the counter
+// only adds and subtracts the sizes it is given.
+unsafe impl std::alloc::GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        let p = unsafe { std::alloc::System.alloc(layout) };
+        if !p.is_null() {
+            HEAP_BYTES.fetch_add(layout.size(), std::sync::atomic::Ordering::Relaxed);
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        unsafe { std::alloc::System.dealloc(ptr, layout) };
+        HEAP_BYTES.fetch_sub(layout.size(), std::sync::atomic::Ordering::Relaxed);
+    }
+    unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
+        let p = unsafe { std::alloc::System.alloc_zeroed(layout) };
+        if !p.is_null() {
+            HEAP_BYTES.fetch_add(layout.size(), std::sync::atomic::Ordering::Relaxed);
+        }
+        p
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
+        let p = unsafe { std::alloc::System.realloc(ptr, layout, new_size) };
+        if !p.is_null() {
+            HEAP_BYTES.fetch_sub(layout.size(), std::sync::atomic::Ordering::Relaxed);
+            HEAP_BYTES.fetch_add(new_size, std::sync::atomic::Ordering::Relaxed);
+        }
+        p
+    }
+}
+
+#[global_allocator]
+static COUNTING: Counting = Counting;
+
+unsafe extern "C" {
+    /// glibc's: gives the heap's free pages back to the system.
+    fn malloc_trim(pad: usize) -> i32;
+}
+
+/// One sample: `(frame, resident bytes, Rust heap bytes, gpu objects, gpu
+/// allocations)`. The C heap's free pages are given back first, so that
+/// the resident set counts what is held, not what glibc keeps for later.
+fn sample(frame: usize, gpu: &waterline::gpu::Gpu) -> Sample {
+    // SAFETY: malloc_trim only releases free memory; nothing points into it.
+    unsafe { malloc_trim(0) };
+    (
+        frame,
+        resident_bytes(),
+        HEAP_BYTES.load(std::sync::atomic::Ordering::Relaxed),
+        gpu.live_objects(),
+        gpu.live_allocations(),
+    )
+}
+
+type Sample = (usize, u64, usize, usize, usize);
+
 /// The resident set of this process, bytes (Linux).
 fn resident_bytes() -> u64 {
     let statm = std::fs::read_to_string("/proc/self/statm").expect("read /proc/self/statm");
@@ -26,33 +88,47 @@ fn resident_bytes() -> u64 {
     pages * 4096
 }
 
-/// Prints the samples `(frame, resident bytes, gpu objects, gpu
-/// allocations)` and checks them flat: the median of the second half of
-/// the samples no more than 2 % above the first sample after the warm-up
-/// (a leak grows it; falling is fine: the allocator gives memory back), no
-/// single sample more than 5 % above it, and the same objects and
-/// allocations at every sample. A single sample may stand above the trend
-/// and fall back: one clean-clone CI run of the animation soak went from
-/// 117.5 MiB to 120.6 MiB at frame 270 and back to 118.2 MiB at 300.
-fn assert_flat(samples: &[(usize, u64, usize, usize)]) {
-    for (i, rss, objects, allocations) in samples {
+/// What Rust's heap may gain over a run: 8 KiB. Along these paths it gains
+/// 160 bytes twice, at the same places along the path whatever the frame
+/// count (a list at its longest, not a leak); a leak of 34 bytes a frame
+/// (a file name's worth) passes this over the 240 sampled frames of CI's run.
+const HEAP_SLACK: usize = 8 * 1024;
+
+/// Prints the samples and checks them flat:
+/// - Rust's heap, counted exactly, no more than `HEAP_SLACK` above the first
+///   sample after the warm-up at any later sample;
+/// - the gpu layer's objects and allocations the same at every sample;
+/// - the resident set, which also counts the driver's and the validation
+///   layer's C heaps: the median of the second half of the samples no more
+///   than 4 % above the first sample (falling is fine), no single sample
+///   more than 8 % above it. It moves without a trend: before the C heap
+///   was trimmed at each sample, one clean-clone CI run of the animation
+///   soak rose 2.2 % over its second half, and a 1000-frame run here
+///   wandered within 2.6 % up and down. A leak in the driver of the size
+///   once found (llvmpipe, 0.3 MiB a frame) passes 4 % within 20 frames.
+fn assert_flat(samples: &[Sample]) {
+    for (i, rss, heap, objects, allocations) in samples {
         println!(
-            "frame {i}: resident {:.1} MiB, {objects} objects, {allocations} allocations",
+            "frame {i}: resident {:.2} MiB, Rust heap {heap} bytes, {objects} objects, {allocations} allocations",
             *rss as f64 / 1048576.0
         );
     }
+    let first_heap = samples[0].2;
+    for (i, _, heap, _, _) in samples {
+        assert!(*heap <= first_heap + HEAP_SLACK, "frame {i}: Rust's heap grew from {first_heap} to {heap} bytes");
+    }
+    assert!(samples.windows(2).all(|w| w[0].3 == w[1].3 && w[0].4 == w[1].4), "the gpu layer's objects changed");
     let first = samples[0].1 as f64;
-    for (i, rss, _, _) in samples {
-        assert!(*rss as f64 <= first * 1.05, "frame {i}: resident memory rose from {first} to {rss} bytes");
+    for (i, rss, _, _, _) in samples {
+        assert!(*rss as f64 <= first * 1.08, "frame {i}: resident memory rose from {first} to {rss} bytes");
     }
     let mut later: Vec<u64> = samples[samples.len() / 2..].iter().map(|s| s.1).collect();
     later.sort();
     let median = later[later.len() / 2] as f64;
     assert!(
-        median <= first * 1.02,
+        median <= first * 1.04,
         "resident memory grew from {first} to a median of {median} bytes over the run's second half"
     );
-    assert!(samples.windows(2).all(|w| w[0].2 == w[1].2 && w[0].3 == w[1].3), "the gpu layer's objects changed");
 }
 
 #[test]
@@ -80,7 +156,7 @@ fn memory_stays_flat_over_many_frames() {
         renderer.submit(&gpu, &frame).expect("frame submitted");
         if i >= step && i % step == 0 {
             renderer.finish(&gpu).expect("frames finished");
-            samples.push((i, resident_bytes(), gpu.live_objects(), gpu.live_allocations()));
+            samples.push(sample(i, &gpu));
         }
     }
     renderer.finish(&gpu).expect("frames finished");
@@ -122,7 +198,7 @@ fn the_animation_output_stays_flat_over_many_frames() {
     let mut staged = waterline::output::Staged::protecting(&scene.inputs());
     waterline::animation::render(&gpu, &scene, &options, &dir, &mut staged, &mut |done, _| {
         if done > step && done % step == 0 {
-            samples.push((done, resident_bytes(), gpu.live_objects(), gpu.live_allocations()));
+            samples.push(sample(done, &gpu));
         }
     })
     .expect("the animation renders");
