@@ -31,6 +31,10 @@ pub struct Lookup {
     pub analyse_refraction: bool,
     /// How the wave normals are filtered over each pixel's footprint.
     pub waves: WaveFilter,
+    /// Whether the sun glints on the water where the scene has a glint
+    /// (`water.wind_speed`); false draws the paper's water, the sun only a
+    /// disc in the reflected sky, as the trade-off does to time the glint.
+    pub glint: bool,
 }
 
 impl Lookup {
@@ -47,6 +51,7 @@ impl Lookup {
             refraction: Refraction::default(),
             analyse_refraction: false,
             waves: WaveFilter::default(),
+            glint: true,
         }
     }
 }
@@ -88,6 +93,11 @@ impl Frame {
 
     pub fn with_waves(mut self, waves: WaveFilter) -> Frame {
         self.lookup.waves = waves;
+        self
+    }
+
+    pub fn with_glint(mut self, glint: bool) -> Frame {
+        self.lookup.glint = glint;
         self
     }
 

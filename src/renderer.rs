@@ -118,7 +118,8 @@ pub struct FrameStats {
     /// GPU time from the frame's first timestamp to its last, milliseconds.
     pub gpu_ms: f64,
     /// Triangles drawn into the reflection map, the refraction map and the
-    /// main view (objects only; the water grid is `water_triangles`).
+    /// main view (objects only; the water grid's, each of its draws and
+    /// the sun's glint's among them, are `water_triangles`).
     pub reflection_triangles: u64,
     pub refraction_triangles: u64,
     pub main_triangles: u64,
@@ -341,7 +342,7 @@ impl Renderer {
                 self.geometry.triangles(inputs.draws(ScenePass::Reflection)),
                 self.geometry.triangles(inputs.draws(ScenePass::Refraction)),
                 self.geometry.triangles(inputs.draws(ScenePass::Main)),
-                if inputs.water_visible { self.geometry.water_triangles() * self.water_repeats as u64 } else { 0 },
+                self.water_triangles(&inputs, frame.lookup.shading),
             ],
         };
         self.slots[slot].commands.submit(gpu)?;
@@ -439,6 +440,16 @@ impl Renderer {
     /// The methods whose water pipelines have been made so far.
     pub fn prepared_methods(&self) -> Vec<Method> {
         self.water.prepared()
+    }
+
+    /// The water grid's triangles the main view draws for `inputs`: the
+    /// water pass's repeats, and the sun's glint's draw where there is one.
+    fn water_triangles(&self, inputs: &FrameInputs, shading: Shading) -> u64 {
+        if !inputs.water_visible {
+            return 0;
+        }
+        let glint = self.water.glint_pipeline(inputs, shading, false).is_some() as u64;
+        self.geometry.water_triangles() * (self.water_repeats as u64 + glint)
     }
 
     /// One frame, as section 4 of the paper lists it. Each step is recorded

@@ -1,8 +1,8 @@
 //! The sun's glint (`water.wind_speed`, `glint.frag`): the renderer's glint
 //! is the reference's, lights the water where the reference does and as
 //! much, is absent without wind, and is finite at every sun angle with
-//! every wave filter; the lobe itself is finite and non-negative over
-//! every direction and spread.
+//! every wave filter, and a frame may leave it out; the lobe itself is
+//! finite and non-negative over every direction and spread.
 
 mod common;
 
@@ -118,6 +118,34 @@ fn an_object_between_the_water_and_the_sun_hides_the_references_glint() {
     );
     assert_eq!(traced_glint, 0.0, "the reference's glint shows through the wall");
     assert!(water_means[0] > water_means[1], "the renderer's glint is gone without its shadow test");
+}
+
+/// A frame that asks for no glint (`Frame::with_glint(false)`, as the
+/// trade-off does to time the glint) draws the paper's water: the windless
+/// scene's picture, bit for bit, with every wave filter; and with the glint
+/// the picture differs, and its main view counts the glint's draw of the
+/// water grid.
+#[test]
+fn a_frame_without_the_glint_is_the_windless_scenes() {
+    let gpu = common::gpu();
+    let (glinting, calm) = (scene("glint off", 10.0, true), scene("windless", 10.0, false));
+    let mut with_wind = Renderer::new(&gpu, &glinting, RendererOptions::default()).expect("renderer builds");
+    let mut windless = Renderer::new(&gpu, &calm, RendererOptions::default()).expect("renderer builds");
+    for waves in WaveFilter::every() {
+        let frame = Frame::at(&glinting, Method::DBS, 0.7).with_waves(waves);
+        let off = with_wind.render(&gpu, &frame.clone().with_glint(false)).expect("frame renders");
+        let off_colour = with_wind.read_colour(&gpu).expect("colour").rgb();
+        let on = with_wind.render(&gpu, &frame).expect("frame renders");
+        let on_colour = with_wind.read_colour(&gpu).expect("colour").rgb();
+        let plain = windless.render(&gpu, &frame).expect("frame renders");
+        let plain_colour = windless.read_colour(&gpu).expect("colour").rgb();
+        assert!(off_colour == plain_colour, "{waves}: the frame without its glint is not the windless scene's");
+        assert!(on_colour != plain_colour, "{waves}: the glint changed nothing");
+        assert_eq!(off.water_triangles, plain.water_triangles, "{waves}: the water's triangles");
+        assert_eq!(on.water_triangles, 2 * plain.water_triangles, "{waves}: the glint's draw of the grid uncounted");
+    }
+    drop((with_wind, windless));
+    common::finish(&gpu);
 }
 
 /// With every wave filter, the sun from below the horizon to the zenith,

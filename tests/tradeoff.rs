@@ -280,6 +280,8 @@ fn tradeoff_measures_the_wave_filters() {
     }
     assert_eq!(json["wave_filters"]["mean"]["shader_model"].as_str(), Some("ps_2_0"));
     assert_ne!(json["wave_filters"]["lean"]["shader_model"].as_str(), Some("ps_2_0"));
+    // Harbor has no glint: nothing to time.
+    assert!(json["wave_filters"]["none"]["glint_water_ratio"].is_null(), "a glint's cost without a glint");
 }
 
 /// `--methods` measures the methods named, and DBS, which the costs are
@@ -473,7 +475,13 @@ fn tradeoff_measures_the_glint_in_hdr() {
         assert!(figure("glint_hdr_flip_mean") > 0.0 && figure("glint_hdr_flip_mean") < 1.0, "{waves}: glint HDR-FLIP");
         let energy = figure("glint_luminance_ratio");
         assert!((0.8..1.25).contains(&energy), "{waves}: the glint's light over the reference's {energy}");
+        // The glint's cost is reported (measured, so not asserted).
+        for key in ["glint_water_ratio", "glint_frame_ratio"] {
+            let median = json["wave_filters"][waves][key]["median"].as_f64().unwrap_or(f64::NAN);
+            assert!(median > 0.0 && median.is_finite(), "{waves}: {key} {median}");
+        }
     }
+    assert!(stdout.contains("water glint x off"), "the table has no column for the glint's cost");
 }
 
 fn run_scene(name: &str, scene: &str, args: &[&str]) -> (String, std::path::PathBuf) {

@@ -120,6 +120,8 @@ pub struct FrameInputs {
     /// The frame's wave filter (which water pipeline it draws with, and
     /// whether the reflection map's mip chain is made).
     pub waves: crate::method::WaveFilter,
+    /// Whether the sun glints: the scene has a glint and the frame asks for it.
+    pub glint: bool,
 }
 
 fn v4(v: glam::Vec3, w: f32) -> [f32; 4] {
@@ -148,6 +150,7 @@ impl FrameInputs {
         let wave_origin = (glam::DVec2::new(views.eye.x, views.eye.z) / water.tile).fract_gl();
         let (kx, kz) = views.typical_uv_scale();
         let k = frame.lookup.typical_k as f32;
+        let variance = water.unresolved_slope_variance().filter(|_| frame.lookup.glint);
         let mut moved_box = [[0.0; 4]; MOVED_BOXES];
         let mut moved_top = [0.0; MOVED_BOXES];
         let (moved, moved_count) = moved_boxes(scene, views, placements);
@@ -165,8 +168,8 @@ impl FrameInputs {
             wave_params: [(1.0 / water.tile) as f32, water.ior as f32, (1.0 / water.ior) as f32, grid_widen],
             // w: the glint's unresolved slope variance per axis, and whether
             // the scene has a glint (the reflected sky then has no disc).
-            sun_direction: v4(scene.sun.direction, water.unresolved_slope_variance().unwrap_or(0.0) as f32),
-            sun_colour: v4(scene.sun.colour, water.wind_speed.is_some() as u32 as f32),
+            sun_direction: v4(scene.sun.direction, variance.unwrap_or(0.0) as f32),
+            sun_colour: v4(scene.sun.colour, variance.is_some() as u32 as f32),
             ambient: v4(scene.sun.ambient, 0.0),
             sky_zenith: v4(scene.sky.zenith, 0.0),
             sky_horizon: v4(scene.sky.horizon, 0.0),
@@ -233,6 +236,7 @@ impl FrameInputs {
             refraction: frame.lookup.refraction,
             analyse_refraction: frame.lookup.analyse_refraction,
             waves: frame.lookup.waves,
+            glint: variance.is_some(),
         }
     }
 

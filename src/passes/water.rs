@@ -412,10 +412,17 @@ impl WaterPass {
         // analysis image), once: added again with each of the benchmark's
         // repeats, it would brighten the picture (a repeated water draw
         // replaces its colour).
-        let glint = self.glint_pipelines.get(&frame.waves).filter(|_| output == WaterOutput::Shade);
-        if let (Shading::Lookup(_), Some(glint)) = (shading, glint) {
-            shared::bind(gpu, cmd, **glint);
+        if let Some(glint) = self.glint_pipeline(frame, shading, analysis) {
+            shared::bind(gpu, cmd, glint);
             geometry.draw_water(gpu, cmd);
         }
+    }
+
+    /// The pipeline of the sun's glint that `record` draws `frame` with
+    /// (made beforehand by `prepare`), if it draws one.
+    pub fn glint_pipeline(&self, frame: &FrameInputs, shading: Shading, analysis: bool) -> Option<vk::Pipeline> {
+        let shaded = matches!(shading, Shading::Lookup(_)) && !analysis;
+        let pipeline = self.glint_pipelines.get(&frame.waves).filter(|_| shaded && frame.glint && frame.water_visible);
+        pipeline.map(|p| p.raw())
     }
 }

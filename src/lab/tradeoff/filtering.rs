@@ -91,6 +91,12 @@ pub struct FilterFigures {
     /// round: the filters also make the slope moments' mip chain, and
     /// `lean` and `lean-aniso` the reflection map's.
     pub frame_ratio_to_none: crate::lab::stats::Ratio,
+    /// Where the scene has a sun glint: the water pass's time with the
+    /// glint over its time without (the paper's water, the sun a disc in
+    /// the reflected sky), and the whole frame's, with this filter, paired
+    /// by round; None without a glint.
+    pub glint_water_ratio: Option<crate::lab::stats::Ratio>,
+    pub glint_frame_ratio: Option<crate::lab::stats::Ratio>,
     /// Whether its water shader (with DBS) fits the ps_2_0 budget.
     pub shader_model: String,
 }
@@ -241,9 +247,10 @@ pub(super) fn figures(
     if options.wave_filters.is_empty() {
         return Ok(figures);
     }
-    let ratios = timing(gpu, renderer, &measured[0].frame, &options.wave_filters, options.frames)?;
+    let glint = renderer.scene().water.wind_speed.is_some();
+    let ratios = timing(gpu, renderer, &measured[0].frame, &options.wave_filters, options.frames, glint)?;
     let budgets = crate::shader_analysis::sm2::water_variants()?;
-    for (n, (&w, (water, frame))) in options.wave_filters.iter().zip(ratios).enumerate() {
+    for (n, (&w, Timing { water, frame, glint })) in options.wave_filters.iter().zip(ratios).enumerate() {
         let mut pooled = FilterTally::default();
         for m in measured.iter_mut() {
             pooled.add(std::mem::take(&mut m.filters[n].1));
@@ -268,6 +275,8 @@ pub(super) fn figures(
                 flicker_ratio: pooled.flicker.change() / reference_flicker.change(),
                 water_ratio_to_none: water,
                 frame_ratio_to_none: frame,
+                glint_water_ratio: glint.as_ref().map(|g| g.0.clone()),
+                glint_frame_ratio: glint.map(|g| g.1),
                 shader_model: verdict.unwrap_or_else(|| "unknown".into()),
             },
         );
@@ -275,20 +284,40 @@ pub(super) fn figures(
     Ok(figures)
 }
 
+/// One filter's costs, paired by round: its water pass and whole frame
+/// over the unfiltered one's, and with the glint over without it.
+struct Timing {
+    water: crate::lab::stats::Ratio,
+    frame: crate::lab::stats::Ratio,
+    glint: Option<(crate::lab::stats::Ratio, crate::lab::stats::Ratio)>,
+}
+
 /// Each filter's water pass and whole frame against the unfiltered one's,
-/// `frames` rounds of every filter at `frame` (after one discarded round):
-/// the per-round ratios' median and 95 % interval.
+/// and where `glint`, with the glint against without it: `frames` rounds
+/// of every variant at `frame` (after one discarded round).
 fn timing(
     gpu: &Gpu,
     renderer: &mut Renderer,
     frame: &Frame,
     filters: &[WaveFilter],
     frames: usize,
-) -> Result<Vec<(crate::lab::stats::Ratio, crate::lab::stats::Ratio)>> {
+    glint: bool,
+) -> Result<Vec<Timing>> {
     let mut every = vec![WaveFilter::NONE];
     every.extend(filters.iter().copied().filter(|w| *w != WaveFilter::NONE));
     let frame = frame.clone().with_shading(crate::method::Shading::Lookup(Method::DBS));
-    let variants: Vec<Frame> = every.iter().map(|&w| frame.clone().with_waves(w)).collect();
-    let ratios = super::timing::against_first(gpu, renderer, &variants, frames)?;
-    Ok(filters.iter().map(|w| ratios[every.iter().position(|e| e == w).expect("measured")].clone()).collect())
+    let mut variants: Vec<Frame> = every.iter().map(|&w| frame.clone().with_waves(w)).collect();
+    if glint {
+        variants.extend(every.iter().map(|&w| frame.clone().with_waves(w).with_glint(false)));
+    }
+    let times = super::timing::rounds_of(gpu, renderer, &variants, frames)?;
+    Ok(filters
+        .iter()
+        .map(|w| {
+            let n = every.iter().position(|e| e == w).expect("measured");
+            let (water, frame) = super::timing::paired(&times[n], &times[0]);
+            let glint = glint.then(|| super::timing::paired(&times[n], &times[every.len() + n]));
+            Timing { water, frame, glint }
+        })
+        .collect())
 }

@@ -160,12 +160,12 @@ impl TradeoffReport {
         }
         if !self.wave_filters.is_empty() {
             s += &format!(
-                "\nthe wave filters, with DBS, against the reference over the full-resolution normals: the picture's FLIP over the water, over the far water (footprints of {} normal-map texels or more) and the rest, the far water's luminance over the reference's, HDR-FLIP over the water; where the sun glints (the reference's glint at least {}% of its radiance: glint share of the water), HDR-FLIP there and the radiance's luminance over the reference's; the flicker over the reference's\n",
+                "\nthe wave filters, with DBS, against the reference over the full-resolution normals: the picture's FLIP over the water, over the far water (footprints of {} normal-map texels or more) and the rest, the far water's luminance over the reference's, HDR-FLIP over the water; where the sun glints (the reference's glint at least {}% of its radiance: glint share of the water), HDR-FLIP there and the radiance's luminance over the reference's; the flicker over the reference's; the water pass's time over the unfiltered one's, the frame's, and the water pass's with the glint over without it (paired by round)\n",
                 super::FAR_TEXELS,
                 100.0 * super::filtering::GLINT_SHARE
             );
             s += &format!(
-                "{:<10} {:>13} {:>12} {:>9} {:>9} {:>10} {:>11} {:>9} {:>12} {:>14} {:>13} {:>8} {:>22} {:>22} {:>8}\n",
+                "{:<10} {:>13} {:>12} {:>9} {:>9} {:>10} {:>11} {:>9} {:>12} {:>14} {:>13} {:>8} {:>22} {:>22} {:>22} {:>8}\n",
                 "waves",
                 "picture FLIP",
                 "picture p95",
@@ -180,13 +180,14 @@ impl TradeoffReport {
                 "flicker",
                 "water x none",
                 "frame x none",
+                "water glint x off",
                 "model"
             );
             let interval =
                 |r: &crate::lab::stats::Ratio| format!("{:.3} [{:.3}, {:.3}]", r.median, r.ci95_low, r.ci95_high);
             for (name, w) in &self.wave_filters {
                 s += &format!(
-                    "{:<10} {:>13.4} {:>12.3} {:>9.4} {:>9.4} {:>10} {:>11.3} {:>9.4} {:>12} {:>14.4} {:>13.3} {:>8.3} {:>22} {:>22} {:>8}\n",
+                    "{:<10} {:>13.4} {:>12.3} {:>9.4} {:>9.4} {:>10} {:>11.3} {:>9.4} {:>12} {:>14.4} {:>13.3} {:>8.3} {:>22} {:>22} {:>22} {:>8}\n",
                     name,
                     w.picture_flip_mean,
                     w.picture_flip_p95,
@@ -201,6 +202,7 @@ impl TradeoffReport {
                     w.flicker_ratio,
                     interval(&w.water_ratio_to_none),
                     interval(&w.frame_ratio_to_none),
+                    w.glint_water_ratio.as_ref().map_or("-".to_string(), interval),
                     w.shader_model
                 );
             }

@@ -18,6 +18,13 @@ pub(super) fn against_first(
     frames: &[Frame],
     rounds: usize,
 ) -> Result<Vec<(Ratio, Ratio)>> {
+    let times = rounds_of(gpu, renderer, frames, rounds)?;
+    Ok(times.iter().map(|variant| paired(variant, &times[0])).collect())
+}
+
+/// Each frame's `(water pass, whole frame)` GPU times, milliseconds, over
+/// `rounds` rounds of every one in turn after one discarded round.
+pub(super) fn rounds_of(gpu: &Gpu, renderer: &mut Renderer, frames: &[Frame], rounds: usize) -> Result<Vec<Times>> {
     let water_pass = crate::renderer::PASS_NAMES.iter().position(|p| *p == "water").expect("a water pass");
     let mut times = vec![Vec::new(); frames.len()];
     for round in 0..=rounds.max(1) {
@@ -28,14 +35,17 @@ pub(super) fn against_first(
             }
         }
     }
-    Ok(times
-        .iter()
-        .map(|variant| {
-            let paired = |f: fn(&(f64, f64)) -> f64| {
-                let ratios: Vec<f64> = variant.iter().zip(&times[0]).map(|(a, b)| f(a) / f(b)).collect();
-                paired_ratio(&ratios)
-            };
-            (paired(|t| t.0), paired(|t| t.1))
-        })
-        .collect())
+    Ok(times)
+}
+
+/// One frame's `(water pass, whole frame)` times, round by round.
+pub(super) type Times = Vec<(f64, f64)>;
+
+/// `variant`'s water pass and whole frame over `base`'s, paired by round.
+pub(super) fn paired(variant: &Times, base: &Times) -> (Ratio, Ratio) {
+    let ratio = |f: fn(&(f64, f64)) -> f64| {
+        let ratios: Vec<f64> = variant.iter().zip(base).map(|(a, b)| f(a) / f(b)).collect();
+        paired_ratio(&ratios)
+    };
+    (ratio(|t| t.0), ratio(|t| t.1))
 }
