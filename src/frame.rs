@@ -33,7 +33,8 @@ pub struct Lookup {
     pub waves: WaveFilter,
     /// Whether the sun glints on the water where the scene has a glint
     /// (`water.wind_speed`); false draws the paper's water, the sun only a
-    /// disc in the reflected sky, as the trade-off does to time the glint.
+    /// disc in the reflected sky, as the trade-off does to time the glint
+    /// (the reference traces the scene's glint regardless).
     pub glint: bool,
 }
 

@@ -445,11 +445,7 @@ impl Renderer {
     /// The water grid's triangles the main view draws for `inputs`: the
     /// water pass's repeats, and the sun's glint's draw where there is one.
     fn water_triangles(&self, inputs: &FrameInputs, shading: Shading) -> u64 {
-        if !inputs.water_visible {
-            return 0;
-        }
-        let glint = self.water.glint_pipeline(inputs, shading, false).is_some() as u64;
-        self.geometry.water_triangles() * (self.water_repeats as u64 + glint)
+        self.geometry.water_triangles() * self.water.main_view_draws(inputs, shading, self.water_repeats) as u64
     }
 
     /// One frame, as section 4 of the paper lists it. Each step is recorded

@@ -19,8 +19,9 @@ use waterline::Method;
 /// The soaks measure the whole process's resident set: they run one at a time.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-/// The bytes Rust holds on the heap, counted exactly: every allocation of
-/// this test binary, the renderer's included, goes through `Counting`.
+/// The bytes Rust holds on the heap, counted exactly: every Rust allocation
+/// of this test binary, the renderer's included, goes through `Counting`
+/// (the driver's and the validation layer's C allocations do not).
 static HEAP_BYTES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
 struct Counting;
@@ -49,8 +50,8 @@ unsafe impl std::alloc::GlobalAlloc for Counting {
     unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
         let p = unsafe { std::alloc::System.realloc(ptr, layout, new_size) };
         if !p.is_null() {
-            HEAP_BYTES.fetch_sub(layout.size(), std::sync::atomic::Ordering::Relaxed);
             HEAP_BYTES.fetch_add(new_size, std::sync::atomic::Ordering::Relaxed);
+            HEAP_BYTES.fetch_sub(layout.size(), std::sync::atomic::Ordering::Relaxed);
         }
         p
     }
@@ -59,6 +60,7 @@ unsafe impl std::alloc::GlobalAlloc for Counting {
 #[global_allocator]
 static COUNTING: Counting = Counting;
 
+#[cfg(target_env = "gnu")]
 unsafe extern "C" {
     /// glibc's: gives the heap's free pages back to the system.
     fn malloc_trim(pad: usize) -> i32;
@@ -69,7 +71,10 @@ unsafe extern "C" {
 /// the resident set counts what is held, not what glibc keeps for later.
 fn sample(frame: usize, gpu: &waterline::gpu::Gpu) -> Sample {
     // SAFETY: malloc_trim only releases free memory; nothing points into it.
-    unsafe { malloc_trim(0) };
+    #[cfg(target_env = "gnu")]
+    unsafe {
+        malloc_trim(0)
+    };
     (
         frame,
         resident_bytes(),
@@ -88,11 +93,11 @@ fn resident_bytes() -> u64 {
     pages * 4096
 }
 
-/// What Rust's heap may gain over a run: 8 KiB. Along these paths it gains
-/// 160 bytes twice, at the same places along the path whatever the frame
-/// count (a list at its longest, not a leak); a leak of 34 bytes a frame
-/// (a file name's worth) passes this over the 240 sampled frames of CI's run.
-const HEAP_SLACK: usize = 8 * 1024;
+/// What Rust's heap may gain over a run: 2 KiB. Along these paths it holds
+/// to the byte (the samples' own list is made beforehand); the slack is for
+/// the test harness's messages on its own thread. A leak of 9 bytes a
+/// frame fails it over the 240 sampled frames of CI's run.
+const HEAP_SLACK: usize = 2 * 1024;
 
 /// Prints the samples and checks them flat:
 /// - Rust's heap, counted exactly, no more than `HEAP_SLACK` above the first
@@ -144,7 +149,8 @@ fn memory_stays_flat_over_many_frames() {
     let mut renderer = Renderer::new(&gpu, &scene, RendererOptions::default()).expect("renderer");
     let methods = [Method::DBS, Method::MARCH, Method::TYPICAL];
     let step = (frames / 10).max(1);
-    let mut samples = Vec::new();
+    // Room for every sample beforehand: their growth would count as Rust's.
+    let mut samples = Vec::with_capacity(frames / step + 2);
     for i in 0..frames {
         let t = i as f64 / frames as f64;
         let mut frame = Frame::at(&scene, methods[i % methods.len()], i as f32 / 60.0);
@@ -167,9 +173,8 @@ fn memory_stays_flat_over_many_frames() {
 }
 
 /// The animation output over marina's path, frame PNGs and the animated PNG
-/// streamed to disk: the resident set stays within 2 % of its first sample
-/// after a tenth of the run, and the gpu layer holds the same objects at
-/// every sample. `WATERLINE_SOAK_FRAMES` sets the length here too.
+/// streamed to disk, sampled after a tenth of the run: flat as
+/// `assert_flat` has it. `WATERLINE_SOAK_FRAMES` sets the length here too.
 #[test]
 fn the_animation_output_stays_flat_over_many_frames() {
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
@@ -194,7 +199,8 @@ fn the_animation_output_stays_flat_over_many_frames() {
     };
     // Every tenth of the run, and at least every 500 frames.
     let step = (frames / 10).clamp(1, 500);
-    let mut samples = Vec::new();
+    // Room for every sample beforehand: their growth would count as Rust's.
+    let mut samples = Vec::with_capacity(frames / step + 2);
     let mut staged = waterline::output::Staged::protecting(&scene.inputs());
     waterline::animation::render(&gpu, &scene, &options, &dir, &mut staged, &mut |done, _| {
         if done > step && done % step == 0 {

@@ -12,7 +12,7 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 water_grid;     // xy: screen y (NDC) of the projected grid's first and last rows, zw: wave-map coordinate under the eye
     vec4 wave_params;    // x: 1 / tile size, y: ior, z: 1 / ior, w: how far the grid reaches past the screen's sides (NDC x past 1)
     vec4 sun_direction;  // xyz: towards the sun, w: the glint's unresolved slope variance per axis
-    vec4 sun_colour;     // rgb: the sun's colour, w: 1 when the scene has a glint (glint.frag)
+    vec4 sun_colour;     // rgb: the sun's colour, w: 1 when the frame draws the glint (glint.frag)
     vec4 ambient;
     vec4 sky_zenith;
     vec4 sky_horizon;

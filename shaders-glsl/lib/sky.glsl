@@ -1,7 +1,7 @@
 // The sky: a gradient from horizon to zenith and the sun's disc, radiance
 // along a world-space direction (needs lib/frame.glsl). `disc` weighs the
 // disc: 1 where the sky is seen, and where it is reflected 1 -
-// frame.sun_colour.w, which is 1 when the scene has a glint (the glint
+// frame.sun_colour.w, which is 1 when the frame draws the glint (the glint
 // pass reflects the sun instead, over the slopes' lobe).
 vec3 sky_radiance(vec3 dir, float disc) {
     vec3 d = normalize(dir);

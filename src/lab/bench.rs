@@ -77,6 +77,9 @@ pub struct Triangles {
     pub reflection: u64,
     pub refraction: u64,
     pub objects: u64,
+    /// The water grid's in the main view, every draw of it: the repeats,
+    /// and the sun's glint's where the scene has one. A lookup method's
+    /// frame (the floor draws no glint).
     pub water: u64,
 }
 
@@ -254,7 +257,11 @@ pub fn run(gpu: &Gpu, scene: &Scene, options: &BenchOptions) -> Result<BenchRun>
             reflection: last.reflection_triangles,
             refraction: last.refraction_triangles,
             objects: last.main_triangles,
-            water: last.water_triangles,
+            water: records
+                .iter()
+                .rev()
+                .find(|r| matches!(r.shading, Shading::Lookup(_)))
+                .map_or(last.water_triangles, |r| r.stats.water_triangles),
         },
         methods,
         paper_table_1: PAPER_TABLE_1

@@ -143,6 +143,9 @@ pub fn sky_radiance(scene: &Scene, dir: Vec3) -> Vec3 {
 
 /// The sky's radiance along a reflected ray: without the sun's disc when
 /// the scene has a glint, which reflects the sun instead (`sun_glint`).
+/// The reference traces the scene's glint whatever a frame's
+/// `Lookup::glint`: the truth of a frame without its glint is the windless
+/// scene's reference.
 pub fn reflected_sky_radiance(scene: &Scene, dir: Vec3) -> Vec3 {
     sky_radiance_with_disc(scene, dir, if scene.water.wind_speed.is_some() { 0.0 } else { 1.0 })
 }

@@ -42,7 +42,7 @@ pub struct FrameUniforms {
     /// xyz: towards the sun; w: the sun glint's unresolved slope variance
     /// per axis (0 without a glint).
     pub sun_direction: [f32; 4],
-    /// rgb: the sun's colour; w: 1 when the scene has a glint.
+    /// rgb: the sun's colour; w: 1 when the frame draws the glint.
     pub sun_colour: [f32; 4],
     pub ambient: [f32; 4],
     pub sky_zenith: [f32; 4],
@@ -167,7 +167,7 @@ impl FrameInputs {
             water_grid: [first_row, last_row, wave_origin.x as f32, wave_origin.y as f32],
             wave_params: [(1.0 / water.tile) as f32, water.ior as f32, (1.0 / water.ior) as f32, grid_widen],
             // w: the glint's unresolved slope variance per axis, and whether
-            // the scene has a glint (the reflected sky then has no disc).
+            // the frame draws the glint (the reflected sky then has no disc).
             sun_direction: v4(scene.sun.direction, variance.unwrap_or(0.0) as f32),
             sun_colour: v4(scene.sun.colour, variance.is_some() as u32 as f32),
             ambient: v4(scene.sun.ambient, 0.0),

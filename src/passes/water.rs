@@ -420,9 +420,19 @@ impl WaterPass {
 
     /// The pipeline of the sun's glint that `record` draws `frame` with
     /// (made beforehand by `prepare`), if it draws one.
-    pub fn glint_pipeline(&self, frame: &FrameInputs, shading: Shading, analysis: bool) -> Option<vk::Pipeline> {
+    fn glint_pipeline(&self, frame: &FrameInputs, shading: Shading, analysis: bool) -> Option<vk::Pipeline> {
         let shaded = matches!(shading, Shading::Lookup(_)) && !analysis;
         let pipeline = self.glint_pipelines.get(&frame.waves).filter(|_| shaded && frame.glint && frame.water_visible);
         pipeline.map(|p| p.raw())
+    }
+
+    /// How many times `record` draws the water grid into the main view for
+    /// `frame`: `repeats` times where it shows water, and once more for the
+    /// sun's glint where the frame has one.
+    pub fn main_view_draws(&self, frame: &FrameInputs, shading: Shading, repeats: u32) -> u32 {
+        if !frame.water_visible {
+            return 0;
+        }
+        repeats + self.glint_pipeline(frame, shading, false).is_some() as u32
     }
 }

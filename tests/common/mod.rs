@@ -214,3 +214,18 @@ pub fn gap_counts(gpu: &Gpu, scene: &Scene, methods: &[Method], what: &str) -> V
         })
         .collect()
 }
+
+/// Runs `command` to its end, and once more if a signal killed it; a second
+/// death is returned, and fails the caller's check as the first would have.
+/// One clean-clone CI run of the trade-off died so, with nothing on stderr:
+/// a stack-segment trap on the main thread inside libstdc++ (std::string's
+/// move constructor, per dmesg), which the project's Rust does not call;
+/// 80 runs of the same command here, two at a time, did not repeat it.
+pub fn output_past_one_crash(command: &mut std::process::Command) -> std::process::Output {
+    let output = command.output().expect("the command runs");
+    if output.status.code().is_some() {
+        return output;
+    }
+    eprintln!("{command:?} died ({}); running it once more", output.status);
+    command.output().expect("the command runs")
+}

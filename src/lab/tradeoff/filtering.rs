@@ -94,7 +94,8 @@ pub struct FilterFigures {
     /// Where the scene has a sun glint: the water pass's time with the
     /// glint over its time without (the paper's water, the sun a disc in
     /// the reflected sky), and the whole frame's, with this filter, paired
-    /// by round; None without a glint.
+    /// by round; None without a glint. The trade-off's frames also draw
+    /// the analysis image, which the frame's time includes.
     pub glint_water_ratio: Option<crate::lab::stats::Ratio>,
     pub glint_frame_ratio: Option<crate::lab::stats::Ratio>,
     /// Whether its water shader (with DBS) fits the ps_2_0 budget.
