@@ -9,23 +9,49 @@ use waterline::frame::Frame;
 use waterline::renderer::{Renderer, RendererOptions};
 use waterline::Method;
 
-#[test]
-fn every_bundled_scene_renders_with_every_method() {
+/// One test per bundled scene, so that the test threads share them out.
+macro_rules! renders_with_every_method {
+    ($($test:ident: $name:literal),* $(,)?) => {
+        $(
+            #[test]
+            fn $test() {
+                renders_with_every_method($name);
+            }
+        )*
+        /// Every bundled scene has its test here.
+        #[test]
+        fn every_bundled_scene_is_rendered() {
+            let tested = [$($name),*];
+            let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+            for entry in std::fs::read_dir(&dir).expect("assets/scenes") {
+                let path = entry.expect("a directory entry").path();
+                if path.extension().is_some_and(|e| e == "toml") {
+                    let stem = path.file_stem().and_then(|s| s.to_str()).expect("a name");
+                    assert!(tested.contains(&stem), "{stem} is bundled but not rendered here");
+                }
+            }
+        }
+    };
+}
+
+renders_with_every_method! {
+    harbor_renders_with_every_method: "harbor",
+    pillars_renders_with_every_method: "pillars",
+    grazing_renders_with_every_method: "grazing",
+    marina_renders_with_every_method: "marina",
+    gltf_renders_with_every_method: "gltf",
+    quay_renders_with_every_method: "quay",
+    pier_renders_with_every_method: "pier",
+    shore_renders_with_every_method: "shore",
+    harbour_dense_renders_with_every_method: "harbour-dense",
+    harbor_swell_renders_with_every_method: "harbor-swell",
+    harbor_sunset_renders_with_every_method: "harbor-sunset",
+    marina_sunset_renders_with_every_method: "marina-sunset",
+}
+
+fn renders_with_every_method(name: &str) {
     let gpu = common::gpu();
-    for name in [
-        "harbor",
-        "pillars",
-        "grazing",
-        "marina",
-        "gltf",
-        "quay",
-        "pier",
-        "shore",
-        "harbour-dense",
-        "harbor-swell",
-        "harbor-sunset",
-        "marina-sunset",
-    ] {
+    {
         let scene = common::bundled(name);
         let mut renderer = Renderer::new(&gpu, &scene, RendererOptions { analysis: true, ..Default::default() })
             .expect("renderer builds");
