@@ -137,7 +137,18 @@ impl VariantBudget {
 }
 
 /// Every water fragment variant that build.rs compiles, in its order.
+/// Measured once a process: the modules are built in, and one trade-off
+/// asks for their budgets four times.
 pub fn water_variants() -> Result<Vec<VariantBudget>> {
+    static MEASURED: std::sync::OnceLock<Vec<VariantBudget>> = std::sync::OnceLock::new();
+    if let Some(measured) = MEASURED.get() {
+        return Ok(measured.clone());
+    }
+    let measured = measure_water_variants()?;
+    Ok(MEASURED.get_or_init(|| measured).clone())
+}
+
+fn measure_water_variants() -> Result<Vec<VariantBudget>> {
     SHADERS
         .iter()
         .filter(|(module, _)| is_water_fragment(module))
