@@ -83,7 +83,7 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Command::Bench { scene, methods, frames, warmup, water_repeats, path, size, out, maps, gpu } => {
-            let options = waterline::lab::bench::BenchOptions {
+            let options = waterline_lab::bench::BenchOptions {
                 methods,
                 frames,
                 warmup,
@@ -113,9 +113,9 @@ fn run(cli: Cli) -> Result<()> {
             maps,
             gpu,
         } => {
-            let mut options = waterline::lab::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
+            let mut options = waterline_lab::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
             options.viewpoints = viewpoints;
-            options.reference_rays = waterline::lab::reference::check_rays(reference_rays)?;
+            options.reference_rays = waterline_lab::reference::check_rays(reference_rays)?;
             options.flicker_frames = flicker;
             if !refractions.is_empty() {
                 options.refractions = refractions;

@@ -10,7 +10,7 @@ use super::{open_gpu, GpuArgs};
 
 pub fn bench(
     scene_path: &Path,
-    options: &waterline::lab::bench::BenchOptions,
+    options: &waterline_lab::bench::BenchOptions,
     size: Option<[u32; 2]>,
     out: &Path,
     gpu_args: &GpuArgs,
@@ -20,14 +20,14 @@ pub fn bench(
         scene.set_size(size)?;
     }
     let gpu = open_gpu(gpu_args)?;
-    let mut run = waterline::lab::bench::run(&gpu, &scene, options)?;
+    let mut run = waterline_lab::bench::run(&gpu, &scene, options)?;
     for record in &run.records {
         if !record.stats.gpu_ms.is_finite() || !record.stats.wall_ms.is_finite() {
             return Err(Error::NonFinite { what: "a frame time".into(), count: 1 });
         }
     }
     let mut staged = output::Staged::protecting(&scene.inputs());
-    waterline::lab::bench::write_outputs(&gpu, &mut run, out, &mut staged)?;
+    waterline_lab::bench::write_outputs(&gpu, &mut run, out, &mut staged)?;
     gpu.check_validation()?;
     staged.commit()?;
     print!("{}", run.report.table());

@@ -55,9 +55,7 @@ pub struct MapArgs {
 impl MapArgs {
     /// The scales, refused outside 1/64..4 (or NaN) with the option named.
     pub fn scales(&self) -> Result<MapScales> {
-        let scales = MapScales { reflection: self.reflection_scale, refraction: self.refraction_scale };
-        scales.check("--reflection-scale", "--refraction-scale")?;
-        Ok(scales)
+        MapScales::named(self.reflection_scale, self.refraction_scale, ["--reflection-scale", "--refraction-scale"])
     }
 }
 
@@ -210,7 +208,7 @@ pub enum Command {
         viewpoints: usize,
         /// Rays per pixel of the reference picture, the whole frame traced
         /// (a square number, 1 to 256).
-        #[arg(long, value_name = "N", default_value_t = waterline::lab::reference::DEFAULT_RAYS)]
+        #[arg(long, value_name = "N", default_value_t = waterline_lab::reference::DEFAULT_RAYS)]
         reference_rays: u32,
         /// Also measure the stability over time: after each viewpoint's frame,
         /// K more 1/30 s apart, each method's frame-to-frame change of the

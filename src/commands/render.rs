@@ -104,12 +104,7 @@ pub fn render(
     let (scene, time) = load_scene(scene_path, size, time)?;
     let gpu = open_gpu(gpu_args)?;
     // Only what this command uses is built: the water pipelines of its methods.
-    let options = RendererOptions {
-        methods: methods.clone(),
-        reflection_scale: scales.reflection,
-        refraction_scale: scales.refraction,
-        ..Default::default()
-    };
+    let options = RendererOptions { methods: methods.clone(), scales, ..Default::default() };
     let mut renderer = Renderer::new(&gpu, &scene, options)?;
     let mut pictures = Vec::new();
     let mut stats = None;

@@ -19,13 +19,13 @@ pub struct Sweeps {
 pub fn tradeoff(
     scene_path: &Path,
     out: &Path,
-    options: &waterline::lab::tradeoff::TradeoffOptions,
+    options: &waterline_lab::tradeoff::TradeoffOptions,
     sweeps: &Sweeps,
     size: Option<[u32; 2]>,
     gpu_args: &GpuArgs,
 ) -> Result<()> {
-    use waterline::lab::tradeoff::scales as joint;
-    use waterline::lab::tradeoff::sweep::{self, SweepKind};
+    use waterline_lab::tradeoff::scales as joint;
+    use waterline_lab::tradeoff::sweep::{self, SweepKind};
     let scales = &sweeps.scales;
     let given = [!scales.is_empty(), !sweeps.amplitudes.is_empty(), !sweeps.slopes.is_empty()];
     if given.iter().filter(|g| **g).count() > 1 {
@@ -34,8 +34,7 @@ pub fn tradeoff(
         ));
     }
     for &s in scales {
-        waterline::views::MapScales { reflection: s, refraction: options.scales.refraction }
-            .check("--scales", "--refraction-scale")?;
+        options.scales.with_reflection(s, "--scales")?;
     }
     for (kind, factors) in [(SweepKind::Amplitudes, &sweeps.amplitudes), (SweepKind::Slopes, &sweeps.slopes)] {
         if !factors.is_empty() {
@@ -70,13 +69,13 @@ pub fn tradeoff(
         let wrote = "scales.json, pareto-scales.svg, pareto-scales.png, scale-<s>/";
         return finish_sweep(&gpu, staged, &reports, &report.table(), out, wrote);
     }
-    let report = waterline::lab::tradeoff::run(&gpu, &scene, options, out, &mut staged)?;
-    waterline::lab::tradeoff::write_report(&report, out, &mut staged)?;
+    let report = waterline_lab::tradeoff::run(&gpu, &scene, options, out, &mut staged)?;
+    waterline_lab::tradeoff::write_report(&report, out, &mut staged)?;
     gpu.check_validation()?;
     staged.commit()?;
     print!("{}", report.table());
     println!("\nthe water variants against the ps_2_0 budget (32 texture, 64 arithmetic instructions, 4 dependent levels, no flow control):");
-    print!("{}", waterline::shader_analysis::sm2::report()?);
+    print!("{}", waterline_shader_analysis::sm2::report().map_err(|e| Error::Unsupported(e.to_string()))?);
     let images = if options.viewpoints > 1 {
         "viewpoint-NN/{heat-<method>.png, truth-reflection.png, reference.png}"
     } else {
@@ -91,7 +90,7 @@ pub fn tradeoff(
 fn finish_sweep(
     gpu: &waterline::gpu::Gpu,
     staged: output::Staged,
-    reports: &[waterline::lab::tradeoff::TradeoffReport],
+    reports: &[waterline_lab::tradeoff::TradeoffReport],
     table: &str,
     out: &Path,
     wrote: &str,

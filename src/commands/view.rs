@@ -19,7 +19,7 @@ pub fn view(
     script: Option<&Path>,
     gpu_args: &GpuArgs,
 ) -> Result<()> {
-    use waterline::view::{self, ViewOptions};
+    use waterline_view::ViewOptions;
     let compare_pair = match compare.as_slice() {
         [] => [Method::TYPICAL, if method == Method::TYPICAL { Method::DBS } else { method }],
         [a, b] => [*a, *b],
@@ -57,7 +57,7 @@ pub fn view(
         Some(path) => {
             let bytes = waterline::scene::read_bounded(path, "script", 1 << 20)?;
             let text = String::from_utf8(bytes).map_err(|_| Error::input(path, "the script is not UTF-8 text"))?;
-            view::parse_script(path, &text)?
+            waterline_view::parse_script(path, &text)?
         }
         None => Vec::new(),
     };
@@ -70,16 +70,16 @@ pub fn view(
         compare: compare_pair,
         comparing: !compare.is_empty(),
         present_mode: if mailbox {
-            waterline::gpu::swapchain::PresentMode::Mailbox
+            waterline_view::swapchain::PresentMode::Mailbox
         } else {
-            waterline::gpu::swapchain::PresentMode::Fifo
+            waterline_view::swapchain::PresentMode::Fifo
         },
         gpu: GpuOptions::from_env(gpu_args.validate, gpu_args.device.clone()),
         frames,
         screenshot_at,
         script,
     };
-    let report = view::run(scene, options, &mut |line| eprintln!("waterline: {}", one_line(line)))?;
+    let report = waterline_view::run(scene, options, &mut |line| eprintln!("waterline: {}", one_line(line)))?;
     let c = report.camera.position;
     eprintln!(
         "waterline: viewed {} frames on {}: median {:.2} ms GPU a frame, {:.2} ms from frame to frame ({:.1} fps); ended with {} at ({:.3}, {:.3}, {:.3})",
@@ -111,5 +111,5 @@ pub fn info(args: &GpuArgs) -> Result<()> {
     if let Ok(threads) = std::env::var("LP_NUM_THREADS") {
         println!("LP_NUM_THREADS:       {threads}");
     }
-    gpu.check_validation()
+    Ok(gpu.check_validation()?)
 }
