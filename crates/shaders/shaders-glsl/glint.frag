@@ -9,9 +9,9 @@
 // direction in the reflection map was tried and dropped: it reads at the
 // distance of what P reflects to the eye, not where the sun's ray meets
 // anything, so it missed the low sun's long shadows and hid the sun behind
-// walls it rose above (picture FLIP on harbor-sunset 0.1163 with it, 0.1265
-// without; on marina-sunset 0.2072 with it, 0.1103 without:
-// docs/measurements-2026-12-17.md).
+// walls it rose above: it helped harbor-sunset a little and made
+// marina-sunset much worse (docs/measurements-2026-12-17.md, "The decision
+// on shadows").
 // The slopes' lobe is the unresolved ripples' (frame.sun_direction.w, from
 // the scene's wind) around the mean slope the water shader reads: the
 // normal map's bilinear normal, or (WAVES_MEAN, WAVES_LEAN) the slope

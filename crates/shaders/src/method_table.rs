@@ -227,10 +227,11 @@ pub struct RefractionRow {
 
 pub const REFRACTION_TABLE: &[RefractionRow] = &[
     RefractionRow {
-        // The default, the first row: on harbor (1024x768, DBS) it took the
-        // picture's FLIP against the frame traced from 0.2337 with `bend`
-        // to 0.1200, for the same water-pass time, within ps_2_0 (DBP's
-        // shader with it takes all 64 of ps_2_0's arithmetic instructions).
+        // The default, the first row: on harbor it came closest to the frame
+        // traced of the lookups that fit ps_2_0, for `bend`'s water-pass
+        // time (docs/measurements-2026-12-16.md, "The refraction lookups
+        // against the truth"; DBP's shader with it takes all 64 of ps_2_0's
+        // arithmetic instructions).
         name: "snell",
         defines: &["REFRACTION_SNELL", "SNELL_REREADS=0"],
         fits_ps_2_0: true,
@@ -300,12 +301,11 @@ pub const WAVE_FILTER_TABLE: &[WaveFilterRow] = &[
             "mean and variance of the slopes (LEAN): the reflection blurred by the slope lobe, Fresnel averaged over it",
     },
     WaveFilterRow {
-        // On harbor (1024x768, DBS) the anisotropic read kept the distant
-        // posts' reflections, which lean's one level blurs away, but scored
-        // worse against the reference (picture FLIP 0.1101 against lean's
-        // 0.1081, the far water's 0.1871 against 0.1763, the flicker 1.149
-        // of the reference's against 0.956) for 2.5 to 2.6 times the
-        // unfiltered water pass on lavapipe (lean: 1.27 to 1.43).
+        // On harbor the anisotropic read kept the distant posts'
+        // reflections, which lean's one level blurs away, but scored worse
+        // than lean against the reference, and flickered more, for about
+        // twice lean's water pass on lavapipe (docs/measurements-2026-12-16.md,
+        // "Filtered waves"). It stays a choice, not the default.
         name: "lean-aniso",
         defines: &["WAVES_LEAN", "WAVES_ANISOTROPIC"],
         fits_ps_2_0: false,

@@ -566,8 +566,7 @@ impl Renderer {
         //    Lavapipe bins a render pass's draws and rasterizes them at its
         //    end, so a timestamp between two draws of one pass does not
         //    divide their costs: with the water in the objects' pass, the
-        //    objects' interval took 243 ms with typical's water and 58 ms
-        //    with the floor's (harbor, 1024x768).
+        //    objects' interval took the water's time too (docs/method.md).
         let sky = frame.uniforms.sky_horizon;
         let screen_space = is_screen_space(shading);
         let main_view = Label::begin(gpu, cmd, "main view");

@@ -148,6 +148,53 @@ float wl_secant_step(float t0, float g0, float t1, float g1, float sky) {
     return clamp(t, 0.0, sky);
 }
 
+// The search both distance-map marches make (as GPU Gems 3 chapter 17
+// searches distance maps), along a ray whose point is origin + t dir and
+// whose clip position is clip_origin + t clip_step: the root of
+// g(t) = the map's alpha at the ray's coordinate minus the point's own
+// distance beyond the plane (positive while the ray is in front of what
+// the map shows, negative behind it), by linear_steps geometric steps from
+// sky / 10^4 to sky for the first sign change, refine_steps bisections of
+// that bracket in log t (the steps are geometric; g jumps where the map
+// goes from sky to an object, where a secant step would barely move), and
+// a secant step. g_start is g at t = 0. Returns (t, 1) at a crossing and
+// (0, 0) without one (the ray passes a thin surface between two steps, or
+// misses everything). distance_map: NEAREST; linear_steps >= 1 and
+// refine_steps >= 0, constants; each step is one read.
+vec2 wl_distance_map_search(sampler2D distance_map, vec4 clip_origin, vec4 clip_step, vec3 origin, vec3 dir,
+                            float g_start, float water_height, float sky, int linear_steps, int refine_steps) {
+    // The last point before the first sign change (t0) and the first after it (t1).
+    float t0 = 0.0;
+    float g0 = g_start;
+    float t1 = sky;
+    float g1 = -1.0;
+    bool found = false;
+    float ratio = pow(1.0e4, 1.0 / float(linear_steps));
+    float t = sky * 1.0e-4;
+    for (int i = 0; i < linear_steps; ++i) {
+        float g = texture(distance_map, wl_clip_to_uv(clip_origin + t * clip_step)).a
+                  - wl_distance_beyond_plane(origin + t * dir, water_height);
+        bool crossing = !found && g < 0.0;
+        t1 = crossing ? t : t1;
+        g1 = crossing ? g : g1;
+        found = found || crossing;
+        t0 = found ? t0 : t;
+        g0 = found ? g0 : g;
+        t *= ratio;
+    }
+    for (int i = 0; i < refine_steps; ++i) {
+        float tm = t0 > 0.0 ? sqrt(t0 * t1) : 0.5 * t1;
+        float gm = texture(distance_map, wl_clip_to_uv(clip_origin + tm * clip_step)).a
+                   - wl_distance_beyond_plane(origin + tm * dir, water_height);
+        bool before = gm > 0.0;
+        t0 = before ? tm : t0;
+        g0 = before ? gm : g0;
+        t1 = before ? t1 : tm;
+        g1 = before ? g1 : gm;
+    }
+    return found ? vec2(wl_secant_step(t0, g0, t1, g1, sky), 1.0) : vec2(0.0);
+}
+
 // ---------------------------------------------------------------------------
 // The reflection lookups. Each returns a coordinate into the reflection map,
 // where the caller reads the reflected colour (filtered as it likes). The
@@ -245,52 +292,24 @@ float wl_secant_residual(sampler2D reflection_distance, vec3 surface_point, vec3
            - wl_distance_beyond_plane(wl_mirror_point(ray_point, water_height), water_height);
 }
 
-// The secant search (as GPU Gems 3 chapter 17 searches distance maps): the
-// root of g(t) along R', by linear_steps geometric steps from sky / 10^4 to
-// sky for the first sign change, refine_steps bisections of that bracket in
-// log t, and a secant step. Without a crossing DBS's d stands.
-// linear_steps >= 1 and refine_steps >= 0, constants; each step is one read
-// of reflection_distance (NEAREST). surface_point: P; water_height: the
-// plane's y; sky: d_sky; all eye-relative metres.
+// The secant search: the root of g(t) along R' (wl_distance_map_search,
+// g as wl_secant_residual reads it: the map's d at the ray point's
+// coordinate minus the mirrored point's distance beyond the plane). Without
+// a crossing DBS's d stands. linear_steps >= 1 and refine_steps >= 0,
+// constants; each step is one read of reflection_distance (NEAREST).
+// surface_point: P; water_height: the plane's y; sky: d_sky; all
+// eye-relative metres.
 vec2 wl_reflection_secant(sampler2D reflection_distance, mat4 reflection_view_proj, vec4 reflection_clip, float weight,
                           vec3 surface_point, vec3 reflect_dir, float mirror_distance, float water_height, float sky,
                           int linear_steps, int refine_steps) {
-    // The last point before the first sign change (t0) and the first after it (t1).
-    float t0 = 0.0;
-    float g0 = mirror_distance;
-    float t1 = sky;
-    float g1 = -1.0;
-    bool found = false;
-    float ratio = pow(1.0e4, 1.0 / float(linear_steps));
-    float t = sky * 1.0e-4;
-    for (int i = 0; i < linear_steps; ++i) {
-        float g = wl_secant_residual(
-            reflection_distance, surface_point, reflect_dir, t,
-            wl_reflection_along(reflection_view_proj, reflection_clip, weight, reflect_dir, t), water_height);
-        bool crossing = !found && g < 0.0;
-        t1 = crossing ? t : t1;
-        g1 = crossing ? g : g1;
-        found = found || crossing;
-        t0 = found ? t0 : t;
-        g0 = found ? g0 : g;
-        t *= ratio;
-    }
-    // Halve the bracket in log t (the steps are geometric; g jumps where the
-    // map goes from sky to an object, where a secant step would barely move).
-    for (int i = 0; i < refine_steps; ++i) {
-        float tm = t0 > 0.0 ? sqrt(t0 * t1) : 0.5 * t1;
-        float gm = wl_secant_residual(
-            reflection_distance, surface_point, reflect_dir, tm,
-            wl_reflection_along(reflection_view_proj, reflection_clip, weight, reflect_dir, tm), water_height);
-        bool before = gm > 0.0;
-        t0 = before ? tm : t0;
-        g0 = before ? gm : g0;
-        t1 = before ? t1 : tm;
-        g1 = before ? g1 : gm;
-    }
-    // Without a crossing (the ray passes a thin surface between two steps,
-    // or misses everything), DBS's estimate stands.
-    float t_hit = found ? wl_secant_step(t0, g0, t1, g1, sky) : mirror_distance;
+    // The mirrored ray M(P + t R') = M P + t M R', whose clip position in
+    // the map is reflection_clip plus t times M R''s.
+    vec3 mirrored_dir = wl_mirror_direction(reflect_dir);
+    vec4 clip_step = reflection_view_proj * vec4(mirrored_dir * weight, 0.0);
+    vec2 hit = wl_distance_map_search(reflection_distance, reflection_clip, clip_step,
+                                      wl_mirror_point(surface_point, water_height), mirrored_dir, mirror_distance,
+                                      water_height, sky, linear_steps, refine_steps);
+    float t_hit = hit.y > 0.5 ? hit.x : mirror_distance;
     return wl_reflection_along(reflection_view_proj, reflection_clip, weight, reflect_dir, t_hit);
 }
 
@@ -571,9 +590,8 @@ vec3 wl_refraction_snell(sampler2D refraction_path, mat4 view_proj, vec4 view_cl
 
 // The refraction march: the first crossing along T' of what the refraction
 // map shows, g(t) = s at uv(P + t T') minus the point's own path beyond the
-// plane along its eye ray (positive in front of the geometry), by steps
-// geometric from sky / 10^4 to sky, bisections of the bracket in log t and
-// a secant step, as wl_reflection_secant searches the reflection map.
+// plane along its eye ray (positive in front of the geometry), searched by
+// wl_distance_map_search as wl_reflection_secant searches the reflection map.
 // Without a crossing the Snell lookup's floor stands. Returns (uv, path)
 // as wl_refraction_snell. linear_steps >= 1, refine_steps >= 0: constants.
 vec3 wl_refraction_march(sampler2D refraction_path, mat4 view_proj, vec4 view_clip, float weight, vec3 surface_point,
@@ -581,38 +599,11 @@ vec3 wl_refraction_march(sampler2D refraction_path, mat4 view_proj, vec4 view_cl
                          int linear_steps, int refine_steps) {
     vec3 refract_dir = wl_refracted_down(eye_dir, wave_normal, inverse_ior);
     vec4 clip_step = view_proj * vec4(weight * refract_dir, 0.0);
-    float t0 = 0.0;
-    float g0 = texture(refraction_path, wl_clip_to_uv(view_clip)).a;
-    float t1 = sky;
-    float g1 = -1.0;
-    bool found = false;
-    float ratio = pow(1.0e4, 1.0 / float(linear_steps));
-    float t = sky * 1.0e-4;
-    for (int i = 0; i < linear_steps; ++i) {
-        vec3 q = surface_point + t * refract_dir;
-        vec2 uv = wl_clip_to_uv(view_clip + t * clip_step);
-        float g = texture(refraction_path, uv).a - wl_distance_beyond_plane(q, water_height);
-        bool crossing = !found && g < 0.0;
-        t1 = crossing ? t : t1;
-        g1 = crossing ? g : g1;
-        found = found || crossing;
-        t0 = found ? t0 : t;
-        g0 = found ? g0 : g;
-        t *= ratio;
-    }
-    for (int i = 0; i < refine_steps; ++i) {
-        float tm = t0 > 0.0 ? sqrt(t0 * t1) : 0.5 * t1;
-        vec3 q = surface_point + tm * refract_dir;
-        vec2 uv = wl_clip_to_uv(view_clip + tm * clip_step);
-        float gm = texture(refraction_path, uv).a - wl_distance_beyond_plane(q, water_height);
-        bool before = gm > 0.0;
-        t0 = before ? tm : t0;
-        g0 = before ? gm : g0;
-        t1 = before ? t1 : tm;
-        g1 = before ? g1 : gm;
-    }
-    float floor_t = wl_depth_of_path(surface_point, texture(refraction_path, wl_clip_to_uv(view_clip)).a) / -refract_dir.y;
-    float t_hit = found ? wl_secant_step(t0, g0, t1, g1, sky) : floor_t;
+    float path_here = texture(refraction_path, wl_clip_to_uv(view_clip)).a;
+    vec2 hit = wl_distance_map_search(refraction_path, view_clip, clip_step, surface_point, refract_dir, path_here,
+                                      water_height, sky, linear_steps, refine_steps);
+    float floor_t = wl_depth_of_path(surface_point, path_here) / -refract_dir.y;
+    float t_hit = hit.y > 0.5 ? hit.x : floor_t;
     return vec3(wl_clip_to_uv(view_clip + t_hit * clip_step), t_hit);
 }
 

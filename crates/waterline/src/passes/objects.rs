@@ -6,7 +6,6 @@ use super::frame::{FrameInputs, ScenePass};
 use super::geometry::SceneGeometry;
 use super::shared::{self, Pipelines, SharedResources};
 use crate::error::Result;
-use crate::gpu::pipeline::{GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::Gpu;
 
 pub struct ObjectsPass {
@@ -22,20 +21,13 @@ impl ObjectsPass {
     ) -> Result<ObjectsPass> {
         let pipeline = Pipelines::new(
             gpu,
-            &GraphicsPipelineDesc {
-                name: "scene objects pipeline",
-                vertex_shader: super::shared::shader("scene_main.vert")?,
-                fragment_shader: super::shared::shader("scene_lit.frag")?,
-                vertex_layout: VertexLayout::Mesh,
-                layout: *shared.scene_layout,
+            &shared::scene_pipeline(
+                "scene objects pipeline",
+                ("scene_main.vert", "scene_lit.frag"),
+                shared,
                 render_pass,
-                cull_mode: vk::CullModeFlags::BACK,
-                front_face: vk::FrontFace::COUNTER_CLOCKWISE,
-                depth_write: true,
-                depth_compare: vk::CompareOp::GREATER,
-                fragment_constants: &[],
-                additive: false,
-            },
+                vk::FrontFace::COUNTER_CLOCKWISE,
+            )?,
             with_floor,
         )?;
         Ok(ObjectsPass { pipeline })
@@ -50,12 +42,6 @@ impl ObjectsPass {
         geometry: &SceneGeometry,
         floor: bool,
     ) {
-        let draws = frame.draws(ScenePass::Main);
-        if draws.is_empty() {
-            return;
-        }
-        shared::bind(gpu, cmd, self.pipeline.get(floor));
-        shared.bind_frame(gpu, cmd, *shared.scene_layout);
-        geometry.draw_objects(gpu, cmd, *shared.scene_layout, frame, draws);
+        shared::draw_scene(gpu, cmd, self.pipeline.get(floor), ScenePass::Main, frame, shared, geometry);
     }
 }

@@ -55,21 +55,14 @@ impl ReflectionPass {
         )?;
         let scene_pipeline = Pipelines::new(
             gpu,
-            &GraphicsPipelineDesc {
-                name: "reflection scene pipeline",
-                vertex_shader: super::shared::shader("scene_reflection.vert")?,
-                fragment_shader: super::shared::shader("scene_distance.frag")?,
-                vertex_layout: VertexLayout::Mesh,
-                layout: *shared.scene_layout,
-                render_pass: *target.render_pass,
-                cull_mode: vk::CullModeFlags::BACK,
+            &shared::scene_pipeline(
+                "reflection scene pipeline",
+                ("scene_reflection.vert", "scene_distance.frag"),
+                shared,
+                *target.render_pass,
                 // Mirroring flips the winding of every triangle.
-                front_face: vk::FrontFace::CLOCKWISE,
-                depth_write: true,
-                depth_compare: vk::CompareOp::GREATER,
-                fragment_constants: &[],
-                additive: false,
-            },
+                vk::FrontFace::CLOCKWISE,
+            )?,
             with_floor,
         )?;
         let sky_pipeline = Pipelines::new(
@@ -104,12 +97,7 @@ impl ReflectionPass {
     ) {
         // Cleared to d_sky: the water shader reads it as "sky".
         self.target.begin(gpu, cmd, [0.0, 0.0, 0.0, frame.uniforms.sky_distance]);
-        let draws = frame.draws(ScenePass::Reflection);
-        if !draws.is_empty() {
-            shared::bind(gpu, cmd, self.scene_pipeline.get(floor));
-            shared.bind_frame(gpu, cmd, *shared.scene_layout);
-            geometry.draw_objects(gpu, cmd, *shared.scene_layout, frame, draws);
-        }
+        shared::draw_scene(gpu, cmd, self.scene_pipeline.get(floor), ScenePass::Reflection, frame, shared, geometry);
         shared::bind(gpu, cmd, self.sky_pipeline.get(floor));
         shared.bind_frame(gpu, cmd, *shared.sky_layout);
         shared::draw_fullscreen(gpu, cmd);

@@ -11,7 +11,6 @@ use super::geometry::SceneGeometry;
 use super::shared::{self, Pipelines, SharedResources};
 use super::targets::{RenderTarget, RenderTargetDesc};
 use crate::error::Result;
-use crate::gpu::pipeline::{GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::Gpu;
 use crate::views::MapLayout;
 
@@ -42,20 +41,13 @@ impl RefractionPass {
         )?;
         let scene_pipeline = Pipelines::new(
             gpu,
-            &GraphicsPipelineDesc {
-                name: "refraction scene pipeline",
-                vertex_shader: super::shared::shader("scene_refraction.vert")?,
-                fragment_shader: super::shared::shader("scene_distance.frag")?,
-                vertex_layout: VertexLayout::Mesh,
-                layout: *shared.scene_layout,
-                render_pass: *target.render_pass,
-                cull_mode: vk::CullModeFlags::BACK,
-                front_face: vk::FrontFace::COUNTER_CLOCKWISE,
-                depth_write: true,
-                depth_compare: vk::CompareOp::GREATER,
-                fragment_constants: &[],
-                additive: false,
-            },
+            &shared::scene_pipeline(
+                "refraction scene pipeline",
+                ("scene_refraction.vert", "scene_distance.frag"),
+                shared,
+                *target.render_pass,
+                vk::FrontFace::COUNTER_CLOCKWISE,
+            )?,
             with_floor,
         )?;
         Ok(RefractionPass { scene_pipeline, target })
@@ -72,12 +64,7 @@ impl RefractionPass {
     ) {
         let c = frame.uniforms.water_colour;
         self.target.begin(gpu, cmd, [c[0], c[1], c[2], frame.uniforms.sky_distance]);
-        let draws = frame.draws(ScenePass::Refraction);
-        if !draws.is_empty() {
-            shared::bind(gpu, cmd, self.scene_pipeline.get(floor));
-            shared.bind_frame(gpu, cmd, *shared.scene_layout);
-            geometry.draw_objects(gpu, cmd, *shared.scene_layout, frame, draws);
-        }
+        shared::draw_scene(gpu, cmd, self.scene_pipeline.get(floor), ScenePass::Refraction, frame, shared, geometry);
         self.target.end(gpu, cmd);
     }
 }

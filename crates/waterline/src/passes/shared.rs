@@ -4,7 +4,8 @@
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use super::frame::{DrawPush, FrameUniforms};
+use super::frame::{DrawPush, FrameInputs, FrameUniforms, ScenePass};
+use super::geometry::SceneGeometry;
 use crate::error::Error;
 use crate::error::Result;
 use crate::gpu::descriptors::{self, Resource};
@@ -130,6 +131,53 @@ impl Pipelines {
             _ => *self.shaded,
         }
     }
+}
+
+/// The description of a pipeline that draws the scene's meshes into
+/// `render_pass`: back faces culled, depth tested (greater, reverse Z) and
+/// written. The main view's objects and the two maps differ only in their
+/// shaders and, mirrored, in their winding.
+pub fn scene_pipeline<'a>(
+    name: &'a str,
+    (vertex, fragment): (&str, &str),
+    shared: &SharedResources,
+    render_pass: vk::RenderPass,
+    front_face: vk::FrontFace,
+) -> Result<pipeline::GraphicsPipelineDesc<'a>> {
+    Ok(pipeline::GraphicsPipelineDesc {
+        name,
+        vertex_shader: shader(vertex)?,
+        fragment_shader: shader(fragment)?,
+        vertex_layout: pipeline::VertexLayout::Mesh,
+        layout: *shared.scene_layout,
+        render_pass,
+        cull_mode: vk::CullModeFlags::BACK,
+        front_face,
+        depth_write: true,
+        depth_compare: vk::CompareOp::GREATER,
+        fragment_constants: &[],
+        additive: false,
+    })
+}
+
+/// Draws the objects `frame` puts in `pass` with `pipeline`, inside the
+/// pass's render pass; nothing where it puts none.
+pub fn draw_scene(
+    gpu: &Gpu,
+    cmd: vk::CommandBuffer,
+    pipeline: vk::Pipeline,
+    pass: ScenePass,
+    frame: &FrameInputs,
+    shared: &SharedResources,
+    geometry: &SceneGeometry,
+) {
+    let draws = frame.draws(pass);
+    if draws.is_empty() {
+        return;
+    }
+    bind(gpu, cmd, pipeline);
+    shared.bind_frame(gpu, cmd, *shared.scene_layout);
+    geometry.draw_objects(gpu, cmd, *shared.scene_layout, frame, draws);
 }
 
 /// The fragment shader of the benchmark's floor: a constant colour.

@@ -47,6 +47,31 @@ pub enum WaterOutput {
     RefractionAnalysis,
 }
 
+/// A pipeline that draws the water grid with `fragment`: depth-tested
+/// (greater or equal, reverse Z) and written, both faces, replacing the
+/// colour; the glint and the screen-space methods change what differs.
+fn grid_pipeline<'a>(
+    name: &'a str,
+    fragment: &str,
+    layout: vk::PipelineLayout,
+    render_pass: vk::RenderPass,
+) -> Result<GraphicsPipelineDesc<'a>> {
+    Ok(GraphicsPipelineDesc {
+        name,
+        vertex_shader: super::shared::shader("water.vert")?,
+        fragment_shader: super::shared::shader(fragment)?,
+        vertex_layout: VertexLayout::WaterGrid,
+        layout,
+        render_pass,
+        cull_mode: vk::CullModeFlags::NONE,
+        front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+        depth_write: true,
+        depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
+        fragment_constants: &[],
+        additive: false,
+    })
+}
+
 /// The water pipelines a frame needs (`WaterPass::prepare`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct WaterNeeds {
@@ -253,20 +278,7 @@ impl WaterPass {
         let floor = if with_floor {
             Some(pipeline::graphics_pipeline(
                 gpu,
-                &GraphicsPipelineDesc {
-                    name: "water pipeline (floor)",
-                    vertex_shader: super::shared::shader("water.vert")?,
-                    fragment_shader: super::shared::shader(shared::FLOOR_FRAGMENT_SHADER)?,
-                    vertex_layout: VertexLayout::WaterGrid,
-                    layout: *layout,
-                    render_pass: main_pass,
-                    cull_mode: vk::CullModeFlags::NONE,
-                    front_face: vk::FrontFace::COUNTER_CLOCKWISE,
-                    depth_write: true,
-                    depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
-                    fragment_constants: &[],
-                    additive: false,
-                },
+                &grid_pipeline("water pipeline (floor)", shared::FLOOR_FRAGMENT_SHADER, *layout, main_pass)?,
             )?)
         } else {
             None
@@ -318,18 +330,9 @@ impl WaterPass {
             let pipeline = pipeline::graphics_pipeline(
                 gpu,
                 &GraphicsPipelineDesc {
-                    name: &format!("sun glint ({waves} waves) pipeline"),
-                    vertex_shader: super::shared::shader("water.vert")?,
-                    fragment_shader: super::shared::shader(&module)?,
-                    vertex_layout: VertexLayout::WaterGrid,
-                    layout: *self.layout,
-                    render_pass: self.main_pass,
-                    cull_mode: vk::CullModeFlags::NONE,
-                    front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                     depth_write: false,
-                    depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
-                    fragment_constants: &[],
                     additive: true,
+                    ..grid_pipeline(&format!("sun glint ({waves} waves) pipeline"), &module, *self.layout, self.main_pass)?
                 },
             )?;
             self.glint_pipelines.insert(waves, pipeline);
@@ -360,20 +363,11 @@ impl WaterPass {
             let pipeline = pipeline::graphics_pipeline(
                 gpu,
                 &GraphicsPipelineDesc {
-                    name: &key.name(),
-                    vertex_shader: super::shared::shader("water.vert")?,
-                    fragment_shader: super::shared::shader(&module)?,
-                    vertex_layout: VertexLayout::WaterGrid,
-                    layout: *self.layout,
-                    render_pass,
-                    cull_mode: vk::CullModeFlags::NONE,
-                    front_face: vk::FrontFace::COUNTER_CLOCKWISE,
                     // The screen-space methods' water writes no depth: the
                     // main view's stays the opaque scene's, which they sample.
                     depth_write: !analysis && !key.method.row().screen_space,
-                    depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
                     fragment_constants: if declares_boxes { &constants } else { &[] },
-                    additive: false,
+                    ..grid_pipeline(&key.name(), &module, *self.layout, render_pass)?
                 },
             )?;
             self.pipelines.insert(key, pipeline);
