@@ -1,18 +1,16 @@
-//! The ground truth: the scene's exact triangles in one parry3d triangle
-//! mesh (with its BVH), traced on the CPU in f64, eye-relative, with each
+//! The ground truth: the scene's exact triangles in one bounding volume
+//! hierarchy (`bvh`), traced on the CPU in f64, eye-relative, with each
 //! vertex's shading attributes so that a hit can be shaded as the scene
 //! shader shades it (`SceneTracer::shade`).
 
 use glam::{DMat3, DVec2, DVec3, Vec2, Vec3};
-use parry3d_f64::math::Vector;
-use parry3d_f64::query::{Ray, RayCullingMode};
-use parry3d_f64::shape::TriMesh;
-
-use waterline::error::{Error, Result};
+use waterline::error::Result;
 use waterline::scene::Scene;
 
+use crate::bvh::Bvh;
+
 pub struct SceneTracer {
-    mesh: Option<TriMesh>,
+    bvh: Bvh,
     /// For each triangle, the object it belongs to.
     triangle_object: Vec<u32>,
     /// For each triangle, its front face's normal (world space): the side
@@ -46,15 +44,10 @@ pub struct Hit {
     pub triangle: usize,
 }
 
-fn v(p: DVec3) -> Vector {
-    Vector::new(p.x, p.y, p.z)
-}
-
 impl SceneTracer {
     /// The scene's triangles with its objects at `placements` (one per
     /// object, `frame::place_objects`), eye-relative to `eye`.
     pub fn new(scene: &Scene, placements: &[waterline::frame::Placement], eye: DVec3) -> Result<SceneTracer> {
-        let mut points = Vec::new();
         let mut vertices = Vec::new();
         let mut indices = Vec::new();
         let mut triangle_object = Vec::new();
@@ -70,7 +63,6 @@ impl SceneTracer {
             let mirrored = linear.determinant() < 0.0;
             for vertex in &mesh.vertices {
                 let position = placement.transform.transform_point3(DVec3::from(vertex.position.map(f64::from))) - eye;
-                points.push(v(position));
                 vertices.push(ShadingVertex {
                     position,
                     normal: normal_matrix * DVec3::from(vertex.normal.map(f64::from)),
@@ -91,28 +83,15 @@ impl SceneTracer {
                 normals.push(n.normalize());
             }
         }
-        let mesh = if indices.is_empty() {
-            None
-        } else {
-            Some(
-                TriMesh::new(points, indices.clone())
-                    .map_err(|e| Error::InvalidParameter(format!("the scene's triangles do not form a mesh: {e:?}")))?,
-            )
-        };
-        Ok(SceneTracer { mesh, triangle_object, normals, triangles: indices, vertices })
+        let corners = indices.iter().map(|t| t.map(|i| vertices[i as usize].position)).collect();
+        Ok(SceneTracer { bvh: Bvh::new(corners), triangle_object, normals, triangles: indices, vertices })
     }
 
     /// The first front face along `origin + t dir` (eye-relative, `dir`
     /// unit), or None for the sky. Back faces are passed through, as the
     /// rasterizer culls them.
     pub fn trace(&self, origin: DVec3, dir: DVec3, max_distance: f64) -> Option<Hit> {
-        let mesh = self.mesh.as_ref()?;
-        let ray = Ray::new(v(origin), v(dir));
-        let hit = mesh.cast_local_ray_with_culling(&ray, max_distance, RayCullingMode::IgnoreBackfaces)?;
-        // The triangle is the hit's sub-shape (its `feature` is the face of
-        // that triangle, front or back).
-        let triangle = hit.subshape as usize;
-        let distance = hit.time_of_impact;
+        let (distance, triangle) = self.bvh.cast(origin, dir, max_distance)?;
         Some(Hit {
             distance,
             point: origin + dir * distance,

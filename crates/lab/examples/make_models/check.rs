@@ -1,13 +1,12 @@
 //! Checks run on every mesh before it is written; any failure panics.
 
-use parry3d_f64::math::Vector;
-use parry3d_f64::shape::{TriMesh, TriMeshFlags};
+use std::collections::HashSet;
 
 use crate::mesh::{unit, Mesh, Written};
 
 pub fn check(name: &str, mesh: &Mesh, w: &Written, closed: bool) {
-    // Degenerate triangles after rounding: parry only refuses repeated indices,
-    // not zero-area triangles whose corners are distinct.
+    // Degenerate triangles after rounding: zero-area triangles, whether or
+    // not their corners are distinct.
     let degenerate = w
         .tris
         .iter()
@@ -29,20 +28,19 @@ pub fn check(name: &str, mesh: &Mesh, w: &Written, closed: bool) {
         }
     }
 
-    // Topology of the file as written (rounded, deduplicated positions): parry
-    // refuses an edge used twice in the same direction (non-manifold, or
-    // neighbours wound opposite ways). `with_flags` drops that error, so the
-    // topology is requested through `set_flags`, which returns it.
-    let vertices = w.rounded.iter().map(|p| Vector::new(p.x, p.y, p.z)).collect();
-    let mut trimesh = TriMesh::new(vertices, w.tris.clone()).unwrap_or_else(|e| panic!("{name}: {e}"));
-    if let Err(e) = trimesh.set_flags(TriMeshFlags::HALF_EDGE_TOPOLOGY) {
-        panic!("{name}: {e}");
+    // Topology of the file as written (rounded, deduplicated positions): no
+    // edge is used twice in the same direction (non-manifold, or neighbours
+    // wound opposite ways).
+    let mut edges = HashSet::new();
+    for t in &w.tris {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            assert!(edges.insert((a, b)), "{name}: the edge {a}-{b} is used twice in one direction");
+        }
     }
 
     if closed {
-        // Watertight: every half-edge has a twin running the other way.
-        let topology = trimesh.topology().expect("topology was computed");
-        let holes = topology.half_edges.iter().filter(|e| e.twin == u32::MAX).count();
+        // Watertight: every edge has a twin running the other way.
+        let holes = edges.iter().filter(|(a, b)| !edges.contains(&(*b, *a))).count();
         assert_eq!(holes, 0, "{name}: {holes} edges without an opposite (hole)");
         // Positive signed volume: the closed surface is wound outwards.
         let vol: f64 = w

@@ -1,8 +1,8 @@
 //! Writes the Wavefront OBJ models used by the scenes into `assets/models/`.
 //!
-//! Run with `cargo run --release --example make_models`. It uses `glam` for
-//! vector maths and `parry3d-f64` for the mesh topology check, but not the
-//! `waterline` library, so it works whatever state the library is in.
+//! Run with `cargo run --release -p waterline-lab --example make_models`.
+//! It uses `glam` for vector maths, but not the `waterline` library, so it
+//! works whatever state the library is in.
 //!
 //! Conventions for every model: Y up, metres, unit-ish sizes (scenes scale
 //! them), triangles only, counter-clockwise winding seen from outside (front

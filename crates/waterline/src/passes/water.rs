@@ -332,7 +332,12 @@ impl WaterPass {
                 &GraphicsPipelineDesc {
                     depth_write: false,
                     additive: true,
-                    ..grid_pipeline(&format!("sun glint ({waves} waves) pipeline"), &module, *self.layout, self.main_pass)?
+                    ..grid_pipeline(
+                        &format!("sun glint ({waves} waves) pipeline"),
+                        &module,
+                        *self.layout,
+                        self.main_pass,
+                    )?
                 },
             )?;
             self.glint_pipelines.insert(waves, pipeline);
