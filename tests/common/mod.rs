@@ -10,8 +10,14 @@ use waterline::renderer::{Renderer, RendererOptions};
 use waterline::scene::Scene;
 use waterline::Method;
 
+/// The repository's root: the folder above the test's crate that holds the
+/// bundled scenes (the command line's crate is the root itself).
 pub fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .find(|dir| dir.join("assets/scenes").is_dir())
+        .expect("the repository root, with assets/scenes")
+        .to_path_buf()
 }
 
 /// A context with the Khronos validation layer and synchronization

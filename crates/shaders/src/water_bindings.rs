@@ -4,7 +4,7 @@
 // defines `WATER_BINDING_<NAME>` for every shader from it (water.frag and
 // glint.frag declare `layout(set = 1, binding = WATER_BINDING_...)`), and
 // the renderer's water pass writes each binding by its variant here. A test
-// (tests/it/layout.rs) reads every binding back from the compiled SPIR-V
+// (crates/waterline/tests/it/layout.rs) reads every binding back from the compiled SPIR-V
 // and requires each sampler, by its GLSL name, at its binding here.
 //
 // It holds plain items only, so that it compiles in both places.

@@ -3,7 +3,7 @@
 //! clean: triangles only, finite values, unit normals, texture coordinates,
 //! no degenerate triangles, and closed models wound outwards.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Every model the scenes use, and whether it is a closed solid.
 const MODELS: [(&str, bool); 7] = [
@@ -17,7 +17,7 @@ const MODELS: [(&str, bool); 7] = [
 ];
 
 fn models_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models")
+    crate::common::repo().join("assets/models")
 }
 
 fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {

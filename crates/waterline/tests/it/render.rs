@@ -22,7 +22,7 @@ macro_rules! renders_with_every_method {
         #[test]
         fn every_bundled_scene_is_rendered() {
             let tested = [$($name),*];
-            let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+            let dir = crate::common::repo().join("assets/scenes");
             for entry in std::fs::read_dir(&dir).expect("assets/scenes") {
                 let path = entry.expect("a directory entry").path();
                 if path.extension().is_some_and(|e| e == "toml") {

@@ -221,7 +221,7 @@ pub(super) fn record(pixel: &Pixel, index: usize, count: usize, choices: &mut Ch
 
 /// Harbor's march boxes and its eye-relative water height.
 pub(super) fn harbor_boxes() -> ([f32; MARCH_CONSTANTS], f32) {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/harbor.toml");
+    let path = crate::common::repo().join("assets/scenes/harbor.toml");
     let scene = Scene::load(&path).expect("the harbor scene");
     let views = Views::new(&scene).expect("its views");
     (march_fixed_constants(&scene, views.eye), views.water_height)

@@ -10,7 +10,7 @@ use proptest::prelude::*;
 use waterline::scene::{gltf_from_bytes, obj_from_bytes, Scene};
 
 fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    crate::common::repo()
 }
 
 /// Numbers that break naive parsing or arithmetic.
