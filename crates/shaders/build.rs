@@ -183,9 +183,9 @@ fn main() {
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get()).min(modules.len());
     // Each thread takes the next module until none is left; results land
     // in their module's slot, so the table keeps the declared order.
-    let mut results: Vec<Option<Result<Vec<u8>, String>>> = (0..modules.len()).map(|_| None).collect();
-    let slots: Vec<std::sync::Mutex<&mut Option<Result<Vec<u8>, String>>>> =
-        results.iter_mut().map(std::sync::Mutex::new).collect();
+    type Compiled = Option<Result<Vec<u8>, String>>;
+    let mut results: Vec<Compiled> = (0..modules.len()).map(|_| None).collect();
+    let slots: Vec<std::sync::Mutex<&mut Compiled>> = results.iter_mut().map(std::sync::Mutex::new).collect();
     std::thread::scope(|scope| {
         for _ in 0..threads {
             scope.spawn(|| {

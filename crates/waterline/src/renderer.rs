@@ -127,7 +127,7 @@ pub struct ColourSource {
 
 /// What a renderer is built with, besides the device and the scene (whose
 /// `size` is the output size). Nothing here belongs to one frame.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct RendererOptions {
     /// Also build the analysis output: per water pixel, what its lookup used.
     pub analysis: bool,
@@ -150,20 +150,6 @@ pub struct RendererOptions {
     /// The maps' pixel counts as fractions of the output's (checked where
     /// they were made); by default 1 and 1.
     pub scales: MapScales,
-}
-
-impl Default for RendererOptions {
-    fn default() -> RendererOptions {
-        RendererOptions {
-            analysis: false,
-            floor: false,
-            f32_distances: false,
-            methods: Vec::new(),
-            max_fov_y: None,
-            water_repeats: 0,
-            scales: MapScales::default(),
-        }
-    }
 }
 
 /// What one frame cost and drew.

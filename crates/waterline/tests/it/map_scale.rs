@@ -82,7 +82,7 @@ fn scales_outside_the_range_are_refused() {
         (f64::NAN, 1.0, "reflection scale"),
         (1.0, -1.0, "refraction scale"),
     ] {
-        let error = MapScales::new(reflection_scale, refraction_scale).err().expect("refused").to_string();
+        let error = MapScales::new(reflection_scale, refraction_scale).expect_err("refused").to_string();
         assert!(error.contains(named) && error.contains("1/64..4"), "{error}");
     }
 }
