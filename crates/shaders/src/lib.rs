@@ -47,7 +47,11 @@ mod tests {
     fn the_variants_stay_within_their_bound() {
         let bytes: usize = SHADERS.iter().map(|m| m.spirv.len()).sum();
         assert!(SHADERS.len() <= MAX_MODULES, "{} modules, over the bound of {MAX_MODULES}", SHADERS.len());
-        assert!(bytes <= MAX_SPIRV_BYTES, "{bytes} bytes of SPIR-V, over the bound of {MAX_SPIRV_BYTES}");
+        // With `debug-info` the source text rides along (about 25 MB more):
+        // the bound holds what a default build embeds.
+        if !cfg!(feature = "debug-info") {
+            assert!(bytes <= MAX_SPIRV_BYTES, "{bytes} bytes of SPIR-V, over the bound of {MAX_SPIRV_BYTES}");
+        }
     }
 
     #[test]
