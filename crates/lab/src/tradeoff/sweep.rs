@@ -24,7 +24,7 @@ use waterline::output;
 use waterline::scene::{Scene, Water};
 use waterline::views::MapLayout;
 
-/// The layout of sweep-<kind>.json (its `schema_version`).
+/// The layout of `sweep-<kind>.json` (its `schema_version`).
 pub const SWEEP_SCHEMA_VERSION: u32 = 1;
 
 /// What a sweep grows.
@@ -84,7 +84,7 @@ pub struct SweepPoint {
     pub methods: BTreeMap<String, SweepFigures>,
 }
 
-/// sweep-<kind>.json, after `schema_version` and `waterline_version`.
+/// `sweep-<kind>.json`, after `schema_version` and `waterline_version`.
 #[derive(Clone, Debug, Serialize)]
 pub struct SweepReport {
     pub scene: String,
@@ -263,7 +263,7 @@ impl SweepReport {
     }
 }
 
-/// Writes sweep-<kind>.json.
+/// Writes `sweep-<kind>.json`.
 pub fn write_report(report: &SweepReport, out: &Path, staged: &mut output::Staged) -> Result<()> {
     let name = format!("sweep-{}.json", report.kind.name());
     let json = crate::json::versioned_json(&name, SWEEP_SCHEMA_VERSION, report)?;
