@@ -14,7 +14,6 @@ use super::targets::{RenderTarget, RenderTargetDesc};
 use crate::error::Result;
 use crate::gpu::commands::{image_barrier, Use};
 use crate::gpu::format::COLOUR_LAYER;
-use crate::gpu::pipeline::{GraphicsPipelineDesc, VertexLayout};
 use crate::gpu::{mipmaps, Gpu, Image, ImageDesc};
 use crate::views::MapLayout;
 
@@ -67,20 +66,12 @@ impl ReflectionPass {
         )?;
         let sky_pipeline = Pipelines::new(
             gpu,
-            &GraphicsPipelineDesc {
-                name: "reflection sky pipeline",
-                vertex_shader: super::shared::shader("sky_reflection.vert")?,
-                fragment_shader: super::shared::shader("sky_reflection.frag")?,
-                vertex_layout: VertexLayout::None,
-                layout: *shared.sky_layout,
-                render_pass: *target.render_pass,
-                cull_mode: vk::CullModeFlags::NONE,
-                front_face: vk::FrontFace::COUNTER_CLOCKWISE,
-                depth_write: false,
-                depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
-                fragment_constants: &[],
-                additive: false,
-            },
+            &shared::sky_pipeline(
+                "reflection sky pipeline",
+                ("sky_reflection.vert", "sky_reflection.frag"),
+                shared,
+                *target.render_pass,
+            )?,
             with_floor,
         )?;
         Ok(ReflectionPass { scene_pipeline, sky_pipeline, target, mips })
@@ -98,9 +89,7 @@ impl ReflectionPass {
         // Cleared to d_sky: the water shader reads it as "sky".
         self.target.begin(gpu, cmd, [0.0, 0.0, 0.0, frame.uniforms.sky_distance]);
         shared::draw_scene(gpu, cmd, self.scene_pipeline.get(floor), ScenePass::Reflection, frame, shared, geometry);
-        shared::bind(gpu, cmd, self.sky_pipeline.get(floor));
-        shared.bind_frame(gpu, cmd, *shared.sky_layout);
-        shared::draw_fullscreen(gpu, cmd);
+        shared::draw_sky(gpu, cmd, self.sky_pipeline.get(floor), shared);
         self.target.end(gpu, cmd);
     }
 }

@@ -160,6 +160,39 @@ pub fn scene_pipeline<'a>(
     })
 }
 
+/// The description of a pipeline that draws the sky's full-screen triangle
+/// into `render_pass`, at the far plane (depth 0 with reverse Z): only where
+/// the depth is still clear, writing none. The main view's sky and the
+/// reflection map's differ only in their shaders.
+pub fn sky_pipeline<'a>(
+    name: &'a str,
+    (vertex, fragment): (&str, &str),
+    shared: &SharedResources,
+    render_pass: vk::RenderPass,
+) -> Result<pipeline::GraphicsPipelineDesc<'a>> {
+    Ok(pipeline::GraphicsPipelineDesc {
+        name,
+        vertex_shader: shader(vertex)?,
+        fragment_shader: shader(fragment)?,
+        vertex_layout: pipeline::VertexLayout::None,
+        layout: *shared.sky_layout,
+        render_pass,
+        cull_mode: vk::CullModeFlags::NONE,
+        front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+        depth_write: false,
+        depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
+        fragment_constants: &[],
+        additive: false,
+    })
+}
+
+/// Draws the sky's full-screen triangle with `pipeline` (`sky_pipeline`'s).
+pub fn draw_sky(gpu: &Gpu, cmd: vk::CommandBuffer, pipeline: vk::Pipeline, shared: &SharedResources) {
+    bind(gpu, cmd, pipeline);
+    shared.bind_frame(gpu, cmd, *shared.sky_layout);
+    draw_fullscreen(gpu, cmd);
+}
+
 /// Draws the objects `frame` puts in `pass` with `pipeline`, inside the
 /// pass's render pass; nothing where it puts none.
 pub fn draw_scene(
