@@ -110,10 +110,20 @@ fn run(cli: Cli) -> Result<()> {
             scales,
             amplitudes,
             slopes,
+            pareto_error,
             maps,
             gpu,
         } => {
-            let mut options = waterline_lab::tradeoff::TradeoffOptions::new(methods, frames, warmup, time);
+            use waterline_lab::tradeoff::TradeoffOptions;
+            if !TradeoffOptions::PARETO_ERRORS.contains(&pareto_error.as_str()) {
+                return Err(Error::InvalidParameter(format!(
+                    "--pareto-error {}: not an error axis (give one of {})",
+                    one_line(&pareto_error),
+                    TradeoffOptions::PARETO_ERRORS.join(", ")
+                )));
+            }
+            let mut options = TradeoffOptions::new(methods, frames, warmup, time);
+            options.pareto_error = pareto_error;
             options.viewpoints = viewpoints;
             options.reference_rays = waterline_lab::reference::check_rays(reference_rays)?;
             options.flicker_frames = flicker;

@@ -242,6 +242,11 @@ pub enum Command {
         /// the slopes grow F times (slopes-<F>/, sweep-slopes.json).
         #[arg(long, value_name = "F1,F2,...", value_delimiter = ',', allow_negative_numbers = true)]
         slopes: Vec<f64>,
+        /// The Pareto plot's error axis: the picture's FLIP over a region of
+        /// the water (band, shown, hidden or water; docs/tradeoff.md, "The
+        /// regions"), or lookup, the mean lookup error in map pixels.
+        #[arg(long, value_name = "AXIS", default_value = "band")]
+        pareto_error: String,
         #[command(flatten)]
         maps: MapArgs,
         #[command(flatten)]

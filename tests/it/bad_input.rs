@@ -410,6 +410,23 @@ fn tradeoff_flicker_too_many() {
     assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
 }
 
+/// `tradeoff --pareto-error` naming no region nor `lookup`: refused before
+/// any work, naming the option and the axes it takes, and no output.
+#[test]
+fn tradeoff_unknown_pareto_error() {
+    let dir = fresh_dir("tradeoff_unknown_pareto_error");
+    let out = dir.join("tradeoff");
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["tradeoff", "--scene", VALID, "--pareto-error", "contact", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
+    let run = Run { dir, out: out.clone(), output };
+    assert_error(&run, &["--pareto-error contact", "band, shown, hidden, water"]);
+    assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
+}
+
 /// `tradeoff` with one bad sweep: a factor that is not positive, or two
 /// sweeps at once.
 #[test]

@@ -122,6 +122,39 @@ fn tradeoff_reports_every_method() {
         gap("dbs"),
         gap("typical")
     );
+    // The regions (docs/tradeoff.md, "The regions"): each over the pixels
+    // the report counts; the whole water's figure is the picture's; a region
+    // under 500 pixels has none.
+    let count = |key: &str| json[key].as_u64().unwrap_or_else(|| panic!("{key} is not a count"));
+    for (name, m) in methods {
+        let figure = |kind: &str, region: &str| &m["regions"][kind][region];
+        let pixels = |region: &str| figure("picture_flip", region)["pixels"].as_u64().unwrap_or(u64::MAX);
+        assert_eq!(pixels("water"), count("water_pixels"), "{name}: the water region");
+        assert_eq!(pixels("band"), count("band_pixels"), "{name}: the band");
+        assert_eq!(pixels("shown"), count("measured_pixels"), "{name}: the shown region");
+        assert_eq!(pixels("hidden"), count("hidden_pixels"), "{name}: the hidden region");
+        assert!(pixels("shown") + pixels("hidden") <= pixels("water"), "{name}: shown and hidden overlap");
+        let water = figure("picture_flip", "water")["mean"].as_f64().unwrap_or(f64::NAN);
+        let whole = m["picture_flip_mean"].as_f64().unwrap_or(f64::NAN);
+        assert!((water - whole).abs() < 1e-9, "{name}: the water region's FLIP {water} against the picture's {whole}");
+        if let Some(lookup) = figure("lookup_flip", "water")["mean"].as_f64() {
+            let flip = m["flip_mean"].as_f64().unwrap_or(f64::NAN);
+            assert!((lookup - flip).abs() < 1e-9, "{name}: the lookup's FLIP over the water {lookup} against {flip}");
+        }
+        for region in ["band", "shown", "hidden"] {
+            let (mean, flat) = (&figure("picture_flip", region)["mean"], &m[format!("{region}_picture_flip_mean")]);
+            if pixels(region) < 500 {
+                assert!(
+                    mean.is_null() && flat.is_null(),
+                    "{name}: {region} has a figure over {} pixels",
+                    pixels(region)
+                );
+            } else {
+                let v = mean.as_f64().unwrap_or(f64::NAN);
+                assert!((0.0..=1.0).contains(&v) && flat.as_f64() == Some(v), "{name}: {region} {mean} / {flat}");
+            }
+        }
+    }
     assert_eq!(json["reference_rays"].as_u64(), Some(16), "the reference's rays per pixel");
     // End to end, against the whole frame traced: DBS's picture is closer
     // to it than typical's, and so is its lookup's angle.

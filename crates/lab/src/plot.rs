@@ -312,6 +312,18 @@ pub fn pareto_svg(title: &str, axes: (&str, &str), points: &[(String, f64, f64, 
         .map(|(n, ms, px, ps2)| (n.as_str(), *ms, px.max(1e-3), *ps2))
         .filter(|p| p.1.is_finite() && p.2.is_finite())
         .collect();
+    if points.is_empty() {
+        // No method has a figure on this axis (a region under its floor of
+        // pixels): say so rather than draw an empty frame.
+        let mut s = svg_start([WIDTH, 120.0], 12, [80.0, 24.0], title);
+        s += &format!(
+            r#"<text x="80" y="70">no method has a figure of {} here</text>
+</svg>
+"#,
+            xml_escape(axes.1)
+        );
+        return s;
+    }
     let (y_min, y_max) = points.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p.2), hi.max(p.2)));
     let log = y_max > 10.0 * y_min;
     let scale = move |y: f64| if log { y.log10() } else { y };

@@ -74,3 +74,38 @@ pub fn flip_mean(reference: &image::RgbImage, test: &image::RgbImage) -> f64 {
     let error = flip_error(reference, test);
     error.iter().map(|&e| e as f64).sum::<f64>() / error.len().max(1) as f64
 }
+
+/// Student's t at 97.5 % (a two-sided 95 % interval) for `df` degrees of
+/// freedom: the table to 30, then its expansion in 1/df (within 0.001).
+pub fn student_t95(df: usize) -> f64 {
+    const TABLE: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
+        2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042,
+    ];
+    match df {
+        0 => f64::NAN,
+        1..=30 => TABLE[df - 1],
+        _ => 1.96 + 2.372 / df as f64 + 2.8 / (df * df) as f64,
+    }
+}
+
+/// The mean of a per-pixel error over groups of pixels pooled (`parts`:
+/// each group's sum and count, as each viewpoint's), with a 95 % interval
+/// over the groups: the ratio estimator's, whose standard error is
+/// sqrt(sum((s_i - mean n_i)^2) / ((k - 1) k nbar^2)) over the k groups that
+/// have pixels, with Student's t at k - 1. The interval is NaN under two
+/// groups.
+pub fn pooled_mean_interval(parts: &[(f64, usize)]) -> (f64, f64, f64) {
+    let groups: Vec<(f64, f64)> = parts.iter().filter(|p| p.1 > 0).map(|&(s, n)| (s, n as f64)).collect();
+    let (sum, count) = groups.iter().fold((0.0, 0.0), |(s, n), g| (s + g.0, n + g.1));
+    let mean = if count > 0.0 { sum / count } else { f64::NAN };
+    let k = groups.len();
+    if k < 2 {
+        return (mean, f64::NAN, f64::NAN);
+    }
+    let mean_count = count / k as f64;
+    let spread: f64 = groups.iter().map(|(s, n)| (s - mean * n).powi(2)).sum();
+    let error = (spread / ((k - 1) as f64 * k as f64 * mean_count * mean_count)).sqrt();
+    let half = student_t95(k - 1) * error;
+    (mean, mean - half, mean + half)
+}

@@ -55,6 +55,8 @@ pub(super) struct Tally {
     /// FLIP summed over `flip_pixels` water pixels.
     pub(super) flip_sum: f64,
     pub(super) flip_pixels: usize,
+    /// The errors over the regions of the water (`regions`), per viewpoint.
+    pub(super) regions: super::regions::RegionTallies,
 }
 
 impl Tally {
@@ -99,6 +101,7 @@ impl Tally {
         self.valid += other.valid;
         self.flip_sum += other.flip_sum;
         self.flip_pixels += other.flip_pixels;
+        self.regions.add(&other.regions);
     }
 
     pub(super) fn errors(&self) -> ErrorSummary {
@@ -161,6 +164,11 @@ impl PictureError {
         sets: &[&[(u32, u32)]],
     ) -> Vec<PictureError> {
         PictureError::of_error_map(&reference.error(radiance), width, sets)
+    }
+
+    /// An error map (`width` wide, row by row) over `pixels`.
+    pub(super) fn of_map(error: &[f32], width: u32, pixels: &[(u32, u32)]) -> PictureError {
+        PictureError::of_error_map(error, width, &[pixels]).pop().expect("one set")
     }
 
     /// An error map (`width` wide, row by row) over each set of pixels.

@@ -32,6 +32,7 @@ mod flicker;
 mod metrics;
 mod path;
 mod refraction;
+mod regions;
 mod report;
 pub mod scales;
 pub mod sweep;
@@ -42,10 +43,12 @@ use super::reference;
 pub use filtering::{FilterFigures, FAR_TEXELS, GLINT_SHARE};
 use flicker::Flicker;
 pub use flicker::FLICKER_STEP_S;
-use metrics::{flip_over, method_errors, rate, PictureError, Tally};
+use metrics::{method_errors, rate, PictureError, Tally};
 use path::along_path;
 pub use path::{PathFigures, Viewpoint, ViewpointFigures};
 pub use refraction::RefractionFigures;
+use regions::{Masks, RegionTallies};
+pub use regions::{Region, RegionFigure, RegionFigures, MIN_REGION_PIXELS};
 pub use report::write_report;
 use truth::{TracedFrame, Truth};
 
@@ -86,6 +89,9 @@ pub struct TradeoffOptions {
     /// The wave filters measured against the reference (with DBS); by
     /// default every one.
     pub wave_filters: Vec<WaveFilter>,
+    /// The Pareto plot's error axis: the picture's FLIP over a region (a
+    /// `Region`'s name), or "lookup", the mean lookup error in map pixels.
+    pub pareto_error: String,
 }
 
 impl TradeoffOptions {
@@ -106,8 +112,12 @@ impl TradeoffOptions {
             flicker_frames: 0,
             refractions: Refraction::every().collect(),
             wave_filters: WaveFilter::every().collect(),
+            pareto_error: Region::Band.name().to_string(),
         }
     }
+
+    /// The Pareto plot's error axes: "lookup" and the regions.
+    pub const PARETO_ERRORS: [&'static str; 5] = ["lookup", "band", "shown", "hidden", "water"];
 
     /// The times of the measured viewpoints: `time` alone, or `viewpoints`
     /// evenly from the start of the scene's paths to their end.
@@ -167,6 +177,12 @@ pub struct MethodFigures {
     /// frame traced), over the water pixels: mean and 95th percentile.
     pub picture_flip_mean: f64,
     pub picture_flip_p95: f64,
+    /// The picture's FLIP over the band, the shown and the hidden water
+    /// (`Region`; NaN under `MIN_REGION_PIXELS`): `regions` has them with
+    /// their intervals and pixel counts.
+    pub band_picture_flip_mean: f64,
+    pub shown_picture_flip_mean: f64,
+    pub hidden_picture_flip_mean: f64,
     /// HDR-FLIP of the picture's radiance against the reference's, before
     /// either is tone mapped, over the water pixels: mean and 95th
     /// percentile (`lab::hdr_flip`).
@@ -206,6 +222,9 @@ pub struct MethodFigures {
     /// The typical constant used (typical sweep only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub typical_k: Option<f64>,
+    /// The picture's FLIP and HDR-FLIP, and the lookup's own FLIP in the
+    /// map, over each region, and the picture's over each object's band.
+    pub regions: RegionFigures,
 }
 
 /// The layout of tradeoff.json (its `schema_version`): raised whenever a
@@ -235,6 +254,9 @@ pub struct TradeoffReport {
     /// hidden there, or outside it): no lookup into the map can find them, so
     /// they are left out of the gap rate.
     pub band_unreachable_pixels: usize,
+    /// Water pixels whose R' meets geometry the reflection map does not show
+    /// (the hidden region).
+    pub hidden_pixels: usize,
     /// Perturbed rays that point below the horizon (excluded: they re-enter
     /// the water).
     pub below_horizon_pixels: usize,
@@ -257,6 +279,8 @@ pub struct TradeoffReport {
     /// aliases the waves as the renderer does.
     pub centre_flicker_levels: f64,
     pub truth_band_flip_rate: f64,
+    /// The Pareto plot's error axis (`TradeoffOptions::pareto_error`).
+    pub pareto_error: String,
     /// Over every measured viewpoint's pixels together.
     pub methods: BTreeMap<String, MethodFigures>,
     /// Each viewpoint along the path (with `--viewpoints`); empty for one frame.
@@ -360,6 +384,8 @@ pub fn run(
         measured.iter().for_each(|m| pooled.add(&m.tallies[n].3));
         let (water_ms, water_ratio_to_dbs, added_water_us_per_megapixel) = cost(*method);
         let in_map = |x: f64| if pooled.in_map { x } else { f64::NAN };
+        let regions = pooled.regions.figures();
+        let region = |r: Region| regions.picture(r).mean;
         let in_map_summary = |e: ErrorSummary| {
             if pooled.in_map {
                 e
@@ -384,6 +410,9 @@ pub fn run(
                 ssr_miss_rate: rate(pooled.ssr_misses, pooled.ssr_water),
                 picture_flip_mean: pooled.picture.mean(),
                 picture_flip_p95: pooled.picture.p95(),
+                band_picture_flip_mean: region(Region::Band),
+                shown_picture_flip_mean: region(Region::Shown),
+                hidden_picture_flip_mean: region(Region::Hidden),
                 picture_hdr_flip_mean: pooled.picture_hdr.mean(),
                 picture_hdr_flip_p95: pooled.picture_hdr.p95(),
                 centre_flip_mean: pooled.centre.mean(),
@@ -395,6 +424,7 @@ pub fn run(
                 outside_map_rate: in_map(rate(pooled.outside, pooled.valid)),
                 shader_model: shader_model(*method),
                 typical_k: *k,
+                regions,
             },
         );
     }
@@ -414,6 +444,7 @@ pub fn run(
         measured_pixels: sum(&|m| m.measured_pixels),
         band_pixels: sum(&|m| m.band_pixels),
         band_unreachable_pixels: sum(&|m| m.band_unreachable_pixels),
+        hidden_pixels: sum(&|m| m.hidden_pixels),
         below_horizon_pixels: sum(&|m| m.below_horizon_pixels),
         global_distance: global_distance as f64,
         timing_frames: options.frames,
@@ -424,6 +455,7 @@ pub fn run(
         reference_flicker_levels: reference_flicker[0].change(),
         centre_flicker_levels: reference_flicker[1].change(),
         truth_band_flip_rate: reference_flicker[0].flip_rate(),
+        pareto_error: options.pareto_error.clone(),
         methods,
         viewpoints,
         path,
@@ -457,6 +489,7 @@ struct Measured {
     measured_pixels: usize,
     band_pixels: usize,
     band_unreachable_pixels: usize,
+    hidden_pixels: usize,
     below_horizon_pixels: usize,
     /// The references' own change over the frames after this one:
     /// supersampled, and of one ray per pixel centre.
@@ -506,6 +539,8 @@ fn measure(
     let near = |t: &&Option<Truth>| matches!(t, Some(Truth { hit: Some(h), .. }) if h.distance < BAND_DISTANCE);
     let band = truths.iter().filter(near).filter(|t| matches!(t, Some(Truth { uv: Some(_), .. }))).count();
     let band_unreachable = truths.iter().filter(near).count() - band;
+    let object_names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
+    let masks = Masks::of(pixels, truths, &object_names);
 
     // The truth's reflected colours, as an image.
     let mut truth_colour = vec![[0u8; 3]; (width * height) as usize];
@@ -532,9 +567,14 @@ fn measure(
     let mut states = Vec::new();
     for (name, method, k) in entries.iter().cloned() {
         let (analysis, picture, radiance) = render_variant(renderer, &base.frame, method, k)?;
-        let pictures = [&base.reference, &base.centre].map(|r| PictureError::of(r, &picture, pixels));
-        let picture_hdr =
-            PictureError::of_radiance_each(&base.reference_hdr, &radiance, width, &[pixels]).pop().expect("one set");
+        // Each error map once over the whole image, then averaged inside
+        // each mask (the regions' protocol).
+        let picture_error = crate::stats::flip_error(&base.reference, &picture);
+        let hdr_error = base.reference_hdr.error(&radiance);
+        let pictures =
+            [PictureError::of_map(&picture_error, width, pixels), PictureError::of(&base.centre, &picture, pixels)];
+        let picture_hdr = PictureError::of_map(&hdr_error, width, pixels);
+        let by_region = |lookup: Option<&[f32]>| RegionTallies::of(&masks, width, (&picture_error, &hdr_error, lookup));
         if options.flicker_frames > 0 {
             states.push(flicker::method_state(&picture, &analysis, views.sky_distance));
         }
@@ -542,17 +582,20 @@ fn measure(
             // Its analysis holds where the march went, not a lookup into the
             // reflection map: only the pictures' figures and its coverage.
             let coverage = crate::ssr::coverage(&analysis)?;
-            tallies.push((name, method, k, Tally { picture_hdr, ..Tally::screen_space(pictures, coverage) }));
+            let regions = by_region(None);
+            tallies.push((name, method, k, Tally { picture_hdr, regions, ..Tally::screen_space(pictures, coverage) }));
             continue;
         }
         let errors = method_errors(&map, &base.tracer, &analysis, pixels, truths);
         let method_image = image::RgbImage::from_raw(width, height, errors.colour.concat()).expect("sized buffer");
-        let flip_mean = flip_over(&truth_image, &method_image, pixels);
+        let lookup_error = crate::stats::flip_error(&truth_image, &method_image);
+        let flip_mean = PictureError::of_map(&lookup_error, width, pixels).mean();
+        let regions = by_region(Some(&lookup_error));
         let reflection = PictureError::of(&base.reflection_traced, &method_image, pixels);
         let [picture, centre] = pictures;
         staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
         let tally = Tally::of(&errors, flip_mean, pixels.len(), [picture, centre, reflection]);
-        tallies.push((name, method, k, Tally { picture_hdr, ..tally }));
+        tallies.push((name, method, k, Tally { picture_hdr, regions, ..tally }));
     }
     let refractions = refraction::measure_every(gpu, scene, renderer, &base, &options.refractions, (out, staged))?;
     let mut filters = filtering::measure_every(gpu, scene, renderer, &base, &options.wave_filters, (out, staged))?;
@@ -595,6 +638,7 @@ fn measure(
         measured_pixels: measured,
         band_pixels: band,
         band_unreachable_pixels: band_unreachable,
+        hidden_pixels: masks.get(Region::Hidden).len(),
         below_horizon_pixels: below_horizon,
         reference_flicker,
         tallies,

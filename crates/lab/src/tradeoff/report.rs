@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::{TradeoffReport, BAND_DISTANCE, CONTACT_DISTANCE};
+use super::{Region, TradeoffReport, BAND_DISTANCE, CONTACT_DISTANCE, MIN_REGION_PIXELS};
 use waterline::error::Result;
 use waterline::method::Method;
 use waterline::output;
@@ -103,6 +103,7 @@ impl TradeoffReport {
                 m.shader_model
             );
         }
+        s += &self.regions_table();
         if self.flicker_frames > 0 {
             s += &format!(
                 "\nstability over {} frames {:.4} s apart after each viewpoint's: the reference's water changes by {:.3} sRGB levels of luma per frame ({:.3} with one ray per pixel centre), and {} of its band pixels flip between sky and object\n",
@@ -241,8 +242,76 @@ impl TradeoffReport {
     }
 }
 
+impl TradeoffReport {
+    /// The picture's FLIP by region, the lookup's own beside it, and the
+    /// band by object.
+    fn regions_table(&self) -> String {
+        let Some(first) = self.methods.values().next() else { return String::new() };
+        let pixels = |r: Region| first.regions.picture(r).pixels;
+        let mut s = format!(
+            "\nthe picture's FLIP by region (mean over the region's pixels, with the 95 % interval over viewpoints where there are several; n/a under {MIN_REGION_PIXELS} pixels): band, R' meets geometry within {BAND_DISTANCE} m that the map shows ({} px); shown, geometry the map shows ({} px); hidden, geometry the map does not show, which no lookup can find ({} px); water, every water pixel ({} px); lookup: the reflected colour the lookup read against a perfect lookup's, in the map\n",
+            pixels(Region::Band),
+            pixels(Region::Shown),
+            pixels(Region::Hidden),
+            pixels(Region::Water)
+        );
+        let columns = ["band", "shown", "hidden", "water", "band HDR-FLIP", "lookup band", "lookup shown"];
+        s += &format!("{:<20}", "method");
+        columns.iter().for_each(|c| s += &format!(" {c:>24}"));
+        s += "\n";
+        for name in self.ordered() {
+            let r = &self.methods[name].regions;
+            let lookup = |region: Region| r.lookup_flip.get(region.name()).map_or("-".to_string(), |f| f.text());
+            s += &format!("{name:<20}");
+            for cell in [
+                r.picture(Region::Band).text(),
+                r.picture(Region::Shown).text(),
+                r.picture(Region::Hidden).text(),
+                r.picture(Region::Water).text(),
+                r.picture_hdr_flip[Region::Band.name()].text(),
+                lookup(Region::Band),
+                lookup(Region::Shown),
+            ] {
+                s += &format!(" {cell:>24}");
+            }
+            s += "\n";
+        }
+        let objects: Vec<&String> = first.regions.band_picture_flip_by_object.keys().collect();
+        if !objects.is_empty() {
+            s += "\nthe picture's FLIP along each object's own waterline (its band pixels; objects of one name together)\n";
+            s += &format!("{:<20}", "method");
+            let by_object = &first.regions.band_picture_flip_by_object;
+            objects.iter().for_each(|o| s += &format!(" {:>24}", format!("{o} ({} px)", by_object[*o].pixels)));
+            s += "\n";
+            for name in self.ordered() {
+                let by_object = &self.methods[name].regions.band_picture_flip_by_object;
+                s += &format!("{name:<20}");
+                objects.iter().for_each(|o| s += &format!(" {:>24}", by_object[*o].text()));
+                s += "\n";
+            }
+        }
+        s
+    }
+
+    /// The Pareto plot's error axis: its label, and a method's value on it.
+    fn pareto_label(&self) -> String {
+        match Region::named(&self.pareto_error) {
+            Some(Region::Water) => "picture FLIP over the whole water".to_string(),
+            Some(region) => format!("picture FLIP over the {} region", region.name()),
+            None => "mean lookup error, reflection-map pixels".to_string(),
+        }
+    }
+
+    fn pareto_error_of(&self, m: &super::MethodFigures) -> f64 {
+        match Region::named(&self.pareto_error) {
+            Some(region) => m.regions.picture(region).mean,
+            None => m.lookup_error_px.mean,
+        }
+    }
+}
+
 /// Writes tradeoff.json and the Pareto plot (SVG and PNG) of water-pass cost
-/// against mean lookup error.
+/// against the error `TradeoffReport::pareto_error` names.
 /// (Staged: the caller commits them with the rest of the run's outputs.)
 pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::Staged) -> Result<()> {
     let json = crate::json::versioned_json("tradeoff.json", super::TRADEOFF_SCHEMA_VERSION, report)?;
@@ -252,13 +321,12 @@ pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::St
         .into_iter()
         .map(|n| {
             let m = &report.methods[n];
-            (n.to_string(), m.water_ms, m.lookup_error_px.mean, m.shader_model == "ps_2_0")
+            (n.to_string(), m.water_ms, report.pareto_error_of(m), m.shader_model == "ps_2_0")
         })
         .collect();
     let title =
         format!("Cost against accuracy: {} {}x{}, {}", report.scene, report.size[0], report.size[1], report.device);
-    let svg =
-        crate::plot::pareto_svg(&title, ("water pass, median ms", "mean lookup error, reflection-map pixels"), &points);
+    let svg = crate::plot::pareto_svg(&title, ("water pass, median ms", &report.pareto_label()), &points);
     staged.write(&out.join("pareto.svg"), svg.as_bytes())?;
     if !report.viewpoints.is_empty() {
         // The paper's methods and the march along the path (the sweep's other
