@@ -111,6 +111,7 @@ fn run(cli: Cli) -> Result<()> {
             amplitudes,
             slopes,
             pareto_error,
+            fit_k,
             maps,
             gpu,
         } => {
@@ -125,6 +126,16 @@ fn run(cli: Cli) -> Result<()> {
             let mut options = TradeoffOptions::new(methods, frames, warmup, time);
             options.pareto_error = pareto_error;
             options.viewpoints = viewpoints;
+            if !fit_k.is_empty() {
+                let [lo, hi] = fit_k[..] else {
+                    return Err(Error::InvalidParameter(format!(
+                        "--fit-k {}: give the range of k as two numbers, LO,HI",
+                        fit_k.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(",")
+                    )));
+                };
+                waterline_lab::tradeoff::fit::check((lo, hi), viewpoints)?;
+                options.fit_k = Some((lo, hi));
+            }
             options.reference_rays = waterline_lab::reference::check_rays(reference_rays)?;
             options.flicker_frames = flicker;
             if !refractions.is_empty() {

@@ -247,6 +247,12 @@ pub enum Command {
         /// regions"), or lookup, the mean lookup error in map pixels.
         #[arg(long, value_name = "AXIS", default_value = "band")]
         pareto_error: String,
+        /// Also measure the typical lookups at constants from LO to HI and
+        /// report each at the k closest to the reference over the shown
+        /// region on the even viewpoints, judged on the odd ones (needs
+        /// --viewpoints 2 or more; docs/tradeoff.md, "Fitted k").
+        #[arg(long, value_name = "LO,HI", value_delimiter = ',', allow_negative_numbers = true)]
+        fit_k: Vec<f64>,
         #[command(flatten)]
         maps: MapArgs,
         #[command(flatten)]

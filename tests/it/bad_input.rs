@@ -427,6 +427,31 @@ fn tradeoff_unknown_pareto_error() {
     assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
 }
 
+/// `tradeoff --fit-k` with a range it cannot use, or without viewpoints to
+/// split: refused before any work, naming the option, and no output.
+#[test]
+fn tradeoff_bad_fit_k() {
+    for (test, args, fragments) in [
+        ("tradeoff_fit_k_one", &["--fit-k", "0.5", "--viewpoints", "4"][..], &["--fit-k 0.5", "LO,HI"][..]),
+        ("tradeoff_fit_k_backwards", &["--fit-k", "2,1", "--viewpoints", "4"][..], &["--fit-k 2,1", "0 < LO < HI"][..]),
+        ("tradeoff_fit_k_no_split", &["--fit-k", "0.1,2"][..], &["--fit-k", "--viewpoints 1", "2 or more"][..]),
+    ] {
+        let dir = fresh_dir(test);
+        let out = dir.join("tradeoff");
+        let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(["tradeoff", "--scene", VALID])
+            .args(args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
+        let run = Run { dir, out: out.clone(), output };
+        assert_error(&run, fragments);
+        assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
+    }
+}
+
 /// `tradeoff` with one bad sweep: a factor that is not positive, or two
 /// sweeps at once.
 #[test]

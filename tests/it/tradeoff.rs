@@ -130,6 +130,8 @@ fn tradeoff_reports_every_method() {
         let figure = |kind: &str, region: &str| &m["regions"][kind][region];
         let pixels = |region: &str| figure("picture_flip", region)["pixels"].as_u64().unwrap_or(u64::MAX);
         assert_eq!(pixels("water"), count("water_pixels"), "{name}: the water region");
+        // One viewpoint: no interval between viewpoints.
+        assert!(figure("picture_flip", "water")["ci95_low"].is_null(), "{name}: an interval over one viewpoint");
         assert_eq!(pixels("band"), count("band_pixels"), "{name}: the band");
         assert_eq!(pixels("shown"), count("measured_pixels"), "{name}: the shown region");
         assert_eq!(pixels("hidden"), count("hidden_pixels"), "{name}: the hidden region");
@@ -137,9 +139,12 @@ fn tradeoff_reports_every_method() {
         let water = figure("picture_flip", "water")["mean"].as_f64().unwrap_or(f64::NAN);
         let whole = m["picture_flip_mean"].as_f64().unwrap_or(f64::NAN);
         assert!((water - whole).abs() < 1e-9, "{name}: the water region's FLIP {water} against the picture's {whole}");
-        if let Some(lookup) = figure("lookup_flip", "water")["mean"].as_f64() {
-            let flip = m["flip_mean"].as_f64().unwrap_or(f64::NAN);
+        // The lookup's own FLIP, where the method looks up in the map.
+        if let Some(flip) = m["flip_mean"].as_f64() {
+            let lookup = figure("lookup_flip", "water")["mean"].as_f64().unwrap_or(f64::NAN);
             assert!((lookup - flip).abs() < 1e-9, "{name}: the lookup's FLIP over the water {lookup} against {flip}");
+        } else {
+            assert_eq!(m["regions"]["lookup_flip"], serde_json::json!({}), "{name}: a lookup figure without a lookup");
         }
         for region in ["band", "shown", "hidden"] {
             let (mean, flat) = (&figure("picture_flip", region)["mean"], &m[format!("{region}_picture_flip_mean")]);
@@ -387,6 +392,68 @@ fn tradeoff_over_viewpoints_along_a_path() {
     // shift over the path, as at one viewpoint.
     let px = |m: &str| json["path"][m]["lookup_error_px_mean"].as_f64().expect("px");
     assert!(px("dbs") < px("typical"), "dbs {} px against typical {} px", px("dbs"), px("typical"));
+    // The regions pool the viewpoints' pixels, with an interval over them.
+    for method in ["typical", "dbs"] {
+        let f = &json["methods"][method]["regions"]["picture_flip"]["water"];
+        assert_eq!(f["pixels"].as_u64(), Some(water), "{method}: {f}");
+        let (low, mean, high) = (f["ci95_low"].as_f64(), f["mean"].as_f64(), f["ci95_high"].as_f64());
+        assert!(matches!((low, mean, high), (Some(l), Some(m), Some(h)) if l <= m && m <= h), "{method}: {f}");
+    }
+}
+
+/// `--fit-k LO,HI`: typical also at constants over the range, the one whose
+/// picture is closest over the shown region on the even viewpoints chosen,
+/// and its figures given over the odd ones.
+#[test]
+fn tradeoff_fits_k_on_half_the_viewpoints_and_judges_it_on_the_other() {
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-fit-k");
+    let _ = std::fs::remove_dir_all(&out);
+    let mut command = Command::new(env!("CARGO_BIN_EXE_waterline"));
+    command
+        .args(["tradeoff", "--scene", "assets/scenes/marina.toml", "--viewpoints", "4", "--size", "192x108"])
+        .args(["--frames", "2", "--warmup", "1", "--methods", "typical,dbs", "--fit-k", "0.1,2"])
+        .args(["--reference-rays", "1", "--refractions", "snell", "--waves", "none", "--validate", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"));
+    let output = common::output_past_one_crash(&mut command);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "tradeoff failed ({}):\n{}",
+        output.status,
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(stdout.contains("the typical lookups at the k fitted"), "{stdout}");
+    let json = read_json(&out.join("tradeoff.json"));
+    let fitted = &json["fitted_k"]["typical"];
+    let list = |key: &str| -> Vec<u64> {
+        fitted[key].as_array().expect("a list").iter().map(|v| v.as_u64().expect("an index")).collect()
+    };
+    assert_eq!((list("fit_viewpoints"), list("judge_viewpoints")), (vec![0, 2], vec![1, 3]));
+    // The grid's nine constants and the sweep's four, in order of k; the one
+    // chosen is the least error among them.
+    let tried: Vec<(f64, f64)> = fitted["tried"]
+        .as_array()
+        .expect("tried")
+        .iter()
+        .map(|t| (t["k"].as_f64().expect("k"), t["fit_shown_picture_flip"].as_f64().unwrap_or(f64::NAN)))
+        .collect();
+    assert_eq!(tried.len(), 13, "{tried:?}");
+    assert!(tried.windows(2).all(|w| w[0].0 < w[1].0), "{tried:?}");
+    assert!((tried[0].0 - 0.1).abs() < 1e-9 && tried.iter().any(|t| (t.0 - 2.0).abs() < 1e-9), "{tried:?}");
+    let k = fitted["k"].as_f64().expect("k");
+    let best = tried.iter().filter(|t| t.1.is_finite()).min_by(|a, b| a.1.total_cmp(&b.1)).expect("a finite error");
+    assert_eq!(k, best.0, "k {k} is not the least error of {tried:?}");
+    assert!(json["methods"][fitted["variant"].as_str().expect("variant")]["typical_k"].as_f64() == Some(k));
+    // Judged over the odd viewpoints' pixels only.
+    let viewpoints = json["viewpoints"].as_array().expect("viewpoints");
+    let judged = |key: &str| viewpoints[1][key].as_u64().unwrap_or(0) + viewpoints[3][key].as_u64().unwrap_or(0);
+    assert_eq!(fitted["shown_picture_flip"]["pixels"].as_u64(), Some(judged("measured_pixels")));
+    assert_eq!(fitted["water_picture_flip"]["pixels"].as_u64(), Some(judged("water_pixels")));
+    for region in ["shown", "water"] {
+        let f = fitted[format!("{region}_picture_flip")]["mean"].as_f64().unwrap_or(f64::NAN);
+        assert!((0.0..=1.0).contains(&f), "{region}: {f}");
+    }
 }
 
 /// `--scales`: every method at every reflection-map scale, each scale's own

@@ -309,8 +309,8 @@ pub fn place_labels(marks: &[(f64, f64, usize)], area: (f64, f64, f64, f64)) -> 
 pub fn pareto_svg(title: &str, axes: (&str, &str), points: &[(String, f64, f64, bool)]) -> String {
     let points: Vec<(&str, f64, f64, bool)> = points
         .iter()
-        .map(|(n, ms, px, ps2)| (n.as_str(), *ms, px.max(1e-3), *ps2))
-        .filter(|p| p.1.is_finite() && p.2.is_finite())
+        .filter(|(_, ms, error, _)| ms.is_finite() && error.is_finite())
+        .map(|(n, ms, error, ps2)| (n.as_str(), *ms, error.max(1e-3), *ps2))
         .collect();
     if points.is_empty() {
         // No method has a figure on this axis (a region under its floor of

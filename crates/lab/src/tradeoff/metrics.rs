@@ -60,12 +60,12 @@ pub(super) struct Tally {
 }
 
 impl Tally {
-    /// The counts of `errors`, with its FLIP mean over its water pixels.
-    pub(super) fn of(errors: &MethodErrors, flip_mean: f64, water_pixels: usize, pictures: [PictureError; 3]) -> Tally {
+    /// The counts of `errors`, with the lookup's FLIP over the water pixels.
+    pub(super) fn of(errors: &MethodErrors, lookup: &PictureError, pictures: [PictureError; 3]) -> Tally {
         let [picture, centre, reflection] = pictures;
         Tally {
-            flip_sum: flip_mean * water_pixels as f64,
-            flip_pixels: water_pixels,
+            flip_sum: lookup.sum,
+            flip_pixels: lookup.count,
             picture,
             centre,
             reflection,

@@ -28,6 +28,7 @@ use waterline::scene::Scene;
 use waterline::views::MapScales;
 
 mod filtering;
+pub mod fit;
 mod flicker;
 mod metrics;
 mod path;
@@ -92,6 +93,10 @@ pub struct TradeoffOptions {
     /// The Pareto plot's error axis: the picture's FLIP over a region (a
     /// `Region`'s name), or "lookup", the mean lookup error in map pixels.
     pub pareto_error: String,
+    /// `--fit-k LO,HI`: the typical lookups also at constants over this
+    /// range, the one closest to the reference on half the viewpoints
+    /// judged on the other half (`fit`).
+    pub fit_k: Option<(f64, f64)>,
 }
 
 impl TradeoffOptions {
@@ -113,6 +118,7 @@ impl TradeoffOptions {
             refractions: Refraction::every().collect(),
             wave_filters: WaveFilter::every().collect(),
             pareto_error: Region::Band.name().to_string(),
+            fit_k: None,
         }
     }
 
@@ -291,6 +297,9 @@ pub struct TradeoffReport {
     pub refractions: BTreeMap<String, RefractionFigures>,
     /// Per wave filter, with DBS, over every viewpoint.
     pub wave_filters: BTreeMap<String, FilterFigures>,
+    /// With `--fit-k`, per method that reads the typical constant: the k
+    /// fitted on half the viewpoints and its figures on the other half.
+    pub fitted_k: BTreeMap<String, fit::FittedK>,
 }
 
 /// Runs the trade-off measurement of every method on `scene`: at one
@@ -429,6 +438,7 @@ pub fn run(
         );
     }
     let (viewpoints, path) = if measured.len() > 1 { along_path(&measured) } else { (Vec::new(), BTreeMap::new()) };
+    let fitted_k = if options.fit_k.is_some() { fit::fit(&measured)? } else { BTreeMap::new() };
 
     let sum = |f: &dyn Fn(&Measured) -> usize| measured.iter().map(f).sum::<usize>();
     Ok(TradeoffReport {
@@ -461,6 +471,7 @@ pub fn run(
         path,
         refractions,
         wave_filters,
+        fitted_k,
     })
 }
 
@@ -589,12 +600,12 @@ fn measure(
         let errors = method_errors(&map, &base.tracer, &analysis, pixels, truths);
         let method_image = image::RgbImage::from_raw(width, height, errors.colour.concat()).expect("sized buffer");
         let lookup_error = crate::stats::flip_error(&truth_image, &method_image);
-        let flip_mean = PictureError::of_map(&lookup_error, width, pixels).mean();
+        let lookup = PictureError::of_map(&lookup_error, width, pixels);
         let regions = by_region(Some(&lookup_error));
         let reflection = PictureError::of(&base.reflection_traced, &method_image, pixels);
         let [picture, centre] = pictures;
         staged.png(&out.join(format!("heat-{name}.png")), &errors.heat)?;
-        let tally = Tally::of(&errors, flip_mean, pixels.len(), [picture, centre, reflection]);
+        let tally = Tally::of(&errors, &lookup, [picture, centre, reflection]);
         tallies.push((name, method, k, Tally { picture_hdr, regions, ..tally }));
     }
     let refractions = refraction::measure_every(gpu, scene, renderer, &base, &options.refractions, (out, staged))?;
@@ -649,7 +660,8 @@ fn measure(
 }
 
 /// The measured variants: each method, and a method that reads the typical
-/// constant over a sweep of it; the typical ones first.
+/// constant over a sweep of it (and with `--fit-k` over the fit's grid);
+/// the typical ones first.
 fn variants(scene: &Scene, options: &TradeoffOptions) -> Vec<(String, Method, Option<f64>)> {
     let typical_k = scene.water.typical_k;
     let mut entries: Vec<(String, Method, Option<f64>)> = Vec::new();
@@ -660,6 +672,12 @@ fn variants(scene: &Scene, options: &TradeoffOptions) -> Vec<(String, Method, Op
                 let name =
                     if multiple == 1.0 { method.name().to_string() } else { format!("{}-k{k:.2}", method.name()) };
                 entries.push((name, method, Some(k)));
+            }
+            // The fit's constants, those the sweep has not measured.
+            for k in options.fit_k.map(fit::grid).unwrap_or_default() {
+                if !entries.iter().any(|e| e.1 == method && e.2.is_some_and(|s| (s - k).abs() < 1e-9 * k)) {
+                    entries.push((format!("{}-k{k:.3}", method.name()), method, Some(k)));
+                }
             }
         } else {
             entries.push((method.name().to_string(), method, None));

@@ -117,14 +117,17 @@ impl RegionTally {
         if pixels < MIN_REGION_PIXELS {
             return RegionFigure { pixels, mean: f64::NAN, ci95_low: f64::NAN, ci95_high: f64::NAN };
         }
-        let (mean, ci95_low, ci95_high) = crate::stats::pooled_mean_interval(&self.viewpoints);
-        RegionFigure { pixels, mean, ci95_low, ci95_high }
+        // FLIP and HDR-FLIP lie in [0, 1], and so does the interval (clamp
+        // keeps a NaN, where max would not).
+        let (mean, low, high) = crate::stats::pooled_mean_interval(&self.viewpoints);
+        RegionFigure { pixels, mean, ci95_low: low.clamp(0.0, 1.0), ci95_high: high.clamp(0.0, 1.0) }
     }
 }
 
 /// One error over one region: the mean over its pixels pooled over the
 /// viewpoints, with the 95 % interval over viewpoints (NaN, written null,
-/// with one viewpoint), and how many pixels it is over. The mean is NaN
+/// with one viewpoint; clamped to FLIP's [0, 1]), and how many pixels it is
+/// over. The mean is NaN
 /// under `MIN_REGION_PIXELS` pixels.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct RegionFigure {
@@ -268,6 +271,9 @@ mod tests {
         assert_eq!(masks.band_by_object["boat"], [(1, 0)]);
         assert_eq!(Region::named("hidden"), Some(Region::Hidden));
         assert_eq!(Region::named("contact"), None);
+        // The Pareto plot's axes are the regions and the lookup's error.
+        let axes: Vec<&str> = std::iter::once("lookup").chain(Region::ALL.iter().map(|r| r.name())).collect();
+        assert_eq!(super::super::TradeoffOptions::PARETO_ERRORS.to_vec(), axes);
     }
 
     /// The synthetic test of the protocol: a post's reflection in calm
@@ -362,27 +368,60 @@ mod tests {
 
     #[test]
     fn regions_pool_over_viewpoints_with_an_interval_between_them() {
-        // Three viewpoints, 400 pixels each, errors 0.1, 0.2 and 0.3.
+        // Three viewpoints, 400 pixels each, errors 0.3, 0.4 and 0.5.
         let mut tally = RegionTally::default();
-        for e in [0.1f32, 0.2, 0.3] {
+        for e in [0.3f32, 0.4, 0.5] {
             let error = vec![e; 400];
             let pixels: Vec<(u32, u32)> = (0..400).map(|x| (x, 0)).collect();
             tally.add(&RegionTally::of(&error, 400, &pixels));
         }
         let f = tally.figure();
         assert_eq!(f.pixels, 1200);
-        assert!((f.mean - 0.2).abs() < 1e-6);
+        assert!((f.mean - 0.4).abs() < 1e-6);
         // Equal counts: the interval is the mean's over the three, with
-        // Student's t at 2 degrees of freedom: 0.2 +- 4.303 * 0.1 / sqrt(3).
+        // Student's t at 2 degrees of freedom: 0.4 +- 4.303 * 0.1 / sqrt(3).
         let half = 4.303 * 0.1 / 3f64.sqrt();
-        assert!((f.ci95_low - (0.2 - half)).abs() < 1e-3, "{f:?}");
-        assert!((f.ci95_high - (0.2 + half)).abs() < 1e-3, "{f:?}");
-        assert_eq!(f.text(), format!("0.2000 [{:.4}, {:.4}]", f.ci95_low, f.ci95_high));
+        assert!((f.ci95_low - (0.4 - half)).abs() < 1e-3, "{f:?}");
+        assert!((f.ci95_high - (0.4 + half)).abs() < 1e-3, "{f:?}");
+        assert_eq!(f.text(), format!("0.4000 [{:.4}, {:.4}]", f.ci95_low, f.ci95_high));
 
         // One viewpoint: no interval; under the floor: no figure.
         let one = RegionTally::of(&[0.5; 600], 600, &(0..600).map(|x| (x, 0)).collect::<Vec<_>>()).figure();
         assert_eq!(one.text(), "0.5000");
         let few = RegionTally::of(&[0.5; 600], 600, &(0..499).map(|x| (x, 0)).collect::<Vec<_>>()).figure();
         assert_eq!((few.pixels, few.text()), (499, "n/a".to_string()));
+    }
+
+    #[test]
+    fn unequal_viewpoints_pool_by_pixel_with_the_ratio_estimators_interval() {
+        // Sums and counts (0.1 over 1000 px, 0.4 over 200, 0.25 over 600), and
+        // a viewpoint with no pixels in the region, which counts for nothing.
+        let parts = [(100.0, 1000), (80.0, 200), (150.0, 600), (0.0, 0)];
+        let (mean, low, high) = crate::stats::pooled_mean_interval(&parts);
+        // By hand: R = 330 / 1800; residuals s - R n = -83.33, 43.33, 40.0;
+        // their squares sum to 10 422.2; nbar = 600, k = 3, so the standard
+        // error is sqrt(10 422.2 / (2 * 3 * 600^2)) = 0.069 46, times t(2).
+        let r: f64 = 330.0 / 1800.0;
+        let spread: f64 =
+            [(100.0f64, 1000.0f64), (80.0, 200.0), (150.0, 600.0)].iter().map(|(s, n)| (s - r * n).powi(2)).sum();
+        assert!((spread - 10_422.2).abs() < 0.1, "{spread}");
+        let half = 4.303 * (spread / (2.0 * 3.0 * 600.0 * 600.0)).sqrt();
+        assert!((mean - r).abs() < 1e-12 && (half - 0.2989).abs() < 1e-3, "{mean} {half}");
+        assert!((low - (r - half)).abs() < 1e-3 && (high - (r + half)).abs() < 1e-3, "{low} {high}");
+        // A mean of the three means would be 0.25, not the pooled 0.1833.
+        assert!((mean - 0.25).abs() > 0.05);
+        // The region's figure clamps the interval to FLIP's range.
+        let mut tally = RegionTally::default();
+        for (s, n) in [(100.0, 1000), (80.0, 200), (150.0, 600)] {
+            tally.add(&RegionTally { viewpoints: vec![(s, n)] });
+        }
+        let f = tally.figure();
+        assert_eq!((f.ci95_low, f.ci95_high.to_bits()), (0.0, (r + half).min(1.0).to_bits()));
+        assert!(f.ci95_high > f.mean);
+        // Student's t: the table, then its expansion, meeting at 30.
+        assert_eq!(crate::stats::student_t95(1), 12.706);
+        assert!((crate::stats::student_t95(31) - 2.040).abs() < 1e-3);
+        assert!((crate::stats::student_t95(120) - 1.980).abs() < 1e-3);
+        assert!(crate::stats::student_t95(0).is_nan());
     }
 }

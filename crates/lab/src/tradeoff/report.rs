@@ -104,6 +104,7 @@ impl TradeoffReport {
             );
         }
         s += &self.regions_table();
+        s += &self.fitted_table();
         if self.flicker_frames > 0 {
             s += &format!(
                 "\nstability over {} frames {:.4} s apart after each viewpoint's: the reference's water changes by {:.3} sRGB levels of luma per frame ({:.3} with one ray per pixel centre), and {} of its band pixels flip between sky and object\n",
@@ -276,11 +277,18 @@ impl TradeoffReport {
             }
             s += "\n";
         }
-        let objects: Vec<&String> = first.regions.band_picture_flip_by_object.keys().collect();
+        // The objects whose band has enough pixels for a figure; how many
+        // others there are.
+        let by_object = &first.regions.band_picture_flip_by_object;
+        let objects: Vec<&String> = by_object.keys().filter(|o| by_object[*o].pixels >= MIN_REGION_PIXELS).collect();
+        let others = by_object.len() - objects.len();
+        if !by_object.is_empty() {
+            s += &format!(
+                "\nthe picture's FLIP along each object's own waterline (its band pixels; objects of one name together; {others} more with under {MIN_REGION_PIXELS} band pixels)\n"
+            );
+        }
         if !objects.is_empty() {
-            s += "\nthe picture's FLIP along each object's own waterline (its band pixels; objects of one name together)\n";
             s += &format!("{:<20}", "method");
-            let by_object = &first.regions.band_picture_flip_by_object;
             objects.iter().for_each(|o| s += &format!(" {:>24}", format!("{o} ({} px)", by_object[*o].pixels)));
             s += "\n";
             for name in self.ordered() {
@@ -289,6 +297,34 @@ impl TradeoffReport {
                 objects.iter().for_each(|o| s += &format!(" {:>24}", by_object[*o].text()));
                 s += "\n";
             }
+        }
+        s
+    }
+
+    /// With `--fit-k`: each typical lookup at its fitted constant.
+    fn fitted_table(&self) -> String {
+        let Some(first) = self.fitted_k.values().next() else { return String::new() };
+        let list = |v: &[usize]| v.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(", ");
+        let mut s = format!(
+            "\nthe typical lookups at the k fitted to the shown region's picture FLIP on viewpoints {}, judged on viewpoints {}: the picture's FLIP there over the shown region, the band and the whole water\n",
+            list(&first.fit_viewpoints),
+            list(&first.judge_viewpoints)
+        );
+        s += &format!(
+            "{:<20} {:>8} {:>24} {:>24} {:>24}   k tried (fit FLIP)\n",
+            "method", "k", "shown", "band", "water"
+        );
+        for (name, f) in &self.fitted_k {
+            let tried: Vec<String> =
+                f.tried.iter().map(|t| format!("{:.3} ({:.4})", t.k, t.fit_shown_picture_flip)).collect();
+            s += &format!(
+                "{name:<20} {:>8.3} {:>24} {:>24} {:>24}   {}\n",
+                f.k,
+                f.shown_picture_flip.text(),
+                f.band_picture_flip.text(),
+                f.water_picture_flip.text(),
+                tried.join(", ")
+            );
         }
         s
     }
