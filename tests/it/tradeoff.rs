@@ -60,6 +60,7 @@ fn tradeoff_reports_every_method() {
         "dbs",
         "dbp",
         "typical-fade",
+        "typical-eye",
         "direction",
         "global",
         "dbs-iter1",

@@ -345,6 +345,18 @@ pub fn typical_uv(uv0: Vec2, wave_normal: Vec3, k: Vec2) -> Vec2 {
     uv0 + k * Vec2::new(wave_normal.x, wave_normal.z)
 }
 
+/// The eye distance (metres) where typical-eye's shift is typical's, 2 %
+/// more from its floor: three.js's default distortionScale, 20, read as
+/// metres. lib/waterline_lookup.glsl's `WL_TYPICAL_EYE_REFERENCE`.
+pub const TYPICAL_EYE_REFERENCE: f32 = 20.0;
+
+/// typical-eye's shift, as three.js's Water shifts its mirror lookup:
+/// uv0 + k N'.xz 20 m (0.001 / m + 1 / |P - C|), `eye_distance` = |P - C|
+/// in metres. lib/waterline_lookup.glsl's `wl_typical_eye_uv`.
+pub fn typical_eye_uv(uv0: Vec2, wave_normal: Vec3, k: Vec2, eye_distance: f32) -> Vec2 {
+    typical_uv(uv0, wave_normal, k * (TYPICAL_EYE_REFERENCE * (0.001 + 1.0 / eye_distance)))
+}
+
 /// One Gerstner wave at the water point at rest at `position` (metres, the
 /// scene's xz) at `time`: its horizontal displacement and height, (dx,
 /// height, dz). `wave` is (kx, kz, amplitude, angular frequency), as the

@@ -46,7 +46,7 @@ struct OpticsOutput {
     vec4 mirrored_dir;    // xyz: wl_mirror_direction(E)
     vec4 reflected;       // xyz: reflect(E, N')
     vec4 refracted;       // xyz: refract(E, N', eta)
-    vec4 segment;         // x: segment_t, y: segment_s
+    vec4 segment;         // x: segment_t, y: segment_s, zw: wl_typical_eye_uv(uv0, N', k, |surface|)
     vec4 inverse;         // xyz: wl_safe_inverse_direction(R')
     vec4 stand;           // xy: standing_box_interval, zw: reflected_span of P along R'
     vec4 refraction;      // xyz: wl_refracted_down(E, N', eta), w: wl_depth_of_path(beyond, segment.x)
@@ -90,7 +90,8 @@ void main() {
     o.reflected = vec4(reflect(r.eye.xyz, r.wave_normal.xyz), 0.0);
     o.refracted = vec4(refract(r.eye.xyz, r.wave_normal.xyz, eta), 0.0);
     vec4 g = r.segment;
-    o.segment = vec4(wl_segment_t(g.x, g.y, g.z, g.w), wl_segment_s(d, g.y, g.z, g.w), 0.0, 0.0);
+    o.segment = vec4(wl_segment_t(g.x, g.y, g.z, g.w), wl_segment_s(d, g.y, g.z, g.w),
+                     wl_typical_eye_uv(r.typical.xy, r.wave_normal.xyz, r.typical.zw, length(r.surface.xyz)));
     vec3 inv = wl_safe_inverse_direction(r.perturbed.xyz);
     o.inverse = vec4(inv, 0.0);
     o.stand = vec4(wl_standing_box_interval(r.surface.xyz, inv, r.stand, r.stand_top.x),

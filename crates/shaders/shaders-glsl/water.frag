@@ -8,9 +8,10 @@
 // ITERATIONS, METHOD_SECANT with LINEAR_STEPS and REFINE_STEPS,
 // METHOD_ADAPTIVE with those and ADAPTIVE_THRESHOLD, METHOD_MARCH with
 // the MARCH_* constants) loop and need shader model 3; METHOD_DIRECTION,
-// METHOD_GLOBAL and METHOD_TYPICAL_FADE (with FADE_DEPTH) are the lookups
-// of public engines (distance at infinity; one distance for the scene;
-// typical faded where the water is shallow). METHOD_SSR and METHOD_SSR_DBS
+// METHOD_GLOBAL, METHOD_TYPICAL_FADE (with FADE_DEPTH) and METHOD_TYPICAL_EYE
+// are the lookups of public engines (distance at infinity; one distance for
+// the scene; typical faded where the water is shallow; typical scaled by the
+// eye's distance, as three.js's Water). METHOD_SSR and METHOD_SSR_DBS
 // (with SSR_STRIDE_PX, SSR_MAX_STEPS and SSR_THICKNESS) march R' through the
 // main view's opaque depth (lib/ssr.glsl, McGuire and Mara 2014), drawn
 // after the objects and the sky, which they sample; where the march has no
@@ -123,6 +124,10 @@ void main() {
     float mirror_distance = wl_mirror_distance(reflection_distance, in_reflection_clip);  // d, from alpha
 #if defined(METHOD_TYPICAL)
     vec2 reflection_uv = wl_reflection_typical(in_reflection_clip, wave_normal, frame.typical_k);
+#elif defined(METHOD_TYPICAL_EYE)
+    // |P - C| from the weighted eye vector.
+    vec2 reflection_uv = wl_reflection_typical_eye(in_reflection_clip, wave_normal, frame.typical_k,
+                                                   length(in_eye_vector.xyz) / in_eye_vector.w);
 #elif defined(METHOD_TYPICAL_FADE)
     // s0 behind P, the same texel the refraction lookup reads.
     float depth_behind = texture(refraction_path, wl_clip_to_uv(in_view_clip)).a;

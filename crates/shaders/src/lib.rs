@@ -39,8 +39,11 @@ mod tests {
 
     /// The bound on what is compiled and embedded (the rule for variants is
     /// in build.rs, where they are declared). Raise it only with the reason
-    /// a new variant cannot be a specialization constant.
-    const MAX_MODULES: usize = 400;
+    /// a new variant cannot be a specialization constant. 440: typical-eye
+    /// made 409. A method is a row of the method axis, each row its own
+    /// modules so that its ps_2_0 budget is counted from its own SPIR-V; a
+    /// row costs 24 (4 wave filters x 5 refractions, and 4 analyses).
+    const MAX_MODULES: usize = 440;
     const MAX_SPIRV_BYTES: usize = 12 << 20;
 
     #[test]

@@ -85,6 +85,19 @@ pub const METHOD_TABLE: &[MethodRow] = &[
         summary: "typical with the engines' edge fade: k scaled by min(s / 1 m, 1), s the water behind P",
     },
     MethodRow {
+        // three.js's Water (examples/jsm/objects/Water.js) shifts its mirror
+        // lookup by N.xz (0.001 + 1 / distance) distortionScale, the eye's
+        // distance to P; its default distortionScale of 20, read as metres,
+        // is where the shift is typical's (WL_TYPICAL_EYE_REFERENCE).
+        name: "typical-eye",
+        defines: &["METHOD_TYPICAL_EYE"],
+        parameters: &[LookupParameter::TypicalK],
+        paper: false,
+        fits_ps_2_0: true,
+        screen_space: false,
+        summary: "typical scaled by the eye's distance, as three.js's Water: k N'.xz 20 m (0.001 / m + 1 / |P - C|)",
+    },
+    MethodRow {
         name: "direction",
         defines: &["METHOD_DIRECTION"],
         parameters: &[],

@@ -96,6 +96,8 @@ impl Method {
     pub const DBP: Method = Method::named("dbp");
     /// Typical with the engines' edge fade where the water is shallow.
     pub const TYPICAL_FADE: Method = Method::named("typical-fade");
+    /// Typical scaled by the eye's distance, as three.js's Water.
+    pub const TYPICAL_EYE: Method = Method::named("typical-eye");
     /// One distance for the whole scene.
     pub const GLOBAL: Method = Method::named("global");
     /// The secant search on the map's distances (GPU Gems 3, chapter 17).

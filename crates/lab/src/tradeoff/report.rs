@@ -367,7 +367,7 @@ pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::St
     if !report.viewpoints.is_empty() {
         // The paper's methods and the march along the path (the sweep's other
         // constants would crowd it).
-        let shown = ["typical", "typical-fade", "dbs", "dbp", "global", "direction", "secant", "adaptive", "march"];
+        let shown = ["typical", "typical-fade", "typical-eye", "dbs", "dbp", "global", "direction", "secant", "adaptive", "march"];
         let series: Vec<(String, Vec<(f64, f64)>)> = report
             .ordered()
             .into_iter()

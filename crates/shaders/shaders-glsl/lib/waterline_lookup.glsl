@@ -100,6 +100,19 @@ float wl_dbp_distance(vec3 mirror_dir, vec3 reflect_dir, float mirror_distance, 
 // reflection map's uv per unit of N'.xz, per axis.
 vec2 wl_typical_uv(vec2 uv0, vec3 wave_normal, vec2 k) { return uv0 + k * wave_normal.xz; }
 
+// three.js's Water shifts its mirror lookup by N.xz (0.001 + 1 / distance)
+// distortionScale, the distance from the eye to P in metres: near water is
+// distorted more, far water less. Its default distortionScale, 20, read as
+// metres, is the eye distance where the shift is typical's k N'.xz (2 %
+// more, from the 0.001 floor), so that the scene's k serves both.
+const float WL_TYPICAL_EYE_REFERENCE = 20.0;
+
+// typical-eye's shift: uv0 + k N'.xz 20 m (0.001 / m + 1 / |P - C|).
+// eye_distance: |P - C|, metres.
+vec2 wl_typical_eye_uv(vec2 uv0, vec3 wave_normal, vec2 k, float eye_distance) {
+    return wl_typical_uv(uv0, wave_normal, k * (WL_TYPICAL_EYE_REFERENCE * (0.001 + 1.0 / eye_distance)));
+}
+
 // The march's parameter: the point a fraction s along the reflected ray's
 // image in the reflection map (uv(P) at 0, uv(P + far_t R') at 1, uniform in
 // map pixels) lies t along R'. Perspective-correct: t/w and 1/w are linear
@@ -228,6 +241,12 @@ vec2 wl_reflection_along(mat4 reflection_view_proj, vec4 reflection_clip, float 
 // No distance read.
 vec2 wl_reflection_typical(vec4 reflection_clip, vec3 wave_normal, vec2 k) {
     return wl_typical_uv(wl_clip_to_uv(reflection_clip), wave_normal, k);
+}
+
+// Typical scaled by the eye's distance, as three.js's Water does
+// (wl_typical_eye_uv). No distance read; the eye distance is P's own.
+vec2 wl_reflection_typical_eye(vec4 reflection_clip, vec3 wave_normal, vec2 k, float eye_distance) {
+    return wl_typical_eye_uv(wl_clip_to_uv(reflection_clip), wave_normal, k, eye_distance);
 }
 
 // Typical with the edge fade engines ship: the shift scaled down where the

@@ -56,3 +56,70 @@ fn the_edge_fade_narrows_typicals_gap_at_the_base_of_a_post() {
     assert!(fade < typical, "the fade leaves {fade} gap pixels, typical {typical}: it narrowed nothing");
     assert_eq!(far_uv[0], far_uv[1], "over open water the fade changed typical's lookup");
 }
+
+/// typical-eye, three.js's Water's lookup: typical's shift scaled by
+/// 20 m (0.001 / m + 1 / |P - C|). Read from the analysis at every water
+/// pixel against typical's shift and the lookup with no shift (typical at
+/// k = 0), its shift is typical's, parallel, times that factor of the eye's
+/// distance to P, which the test finds from the pixel's ray and the water
+/// plane: so near water shifts more than typical, far water less.
+#[test]
+fn typical_eye_scales_typicals_shift_by_the_eyes_distance() {
+    let scene = post_in_water("contact-eye");
+    let gpu = common::gpu();
+    let mut renderer = waterline::renderer::Renderer::new(
+        &gpu,
+        &scene,
+        waterline::renderer::RendererOptions { analysis: true, ..Default::default() },
+    )
+    .expect("renderer builds");
+    let mut lookups = Vec::new();
+    for (method, k) in
+        [(Method::TYPICAL, 0.0), (Method::TYPICAL, scene.water.typical_k), (Method::TYPICAL_EYE, scene.water.typical_k)]
+    {
+        let mut frame = waterline::frame::Frame::at(&scene, method, 1.5);
+        frame.lookup.typical_k = k;
+        renderer.render(&gpu, &frame).expect("frame renders");
+        let analysis = renderer.read_analysis(&gpu).expect("analysis").expect("analysis was asked for");
+        common::assert_finite(&analysis);
+        lookups.push(analysis);
+    }
+    common::finish(&gpu);
+    let views = renderer.views();
+    let (width, height) = (views.output_size.width, views.output_size.height);
+    let inverse = views.view_proj.inverse();
+    let (mut checked, mut nearer, mut farther) = (0, 0, 0);
+    for y in 0..height {
+        for x in 0..width {
+            let i = (y * width + x) as usize;
+            let [uv0, typical, eye] =
+                [0, 1, 2].map(|m| glam::Vec2::new(lookups[m].texels[i][0], lookups[m].texels[i][1]));
+            let shift = typical - uv0;
+            if lookups[0].texels[i].iter().all(|c| *c == 0.0) || shift.length() < 2e-3 {
+                continue;
+            }
+            // P on the water plane (y = 0, the eye 1.5 m above it) along the pixel centre's ray.
+            let ndc = glam::Vec2::new((x as f32 + 0.5) / width as f32, (y as f32 + 0.5) / height as f32) * 2.0 - 1.0;
+            let near = inverse * glam::Vec4::new(ndc.x, ndc.y, 1.0, 1.0);
+            let dir = (near.truncate() / near.w).normalize();
+            if dir.y > -1e-3 {
+                continue;
+            }
+            let distance = 1.5 / -dir.y;
+            let factor = waterline::optics::TYPICAL_EYE_REFERENCE * (0.001 + 1.0 / distance);
+            let expected = shift * factor;
+            let got = eye - uv0;
+            assert!(
+                (got - expected).length() <= 0.01 * expected.length() + 2e-6,
+                "pixel ({x}, {y}), {distance:.2} m away: typical-eye shifted {got:?}, expected {expected:?} (typical's {shift:?} times {factor:.4})"
+            );
+            checked += 1;
+            nearer += (distance < 19.0) as usize;
+            farther += (distance > 21.0) as usize;
+        }
+    }
+    assert!(
+        checked > 10_000 && nearer > 1000 && farther > 1000,
+        "{checked} pixels checked, {nearer} near, {farther} far"
+    );
+}

@@ -123,7 +123,7 @@ struct OpticsOutput {
     mirrored_dir: [f32; 4],
     reflected: [f32; 4],
     refracted: [f32; 4],
-    /// x: segment_t, y: segment_s.
+    /// x: segment_t, y: segment_s, zw: typical_eye_uv(uv0, N', k, |P|).
     segment: [f32; 4],
     /// xyz: safe_inverse_direction(R').
     inverse: [f32; 4],
@@ -327,6 +327,21 @@ fn compare(index: usize, input: &OpticsInput, gpu: &OpticsOutput, boxes: &[f32],
     let typical = optics::typical_uv(uv0, wave_normal, k);
     let typical_scale = uv0.length() + k.length() * wave_normal.length();
     comparison.check(index, "typical_uv", &[gpu.uv[0], gpu.uv[1]], &typical.to_array(), typical_scale, |_| false);
+
+    // typical-eye: the same shift scaled by 20 m over the eye's distance to
+    // P (a length and a division more, each a few ulp of the scale).
+    let eye_distance = p.length();
+    let typical_eye = optics::typical_eye_uv(uv0, wave_normal, k, eye_distance);
+    let eye_k = k * (optics::TYPICAL_EYE_REFERENCE * (0.001 + 1.0 / eye_distance));
+    let typical_eye_scale = uv0.length() + eye_k.length() * wave_normal.length();
+    comparison.check(
+        index,
+        "typical_eye_uv",
+        &[gpu.segment[2], gpu.segment[3]],
+        &typical_eye.to_array(),
+        typical_eye_scale,
+        |_| false,
+    );
 
     let uv = optics::clip_to_uv(clip);
     let uv_scale = 0.5 * Vec2::new(clip.x, clip.y).length() / clip.w.max(1e-6) + 0.5;
