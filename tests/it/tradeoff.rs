@@ -446,6 +446,9 @@ fn tradeoff_fits_k_on_half_the_viewpoints_and_judges_it_on_the_other() {
     let best = tried.iter().filter(|t| t.1.is_finite()).min_by(|a, b| a.1.total_cmp(&b.1)).expect("a finite error");
     assert_eq!(k, best.0, "k {k} is not the least error of {tried:?}");
     assert!(json["methods"][fitted["variant"].as_str().expect("variant")]["typical_k"].as_f64() == Some(k));
+    // The grid's variants are marked, the sweep's not.
+    let fit_only = |name: &str| json["methods"][name]["fit_only"].as_bool().unwrap_or(false);
+    assert!(fit_only("typical-k0.100") && !fit_only("typical") && !fit_only("typical-k0.30") && !fit_only("dbs"));
     // Judged over the odd viewpoints' pixels only.
     let viewpoints = json["viewpoints"].as_array().expect("viewpoints");
     let judged = |key: &str| viewpoints[1][key].as_u64().unwrap_or(0) + viewpoints[3][key].as_u64().unwrap_or(0);

@@ -228,6 +228,10 @@ pub struct MethodFigures {
     /// The typical constant used (typical sweep only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub typical_k: Option<f64>,
+    /// Measured only for `--fit-k`'s grid (left off the Pareto plot unless
+    /// a fit chose it).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub fit_only: bool,
     /// The picture's FLIP and HDR-FLIP, and the lookup's own FLIP in the
     /// map, over each region, and the picture's over each object's band.
     pub regions: RegionFigures,
@@ -387,6 +391,7 @@ pub fn run(
     }
     let wave_filters = filtering::figures(gpu, &mut renderer, options, &mut measured, &reference_flicker[0])?;
     let first = &measured[0];
+    let without_fit = variants(scene, &TradeoffOptions { fit_k: None, ..options.clone() });
     let mut methods = BTreeMap::new();
     for (n, (name, method, k, _)) in first.tallies.iter().enumerate() {
         let mut pooled = Tally::default();
@@ -433,6 +438,7 @@ pub fn run(
                 outside_map_rate: in_map(rate(pooled.outside, pooled.valid)),
                 shader_model: shader_model(*method),
                 typical_k: *k,
+                fit_only: !without_fit.iter().any(|v| &v.0 == name),
                 regions,
             },
         );

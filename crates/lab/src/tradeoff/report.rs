@@ -352,9 +352,12 @@ impl TradeoffReport {
 pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::Staged) -> Result<()> {
     let json = crate::json::versioned_json("tradeoff.json", super::TRADEOFF_SCHEMA_VERSION, report)?;
     staged.write(&out.join("tradeoff.json"), json.as_bytes())?;
+    // The fit's grid would crowd the plot: of it, only what a fit chose.
+    let chosen = |n: &str| report.fitted_k.values().any(|f| f.variant == n);
     let points: Vec<(String, f64, f64, bool)> = report
         .ordered()
         .into_iter()
+        .filter(|n| !report.methods[*n].fit_only || chosen(n))
         .map(|n| {
             let m = &report.methods[n];
             (n.to_string(), m.water_ms, report.pareto_error_of(m), m.shader_model == "ps_2_0")
@@ -367,7 +370,18 @@ pub fn write_report(report: &TradeoffReport, out: &Path, staged: &mut output::St
     if !report.viewpoints.is_empty() {
         // The paper's methods and the march along the path (the sweep's other
         // constants would crowd it).
-        let shown = ["typical", "typical-fade", "typical-eye", "dbs", "dbp", "global", "direction", "secant", "adaptive", "march"];
+        let shown = [
+            "typical",
+            "typical-fade",
+            "typical-eye",
+            "dbs",
+            "dbp",
+            "global",
+            "direction",
+            "secant",
+            "adaptive",
+            "march",
+        ];
         let series: Vec<(String, Vec<(f64, f64)>)> = report
             .ordered()
             .into_iter()
