@@ -9,28 +9,7 @@ use std::process::Command;
 
 #[test]
 fn tradeoff_reports_every_method() {
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-post");
-    let _ = std::fs::remove_dir_all(&out);
-    let mut command = Command::new(env!("CARGO_BIN_EXE_waterline"));
-    command
-        .args([
-            "tradeoff",
-            "--scene",
-            "tests/data/tradeoff-post.toml",
-            "--frames",
-            "2",
-            "--warmup",
-            "1",
-            "--validate",
-            "--out",
-        ])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"));
-    let output = common::output_past_one_crash(&mut command);
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(output.status.success(), "tradeoff failed ({}):\n{stderr}", output.status);
-    println!("{stdout}");
+    let (_, out) = run_post_scene("tradeoff-post", &["--frames", "2"]);
     for file in [
         "tradeoff.json",
         "pareto.svg",
@@ -348,21 +327,10 @@ fn heat_map_has_water(path: &std::path::Path) -> bool {
 /// over them and the worst, and each viewpoint's images in its own folder.
 #[test]
 fn tradeoff_over_viewpoints_along_a_path() {
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-viewpoints");
-    let _ = std::fs::remove_dir_all(&out);
-    let mut command = Command::new(env!("CARGO_BIN_EXE_waterline"));
-    command
-        .args(["tradeoff", "--scene", "assets/scenes/marina.toml", "--viewpoints", "3", "--size", "128x72"])
-        .args(["--frames", "2", "--warmup", "1", "--methods", "typical,dbs", "--validate", "--out"])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"));
-    let output = common::output_past_one_crash(&mut command);
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(
-        output.status.success(),
-        "tradeoff failed ({}):\n{}",
-        output.status,
-        String::from_utf8_lossy(&output.stderr)
+    let (stdout, out) = run_scene(
+        "tradeoff-viewpoints",
+        "assets/scenes/marina.toml",
+        &["--viewpoints", "3", "--size", "128x72", "--frames", "2", "--methods", "typical,dbs"],
     );
     assert!(stdout.contains("along the path, 3 viewpoints from t = 0.00 s to 10.00 s"), "{stdout}");
     let json = read_json(&out.join("tradeoff.json"));
@@ -407,22 +375,27 @@ fn tradeoff_over_viewpoints_along_a_path() {
 /// and its figures given over the odd ones.
 #[test]
 fn tradeoff_fits_k_on_half_the_viewpoints_and_judges_it_on_the_other() {
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff-fit-k");
-    let _ = std::fs::remove_dir_all(&out);
-    let mut command = Command::new(env!("CARGO_BIN_EXE_waterline"));
-    command
-        .args(["tradeoff", "--scene", "assets/scenes/marina.toml", "--viewpoints", "4", "--size", "192x108"])
-        .args(["--frames", "2", "--warmup", "1", "--methods", "typical,dbs", "--fit-k", "0.1,2"])
-        .args(["--reference-rays", "1", "--refractions", "snell", "--waves", "none", "--validate", "--out"])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"));
-    let output = common::output_past_one_crash(&mut command);
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(
-        output.status.success(),
-        "tradeoff failed ({}):\n{}",
-        output.status,
-        String::from_utf8_lossy(&output.stderr)
+    let (stdout, out) = run_scene(
+        "tradeoff-fit-k",
+        "assets/scenes/marina.toml",
+        &[
+            "--viewpoints",
+            "4",
+            "--size",
+            "192x108",
+            "--frames",
+            "2",
+            "--methods",
+            "typical,dbs",
+            "--fit-k",
+            "0.1,2",
+            "--reference-rays",
+            "1",
+            "--refractions",
+            "snell",
+            "--waves",
+            "none",
+        ],
     );
     assert!(stdout.contains("the typical lookups at the k fitted"), "{stdout}");
     let json = read_json(&out.join("tradeoff.json"));

@@ -5,19 +5,27 @@
 
 use super::*;
 
+/// Runs `tradeoff --scene VALID` with `args`, its output asked for in a
+/// fresh folder of its own: the run and where the output would be.
+fn refused(test: &str, args: &[&str]) -> (Run, PathBuf) {
+    let dir = fresh_dir(test);
+    let out = dir.join("tradeoff");
+    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["tradeoff", "--scene", VALID])
+        .args(args)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
+    (Run { dir, out: out.clone(), output }, out)
+}
+
 /// `tradeoff --methods` with a method that does not exist: a usage error
 /// naming it, before any work, and no output directory.
 #[test]
 fn tradeoff_unknown_method() {
-    let dir = fresh_dir("tradeoff_unknown_method");
-    let out = dir.join("tradeoff");
-    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["tradeoff", "--scene", VALID, "--methods", "march,foo", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
-    let run = Run { dir, out: out.clone(), output };
+    let (run, out) = refused("tradeoff_unknown_method", &["--methods", "march,foo"]);
     assert_usage_error(&run, &["--methods", "foo"]);
     assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
 }
@@ -29,15 +37,7 @@ fn tradeoff_unknown_method() {
 fn tradeoff_reference_rays_not_a_square() {
     for rays in ["0", "15", "1024"] {
         let test = format!("tradeoff_reference_rays_{rays}");
-        let dir = fresh_dir(&test);
-        let out = dir.join("tradeoff");
-        let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .args(["tradeoff", "--scene", VALID, "--reference-rays", rays, "--out"])
-            .arg(&out)
-            .output()
-            .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
-        let run = Run { dir, out: out.clone(), output };
+        let (run, out) = refused(&test, &["--reference-rays", rays]);
         assert_error(&run, &[&format!("--reference-rays {rays}"), "square number from 1 to 256"]);
         assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
     }
@@ -47,15 +47,7 @@ fn tradeoff_reference_rays_not_a_square() {
 /// the option and the range, and no output directory.
 #[test]
 fn tradeoff_flicker_too_many() {
-    let dir = fresh_dir("tradeoff_flicker_too_many");
-    let out = dir.join("tradeoff");
-    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["tradeoff", "--scene", VALID, "--flicker", "101", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
-    let run = Run { dir, out: out.clone(), output };
+    let (run, out) = refused("tradeoff_flicker_too_many", &["--flicker", "101"]);
     assert_error(&run, &["--flicker 101", "0..100 frames"]);
     assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
 }
@@ -64,15 +56,7 @@ fn tradeoff_flicker_too_many() {
 /// any work, naming the option and the axes it takes, and no output.
 #[test]
 fn tradeoff_unknown_pareto_error() {
-    let dir = fresh_dir("tradeoff_unknown_pareto_error");
-    let out = dir.join("tradeoff");
-    let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["tradeoff", "--scene", VALID, "--pareto-error", "contact", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
-    let run = Run { dir, out: out.clone(), output };
+    let (run, out) = refused("tradeoff_unknown_pareto_error", &["--pareto-error", "contact"]);
     assert_error(&run, &["--pareto-error contact", "band, shown, hidden, water"]);
     assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
 }
@@ -86,17 +70,7 @@ fn tradeoff_bad_fit_k() {
         ("tradeoff_fit_k_backwards", &["--fit-k", "2,1", "--viewpoints", "4"][..], &["--fit-k 2,1", "0 < LO < HI"][..]),
         ("tradeoff_fit_k_no_split", &["--fit-k", "0.1,2"][..], &["--fit-k", "--viewpoints 1", "2 or more"][..]),
     ] {
-        let dir = fresh_dir(test);
-        let out = dir.join("tradeoff");
-        let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .args(["tradeoff", "--scene", VALID])
-            .args(args)
-            .arg("--out")
-            .arg(&out)
-            .output()
-            .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
-        let run = Run { dir, out: out.clone(), output };
+        let (run, out) = refused(test, args);
         assert_error(&run, fragments);
         assert!(!out.exists(), "tradeoff made its output directory\n{}", run.context());
     }
@@ -116,17 +90,7 @@ fn tradeoff_bad_wave_sweeps() {
             &["--scales, --amplitudes and --slopes", "give one"][..],
         ),
     ] {
-        let dir = fresh_dir(test);
-        let out = dir.join("tradeoff");
-        let output = Command::new(env!("CARGO_BIN_EXE_waterline"))
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .args(["tradeoff", "--scene", VALID])
-            .args(args)
-            .arg("--out")
-            .arg(&out)
-            .output()
-            .unwrap_or_else(|e| panic!("cannot run waterline: {e}"));
-        let run = Run { dir, out: out.clone(), output };
+        let (run, out) = refused(test, args);
         assert_error(&run, fragments);
         assert!(!out.exists(), "{test}: tradeoff made its output directory\n{}", run.context());
     }
